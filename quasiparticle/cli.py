@@ -1,0 +1,154 @@
+"""The ``qp`` command line: the demo scene, the wave measurement, the method comparison."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+import numpy as np
+import pandas as pd
+
+import sim
+from quasiparticle.theory import nesterenko_speed
+from quasiparticle.waves import peak, wave_speed
+
+
+def hertz_scene(n_beads):
+    """The steel Hertz chain of PHYSICS.md §2 struck at 0.11 m/s (SI units)."""
+    return sim.DISSERTATION_SI.scene("uniform", n_beads=n_beads, exponent=2.5)
+
+
+def print_table(rows):
+    """Print (quantity, value) rows as two aligned columns."""
+    width = max(len(q) for q, _ in rows)
+    for quantity, value in rows:
+        print(f"  {quantity:<{width}}  {value}")
+
+
+def cmd_demo(args):
+    """Strike a 3.0 -> 2.5 exponent interface, print a summary, draw a space-time figure."""
+    from quasiparticle.plots import plot_demo
+
+    conv = sim.DISSERTATION_SI
+    chain, state = conv.scene("interface", n1=3.0, n2=2.5, at=args.at, n_beads=args.beads)
+    run = sim.simulate(chain, state, method=args.method, rtol=args.rtol,
+                       stop=sim.PulseReaches(args.beads - 15))
+    v_end = run.final_state.v
+    kinetic = 0.5 * chain.masses * v_end**2
+    potential = run.potential_energy(run.t_end)
+    # the reflected pulse, away from the slowly rebounding beads at the struck end
+    first = args.at // 5
+    left = slice(first, args.at + 1)
+    e_in = 0.5 * chain.masses[0] * conv.striker_velocity**2
+    e_left = kinetic[left].sum() + potential[first:args.at].sum()
+    e_right = kinetic[args.at + 1:].sum() + potential[args.at + 1:].sum()
+    rows = [
+        ("chain", f"{args.beads} steel beads, n = 3.0 | 2.5 at bead {args.at} ({chain.units})"),
+        ("method / rtol", f"{run.method} / {run.rtol:g}"),
+        ("stopped", f"{run.stop_reason} at t = {run.t_end * 1e3:.4f} ms"),
+        ("steps (rejected) / force evaluations",
+         f"{run.stats.n_steps} ({run.stats.n_rejected}) / {run.stats.n_fev}"),
+        ("wall time", f"{run.stats.wall_time:.2f} s"),
+        ("energy error (end / worst)", f"{run.energy_error:.2e} / {run.energy_error_max:.2e}"),
+        (f"reflected energy (beads {first}..{args.at}) / input", f"{e_left / e_in:.4f}"),
+        (f"transmitted energy (beads {args.at + 1}..) / input", f"{e_right / e_in:.4f}"),
+        ("fastest reflected bead / striker", f"{-v_end[left].min() / conv.striker_velocity:.4f}"),
+        ("fastest bead right of the interface / striker",
+         f"{v_end[args.at + 1:].max() / conv.striker_velocity:.4f}"),
+    ]
+    print_table(rows)
+    plot_demo(run, at=args.at, path=args.out)
+    print(f"wrote {args.out}")
+    return 0
+
+
+def cmd_wave(args):
+    """The formed wave of a steel Hertz chain: peak velocity ratio and wave speed."""
+    chain, state = hertz_scene(args.beads)
+    run = sim.simulate(chain, state, method=args.method, rtol=args.rtol,
+                       stop=sim.PulseReaches(min(args.last + 20, args.beads - 1)))
+    w = wave_speed(run, args.first, args.last)
+    v0 = sim.DISSERTATION_SI.striker_velocity
+    _, v_peak = peak(run, args.last)
+    theory = nesterenko_speed(2.5, chain.prefactors[0], chain.masses[0], chain.diameters[0],
+                              v_peak)
+    rows = [
+        ("energy error (end)", f"{run.energy_error:.3e}"),
+        ("energy error (worst)", f"{run.energy_error_max:.3e}"),
+        (f"peak velocity at bead {args.last} / striker speed", f"{v_peak / v0:.6f}"),
+        (f"wave speed, beads {args.first} -> {args.last}", f"{w['speed']:.3f} m/s"),
+        ("continuum (Nesterenko) speed at that peak", f"{theory:.3f} m/s"),
+        ("steps / force evaluations / wall time",
+         f"{run.stats.n_steps} / {run.stats.n_fev} / {run.stats.wall_time:.2f} s"),
+    ]
+    print(f"steel Hertz chain, N = {args.beads}, striker {v0} m/s, {run.method}, "
+          f"rtol = {run.rtol:g}")
+    print_table(rows)
+    return 0
+
+
+def cmd_compare(args):
+    """Every method on the steel Hertz chain at one tolerance."""
+    chain, state = hertz_scene(args.beads)
+    stop_bead = args.beads - 1 - args.beads // 4
+    rows = []
+    for method in args.methods:
+        run = sim.simulate(chain, state, method=method, rtol=args.rtol,
+                           stop=sim.PulseReaches(stop_bead), raise_on_failure=False)
+        rejected = run.stats.n_rejected
+        rows.append({"method": method, "status": run.status.value,
+                     "wall_time_s": run.stats.wall_time, "steps": run.stats.n_steps,
+                     "rejected": "n/a" if rejected is None else rejected,
+                     "force_evals": run.stats.n_fev,
+                     "jacobians": run.stats.n_jev, "energy_error": run.energy_error,
+                     "energy_error_max": run.energy_error_max,
+                     f"arrival_at_{stop_bead}_ms": run.t_end * 1e3})
+    table = pd.DataFrame(rows)
+    print(f"steel Hertz chain, N = {args.beads}, striker 0.11 m/s, rtol = {args.rtol:g}, "
+          f"until the pulse reaches bead {stop_bead}")
+    with pd.option_context("display.width", 200, "display.max_columns", 20):
+        formats = {"wall_time_s": "{:.3f}".format, "energy_error": "{:.2e}".format,
+                   "energy_error_max": "{:.2e}".format, f"arrival_at_{stop_bead}_ms": "{:.8f}".format}
+        print(table.to_string(index=False, formatters=formats))
+    print("arrival: when the pulse first moves that bead at half the chain's peak speed; "
+          "rejected: n/a where the solver does not expose it")
+    return 0
+
+
+def build_parser():
+    parser = argparse.ArgumentParser(prog="qp", description="Granular chains, event by event.")
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    demo = sub.add_parser("demo", help="strike a chain with an exponent interface")
+    demo.add_argument("--beads", type=int, default=150)
+    demo.add_argument("--at", type=int, default=50, help="interface bead")
+    demo.add_argument("--method", default="DOP853", choices=sorted(sim.METHODS))
+    demo.add_argument("--rtol", type=float, default=1e-9)
+    demo.add_argument("--out", default="demo.png", help="PNG to write")
+    demo.set_defaults(func=cmd_demo)
+
+    wave = sub.add_parser("wave", help="peak velocity and wave speed of a steel Hertz chain")
+    wave.add_argument("--beads", type=int, default=200)
+    wave.add_argument("--first", type=int, default=50)
+    wave.add_argument("--last", type=int, default=120)
+    wave.add_argument("--method", default="DOP853", choices=sorted(sim.METHODS))
+    wave.add_argument("--rtol", type=float, default=1e-10)
+    wave.set_defaults(func=cmd_wave)
+
+    compare = sub.add_parser("compare", help="every method on the steel Hertz chain")
+    compare.add_argument("--beads", type=int, default=200)
+    compare.add_argument("--rtol", type=float, default=1e-8)
+    compare.add_argument("--methods", nargs="+", default=list(sim.METHODS),
+                         choices=sorted(sim.METHODS))
+    compare.set_defaults(func=cmd_compare)
+    return parser
+
+
+def main(argv=None):
+    args = build_parser().parse_args(argv)
+    np.set_printoptions(precision=4)
+    return args.func(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,65 @@
+"""Figures of a run. matplotlib is imported lazily, so analysis code runs without a display."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def space_time(run, ax=None, n_times=400, velocity_unit=None):
+    """Bead index against time, coloured by velocity (a symmetric log scale shows weak pulses).
+
+    Parameters
+    ----------
+    run : sim.Run
+        A run that kept its dense output.
+    ax : matplotlib Axes, optional
+    n_times : int
+        Number of sampled times.
+    velocity_unit : float, optional
+        Velocities are divided by it (default: the largest initial speed).
+
+    Returns
+    -------
+    matplotlib Axes
+    """
+    import matplotlib.colors as mcolors
+    import matplotlib.pyplot as plt
+
+    ax = ax or plt.gca()
+    unit = velocity_unit or float(np.max(np.abs(run.initial_state.v))) or 1.0
+    t = np.linspace(0.0, run.t_end, n_times)
+    v = run.velocities(t) / unit
+    image = ax.pcolormesh(np.arange(run.chain.n_beads), t * 1e3, v.T, shading="nearest",
+                          cmap="RdBu_r", rasterized=True,
+                          norm=mcolors.SymLogNorm(linthresh=1e-2, vmin=-1, vmax=1))
+    ax.set_xlabel("bead index")
+    ax.set_ylabel("time (ms)" if "SI" in run.chain.units else "time (1e-3 units)")
+    ax.figure.colorbar(image, ax=ax, label="velocity / striker speed")
+    return ax
+
+
+def plot_demo(run, at, path):
+    """Space-time diagram and velocity snapshots of an interface run, written to ``path``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (left, right) = plt.subplots(1, 2, figsize=(13, 5), constrained_layout=True)
+    space_time(run, ax=left)
+    left.axvline(at, color="k", ls="--", lw=1)
+    left.set_title(f"velocity along the chain (interface at bead {at}, dashed)")
+    v0 = float(np.max(np.abs(run.initial_state.v)))
+    beads = np.arange(run.chain.n_beads)
+    for frac in (0.25, 0.5, 0.75, 1.0):
+        t = frac * run.t_end
+        right.plot(beads, run.velocities(t) / v0, lw=1.2, label=f"t = {t * 1e3:.3f} ms")
+    right.axvline(at, color="k", ls="--", lw=1)
+    right.axhline(0, color="0.6", lw=0.8)
+    right.set_xlabel("bead index")
+    right.set_ylabel("velocity / striker speed")
+    right.set_title("snapshots: reflected pulse (left), transmitted train (right)")
+    right.legend(frameon=False)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path

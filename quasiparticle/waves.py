@@ -1,0 +1,61 @@
+"""Wave measurements on a run's dense output: velocity peaks and wave speed (PHYSICS.md §5)."""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.optimize
+
+from sim import Run
+
+
+def peak(run: Run, bead: int) -> tuple[float, float]:
+    """Time and value of the largest velocity of ``bead`` over the run.
+
+    The largest step-end value picks the candidate steps; the maximum is then refined on the
+    dense output of the two steps around it, so the time is not tied to the step grid.
+
+    Returns
+    -------
+    (t_peak, v_peak) : tuple of float
+        In the run's (caller's) units.
+    """
+    v = run.step_velocities([bead])[0]
+    times = run.step_times
+    j = int(np.argmax(v))
+    best_t, best_v = float(times[j]), float(v[j])
+    steps = list(run.steps())
+    for k in (j, j + 1):  # step k spans [times[k-1], times[k]]
+        if not 1 <= k <= len(steps):
+            continue
+        step = steps[k - 1]
+        res = scipy.optimize.minimize_scalar(
+            lambda t, step=step: -step.velocities(t, beads=[bead])[0], bounds=(step.t_old, step.t),
+            method="bounded", options={"xatol": 1e-12 * max(step.t, 1e-300)})
+        if -res.fun > best_v:
+            best_t, best_v = float(res.x), float(-res.fun)
+    return best_t, best_v
+
+
+def wave_speed(run: Run, first: int, last: int) -> dict:
+    """Speed of the velocity peak between beads ``first`` and ``last``.
+
+    Distances come from the chain's bead diameters (``Chain.positions``), so the speed is in
+    length units per time unit, or in beads per time unit for a chain without diameters.
+
+    Returns
+    -------
+    dict
+        ``speed``, ``t_first``, ``t_last``, ``distance``, ``v_first``, ``v_last``.
+    """
+    if not 0 <= first < last < run.chain.n_beads:
+        raise ValueError(f"need 0 <= first < last < {run.chain.n_beads}; got first={first}, "
+                         f"last={last}")
+    t1, v1 = peak(run, first)
+    t2, v2 = peak(run, last)
+    x = run.chain.positions()
+    distance = float(x[last] - x[first])
+    if t2 <= t1:
+        raise ValueError(f"the peak at bead {last} (t={t2:.6g}) does not follow the one at bead "
+                         f"{first} (t={t1:.6g}): run long enough for the pulse to pass both")
+    return {"speed": distance / (t2 - t1), "t_first": t1, "t_last": t2, "distance": distance,
+            "v_first": v1, "v_last": v2}

@@ -1,0 +1,50 @@
+"""sim: the engine of the granular-chain toolkit.
+
+Chains with contacts ``V(delta) = a delta**n`` (:class:`Chain`), initial states, scipy's
+solvers and the VODE baseline driven step by step, and :func:`simulate`, which returns a
+:class:`Run` with the final state, dense output, statistics, energy error and status.
+
+>>> import sim
+>>> chain = sim.Chain.uniform(20, 2.5)
+>>> run = sim.simulate(chain, sim.striker(chain, 1.0), t_end=5.0)
+>>> run.status.value, abs(run.energy_error) < 1e-7
+('success', True)
+"""
+
+from sim.chain import Chain, Segment, Wall
+from sim.dense import Step
+from sim.integrators import METHODS
+from sim.materials import DISSERTATION_SI, STEEL, Convention, Material, hertz_prefactor, sphere_mass
+from sim.run import AccuracyWarning, Run, SimulationError, Stats, Status
+from sim.simulate import simulate
+from sim.state import State, rectangular_pulse, striker, two_strikers
+from sim.stop import PulseReaches, SteadyState, StopRule
+from sim.units import Scales
+
+__all__ = [
+    "DISSERTATION_SI",
+    "METHODS",
+    "STEEL",
+    "AccuracyWarning",
+    "Chain",
+    "Convention",
+    "Material",
+    "PulseReaches",
+    "Run",
+    "Scales",
+    "Segment",
+    "SimulationError",
+    "State",
+    "Stats",
+    "Status",
+    "SteadyState",
+    "Step",
+    "StopRule",
+    "Wall",
+    "hertz_prefactor",
+    "rectangular_pulse",
+    "simulate",
+    "sphere_mass",
+    "striker",
+    "two_strikers",
+]

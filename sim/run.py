@@ -1,0 +1,265 @@
+"""The result of a simulation: final state, dense access, statistics, accuracy and status."""
+
+from __future__ import annotations
+
+import dataclasses
+import enum
+
+import numpy as np
+
+from sim.chain import Chain
+from sim.dense import Step, StepRecord
+from sim.model import ChainODE
+from sim.state import State
+from sim.units import Scales
+
+
+class Status(enum.Enum):
+    """How a run ended. ``remedy`` says what to change when it did not succeed."""
+
+    SUCCESS = "success"
+    INACCURATE = "inaccurate"
+    STEP_FAILED = "step_failed"
+    NON_FINITE = "non_finite"
+    MAX_STEPS = "max_steps"
+    INTERRUPTED = "interrupted"
+
+    @property
+    def failed(self) -> bool:
+        """True for the statuses that :func:`sim.simulate` raises on by default."""
+        return self not in (Status.SUCCESS, Status.INACCURATE)
+
+    @property
+    def remedy(self) -> str:
+        return _REMEDIES[self]
+
+
+_REMEDIES = {
+    Status.SUCCESS: "",
+    Status.INACCURATE: "tighten rtol/atol, or use a higher-order method such as DOP853",
+    Status.STEP_FAILED: "tighten rtol/atol or pass a smaller max_step; exponents close to 1 "
+                        "make first contacts infinitely stiff",
+    Status.NON_FINITE: "tighten rtol/atol or pass a smaller max_step; check the chain for "
+                       "extreme prefactors or masses",
+    Status.MAX_STEPS: "raise max_steps, shorten t_end, or check that the stop rule can happen",
+    Status.INTERRUPTED: "run again; the steps computed before the interruption are kept",
+}
+
+
+class SimulationError(RuntimeError):
+    """A run failed; ``error.run`` holds everything computed up to the failure."""
+
+    def __init__(self, message, run):
+        super().__init__(message)
+        self.run = run
+
+
+class AccuracyWarning(UserWarning):
+    """A run finished but its energy error exceeds the bound it was given."""
+
+
+@dataclasses.dataclass(frozen=True)
+class Stats:
+    """Work done by a run."""
+
+    n_steps: int            #: accepted steps
+    n_rejected: int | None  #: rejected step attempts (None where the scheme hides them)
+    n_fev: int              #: right-hand-side (force) evaluations
+    n_jev: int              #: Jacobian evaluations
+    wall_time: float        #: seconds
+
+
+class Run:
+    """A finished (or failed) simulation.
+
+    Attributes
+    ----------
+    chain : Chain
+        The chain, in the caller's units.
+    initial_state, final_state : State
+        States at ``t = 0`` and ``t_end`` (caller's units).
+    t_end : float
+        Where the run ended.
+    status : Status
+    message : str
+        What happened, with the remedy when it did not succeed.
+    stop_reason : str
+        ``"t_end"``, the stop rule's reason, or the failure.
+    stats : Stats
+    energy_error : float
+        Relative total-energy deviation at ``t_end`` (see Notes).
+    energy_error_max : float
+        Its largest magnitude over all step ends.
+    method, rtol, atol :
+        How it was integrated (tolerances in scaled units).
+
+    Notes
+    -----
+    The energy error is ``(E(t) - E(0)) / E_in`` with ``E_in`` the energy put in: the initial
+    total energy minus that of the chain at rest (``u = v = 0``), which differs from zero
+    only for a precompressed chain. The dissertation's figure, the relative change of the
+    kinetic energy between the start and a steady state, is :meth:`kinetic_energy_change`.
+    """
+
+    def __init__(self, *, chain: Chain, initial_state: State, scales: Scales, system: ChainODE,
+                 records: list[StepRecord], dense: bool, t_end: float, final_record: StepRecord,
+                 status: Status, message: str, stop_reason: str, stats: Stats,
+                 energy_error: float, energy_error_max: float, method: str, rtol: float,
+                 atol: float):
+        self.chain = chain
+        self.initial_state = initial_state
+        self.scales = scales
+        self._system = system
+        self._records = records
+        self._times = np.array([r.t for r in records]) * scales.time
+        self.dense = dense
+        self.t_end = t_end
+        self._final = final_record
+        self.status = status
+        self.message = message
+        self.stop_reason = stop_reason
+        self.stats = stats
+        self.energy_error = energy_error
+        self.energy_error_max = energy_error_max
+        self.method, self.rtol, self.atol = method, rtol, atol
+
+    def __repr__(self):
+        return (f"Run(method={self.method!r}, status={self.status.value!r}, t_end={self.t_end:.6g}, "
+                f"steps={self.stats.n_steps}, energy_error={self.energy_error:.2e})")
+
+    # ------------------------------------------------------------------ access
+    @property
+    def final_state(self) -> State:
+        """State at ``t_end`` in the caller's units."""
+        return State(self._to_user_u(self._final), self._final.v * self.scales.velocity)
+
+    @property
+    def nbytes(self) -> int:
+        """Memory held by the stored dense output, in bytes."""
+        return sum(r.nbytes for r in self._records)
+
+    @property
+    def step_times(self) -> np.ndarray:
+        """Step end times kept in the dense output, from 0 (caller's units), shape (K,)."""
+        return self._times[self._times <= self.t_end].copy()
+
+    def step_velocities(self, beads=None) -> np.ndarray:
+        """Velocities at the stored step ends (caller's units), shape (len(beads), K).
+
+        Column ``k`` belongs to ``step_times[k]``; cheap (no interpolation), for locating
+        features before refining them on the dense output.
+        """
+        self._need_dense()
+        sel = slice(None) if beads is None else beads
+        k = len(self.step_times)
+        return np.stack([r.v[sel] for r in self._records[:k]], axis=-1) * self.scales.velocity
+
+    def steps(self):
+        """Iterate over the stored steps as :class:`sim.dense.Step` (for offline analysis)."""
+        self._need_dense()
+        for k in range(1, len(self._records)):
+            old, new = self._records[k - 1], self._records[k]
+            last = new.t * self.scales.time >= self.t_end
+            yield Step(k, old, new, self.scales, self._system.delta,
+                       t_end=self.t_end if last else None)
+            if last:
+                return
+
+    def _to_user_u(self, record):
+        q = record.q[:-1]
+        u = np.concatenate(([q[0]], q[0] - np.cumsum(q[1:])))
+        return u * self.scales.length
+
+    def _need_dense(self):
+        if not self.dense:
+            raise ValueError("this run kept no dense output; simulate(..., keep='dense') keeps it")
+
+    def _at(self, t, units, evaluate):
+        """Evaluate ``evaluate(step, t_user)`` at times ``t`` given in ``units``."""
+        self._need_dense()
+        unit = self.scales.units(units)
+        t_arr = np.asarray(t, dtype=float) * unit.time
+        flat = np.atleast_1d(t_arr)
+        if np.any(~np.isfinite(flat)) or np.any(flat < 0) or np.any(flat > self.t_end * (1 + 1e-12)):
+            raise ValueError(f"t must lie in [0, t_end = {self.t_end / unit.time:.6g}] "
+                             f"({units} units); got values from {flat.min() / unit.time:.6g} "
+                             f"to {flat.max() / unit.time:.6g}")
+        k = np.clip(np.searchsorted(self._times, flat, side="left"), 1, len(self._times) - 1)
+        out = None
+        for step_index in np.unique(k):
+            sel = np.nonzero(k == step_index)[0]
+            step = Step(int(step_index), self._records[step_index - 1], self._records[step_index],
+                        self.scales, self._system.delta)
+            values = evaluate(step, flat[sel])
+            if out is None:
+                out = np.empty((*values.shape[:-1], flat.size))
+            out[..., sel] = values
+        return out[..., 0] if t_arr.ndim == 0 else out
+
+    def velocities(self, t, units="user"):
+        """Bead velocities at ``t``: shape (N,) for a scalar, (N, len(t)) for an array.
+
+        ``units`` is ``"user"`` (the chain's units), ``"scaled"`` or ``"computer"`` (the
+        dissertation's); ``t`` is read in the same units.
+        """
+        v = self._at(t, units, lambda s, tt: s.velocities(tt))
+        return v / self.scales.units(units).velocity
+
+    def displacements(self, t, units="user"):
+        """Bead displacements at ``t``, shaped like :meth:`velocities`."""
+        return self._at(t, units, lambda s, tt: s.displacements(tt)) / self.scales.units(units).length
+
+    def compressions(self, t, units="user"):
+        """Signed compressions ``Delta_i + u_i - u_{i+1}``; shape (N-1,) or (N-1, len(t))."""
+        return self._at(t, units, lambda s, tt: s.compressions(tt)) / self.scales.units(units).length
+
+    def overlaps(self, t, units="user"):
+        """Contact overlaps ``max(compression, 0)``, shaped like :meth:`compressions`."""
+        return np.maximum(self.compressions(t, units), 0.0)
+
+    def kinetic_energy(self, t, units="user"):
+        """Kinetic energy per bead, shaped like :meth:`velocities`."""
+        v = self.velocities(t, units)
+        m = self.chain.masses / self.scales.units(units).mass
+        return 0.5 * (m if v.ndim == 1 else m[:, None]) * v**2
+
+    def potential_energy(self, t, units="user"):
+        """Potential energy per contact, shaped like :meth:`compressions`."""
+        from sim.kernels import contact_potential
+
+        unit = self.scales.units(units)
+        c = self.compressions(t, units) * unit.length
+        n, a = self.chain.exponents, self.chain.prefactors
+        if c.ndim == 2:
+            n, a = n[:, None], a[:, None]
+        return contact_potential(c, n, a) / unit.energy
+
+    def energy(self, t, units="user"):
+        """Total energy (kinetic + contacts + walls - external work) at ``t``."""
+        t_arr = np.atleast_1d(np.asarray(t, dtype=float))
+        unit = self.scales.units(units)
+        energy_scale = self.scales.mass * self.scales.velocity**2
+        out = np.array([self._system.total_energy(self._state_vector(tt * unit.time))
+                        for tt in t_arr]) * energy_scale / unit.energy
+        return out[0] if np.ndim(t) == 0 else out
+
+    def _state_vector(self, t_user):
+        return self._at(t_user, "user", lambda s, tt: s.state_vector(tt[0])[:, None])
+
+    def kinetic_energy_change(self) -> float:
+        """``(K(t_end) - K(0)) / K(0)``: the dissertation's accuracy figure (at a steady state)."""
+        m = self.chain.masses
+        k0 = 0.5 * np.sum(m * self.initial_state.v**2)
+        k1 = 0.5 * np.sum(m * self.final_state.v**2)
+        return float((k1 - k0) / k0) if k0 > 0 else float("nan")
+
+    def summary(self) -> dict:
+        """One flat row describing the run (for tables)."""
+        return {
+            "method": self.method, "rtol": self.rtol, "atol": self.atol,
+            "status": self.status.value, "stop_reason": self.stop_reason, "t_end": self.t_end,
+            "steps": self.stats.n_steps, "rejected": self.stats.n_rejected,
+            "fev": self.stats.n_fev, "jev": self.stats.n_jev,
+            "wall_time": self.stats.wall_time, "energy_error": self.energy_error,
+            "energy_error_max": self.energy_error_max, "units": self.chain.units,
+        }

@@ -1,0 +1,229 @@
+"""The driver: run a chain from an initial state until a stop rule, feeding observers."""
+
+from __future__ import annotations
+
+import time
+import warnings
+
+import numpy as np
+
+from sim._validate import as_float
+from sim.chain import Chain
+from sim.dense import Step, StepRecord
+from sim.integrators import METHODS
+from sim.model import ChainODE
+from sim.run import AccuracyWarning, Run, SimulationError, Stats, Status
+from sim.state import State
+from sim.stop import as_stop_rule
+from sim.units import Scales
+
+KEEP = ("dense", "none")
+
+
+def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e-9, atol=None,
+             observers=(), stop=None, keep="dense", max_steps=1_000_000, energy_tol=None,
+             raise_on_failure=True, scales="scene", first_step=None, max_step=None) -> Run:
+    """Integrate the chain's equations of motion and return a :class:`sim.run.Run`.
+
+    Parameters
+    ----------
+    chain : Chain
+        What is simulated (any consistent units; the engine rescales, :mod:`sim.units`).
+    state : State
+        Initial displacements and velocities (same units).
+    t_end : float, optional
+        Stop time (chain's time units). Required unless ``stop`` is given.
+    method : str
+        One of ``sim.METHODS``: "RK45", "DOP853", "LSODA", "Radau", "BDF", "VODE".
+    rtol : float
+        Relative tolerance.
+    atol : float, optional
+        Absolute tolerance in scaled units, where the striker speed and the wave's overlaps
+        are of order one; > 0, default ``rtol / 1000``.
+    observers : sequence
+        Objects with ``update(step)`` (and optionally ``prepare(chain, state)`` and
+        ``conclude()``), or callables ``f(step)``, called after each accepted step with a
+        read-only :class:`sim.dense.Step`.
+    stop : StopRule or callable, optional
+        ``sim.SteadyState()``, ``sim.PulseReaches(bead)``, or ``f(step) -> bool``.
+    keep : {"dense", "none"}
+        "dense" keeps the dense output (four arrays of N numbers per step, O(steps * N));
+        "none" keeps only the final state and the summaries (O(N) memory).
+    max_steps : int
+        Accepted steps before the run stops with ``Status.MAX_STEPS``.
+    energy_tol : float, optional
+        Largest acceptable relative energy error; beyond it the status is
+        ``Status.INACCURATE`` and an :class:`AccuracyWarning` is issued. Default
+        ``max(1e-6, 1000 rtol)``.
+    raise_on_failure : bool
+        Raise :class:`SimulationError` (holding the partial run as ``.run``) when the run
+        fails; otherwise return the run with its failed status.
+    scales : "scene", "none" or Scales
+        Internal units: derived from the scene (default), the caller's units ("none"), or
+        given explicitly.
+    first_step, max_step : float, optional
+        Initial and largest step sizes (chain's time units).
+
+    Returns
+    -------
+    Run
+    """
+    if not isinstance(chain, Chain):
+        raise ValueError(f"chain must be a sim.Chain; got {type(chain).__name__}")
+    if not isinstance(state, State):
+        raise ValueError(f"state must be a sim.State (e.g. sim.striker(chain, v)); "
+                         f"got {type(state).__name__}")
+    state.check(chain)
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {sorted(METHODS)}; got {method!r}")
+    rtol = as_float("rtol", rtol, positive=True)
+    if rtol >= 1:
+        raise ValueError(f"rtol must be < 1; got {rtol}")
+    # atol > 0: beads ahead of a pulse sit at exactly zero, where a pure rtol asks the
+    # impossible; rtol / 1000 keeps the energy error of a striker run within ~50 rtol
+    atol = rtol / 1000 if atol is None else as_float("atol", atol, positive=True)
+    if keep not in KEEP:
+        raise ValueError(f"keep must be one of {KEEP}; got {keep!r}")
+    if isinstance(max_steps, bool) or not isinstance(max_steps, int) or max_steps < 1:
+        raise ValueError(f"max_steps must be a positive integer; got {max_steps!r}")
+    energy_tol = max(1e-6, 1000 * rtol) if energy_tol is None else as_float(
+        "energy_tol", energy_tol, positive=True)
+    stop_rule = as_stop_rule(stop)
+    if t_end is None and stop_rule is None:
+        raise ValueError("give t_end (a stop time) or stop (e.g. sim.SteadyState()) or both")
+    if t_end is not None:
+        t_end = as_float("t_end", t_end, positive=True)
+    if scales == "scene":
+        scales = Scales.for_scene(chain, state)
+    elif scales == "none":
+        scales = Scales.identity(chain)
+    elif not isinstance(scales, Scales):
+        raise ValueError(f"scales must be 'scene', 'none' or a sim.Scales; got {scales!r}")
+    observers = list(observers)
+    for k, obs in enumerate(observers):
+        if not (hasattr(obs, "update") or callable(obs)):
+            raise ValueError(f"observers[{k}] must have update(step) or be callable; got {obs!r}")
+
+    system = ChainODE(scales.scale_chain(chain))
+    z0 = system.pack(state.u / scales.length, state.v / scales.velocity)
+    t_bound = np.inf if t_end is None else t_end / scales.time
+    options = {}
+    if first_step is not None:
+        options["first_step"] = as_float("first_step", first_step, positive=True) / scales.time
+    if max_step is not None:
+        options["max_step"] = as_float("max_step", max_step, positive=True) / scales.time
+    integrator = METHODS[method](system, 0.0, z0, t_bound, rtol=rtol, atol=atol, **options)
+
+    if stop_rule is not None:
+        stop_rule.prepare(chain)
+    for obs in observers:
+        if hasattr(obs, "prepare"):
+            obs.prepare(chain, state)
+
+    driver = _Driver(system, scales, integrator, energy_tol)
+    started = time.perf_counter()
+    status, message, reason = driver.run(t_end, stop_rule, observers, max_steps, keep == "dense")
+    wall_time = time.perf_counter() - started
+    for obs in observers:
+        if hasattr(obs, "conclude"):
+            obs.conclude()
+
+    if status is Status.SUCCESS and abs(driver.worst) > energy_tol:
+        status = Status.INACCURATE
+        message = (f"energy error {driver.worst:.2e} exceeds energy_tol = {energy_tol:.1e}: "
+                   f"{status.remedy}")
+        warnings.warn(message, AccuracyWarning, stacklevel=2)
+    run = Run(
+        chain=chain, initial_state=state, scales=scales, system=system,
+        records=driver.records, dense=keep == "dense", t_end=driver.t_end,
+        final_record=driver.final, status=status, message=message, stop_reason=reason,
+        stats=Stats(integrator.n_steps, integrator.n_rejected, system.n_fev, system.n_jev,
+                    wall_time),
+        energy_error=driver.error, energy_error_max=driver.worst, method=method, rtol=rtol,
+        atol=atol,
+    )
+    if status.failed and raise_on_failure:
+        raise SimulationError(message, run)
+    return run
+
+
+class _Driver:
+    """The step loop: records, accuracy guard, stop rule and observers."""
+
+    def __init__(self, system: ChainODE, scales: Scales, integrator, energy_tol):
+        self.system = system
+        self.scales = scales
+        self.integrator = integrator
+        first = self._record(0.0, integrator.z, integrator.zdot)
+        self.records = [first]
+        self.final = first
+        self.t_end = 0.0  # caller's time units
+        self.e0 = system.total_energy(integrator.z)
+        rest = system.total_energy(system.pack(np.zeros(system.n_beads), np.zeros(system.n_beads)))
+        self.e_in = abs(self.e0 - rest) or abs(self.e0) or 1.0
+        self.error = 0.0
+        self.worst = 0.0
+
+    def _record(self, t, z, zdot):
+        n = self.system.n_beads
+        q = np.concatenate((z[0:2 * n:2], z[-1:]))
+        return StepRecord(t, q, z[1:2 * n:2].copy(), zdot[1:2 * n:2].copy(), self.system.jerk(z))
+
+    def _energy_error(self, z):
+        return (self.system.total_energy(z) - self.e0) / self.e_in
+
+    def run(self, t_end, stop_rule, observers, max_steps, dense):
+        integ = self.integrator
+        previous = self.final
+        try:
+            while True:
+                integ.step()
+                if integ.status == "failed":
+                    return (Status.STEP_FAILED,
+                            f"{str(integ.message).rstrip('.')} at t = {integ.t * self.scales.time:.6g}: "
+                            f"{Status.STEP_FAILED.remedy}", "failure")
+                if not np.all(np.isfinite(integ.z)):
+                    return (Status.NON_FINITE,
+                            f"the state became NaN or infinite after t = "
+                            f"{integ.t_old * self.scales.time:.6g}: {Status.NON_FINITE.remedy}",
+                            "failure")
+                record = self._record(integ.t, integ.z, integ.zdot)
+                self.error = self._energy_error(integ.z)
+                self.worst = max(self.worst, abs(self.error))
+                step = Step(integ.n_steps, previous, record, self.scales, self.system.delta)
+                t_stop, reason = None, None
+                if t_end is not None and (step.t >= t_end or integ.status == "finished"):
+                    t_stop, reason = t_end, "t_end"
+                if stop_rule is not None:
+                    t_rule = stop_rule.check(step)
+                    if t_rule is not None and (t_stop is None or t_rule < t_stop):
+                        t_stop, reason = t_rule, stop_rule.reason
+                if t_stop is not None and t_stop < step.t:
+                    step = Step(integ.n_steps, previous, record, self.scales, self.system.delta,
+                                t_end=t_stop)
+                if dense:
+                    self.records.append(record)
+                for obs in observers:
+                    (obs.update if hasattr(obs, "update") else obs)(step)
+                previous = record
+                self.final, self.t_end = record, step.t
+                if t_stop is not None:
+                    self.t_end = t_stop
+                    self._cut(step, t_stop)
+                    return Status.SUCCESS, "success", reason
+                if integ.n_steps >= max_steps:
+                    return (Status.MAX_STEPS,
+                            f"stopped after max_steps = {max_steps} steps at t = "
+                            f"{step.t:.6g}: {Status.MAX_STEPS.remedy}", "failure")
+        except KeyboardInterrupt:
+            return Status.INTERRUPTED, f"interrupted: {Status.INTERRUPTED.remedy}", "interrupted"
+
+    def _cut(self, step, t_stop):
+        """End the run at ``t_stop`` inside the last step, on its dense output."""
+        t_scaled = t_stop / self.scales.time
+        if t_scaled >= step.new.t:
+            return
+        z = step.state_vector(t_stop)
+        self.final = self._record(t_scaled, z, self.system.rhs(t_scaled, z))
+        self.error = self._energy_error(z)
+        self.worst = max(self.worst, abs(self.error))

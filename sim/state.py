@@ -1,0 +1,85 @@
+"""Initial states: displacements and velocities of every bead (PHYSICS.md §4)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from sim._validate import as_array, as_float, as_index
+from sim.chain import Chain
+
+
+@dataclasses.dataclass(frozen=True, eq=False)
+class State:
+    """Displacements ``u`` and velocities ``v`` of the N beads, in the chain's units.
+
+    Parameters
+    ----------
+    u : array_like, shape (N,)
+        Displacements from the rest positions (length units).
+    v : array_like, shape (N,)
+        Velocities (length / time units).
+    """
+
+    u: np.ndarray
+    v: np.ndarray
+
+    def __post_init__(self):
+        u = np.asarray(self.u, dtype=float)
+        if u.ndim != 1:
+            raise ValueError(f"u must be a 1D array with one displacement per bead; got shape {u.shape}")
+        object.__setattr__(self, "u", as_array("u", u, u.shape[0]))
+        object.__setattr__(self, "v", as_array("v", self.v, u.shape[0]))
+
+    @property
+    def n_beads(self) -> int:
+        return self.u.shape[0]
+
+    def check(self, chain: Chain) -> State:
+        """Return self after checking that it has one entry per bead of ``chain``."""
+        if self.n_beads != chain.n_beads:
+            raise ValueError(
+                f"state has {self.n_beads} beads but the chain has {chain.n_beads}; "
+                f"build the state from the same chain"
+            )
+        return self
+
+    @classmethod
+    def at_rest(cls, chain: Chain) -> State:
+        """All beads at rest at their rest positions."""
+        return cls(np.zeros(chain.n_beads), np.zeros(chain.n_beads))
+
+
+def striker(chain: Chain, velocity: float, bead: int = 0) -> State:
+    """Bead ``bead`` moving at ``velocity``, all others at rest and touching.
+
+    >>> from sim.chain import Chain
+    >>> striker(Chain.uniform(3, 2.5), 1.0).v
+    array([1., 0., 0.])
+    """
+    bead = as_index("bead", bead, 0, chain.n_beads)
+    v = np.zeros(chain.n_beads)
+    v[bead] = as_float("velocity", velocity)
+    return State(np.zeros(chain.n_beads), v)
+
+
+def rectangular_pulse(chain: Chain, velocity: float, length: int, first: int = 0) -> State:
+    """The ``length`` beads from ``first`` on share one velocity (splits into pulses)."""
+    length = as_index("length", length, 1, chain.n_beads + 1)
+    first = as_index("first", first, 0, chain.n_beads - length + 1)
+    v = np.zeros(chain.n_beads)
+    v[first:first + length] = as_float("velocity", velocity)
+    return State(np.zeros(chain.n_beads), v)
+
+
+def two_strikers(chain: Chain, velocity: float, velocity_right: float | None = None) -> State:
+    """Bead 0 moving right at ``velocity`` and bead N-1 moving left at ``velocity_right``.
+
+    ``velocity_right`` defaults to ``velocity`` (a symmetric collision of solitary waves);
+    both are speeds, given as positive numbers.
+    """
+    v = np.zeros(chain.n_beads)
+    v[0] = as_float("velocity", velocity)
+    v[-1] = -as_float("velocity_right", velocity if velocity_right is None else velocity_right)
+    return State(np.zeros(chain.n_beads), v)

@@ -1,0 +1,109 @@
+"""Stop rules: when a run has seen what it needs.
+
+A stop rule is asked once per accepted step, ``check(step)``, and answers None (go on) or the
+time in ``[step.t_old, step.t]`` at which the run ends; the driver then cuts the run there on
+the dense output. Any callable ``f(step) -> bool`` is also a stop rule (stop at the step end).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.optimize
+
+from sim._validate import as_float
+
+
+class StopRule:
+    """Base class; ``prepare`` receives the chain before the first step."""
+
+    reason = "stop rule"
+
+    def prepare(self, chain) -> None:
+        pass
+
+    def check(self, step):
+        raise NotImplementedError
+
+
+class SteadyState(StopRule):
+    """All beads drift apart and no contact is closed (PHYSICS.md §3).
+
+    Checked at step ends: no overlap anywhere, no wall touched, and
+    ``v_{i+1} - v_i > -tolerance * max_j |v_j|`` for every contact; with a wall the end
+    bead must also move away from it.
+    """
+
+    reason = "steady state"
+
+    def __init__(self, tolerance=1e-5):
+        self.tolerance = as_float("tolerance", tolerance, positive=True)
+
+    def prepare(self, chain):
+        self.chain = chain
+
+    def check(self, step):
+        compression = step.compressions()
+        if np.any(compression > 0):
+            return None
+        v = step.velocities()
+        slack = self.tolerance * np.max(np.abs(v))
+        if np.any(np.diff(v) <= -slack):
+            return None
+        u_ends = step.displacements()[[0, -1]]
+        left, right = self.chain.left_wall, self.chain.right_wall
+        if left is not None and (left.precompression - u_ends[0] > 0 or v[0] < -slack):
+            return None
+        if right is not None and (right.precompression + u_ends[1] > 0 or v[-1] > slack):
+            return None
+        return step.t
+
+
+class PulseReaches(StopRule):
+    """A pulse reaches ``bead``: its speed first exceeds ``fraction`` of the chain's fastest.
+
+    The crossing ``|v_bead(t)| = fraction * max_j |v_j(t)|`` is located on the dense output.
+    """
+
+    def __init__(self, bead, fraction=0.5):
+        self.bead = bead
+        self.fraction = as_float("fraction", fraction, positive=True)
+        if self.fraction >= 1:
+            raise ValueError(f"fraction must be < 1; got {self.fraction}")
+        self.reason = f"pulse reached bead {bead}"
+
+    def prepare(self, chain):
+        if not -chain.n_beads <= self.bead < chain.n_beads:
+            raise ValueError(f"bead must index a bead of the {chain.n_beads}-bead chain; "
+                             f"got {self.bead}")
+
+    def _excess(self, step, t):
+        v = np.abs(step.velocities(t))
+        return v[self.bead] - self.fraction * np.max(v)
+
+    def check(self, step):
+        if self._excess(step, step.t) < 0:
+            return None
+        if self._excess(step, step.t_old) >= 0:
+            return step.t_old
+        return scipy.optimize.brentq(lambda t: self._excess(step, t), step.t_old, step.t,
+                                     xtol=1e-15 * max(abs(step.t), 1e-300), rtol=1e-15)
+
+
+class _CallableRule(StopRule):
+    reason = "stop callable"
+
+    def __init__(self, func):
+        self.func = func
+
+    def check(self, step):
+        return step.t if self.func(step) else None
+
+
+def as_stop_rule(stop) -> StopRule | None:
+    """Accept None, a :class:`StopRule` or a callable ``f(step) -> bool``."""
+    if stop is None or isinstance(stop, StopRule):
+        return stop
+    if callable(stop):
+        return _CallableRule(stop)
+    raise ValueError(f"stop must be a sim.StopRule, a callable f(step) -> bool, or None; "
+                     f"got {stop!r}")
