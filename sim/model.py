@@ -49,6 +49,7 @@ class ChainODE:
         self.has_external = bool(np.any(self.w_ext != 0))
         self.n_fev = 0
         self.n_jev = 0
+        self._cache = None
         self._ab = np.zeros((3, self.size))
         # constant entries of the banded Jacobian: dq/dt rows depend on v with +-1
         self._ab[0, 1] = 1.0                   # dq_0/dt = v_0
@@ -82,7 +83,19 @@ class ChainODE:
 
     # ------------------------------------------------------------------ forces
     def _forces(self, z):
-        """Contact forces and the wall forces (each 0 without a wall)."""
+        """Contact forces and the wall forces (each 0 without a wall).
+
+        The last result is kept: the solver's final evaluation of a step is at the state the
+        engine then records, so the jerk and the energy check reuse its powers.
+        """
+        cached = self._cache
+        if cached is not None and np.array_equal(cached[0], z):
+            return cached[1]
+        result = self._compute_forces(z)
+        self._cache = (z.copy(), result)
+        return result
+
+    def _compute_forces(self, z):
         compression = self.compressions(z)
         force = kernels.contact_force(compression, self.n, self.a)
         f_left = f_right = 0.0
@@ -171,8 +184,12 @@ class ChainODE:
         return kernels.kinetic_energy(self.velocities(z), self.m)
 
     def potential_energy(self, z) -> np.ndarray:
-        """Potential energy of each bead-bead contact, shape (N-1,)."""
-        return kernels.contact_potential(self.compressions(z), self.n, self.a)
+        """Potential energy of each bead-bead contact, shape (N-1,).
+
+        ``a overlap**n = overlap * F / n`` reuses the forces instead of a second power.
+        """
+        compression, force, _, _ = self._forces(z)
+        return np.maximum(compression, 0.0) * force / self.n
 
     def wall_energy(self, z) -> float:
         """Potential energy stored in the wall contacts."""
