@@ -1,10 +1,27 @@
-"""quasiparticle: analysis of granular-chain runs.
+"""quasiparticle: analysis of granular-chain runs, event by event.
 
-This release holds the wave measurements (:mod:`quasiparticle.waves`), the continuum theory
-(:mod:`quasiparticle.theory`), figures (:mod:`quasiparticle.plots`) and the ``qp`` command.
+Detectors read the step stream of :func:`sim.simulate` (live, as observers) or a stored run
+(offline, :func:`analyze`) and produce one timeline of events (gaps opening and closing,
+beads excited and relaxing, clusters born, merging, splitting and dying), cluster lives with
+their genealogy (a networkx graph), pulse tracks, and effective masses compared with the
+two-body collision formula.
 """
 
+from quasiparticle.analysis import Analysis, analyze, default_detectors
+from quasiparticle.clusters import CollectiveClusters, ContactClusters
+from quasiparticle.detector import EVENT_COLUMNS, EVENT_KINDS, Detector
+from quasiparticle.excitation import ExcitedBeads, excited_beads
+from quasiparticle.gaps import GapEvents
+from quasiparticle.mass import effective_mass, mass_comparison, two_body
+from quasiparticle.pulses import PulseTracker, segment_pulses
 from quasiparticle.theory import nesterenko_speed, nesterenko_wavelength
+from quasiparticle.timeline import plot_timeline, select
 from quasiparticle.waves import peak, wave_speed
 
-__all__ = ["nesterenko_speed", "nesterenko_wavelength", "peak", "wave_speed"]
+__all__ = [
+    "EVENT_COLUMNS", "EVENT_KINDS", "Analysis", "CollectiveClusters", "ContactClusters",
+    "Detector", "ExcitedBeads", "GapEvents", "PulseTracker", "analyze", "default_detectors",
+    "effective_mass", "excited_beads", "mass_comparison", "nesterenko_speed",
+    "nesterenko_wavelength", "peak", "plot_timeline", "segment_pulses", "select", "two_body",
+    "wave_speed",
+]

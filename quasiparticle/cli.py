@@ -115,6 +115,77 @@ def cmd_compare(args):
     return 0
 
 
+def cmd_events(args):
+    """Simulate a named scene with the detectors live and print its event timeline."""
+    from quasiparticle.analysis import Analysis
+    from quasiparticle.mass import mass_comparison
+    from quasiparticle.timeline import select
+    from quasiparticle.waves import reflection_ratio
+
+    scene = sim.scene(args.scene, n_beads=args.beads)
+    chain = scene.chain
+    analysis = Analysis()
+    run = sim.simulate(chain, scene.state, method=args.method, rtol=args.rtol,
+                       stop=scene.stop, observers=[analysis])
+    timeline = analysis.timeline
+    at = scene.interface
+    if args.contacts is not None:
+        lo, hi = args.contacts
+    elif at is not None:
+        lo, hi = at - 2, at
+    else:
+        lo, hi = 0, chain.n_contacts - 1
+    unit, scale = ("ms", 1e3) if "SI" in chain.units else ("", 1.0)
+    print(f"{scene.description}; {chain.units}; {run.method}, rtol = {run.rtol:g}")
+    print(f"stopped: {run.stop_reason} at t = {run.t_end * scale:.5f} {unit}; "
+          f"{run.stats.n_steps} steps; energy error {run.energy_error:.2e}; "
+          f"{len(timeline)} events")
+    gaps = select(timeline, kind=("gap_open", "gap_close"), beads=(lo, hi + 1))
+    gaps = gaps[(gaps["contact"] >= lo) & (gaps["contact"] <= hi)]
+    print(f"\ngap events on contacts {lo}..{hi} (contact i joins beads i and i+1):")
+    shown = gaps.assign(t=gaps["t"] * scale, velocity=gaps["velocity"] / scene.state.v.max())
+    print(shown[["t", "kind", "contact", "first", "last", "velocity"]].rename(
+        columns={"t": f"t_{unit}" if unit else "t", "velocity": "closing_speed/v0"}).to_string(
+        index=False, float_format=lambda x: f"{x:.6f}"))
+    if at is not None:
+        clusters = analysis["collective_clusters"].clusters
+        right = clusters[clusters["first"] >= at].sort_values("t_birth")
+        print(f"\ncollectively moving clusters from bead {at} on:")
+        if right.empty:
+            print("  none found")
+        else:
+            cols = ["cluster", "first", "last", "n_beads", "mass", "t_birth", "t_death"]
+            table = right[cols].assign(mass_over_m=right["mass"] / chain.masses[at],
+                                       t_birth=right["t_birth"] * scale,
+                                       t_death=right["t_death"] * scale)
+            print(table.to_string(index=False, float_format=lambda x: f"{x:.5g}"))
+            first = right.iloc[0]
+            probe = at - 5
+            r = reflection_ratio(run, probe)
+            print(f"\neffective mass from the reflection at bead {probe} against cluster "
+                  f"{first['cluster']} (beads {first['first']}..{first['last']}), masses in "
+                  f"units of the bead mass:")
+            m = chain.masses[probe]
+            table = mass_comparison(m, r["v_in"], r["v_out"], first["mass"])
+            table[["effective_mass", "cluster_mass"]] /= m
+            print(table.to_string(index=False, float_format=lambda x: f"{x:.5f}"))
+    if args.out:
+        if args.out.endswith(".parquet"):
+            try:
+                timeline.to_parquet(args.out)
+            except ImportError as err:
+                raise SystemExit(f"writing parquet needs pyarrow (pip install pyarrow): {err}")
+        else:
+            timeline.to_csv(args.out, index=False)
+        print(f"\nwrote the timeline ({len(timeline)} events) to {args.out}")
+    if args.plot:
+        from quasiparticle.plots import plot_events
+
+        plot_events(run, timeline, args.plot, title=scene.description)
+        print(f"wrote {args.plot}")
+    return 0
+
+
 def build_parser():
     parser = argparse.ArgumentParser(prog="qp", description="Granular chains, event by event.")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -134,6 +205,17 @@ def build_parser():
     wave.add_argument("--method", default="DOP853", choices=sorted(sim.METHODS))
     wave.add_argument("--rtol", type=float, default=1e-10)
     wave.set_defaults(func=cmd_wave)
+
+    events = sub.add_parser("events", help="the event timeline of a named scene")
+    events.add_argument("scene", choices=sorted(sim.SCENES))
+    events.add_argument("--beads", type=int, default=None, help="chain length (default: scene's)")
+    events.add_argument("--contacts", type=int, nargs=2, metavar=("FIRST", "LAST"),
+                        help="contacts whose gap events to print (default: the interface)")
+    events.add_argument("--method", default="DOP853", choices=sorted(sim.METHODS))
+    events.add_argument("--rtol", type=float, default=1e-10)
+    events.add_argument("--out", help="write the whole timeline (.csv, or .parquet with pyarrow)")
+    events.add_argument("--plot", help="write a space-time PNG with the events")
+    events.set_defaults(func=cmd_events)
 
     compare = sub.add_parser("compare", help="every method on the steel Hertz chain")
     compare.add_argument("--beads", type=int, default=200)

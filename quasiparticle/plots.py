@@ -63,3 +63,20 @@ def plot_demo(run, at, path):
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
+
+
+def plot_events(run, timeline, path, title=""):
+    """Space-time diagram with the events of ``timeline`` overlaid, written to ``path``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from quasiparticle.timeline import plot_timeline
+
+    fig, ax = plt.subplots(figsize=(9, 6), constrained_layout=True)
+    plot_timeline(run, timeline, ax=ax)
+    ax.set_title(title)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path

@@ -16,6 +16,7 @@ from sim.dense import Step
 from sim.integrators import METHODS
 from sim.materials import DISSERTATION_SI, STEEL, Convention, Material, hertz_prefactor, sphere_mass
 from sim.run import AccuracyWarning, Run, SimulationError, Stats, Status
+from sim.scenes import SCENES, Scene, scene
 from sim.simulate import simulate
 from sim.state import State, rectangular_pulse, striker, two_strikers
 from sim.stop import PulseReaches, SteadyState, StopRule
@@ -24,6 +25,7 @@ from sim.units import Scales
 __all__ = [
     "DISSERTATION_SI",
     "METHODS",
+    "SCENES",
     "STEEL",
     "AccuracyWarning",
     "Chain",
@@ -32,6 +34,7 @@ __all__ = [
     "PulseReaches",
     "Run",
     "Scales",
+    "Scene",
     "Segment",
     "SimulationError",
     "State",
@@ -43,6 +46,7 @@ __all__ = [
     "Wall",
     "hertz_prefactor",
     "rectangular_pulse",
+    "scene",
     "simulate",
     "sphere_mass",
     "striker",

@@ -111,6 +111,17 @@ def quintic_basis(x: np.ndarray) -> np.ndarray:
     ])
 
 
+#: The rows of :func:`quintic_basis` as monomial coefficients (x**0 .. x**5).
+QUINTIC_MONOMIALS = np.array([
+    [1.0, 0.0, 0.0, -10.0, 15.0, -6.0],
+    [0.0, 1.0, 0.0, -6.0, 8.0, -3.0],
+    [0.0, 0.0, 0.5, -1.5, 1.5, -0.5],
+    [0.0, 0.0, 0.0, 10.0, -15.0, 6.0],
+    [0.0, 0.0, 0.0, -4.0, 7.0, -3.0],
+    [0.0, 0.0, 0.0, 0.5, -1.0, 0.5],
+])
+
+
 class Step:
     """One accepted step as observers and offline analyses see it.
 
@@ -152,6 +163,7 @@ class Step:
         self._h = new.t - old.t
         self._q_coef = None
         self._v_coef = None
+        self._end = {}
 
     def __repr__(self):
         return f"Step(index={self.index}, t_old={self.t_old:.6g}, t={self.t:.6g})"
@@ -178,6 +190,12 @@ class Step:
         return self._v_coef
 
     def _evaluate(self, which, t, rows):
+        if t is None and self.t == self.t1:
+            # the step end: the record itself (what the interpolant returns there, exactly)
+            if which not in self._end:
+                self._end[which] = self.new.q if which == "q" else self.new.v
+            values = self._end[which]
+            return values if rows is None else values[rows]
         basis, scalar = self._basis(t)
         coef = self._coefficients(which)
         if rows is not None:
@@ -191,6 +209,26 @@ class Step:
         z = np.empty(2 * q.shape[0] - 1)
         z[0:-1:2], z[1:-1:2], z[-1] = q[:-1], self._evaluate("v", t, None), q[-1]
         return z
+
+    def x_of(self, t):
+        """Normalised position ``x = (t - t_old) / (t_end_of_solver_step - t_old)`` of ``t``."""
+        return 0.0 if self.t1 == self.t0 else (np.asarray(t) - self.t0) / (self.t1 - self.t0)
+
+    def t_of(self, x):
+        """Inverse of :meth:`x_of`."""
+        return self.t0 + np.asarray(x) * (self.t1 - self.t0)
+
+    def compression_polynomials(self, contacts=None) -> np.ndarray:
+        """Monomial coefficients of each contact's compression in ``x`` (:meth:`x_of`).
+
+        ``compression_i(t) = sum_k p[i, k] x**k`` (caller's length units), shape (M, 6) for
+        the M selected contacts; the exact polynomial behind :meth:`compressions`, for
+        locating its zeros as roots.
+        """
+        rows = slice(1, -1) if contacts is None else np.arange(1, len(self.precompression) + 1)[contacts]
+        p = self._coefficients("q")[rows] @ QUINTIC_MONOMIALS
+        p[:, 0] += self.precompression if contacts is None else self.precompression[contacts]
+        return p * self.scales.length
 
     def velocities(self, t=None, beads=None):
         """Velocities at ``t``: shape (N,) for a scalar ``t``, (N, len(t)) for an array.

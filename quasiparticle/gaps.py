@@ -1,0 +1,128 @@
+"""Gap events: every zero crossing of a contact's compression, located on the dense output.
+
+The compression ``Delta_i + u_i - u_{i+1}`` of each contact is, within a step, an exact
+quintic in time (:meth:`sim.Step.compression_polynomials`). Each step, one vectorised test
+keeps the contacts whose compression can reach zero in the step: a polynomial lies inside
+the convex hull of its Bernstein coefficients, so one whose six coefficients share a sign
+has no root. For the few contacts left the crossings are the real roots of the quintic,
+polished by Newton's method to the precision of the arithmetic. Two
+crossings inside one step (the compression dips through zero and back) are therefore found,
+which scipy's end-point sign test misses.
+
+Hysteresis: a contact counts as closed above ``+eps`` and open below ``-eps``, with
+``eps = tolerance * L`` (``L`` the engine's length scale, :mod:`sim.units`). A gap event is a
+change between open and closed, placed at the zero crossing; touching beads at rest
+(compression exactly 0) and rounding noise inside the band produce no events. A crossing
+whose far side stays inside the band until a later step is still placed at the crossing:
+each contact remembers its last zero crossing until its state changes.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from quasiparticle.detector import Detector, contact_state
+
+
+class GapEvents(Detector):
+    """Detect ``gap_open`` and ``gap_close`` events on every contact.
+
+    Parameters
+    ----------
+    tolerance : float
+        Half-width of the hysteresis band in units of the engine's length scale (the
+        scene's overlap scale); default 1e-9, far above the solver's absolute tolerance.
+    """
+
+    name = "gaps"
+
+    def __init__(self, tolerance=1e-9):
+        super().__init__()
+        if not tolerance > 0:
+            raise ValueError(f"tolerance must be > 0; got {tolerance}")
+        self.tolerance = float(tolerance)
+        self.state = None
+
+    def _prepare(self, chain, state):
+        self.state = None  # set from the first step, which knows the length scale
+        self.last_root = np.full(chain.n_contacts, np.nan)   # time of the last crossing
+        self.last_rate = np.zeros(chain.n_contacts)          # d(compression)/dt there
+
+    def update(self, step):
+        eps = self.tolerance * step.scales.length
+        if self.state is None:
+            self.state = contact_state(np.zeros(self.chain.n_contacts, dtype=np.int8),
+                                       step.compressions(step.t_old), eps)
+        p = step.compression_polynomials()
+        x_end = float(step.x_of(step.t))
+        b = p @ MONOMIAL_TO_BERNSTEIN
+        candidates = np.flatnonzero((b.min(axis=1) < 0) & (b.max(axis=1) > 0))
+        for i in candidates:
+            self._walk(step, int(i), p[i], x_end, eps)
+        # contacts without a crossing in this step keep their sign; one that leaves the band
+        # on the far side of an earlier crossing changes state at that crossing
+        rest = np.ones(p.shape[0], dtype=bool)
+        rest[candidates] = False
+        c_end = step.compressions()
+        sign = np.where(c_end > eps, 1, np.where(c_end < -eps, -1, 0)).astype(np.int8)
+        update = rest & (sign != 0)
+        for i in np.flatnonzero(update & (self.state == -sign)).tolist():
+            self._crossed(step, i, int(sign[i]), self.last_root[i], self.last_rate[i])
+        self.state[update] = sign[update]
+
+    def _walk(self, step, i, poly, x_end, eps):
+        """Follow contact ``i`` through its crossings in ``[0, x_end]``."""
+        roots = polynomial_roots(poly, x_end)
+        edges = np.concatenate(([0.0], roots, [x_end]))
+        slope = poly[1:] * np.arange(1, 6)
+        for j in range(len(edges) - 1):
+            if j > 0:  # edges[j] is a crossing
+                self.last_root[i] = step.t_of(edges[j])
+                self.last_rate[i] = (np.polynomial.polynomial.polyval(edges[j], slope)
+                                     / (step.t1 - step.t0))
+            value = np.polynomial.polynomial.polyval(0.5 * (edges[j] + edges[j + 1]), poly)
+            if abs(value) <= eps:
+                continue
+            sign = 1 if value > 0 else -1
+            if self.state[i] == -sign:
+                self._crossed(step, i, sign, self.last_root[i], self.last_rate[i])
+            self.state[i] = sign
+
+    def _crossed(self, step, i, sign, t, rate):
+        """Emit the event of contact ``i`` entering state ``sign`` at its crossing ``t``."""
+        if np.isnan(t):  # the crossing predates the first step seen
+            t, rate = step.t_old, 0.0
+        self._emit(t, "gap_close" if sign > 0 else "gap_open", contact=i, bead=i, first=i,
+                   last=i + 1, velocity=rate)
+
+
+#: ``b = p @ MONOMIAL_TO_BERNSTEIN``: Bernstein coefficients on [0, 1] of a quintic
+#: ``sum_k p_k x**k``, ``b_j = sum_{k<=j} C(j, k) / C(5, k) p_k``.
+MONOMIAL_TO_BERNSTEIN = np.array([[math.comb(j, k) / math.comb(5, k) if k <= j else 0.0
+                                   for j in range(6)] for k in range(6)])
+
+
+def polynomial_roots(poly, x_end):
+    """Real roots of ``sum_k poly[k] x**k`` in ``(0, x_end]``, sorted, Newton-polished."""
+    coef = np.trim_zeros(poly, "b")
+    if coef.size < 2:
+        return np.empty(0)
+    roots = np.roots(coef[::-1])
+    scale = max(1.0, np.abs(roots).max()) if roots.size else 1.0
+    real = roots[np.abs(roots.imag) <= 1e-7 * scale].real
+    real = real[(real > -1e-9) & (real < x_end * (1 + 1e-9) + 1e-12)]
+    if real.size == 0:
+        return real
+    d = coef[1:] * np.arange(1, coef.size)
+    for _ in range(3):
+        f = np.polynomial.polynomial.polyval(real, coef)
+        df = np.polynomial.polynomial.polyval(real, d)
+        ok = df != 0
+        real[ok] -= f[ok] / df[ok]
+    real = np.sort(real[(real > 0) & (real <= x_end)])
+    # a double root (a tangential touch) appears twice: keep it once
+    if real.size > 1:
+        real = real[np.concatenate(([True], np.diff(real) > 1e-12))]
+    return real

@@ -1,0 +1,183 @@
+"""Pulses (PHYSICS.md §5): segmentation of a snapshot, and tracking over time.
+
+A pulse is a maximal run of consecutive beads moving the same way with ``|v|`` above
+``threshold`` times the largest ``|v|`` in the chain. In dimers and disordered chains a pulse
+sheds a radiated tail that such a run would swallow, corrupting the pulse's energy, so each
+run is cut at the first local minimum of ``|v|`` behind its peak (behind: on the side it moves
+away from); the cut-off rear is segmented again. Energy: kinetic energy of the pulse's beads
+plus the potential energy of the contacts among them.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from quasiparticle.detector import Detector, runs_of
+from sim.kernels import contact_potential
+
+
+def segment_pulses(v, compressions, masses, exponents, prefactors, threshold=1e-3,
+                   bound_tails=True):
+    """Split one snapshot of the chain into pulses.
+
+    Parameters
+    ----------
+    v : ndarray, shape (N,)
+        Bead velocities.
+    compressions : ndarray, shape (N-1,)
+        Signed contact compressions (same length unit as the prefactors expect).
+    masses, exponents, prefactors : ndarray
+        The chain's masses (N,) and contact laws (N-1,).
+    threshold : float
+        Fraction of ``max |v|`` above which a bead belongs to a pulse.
+    bound_tails : bool
+        Cut each pulse at the velocity minimum behind its peak (see the module docstring).
+
+    Returns
+    -------
+    list of dict
+        Keys ``first``, ``last`` (beads, inclusive), ``peak`` (bead of largest ``|v|``),
+        ``position`` (sub-bead peak position from a parabola through the peak and its
+        neighbours), ``v_peak``, ``direction`` (+1 right, -1 left), ``energy``; ordered by
+        ``first``.
+    """
+    v = np.asarray(v)
+    speed = np.abs(v)
+    top = speed.max(initial=0.0)
+    if top == 0:
+        return []
+    potential = contact_potential(compressions, exponents, prefactors)
+    kinetic = 0.5 * masses * v**2
+    above = speed > threshold * top
+    pulses = []
+    for sign in (1, -1):
+        for a, b in runs_of(above & (np.sign(v) == sign)):
+            pulses.extend(_split(a, b, sign, speed, bound_tails))
+    out = []
+    for a, b, sign in sorted(pulses):
+        peak = a + int(np.argmax(speed[a:b + 1]))
+        out.append({"first": a, "last": b, "peak": peak,
+                    "position": _parabola_peak(speed, peak), "v_peak": float(v[peak]),
+                    "direction": sign,
+                    "energy": float(kinetic[a:b + 1].sum() + potential[a:b].sum())})
+    return out
+
+
+def _split(a, b, sign, speed, bound_tails):
+    """Cut run [a, b] at the first |v| minimum behind its peak; recurse on the rear."""
+    pieces = []
+    while True:
+        peak = a + int(np.argmax(speed[a:b + 1]))
+        cut = None
+        if bound_tails:
+            if sign > 0:   # moving right: behind is to the left of the peak
+                for k in range(peak - 1, a, -1):
+                    if speed[k - 1] > speed[k]:
+                        cut = k
+                        break
+            else:
+                for k in range(peak + 1, b):
+                    if speed[k + 1] > speed[k]:
+                        cut = k
+                        break
+        if cut is None:
+            pieces.append((a, b, sign))
+            return pieces
+        if sign > 0:
+            pieces.append((cut, b, sign))
+            b = cut - 1
+        else:
+            pieces.append((a, cut, sign))
+            a = cut + 1
+
+
+def _parabola_peak(speed, k):
+    if 0 < k < speed.shape[0] - 1:
+        left, mid, right = speed[k - 1], speed[k], speed[k + 1]
+        denom = left - 2 * mid + right
+        if denom < 0:
+            return k + 0.5 * (left - right) / denom
+    return float(k)
+
+
+class PulseTracker(Detector):
+    """Track pulses over time: peak position, speed, extent and energy.
+
+    At every ``every``-th step end the chain is segmented (:func:`segment_pulses`); pulses
+    holding at least ``min_energy`` of the energy put in are matched to the track whose
+    predicted peak lies within ``max_jump`` beads, moving the same way; others start tracks.
+
+    Parameters
+    ----------
+    threshold : float
+        Pulse membership threshold (fraction of the largest speed).
+    min_energy : float
+        Smallest tracked pulse energy, as a fraction of the initial kinetic energy.
+    max_jump : float
+        Largest peak displacement (beads) between two samples of one track.
+    every : int
+        Sample every ``every``-th step.
+    """
+
+    name = "pulses"
+
+    def __init__(self, threshold=1e-3, min_energy=1e-3, max_jump=3.0, every=1):
+        super().__init__()
+        self.threshold, self.min_energy = float(threshold), float(min_energy)
+        self.max_jump, self.every = float(max_jump), int(every)
+
+    def _prepare(self, chain, state):
+        self.energy_in = float(0.5 * np.sum(chain.masses * state.v**2)) or 1.0
+        self._rows = []
+        self._tracks = {}      # id -> (t, position, direction)
+        self._next = 0
+        self._count = 0
+
+    def update(self, step):
+        self._count += 1
+        if self._count % self.every:
+            return
+        chain = self.chain
+        pulses = segment_pulses(step.velocities(), step.compressions(), chain.masses,
+                                chain.exponents, chain.prefactors, self.threshold)
+        taken = set()
+        for p in sorted(pulses, key=lambda p: -p["energy"]):
+            if p["energy"] < self.min_energy * self.energy_in:
+                continue
+            best, best_d = None, self.max_jump
+            for tid, (_, pos, direction) in self._tracks.items():
+                d = abs(p["position"] - pos)
+                if tid not in taken and direction == p["direction"] and d <= best_d:
+                    best, best_d = tid, d
+            if best is None:
+                best, self._next = self._next, self._next + 1
+            taken.add(best)
+            self._tracks[best] = (step.t, p["position"], p["direction"])
+            self._rows.append({"t": step.t, "pulse": best, **p})
+        # a track not seen in this sample ends
+        self._tracks = {k: v for k, v in self._tracks.items() if k in taken}
+
+    @property
+    def table(self) -> pd.DataFrame:
+        """One row per tracked pulse per sample: ``t``, ``pulse`` and the segment keys."""
+        self._need_concluded()
+        return pd.DataFrame(self._rows, columns=["t", "pulse", "first", "last", "peak",
+                                                 "position", "v_peak", "direction", "energy"])
+
+    def speed(self, pulse, first_bead=None, last_bead=None) -> float:
+        """Speed of a track's peak (beads per time unit, or length per time with diameters).
+
+        A least-squares line through the peak position against time, over the samples whose
+        peak lies between ``first_bead`` and ``last_bead``.
+        """
+        t = self.table
+        t = t[t["pulse"] == pulse]
+        if first_bead is not None:
+            t = t[t["position"] >= first_bead]
+        if last_bead is not None:
+            t = t[t["position"] <= last_bead]
+        if len(t) < 3:
+            raise ValueError(f"pulse {pulse} has fewer than 3 samples in that bead range")
+        x = np.interp(t["position"], np.arange(self.chain.n_beads), self.chain.positions())
+        return float(np.polyfit(t["t"], x, 1)[0])
