@@ -174,7 +174,7 @@ def cmd_events(args):
             try:
                 timeline.to_parquet(args.out)
             except ImportError as err:
-                raise SystemExit(f"writing parquet needs pyarrow (pip install pyarrow): {err}")
+                raise SystemExit(f"writing parquet needs pyarrow (pip install pyarrow): {err}") from err
         else:
             timeline.to_csv(args.out, index=False)
         print(f"\nwrote the timeline ({len(timeline)} events) to {args.out}")
@@ -227,6 +227,9 @@ def build_parser():
 
 
 def main(argv=None):
+    import matplotlib
+
+    matplotlib.use("Agg")  # the command line only writes files
     args = build_parser().parse_args(argv)
     np.set_printoptions(precision=4)
     return args.func(args)

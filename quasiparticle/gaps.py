@@ -1,10 +1,10 @@
 """Gap events: every zero crossing of a contact's compression, located on the dense output.
 
 The compression ``Delta_i + u_i - u_{i+1}`` of each contact is, within a step, an exact
-quintic in time (:meth:`sim.Step.compression_polynomials`). Each step, one vectorised test
+septic polynomial in time (:meth:`sim.Step.compression_polynomials`). Each step, one vectorised test
 keeps the contacts whose compression can reach zero in the step: a polynomial lies inside
-the convex hull of its Bernstein coefficients, so one whose six coefficients share a sign
-has no root. For the few contacts left the crossings are the real roots of the quintic,
+the convex hull of its Bernstein coefficients, so one whose eight coefficients share a sign
+has no root. For the few contacts left the crossings are the real roots of the polynomial,
 polished by Newton's method to the precision of the arithmetic. Two
 crossings inside one step (the compression dips through zero and back) are therefore found,
 which scipy's end-point sign test misses.
@@ -76,12 +76,12 @@ class GapEvents(Detector):
         """Follow contact ``i`` through its crossings in ``[0, x_end]``."""
         roots = polynomial_roots(poly, x_end)
         edges = np.concatenate(([0.0], roots, [x_end]))
-        slope = poly[1:] * np.arange(1, 6)
+        slope = poly[1:] * np.arange(1, poly.shape[0])
         for j in range(len(edges) - 1):
             if j > 0:  # edges[j] is a crossing
                 self.last_root[i] = step.t_of(edges[j])
                 self.last_rate[i] = (np.polynomial.polynomial.polyval(edges[j], slope)
-                                     / (step.t1 - step.t0))
+                                     / (step.t_solver - step.t_old))
             value = np.polynomial.polynomial.polyval(0.5 * (edges[j] + edges[j + 1]), poly)
             if abs(value) <= eps:
                 continue
@@ -98,10 +98,10 @@ class GapEvents(Detector):
                    last=i + 1, velocity=rate)
 
 
-#: ``b = p @ MONOMIAL_TO_BERNSTEIN``: Bernstein coefficients on [0, 1] of a quintic
-#: ``sum_k p_k x**k``, ``b_j = sum_{k<=j} C(j, k) / C(5, k) p_k``.
-MONOMIAL_TO_BERNSTEIN = np.array([[math.comb(j, k) / math.comb(5, k) if k <= j else 0.0
-                                   for j in range(6)] for k in range(6)])
+#: ``b = p @ MONOMIAL_TO_BERNSTEIN``: Bernstein coefficients on [0, 1] of a degree-7
+#: polynomial ``sum_k p_k x**k``, ``b_j = sum_{k<=j} C(j, k) / C(7, k) p_k``.
+MONOMIAL_TO_BERNSTEIN = np.array([[math.comb(j, k) / math.comb(7, k) if k <= j else 0.0
+                                   for j in range(8)] for k in range(8)])
 
 
 def polynomial_roots(poly, x_end):

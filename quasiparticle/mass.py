@@ -27,7 +27,7 @@ def two_body(m1, m2, v1, v2):
     total = m1 + m2
     out1 = ((m1 - m2) * v1 + 2 * m2 * v2) / total
     out2 = ((m2 - m1) * v2 + 2 * m1 * v1) / total
-    return (out1[()] if out1.ndim == 0 else out1, out2[()] if out2.ndim == 0 else out2)
+    return (float(out1) if out1.ndim == 0 else out1, float(out2) if out2.ndim == 0 else out2)
 
 
 def effective_mass(m, ratio):
@@ -39,7 +39,7 @@ def effective_mass(m, ratio):
     if np.any(r <= -1) or np.any(r > 1):
         raise ValueError(f"ratio must lie in (-1, 1]; got {ratio}")
     out = m * (1 - r) / (1 + r)
-    return out[()] if out.ndim == 0 else out
+    return float(out) if out.ndim == 0 else out
 
 
 def mass_comparison(m, v_in, v_out, cluster_mass) -> pd.DataFrame:

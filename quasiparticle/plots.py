@@ -40,9 +40,6 @@ def space_time(run, ax=None, n_times=400, velocity_unit=None):
 
 def plot_demo(run, at, path):
     """Space-time diagram and velocity snapshots of an interface run, written to ``path``."""
-    import matplotlib
-
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     fig, (left, right) = plt.subplots(1, 2, figsize=(13, 5), constrained_layout=True)
@@ -67,9 +64,6 @@ def plot_demo(run, at, path):
 
 def plot_events(run, timeline, path, title=""):
     """Space-time diagram with the events of ``timeline`` overlaid, written to ``path``."""
-    import matplotlib
-
-    matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     from quasiparticle.timeline import plot_timeline

@@ -27,11 +27,10 @@ def peak(run: Run, bead: int, sign: int = 1, after: float = 0.0) -> tuple[float,
     v[times < after] = -np.inf
     j = int(np.argmax(v))
     best_t, best_v = float(times[j]), float(v[j])
-    steps = list(run.steps())
     for k in (j, j + 1):  # step k spans [times[k-1], times[k]]
-        if not 1 <= k <= len(steps):
+        if not 1 <= k <= run.n_stored_steps:
             continue
-        step = steps[k - 1]
+        step = run.step(k)
         lo = max(step.t_old, after)
         if lo >= step.t:
             continue

@@ -11,18 +11,56 @@ import numbers
 import numpy as np
 
 
+def _show(value, limit=60) -> str:
+    """``repr(value)``, shortened when long (a 400-digit integer, a long list)."""
+    text = repr(value)
+    if len(text) > limit:
+        text = f"{text[:limit // 2]}...{text[-10:]} ({len(text)} characters)"
+    return text
+
+
+def as_real_array(name, value):
+    """Return ``value`` as a new float ndarray of any shape, checking that it holds reals.
+
+    Raises ValueError naming ``name`` for ragged nesting, strings, booleans, complex numbers,
+    None and other non-real entries, and integers too large for a float (``10**400``), instead
+    of numpy's bare TypeError or OverflowError.
+    """
+    try:
+        raw = np.asarray(value)
+    except (TypeError, ValueError, OverflowError) as exc:  # ragged nesting, odd sequences
+        raise ValueError(f"{name} must be a real number or a regular (not ragged) array of real "
+                         f"numbers; got {_show(value)}") from exc
+    if raw.dtype.kind == "O":
+        for index, x in np.ndenumerate(raw):
+            where = f"entry {index[0] if len(index) == 1 else index} is " if raw.ndim else "got "
+            if isinstance(x, bool | np.bool_) or not isinstance(x, numbers.Real):
+                raise ValueError(f"{name} must hold real numbers; {where}{_show(x)}")
+            try:
+                float(x)
+            except OverflowError as exc:
+                raise ValueError(f"{name} must hold finite real numbers; {where}{_show(x)}, "
+                                 f"too large for a float") from exc
+    elif raw.dtype.kind not in "iuf":
+        kinds = {"b": "booleans", "c": "complex numbers", "U": "strings", "S": "bytes"}
+        what = kinds.get(raw.dtype.kind, f"dtype {raw.dtype}")
+        raise ValueError(f"{name} must hold real numbers, not {what}; got {_show(value)}")
+    return raw.astype(float)  # always a copy
+
+
 def as_array(name, value, length, *, positive=False, nonnegative=False, greater=None):
     """Return ``value`` as a read-only float array of ``length`` entries.
 
-    A scalar is broadcast to ``length``. Raises ValueError naming ``name`` when the length
-    is wrong, an entry is NaN or infinite, or an entry violates the requested bound.
+    A scalar is broadcast to ``length``. Raises ValueError naming ``name`` when an entry is
+    not a real number (:func:`as_real_array`), the length is wrong, an entry is NaN or
+    infinite, or an entry violates the requested bound.
     """
-    arr = np.array(value, dtype=float, copy=True)
+    arr = as_real_array(name, value)
     if arr.ndim == 0:
         arr = np.full(length, float(arr))
     if arr.ndim != 1 or arr.shape[0] != length:
         raise ValueError(
-            f"{name} must be a scalar or have {length} entries; got shape {np.shape(value)}"
+            f"{name} must be a scalar or have {length} entries; got shape {np.shape(arr)}"
         )
     bad = ~np.isfinite(arr)
     if bad.any():
@@ -43,8 +81,12 @@ def as_array(name, value, length, *, positive=False, nonnegative=False, greater=
 def as_float(name, value, *, positive=False, nonnegative=False):
     """Return ``value`` as a finite float, raising ValueError naming ``name`` otherwise."""
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise ValueError(f"{name} must be a real number; got {value!r}")
-    x = float(value)
+        raise ValueError(f"{name} must be a real number; got {_show(value)}")
+    try:
+        x = float(value)
+    except OverflowError as exc:  # an int (or Fraction) beyond the float range: 10**400
+        raise ValueError(f"{name} must be a finite real number; got {_show(value)}, "
+                         f"too large for a float") from exc
     if not np.isfinite(x):
         raise ValueError(f"{name} must be finite; got {x}")
     if positive and x <= 0:
@@ -57,7 +99,7 @@ def as_float(name, value, *, positive=False, nonnegative=False):
 def as_index(name, value, low, high):
     """Return ``value`` as an int with ``low <= value < high``."""
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise ValueError(f"{name} must be an integer; got {value!r}")
+        raise ValueError(f"{name} must be an integer; got {_show(value)}")
     i = int(value)
     if not low <= i < high:
         raise ValueError(f"{name} must satisfy {low} <= {name} < {high}; got {i}")

@@ -18,7 +18,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from sim._validate import as_array, as_float, as_index
+from sim._validate import as_array, as_float, as_index, as_real_array
 
 
 @dataclasses.dataclass(frozen=True)
@@ -104,7 +104,7 @@ class Chain:
     units: str = "user"
 
     def __post_init__(self):
-        masses = np.asarray(self.masses, dtype=float)
+        masses = as_real_array("masses", self.masses)
         if masses.ndim != 1:
             raise ValueError(f"masses must be a 1D array of bead masses; got shape {masses.shape}")
         n_beads = masses.shape[0]
@@ -230,10 +230,12 @@ class Chain:
         """
         n_beads = _n_beads(n_beads)
         at = as_index("at", at, 1, n_beads - 1)
+        mass = as_float("mass", mass, positive=True)
+        mass2 = mass if mass2 is None else as_float("mass2", mass2, positive=True)
         return cls.segments(
             [
                 Segment(at + 1, n1, mass, prefactor),
-                Segment(n_beads - at - 1, n2, mass if mass2 is None else mass2,
+                Segment(n_beads - at - 1, n2, mass2,
                         prefactor if prefactor2 is None else prefactor2),
             ],
             **kwargs,
@@ -244,6 +246,7 @@ class Chain:
                        **kwargs) -> Chain:
         """Equal contacts, beads ``at+1 ..`` heavier (``mass_ratio > 1``) or lighter."""
         ratio = as_float("mass_ratio", mass_ratio, positive=True)
+        mass = as_float("mass", mass, positive=True)
         return cls.interface(exponent, exponent, at, n_beads, mass=mass, prefactor=prefactor,
                              mass2=mass * ratio, **kwargs)
 
@@ -261,7 +264,8 @@ class Chain:
         at = as_index("at", at, 0, n_beads - s)
         exponents = np.full(n_beads - 1, as_float("n", n))
         exponents[at:at + s] = as_float("n_imp", n_imp)
-        return cls(masses=np.full(n_beads, mass), exponents=exponents, prefactors=prefactor,
+        masses = np.full(n_beads, as_float("mass", mass, positive=True))
+        return cls(masses=masses, exponents=exponents, prefactors=prefactor,
                    **kwargs)
 
     @classmethod
@@ -270,13 +274,20 @@ class Chain:
 
         Contact ``i`` has ``exponents[i % len(exponents)]``, bead ``i`` has
         ``masses[i % len(masses)]``. Exponent dimers are ``exponents=(n_a, n_b)``; mass
-        dimers ``masses=(1, eps)``.
+        dimers ``masses=(1, eps)``. Each pattern is a non-empty 1-D sequence (a scalar is a
+        one-entry pattern); a 2-D pattern is rejected rather than flattened.
         """
         n_beads = _n_beads(n_beads)
-        pattern_n = np.atleast_1d(np.asarray(exponents, dtype=float))
-        pattern_m = np.atleast_1d(np.asarray(masses, dtype=float))
-        if pattern_n.size == 0 or pattern_m.size == 0:
-            raise ValueError("exponents and masses patterns must not be empty")
+        patterns = {}
+        for name, value in (("exponents", exponents), ("masses", masses)):
+            pattern = as_real_array(name, value)
+            if pattern.ndim > 1:
+                raise ValueError(f"{name} must be a 1-D pattern (one value per contact or bead "
+                                 f"of a period); got shape {pattern.shape}")
+            if pattern.size == 0:
+                raise ValueError(f"{name} pattern must not be empty")
+            patterns[name] = np.atleast_1d(pattern)
+        pattern_n, pattern_m = patterns["exponents"], patterns["masses"]
         return cls(
             masses=np.resize(pattern_m, n_beads),
             exponents=np.resize(pattern_n, n_beads - 1),

@@ -1,21 +1,29 @@
-"""Dense output: one quintic Hermite interpolant per step, for every scheme.
+"""Dense output: one septic Hermite interpolant per step, for every scheme.
 
 At each accepted step end the engine records the relative coordinates ``q``, the velocities
-``v``, the accelerations ``a`` and their time derivative (the jerk). Between two records each
-coordinate is the quintic matching its value and first two derivatives at both ends:
-``q`` from (q, dq/dt, d2q/dt2) = (q, D v, D a) and ``v`` from (v, a, jerk), where ``D`` takes
-velocity differences. Its error is O(h^6).
+``v``, the accelerations ``a`` and their time derivative (the jerk). Between two records:
+
+- each coordinate ``q`` is the septic (degree 7) matching its value and first three time
+  derivatives at both ends, ``(q, D v, D a, D jerk)``, where ``D`` takes the differences
+  that turn bead rates into rates of ``q``; error O(h^8);
+- each bead's velocity is the time derivative of the septic of its displacement, built from
+  ``(v, a, jerk)`` at both ends and the displacement over the step (from the ``q``); error
+  O(h^7), and velocities and displacements are consistent.
 
 Why one interpolant for all schemes instead of each solver's own: it needs only four arrays
 of N numbers per step (scipy's own OdeSolution for a 1000-bead traversal takes gigabytes), it
-is identical whether a detector reads it live or from a stored run, and it matches the step
-end points exactly.
+reads the same whether a detector sees it live or from a stored run, and it returns the step
+end points exactly. Its accuracy matches DOP853's long 8th-order steps; contact onset (where
+the force law is not smooth) limits every scheme alike.
 """
 
 from __future__ import annotations
 
+from fractions import Fraction
+
 import numpy as np
 
+from sim.model import displacements_from_q
 from sim.units import Scales
 
 
@@ -83,7 +91,10 @@ def _expand(length, first, values):
 
 
 def differences(x: np.ndarray) -> np.ndarray:
-    """The map ``D`` from bead velocities (or accelerations) to rates of ``q``, shape (N+1,)."""
+    """The map ``D`` from bead rates (velocities, accelerations, ...) to rates of ``q``.
+
+    Shape (N,) -> (N+1,): ``u_0``'s rate, the differences ``x_{i-1} - x_i``, ``u_{N-1}``'s rate.
+    """
     out = np.empty(x.shape[0] + 1)
     out[0] = x[0]
     out[1:-1] = x[:-1] - x[1:]
@@ -91,42 +102,65 @@ def differences(x: np.ndarray) -> np.ndarray:
     return out
 
 
-def quintic_basis(x: np.ndarray) -> np.ndarray:
-    """The six quintic Hermite basis polynomials at ``x`` in [0, 1], shape (6, len(x)).
+def _hermite_monomials(order):
+    """Monomial coefficients of the two-point Hermite basis matching derivatives 0..order-1.
 
-    Rows weigh (y0, h y0', h^2 y0'', y1, h y1', h^2 y1''). They take exactly the values
-    0 and 1 at the ends, so the interpolant reproduces the step end points bit for bit.
+    Row ``2 k + e`` (``e = 0`` start, ``e = 1`` end) is the polynomial weighting ``h**k`` times
+    the k-th derivative at that end; computed in exact rational arithmetic.
     """
-    x2 = x * x
-    x3 = x2 * x
-    x4 = x3 * x
-    x5 = x4 * x
-    return np.array([
-        1.0 - 10.0 * x3 + 15.0 * x4 - 6.0 * x5,
-        x - 6.0 * x3 + 8.0 * x4 - 3.0 * x5,
-        0.5 * (x2 - 3.0 * x3 + 3.0 * x4 - x5),
-        10.0 * x3 - 15.0 * x4 + 6.0 * x5,
-        -4.0 * x3 + 7.0 * x4 - 3.0 * x5,
-        0.5 * (x3 - 2.0 * x4 + x5),
-    ])
+    degree = 2 * order - 1
+    rows = []
+    for k in range(order):
+        for x0 in (0, 1):
+            # conditions: d^j/dx^j p(x0) = [j == k] at its end, 0 at the other end
+            rows.append((k, x0))
+    system = []
+    for j in range(order):
+        for x0 in (0, 1):
+            system.append([Fraction(0) if p < j else
+                           Fraction(_falling(p, j)) * Fraction(x0) ** (p - j) for p in range(degree + 1)])
+    # invert the (degree+1) x (degree+1) system exactly (Gauss-Jordan on fractions)
+    n = degree + 1
+    aug = [row[:] + [Fraction(int(i == r)) for i in range(n)] for r, row in enumerate(system)]
+    for col in range(n):
+        pivot = next(r for r in range(col, n) if aug[r][col] != 0)
+        aug[col], aug[pivot] = aug[pivot], aug[col]
+        inv = 1 / aug[col][col]
+        aug[col] = [v * inv for v in aug[col]]
+        for r in range(n):
+            if r != col and aug[r][col] != 0:
+                factor = aug[r][col]
+                aug[r] = [a - factor * b for a, b in zip(aug[r], aug[col], strict=True)]
+    inverse = [row[n:] for row in aug]
+    # column c of the inverse holds the polynomial meeting condition c
+    conditions = [(j, x0) for j in range(order) for x0 in (0, 1)]
+    out = np.empty((n, n))
+    for r, (k, x0) in enumerate(rows):
+        c = conditions.index((k, x0))
+        out[r] = [float(inverse[p][c]) for p in range(n)]
+    return out
 
 
-#: The rows of :func:`quintic_basis` as monomial coefficients (x**0 .. x**5).
-QUINTIC_MONOMIALS = np.array([
-    [1.0, 0.0, 0.0, -10.0, 15.0, -6.0],
-    [0.0, 1.0, 0.0, -6.0, 8.0, -3.0],
-    [0.0, 0.0, 0.5, -1.5, 1.5, -0.5],
-    [0.0, 0.0, 0.0, 10.0, -15.0, 6.0],
-    [0.0, 0.0, 0.0, -4.0, 7.0, -3.0],
-    [0.0, 0.0, 0.0, 0.5, -1.0, 0.5],
-])
+def _falling(p, j):
+    out = 1
+    for i in range(j):
+        out *= p - i
+    return out
+
+
+#: Septic Hermite basis: row 2k weighs ``h**k y^(k)(0)``, row 2k+1 ``h**k y^(k)(1)``;
+#: columns are the coefficients of ``x**0 .. x**7``.
+SEPTIC = _hermite_monomials(4)
+#: d/dx of each septic basis polynomial, as coefficients of ``x**0 .. x**7`` (last is 0).
+SEPTIC_DERIVATIVE = np.column_stack([SEPTIC[:, 1:] * np.arange(1, 8), np.zeros(8)])
 
 
 class Step:
     """One accepted step as observers and offline analyses see it.
 
     A read-only view of the dense output on ``[t_old, t]``, in the caller's units. Every
-    method takes ``t`` as a scalar or an array of times in that interval (default: ``t``).
+    method takes ``t`` as a scalar or an array of times in that interval (default: ``t``);
+    a time outside it is an error, not an extrapolation.
 
     Attributes
     ----------
@@ -134,7 +168,7 @@ class Step:
         Step number, from 1.
     t_old, t : float
         Start and end of the step (caller's time units). ``t`` may lie before the end of the
-        solver's step when a stop rule cut the run inside it.
+        solver's step, ``t_solver``, when a stop rule cut the run inside it.
 
     Parameters
     ----------
@@ -156,94 +190,115 @@ class Step:
         self.old, self.new = old, new
         self.scales = scales
         self.precompression = precompression
-        self.t0 = old.t * scales.time
-        self.t1 = new.t * scales.time
-        self.t_old = self.t0
-        self.t = self.t1 if t_end is None else float(t_end)
+        self.t_old = old.t * scales.time
+        self.t_solver = new.t * scales.time
+        self.t = self.t_solver if t_end is None else float(t_end)
         self._h = new.t - old.t
-        self._q_coef = None
-        self._v_coef = None
+        self._poly = {}
         self._end = {}
 
     def __repr__(self):
         return f"Step(index={self.index}, t_old={self.t_old:.6g}, t={self.t:.6g})"
 
-    def _basis(self, t):
-        t = np.asarray(self.t if t is None else t, dtype=float)
-        if self.t1 == self.t0:
-            x = np.zeros(np.atleast_1d(t).shape)
-        else:
-            x = (np.atleast_1d(t) - self.t0) / (self.t1 - self.t0)
-        return quintic_basis(x), t.ndim == 0
+    def x_of(self, t):
+        """Normalised position ``x = (t - t_old) / (t_solver - t_old)`` of ``t``."""
+        if self.t_solver == self.t_old:
+            return np.zeros(np.shape(t))
+        return (np.asarray(t, dtype=float) - self.t_old) / (self.t_solver - self.t_old)
 
-    def _coefficients(self, which):
-        h = self._h
-        if which == "q":
-            if self._q_coef is None:
-                self._q_coef = np.stack(
-                    [c for r in (self.old, self.new)
-                     for c in (r.q, h * differences(r.v), h * h * differences(r.a))], axis=1)
-            return self._q_coef
-        if self._v_coef is None:
-            self._v_coef = np.stack(
-                [c for r in (self.old, self.new) for c in (r.v, h * r.a, h * h * r.jerk)], axis=1)
-        return self._v_coef
+    def t_of(self, x):
+        """Inverse of :meth:`x_of`."""
+        return self.t_old + np.asarray(x) * (self.t_solver - self.t_old)
+
+    def _polynomials(self, which):
+        """Monomial coefficients in ``x``, shape (M, 8), of ``q`` (M = N+1) or ``v`` (M = N)."""
+        if which not in self._poly:
+            h = self._h
+            o, n = self.old, self.new
+            if which == "q":
+                data = np.stack([o.q, n.q, h * differences(o.v), h * differences(n.v),
+                                 h**2 * differences(o.a), h**2 * differences(n.a),
+                                 h**3 * differences(o.jerk), h**3 * differences(n.jerk)], axis=1)
+                self._poly[which] = data @ SEPTIC
+            else:
+                moved = displacements_from_q(n.q - o.q)
+                # a bead with no motion data at either end did not move: keep its zeros exact
+                still = ((o.v == 0) & (n.v == 0) & (o.a == 0) & (n.a == 0) & (o.jerk == 0)
+                         & (n.jerk == 0))
+                moved[still] = 0.0
+                zero = np.zeros_like(o.v)
+                data = np.stack([zero, moved / h if h > 0 else zero, o.v, n.v, h * o.a, h * n.a,
+                                 h**2 * o.jerk, h**2 * n.jerk], axis=1)
+                self._poly[which] = data @ SEPTIC_DERIVATIVE
+        return self._poly[which]
 
     def _evaluate(self, which, t, rows):
-        if t is None and self.t == self.t1:
-            # the step end: the record itself (what the interpolant returns there, exactly)
+        """``q`` or ``v`` (scaled units) at ``t`` (caller's units), restricted to ``rows``."""
+        if t is None and self.t == self.t_solver:
+            # the step end: the record itself (what the interpolant returns there)
             if which not in self._end:
                 self._end[which] = self.new.q if which == "q" else self.new.v
             values = self._end[which]
             return values if rows is None else values[rows]
-        basis, scalar = self._basis(t)
-        coef = self._coefficients(which)
-        if rows is not None:
-            coef = coef[rows]
-        out = coef @ basis
-        return out[..., 0] if scalar else out
+        t = np.asarray(self.t if t is None else t, dtype=float)
+        flat = np.atleast_1d(t)
+        span = self.t - self.t_old
+        slack = 1e-12 * max(abs(self.t), abs(self.t_old), 1e-300) + 1e-12 * span
+        if np.any(~(flat >= self.t_old - slack)) or np.any(~(flat <= self.t + slack)):
+            raise ValueError(f"t must lie in this step, [{self.t_old!r}, {self.t!r}]; got "
+                             f"values from {flat.min()!r} to {flat.max()!r}")
+        x = self.x_of(flat)
+        powers = x[None, :] ** np.arange(8)[:, None]
+        poly = self._polynomials(which)
+        poly = poly if rows is None else poly[rows]
+        out = poly @ powers
+        # the end points exactly, whatever the rounding of the basis coefficients
+        for x_end, record in ((0.0, self.old), (1.0, self.new)):
+            at = x == x_end
+            if at.any():
+                values = record.q if which == "q" else record.v
+                out[..., at] = (values if rows is None else values[rows])[..., None]
+        return out[..., 0] if t.ndim == 0 else out
+
+    def _contact_rows(self, contacts):
+        """Rows of ``q`` holding the selected contacts, and their precompression."""
+        if contacts is None:
+            return slice(1, -1), self.precompression
+        index = np.arange(len(self.precompression))[contacts]
+        return index + 1, self.precompression[index]
 
     def state_vector(self, t):
-        """The engine's state vector ``z`` at a scalar ``t`` (scaled units), shape (2N+1,)."""
+        """The engine's state vector ``z`` (scaled units) at a scalar ``t`` (caller's units)."""
         q = self._evaluate("q", t, None)
         z = np.empty(2 * q.shape[0] - 1)
         z[0:-1:2], z[1:-1:2], z[-1] = q[:-1], self._evaluate("v", t, None), q[-1]
         return z
 
-    def x_of(self, t):
-        """Normalised position ``x = (t - t_old) / (t_end_of_solver_step - t_old)`` of ``t``."""
-        return 0.0 if self.t1 == self.t0 else (np.asarray(t) - self.t0) / (self.t1 - self.t0)
-
-    def t_of(self, x):
-        """Inverse of :meth:`x_of`."""
-        return self.t0 + np.asarray(x) * (self.t1 - self.t0)
-
     def compression_polynomials(self, contacts=None) -> np.ndarray:
         """Monomial coefficients of each contact's compression in ``x`` (:meth:`x_of`).
 
-        ``compression_i(t) = sum_k p[i, k] x**k`` (caller's length units), shape (M, 6) for
-        the M selected contacts; the exact polynomial behind :meth:`compressions`, for
+        ``compression_i(t) = sum_k p[i, k] x**k`` (caller's length units), shape (M, 8) for
+        the M selected contacts: the exact polynomial behind :meth:`compressions`, for
         locating its zeros as roots.
         """
-        rows = slice(1, -1) if contacts is None else np.arange(1, len(self.precompression) + 1)[contacts]
-        p = self._coefficients("q")[rows] @ QUINTIC_MONOMIALS
-        p[:, 0] += self.precompression if contacts is None else self.precompression[contacts]
+        rows, delta = self._contact_rows(contacts)
+        p = self._polynomials("q")[rows].copy()
+        p[..., 0] += delta
         return p * self.scales.length
 
     def velocities(self, t=None, beads=None):
         """Velocities at ``t``: shape (N,) for a scalar ``t``, (N, len(t)) for an array.
 
-        ``beads`` (slice or index array) restricts the result to those beads.
+        ``beads`` (an index, slice or index array) restricts the result to those beads.
         """
         return self._evaluate("v", t, beads) * self.scales.velocity
 
     def compressions(self, t=None, contacts=None):
         """Signed compressions ``Delta_i + u_i - u_{i+1}``; shape (N-1,) or (N-1, len(t))."""
-        rows = slice(1, -1) if contacts is None else np.arange(1, len(self.precompression) + 1)[contacts]
-        delta = self.precompression if contacts is None else self.precompression[contacts]
+        rows, delta = self._contact_rows(contacts)
         w = self._evaluate("q", t, rows)
-        delta = delta if w.ndim == 1 else delta[:, None]
-        return (w + delta) * self.scales.length
+        delta = np.asarray(delta)
+        return (w + (delta if w.ndim == delta.ndim else delta[..., None])) * self.scales.length
 
     def overlaps(self, t=None, contacts=None):
         """Overlaps ``max(compression, 0)``, shaped like :meth:`compressions`."""
@@ -251,6 +306,4 @@ class Step:
 
     def displacements(self, t=None):
         """Absolute displacements; shape (N,) or (N, len(t))."""
-        q = self._evaluate("q", t, slice(0, -1))
-        u = q[:1] - np.cumsum(q[1:], axis=0)
-        return np.concatenate([q[:1], u], axis=0) * self.scales.length
+        return displacements_from_q(self._evaluate("q", t, None)) * self.scales.length

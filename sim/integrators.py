@@ -2,8 +2,8 @@
 
 A template method, after scipy's ``OdeSolver``: the public :meth:`Integrator.step` owns the
 status and the counters; a scheme writes only ``_step_impl``. After each accepted step the
-integrator exposes ``t``, ``z`` and ``zdot`` (the derivative at ``t``); the driver turns those
-into the dense-output records of :mod:`sim.dense`.
+integrator exposes ``t_old``, ``t`` and ``z``; the driver turns them into the dense-output
+records of :mod:`sim.dense`.
 
 Schemes (``METHODS``): scipy's RK45, DOP853, LSODA, Radau and BDF driven step by step (the
 implicit ones with the tridiagonal Jacobian of :class:`sim.model.ChainODE`), and VODE through
@@ -51,8 +51,6 @@ class Integrator:
     """
 
     name = "?"
-    order = 0
-    implicit = False
 
     def __init__(self, system: ChainODE, t0, z0, t_bound, *, rtol, atol, first_step=None,
                  max_step=np.inf):
@@ -61,21 +59,10 @@ class Integrator:
         self.t = float(t0)
         self.z = np.array(z0, dtype=float)
         self.t_bound = float(t_bound)
-        self.rtol, self.atol = rtol, atol
-        self.first_step = first_step
-        self.max_step = max_step
         self.status = "running"
         self.message = None
         self.n_steps = 0
         self.n_rejected = 0
-        self._zdot = None
-
-    @property
-    def zdot(self) -> np.ndarray:
-        """``dz/dt`` at the current time (evaluated once if the scheme does not keep it)."""
-        if self._zdot is None:
-            self._zdot = self.system.rhs(self.t, self.z)
-        return self._zdot
 
     def step(self) -> None:
         """Take one accepted step, updating ``t_old``, ``t``, ``z``, the status and counters."""
@@ -93,7 +80,7 @@ class Integrator:
             self.status = "finished"
 
     def _step_impl(self):
-        """Advance ``self.t``, ``self.z`` (and ``self._zdot`` or None); return (ok, message)."""
+        """Advance ``self.t`` and ``self.z``; return ``(ok, message)``."""
         raise NotImplementedError
 
 
@@ -108,7 +95,6 @@ class ScipyIntegrator(Integrator):
         self._solver = self.solver_class(system.rhs, t0, self.z, t_bound, rtol=rtol, atol=atol,
                                          first_step=first_step, max_step=max_step,
                                          **self._jacobian_options())
-        self._zdot = getattr(self._solver, "f", None)
 
     def _jacobian_options(self):
         return {}
@@ -120,7 +106,6 @@ class ScipyIntegrator(Integrator):
             return False, message
         self.t = solver.t
         self.z = solver.y
-        self._zdot = getattr(solver, "f", None)
         return True, None
 
 
@@ -132,49 +117,52 @@ class _ExplicitRK(ScipyIntegrator):
         ok, message = super()._step_impl()
         # every attempt of scipy's rk_step costs exactly n_stages evaluations
         attempts = (self.system.n_fev - before) // self._solver.n_stages
-        self.n_rejected += max(attempts - 1, 0)
+        self.n_rejected += max(attempts - 1, 0) if ok else attempts
         return ok, message
 
 
 class RK45(_ExplicitRK):
-    name, order = "RK45", 5
+    name = "RK45"
     solver_class = scipy.integrate.RK45
 
 
 class DOP853(_ExplicitRK):
-    name, order = "DOP853", 8
+    name = "DOP853"
     solver_class = scipy.integrate.DOP853
 
 
-class LSODA(ScipyIntegrator):
-    """LSODA switches between Adams and BDF; rejected steps are not exposed (None)."""
-
-    name, order, implicit = "LSODA", 12, True
-    solver_class = scipy.integrate.LSODA
+class _HiddenRejections(ScipyIntegrator):
+    """Schemes whose rejected attempts scipy does not expose: ``n_rejected`` is None."""
 
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)
         self.n_rejected = None
+
+
+class LSODA(_HiddenRejections):
+    """LSODA switches between Adams and BDF; it takes the banded Jacobian."""
+
+    name = "LSODA"
+    solver_class = scipy.integrate.LSODA
 
     def _jacobian_options(self):
         return {"jac": self.system.jac_banded, "lband": 1, "uband": 1}
 
 
-class Radau(ScipyIntegrator):
-    name, order, implicit = "Radau", 5, True
+class Radau(_HiddenRejections):
+    name = "Radau"
     solver_class = scipy.integrate.Radau
-
-    def __init__(self, *args, **kwargs):
-        super().__init__(*args, **kwargs)
-        self.n_rejected = None
 
     def _jacobian_options(self):
         return {"jac": self.system.jac_sparse}
 
 
-class BDF(Radau):
-    name, order = "BDF", 5
+class BDF(_HiddenRejections):
+    name = "BDF"
     solver_class = scipy.integrate.BDF
+
+    def _jacobian_options(self):
+        return {"jac": self.system.jac_sparse}
 
 
 class VODE(Integrator):
@@ -185,7 +173,7 @@ class VODE(Integrator):
     Rejected attempts are VODE's error-test plus convergence failures.
     """
 
-    name, order, implicit = "VODE", 5, True
+    name = "VODE"
     _RETURN_CODES: typing.ClassVar[dict[int, str]] = {
         -1: "excess work done on this call (internal step limit)",
         -2: "excess accuracy requested (tolerances too small)",
@@ -211,14 +199,13 @@ class VODE(Integrator):
         # thousand scaled time units (contact durations are of order one) ahead
         t_target = self.t_bound if np.isfinite(self.t_bound) else self.t + 1e3
         z = ode.integrate(t_target, step=True)
+        iwork = ode._integrator.iwork
+        self.n_rejected = int(iwork[20] + iwork[21])  # convergence + error-test failures
         if not ode.successful():
             code = ode.get_return_code()
             return False, f"VODE failed: {self._RETURN_CODES.get(code, f'return code {code}')}"
         self.t = float(ode.t)
         self.z = np.array(z)
-        self._zdot = None
-        iwork = ode._integrator.iwork
-        self.n_rejected = int(iwork[20] + iwork[21])
         return True, None
 
 

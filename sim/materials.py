@@ -74,14 +74,28 @@ class Material:
 STEEL = Material("stainless steel", young=2.26e11, poisson=0.3, density=7650.0)
 
 
+#: The :class:`sim.Chain` builders :meth:`Convention.chain` accepts (an allow-list).
+CONVENTION_BUILDERS = ("uniform", "segments", "interface", "mass_interface", "impurity",
+                       "periodic", "dimer", "disordered", "container")
+_NOT_BUILDERS = {
+    **{name: f" ({name} derives from a built chain: convention.chain(...).{name}(...))"
+       for name in ("precompressed", "with_walls", "with_heavy_bead")},
+    **{name: f" (Chain.{name} takes its masses and prefactors from radii and materials)"
+       for name in ("spheres", "tapered")},
+}
+
+
 @dataclasses.dataclass(frozen=True)
 class Convention:
     """A unit convention for the studies: one bead size, one prefactor, one striker speed.
 
-    Every builder of :class:`sim.Chain` called through :meth:`chain` gets this convention's
-    mass, prefactor (on every contact, whatever its exponent) and bead diameter, except
-    ``segments``, whose :class:`sim.Segment` entries carry their own mass and prefactor (give
-    them ``convention.mass`` and ``convention.prefactor``).
+    The :class:`sim.Chain` builders listed in :data:`CONVENTION_BUILDERS`, called through
+    :meth:`chain`, get this convention's mass, prefactor (on every contact, whatever its
+    exponent) and bead diameter, except ``segments``, whose :class:`sim.Segment` entries carry
+    their own mass and prefactor (give them ``convention.mass`` and ``convention.prefactor``).
+    The sphere builders (``spheres``, ``tapered``) derive masses and prefactors from radii and
+    materials instead, and the derivations (``precompressed``, ``with_walls``, ...) apply to a
+    built chain, so neither is accepted.
     """
 
     name: str
@@ -107,13 +121,14 @@ class Convention:
         >>> c.units, c.n_beads, round(float(c.masses[0]) * 1e3, 3)
         ('SI (dissertation convention)', 150, 2.051)
         """
-        make = getattr(Chain, builder, None)
-        if builder.startswith("_") or not callable(make) or builder in ("spheres", "tapered"):
+        if not isinstance(builder, str) or builder not in CONVENTION_BUILDERS:
+            hint = _NOT_BUILDERS.get(builder, "") if isinstance(builder, str) else ""
             raise ValueError(
-                f"builder must name a Chain builder such as 'uniform', 'interface', 'impurity', "
-                f"'dimer', 'periodic', 'disordered', 'container', 'mass_interface', 'segments'; "
-                f"got {builder!r}"
+                f"builder must name a Chain builder that takes this convention's mass and "
+                f"prefactor, one of {', '.join(repr(b) for b in CONVENTION_BUILDERS)}; "
+                f"got {builder!r}{hint}"
             )
+        make = getattr(Chain, builder)
         if builder == "periodic":
             params.setdefault("masses", (self.mass,))
         elif builder != "segments":  # segments carry their own mass and prefactor

@@ -21,6 +21,18 @@ from sim import kernels
 from sim.chain import Chain
 
 
+def displacements_from_q(q: np.ndarray) -> np.ndarray:
+    """Absolute displacements from ``q = (u_0, w_0, ..., w_{N-2}[, u_{N-1}])``, first axis N.
+
+    ``u_i = u_0 - sum_{k<i} w_k``; works along the first axis of a 2-D array too.
+    """
+    n = q.shape[0] - 1
+    u = np.empty((n, *q.shape[1:]))
+    u[0] = q[0]
+    u[1:] = q[0] - np.cumsum(q[1:n], axis=0)
+    return u
+
+
 class ChainODE:
     """Right-hand side, Jacobian and energies of a chain, in the units of ``chain``.
 
@@ -49,7 +61,7 @@ class ChainODE:
         self.has_external = bool(np.any(self.w_ext != 0))
         self.n_fev = 0
         self.n_jev = 0
-        self._cache = None
+        self.n_fev_output = 0
         self._ab = np.zeros((3, self.size))
         # constant entries of the banded Jacobian: dq/dt rows depend on v with +-1
         self._ab[0, 1] = 1.0                   # dq_0/dt = v_0
@@ -76,26 +88,11 @@ class ChainODE:
 
     def displacements(self, z) -> np.ndarray:
         """Absolute displacements, shape (N,), rebuilt from ``u_0`` and the ``w_i``."""
-        u = np.empty(self.n_beads)
-        u[0] = z[0]
-        u[1:] = z[0] - np.cumsum(z[2:2 * self.n_beads:2])
-        return u
+        return displacements_from_q(z[:2 * self.n_beads + 1:2])
 
     # ------------------------------------------------------------------ forces
     def _forces(self, z):
-        """Contact forces and the wall forces (each 0 without a wall).
-
-        The last result is kept: the solver's final evaluation of a step is at the state the
-        engine then records, so the jerk and the energy check reuse its powers.
-        """
-        cached = self._cache
-        if cached is not None and np.array_equal(cached[0], z):
-            return cached[1]
-        result = self._compute_forces(z)
-        self._cache = (z.copy(), result)
-        return result
-
-    def _compute_forces(self, z):
+        """Compressions, contact forces and the wall forces (each 0 without a wall)."""
         compression = self.compressions(z)
         force = kernels.contact_force(compression, self.n, self.a)
         f_left = f_right = 0.0
@@ -132,8 +129,8 @@ class ChainODE:
         out[-1] = v[-1]
         return out
 
-    def _stiffnesses(self, z):
-        compression, force, f_left, f_right = self._forces(z)
+    def _stiffnesses(self, z, forces=None):
+        compression, force, f_left, f_right = self._forces(z) if forces is None else forces
         k = kernels.contact_stiffness(compression, force, self.n)
         k_left = k_right = 0.0
         if self.left is not None:
@@ -144,12 +141,12 @@ class ChainODE:
                                                       f_right, self.right.exponent))
         return k, k_left, k_right
 
-    def jerk(self, z) -> np.ndarray:
+    def jerk(self, z, forces=None) -> np.ndarray:
         """Time derivative of the accelerations, shape (N,): ``sum_j (da_i/dq_j) dq_j/dt``.
 
-        Feeds the quintic Hermite dense output of the velocities (:mod:`sim.dense`).
+        Feeds the septic Hermite dense output (:mod:`sim.dense`).
         """
-        k, k_left, k_right = self._stiffnesses(z)
+        k, k_left, k_right = self._stiffnesses(z, forces)
         v = z[1:2 * self.n_beads:2]
         rate = k * (v[:-1] - v[1:])          # d(force_i)/dt
         jerk = np.zeros(self.n_beads)
@@ -178,17 +175,27 @@ class ChainODE:
         ab = self.jac_banded(t, z)
         return scipy.sparse.dia_matrix((ab, [1, 0, -1]), shape=(self.size, self.size)).tocsc()
 
+    def step_end(self, z):
+        """Accelerations, jerk and total energy at a recorded state, from one force evaluation.
+
+        Counted in ``n_fev_output``, apart from the solver's own evaluations.
+        """
+        self.n_fev_output += 1
+        forces = self._forces(z)
+        acc = self._accelerations(*forces[1:])
+        return acc, self.jerk(z, forces), self.total_energy(z, forces)
+
     # --------------------------------------------------------------- energies
     def kinetic_energy(self, z) -> np.ndarray:
         """Kinetic energy of each bead, shape (N,)."""
         return kernels.kinetic_energy(self.velocities(z), self.m)
 
-    def potential_energy(self, z) -> np.ndarray:
+    def potential_energy(self, z, forces=None) -> np.ndarray:
         """Potential energy of each bead-bead contact, shape (N-1,).
 
         ``a overlap**n = overlap * F / n`` reuses the forces instead of a second power.
         """
-        compression, force, _, _ = self._forces(z)
+        compression, force, _, _ = self._forces(z) if forces is None else forces
         return np.maximum(compression, 0.0) * force / self.n
 
     def wall_energy(self, z) -> float:
@@ -202,9 +209,9 @@ class ChainODE:
                                                  self.right.exponent, self.right.prefactor))
         return e
 
-    def total_energy(self, z) -> float:
+    def total_energy(self, z, forces=None) -> float:
         """Kinetic + contact + wall energy, minus the work of the external forces."""
-        e = float(np.sum(self.kinetic_energy(z)) + np.sum(self.potential_energy(z)))
+        e = float(np.sum(self.kinetic_energy(z)) + np.sum(self.potential_energy(z, forces)))
         e += self.wall_energy(z)
         if self.has_external:
             e -= float(np.dot(self.w_ext, self.displacements(z)))

@@ -9,7 +9,7 @@ import numpy as np
 
 from sim.chain import Chain
 from sim.dense import Step, StepRecord
-from sim.model import ChainODE
+from sim.model import ChainODE, displacements_from_q
 from sim.state import State
 from sim.units import Scales
 
@@ -64,8 +64,9 @@ class Stats:
 
     n_steps: int            #: accepted steps
     n_rejected: int | None  #: rejected step attempts (None where the scheme hides them)
-    n_fev: int              #: right-hand-side (force) evaluations
+    n_fev: int              #: right-hand-side (force) evaluations by the solver
     n_jev: int              #: Jacobian evaluations
+    n_fev_output: int       #: force evaluations for the dense output and energy (one a step)
     wall_time: float        #: seconds
 
 
@@ -141,6 +142,7 @@ class Run:
     @property
     def step_times(self) -> np.ndarray:
         """Step end times kept in the dense output, from 0 (caller's units), shape (K,)."""
+        self._need_dense()
         return self._times[self._times <= self.t_end].copy()
 
     def step_velocities(self, beads=None) -> np.ndarray:
@@ -154,21 +156,28 @@ class Run:
         k = len(self.step_times)
         return np.stack([r.v[sel] for r in self._records[:k]], axis=-1) * self.scales.velocity
 
+    @property
+    def n_stored_steps(self) -> int:
+        """Number of steps in the dense output (``len(step_times) - 1``)."""
+        return len(self.step_times) - 1 + int(self._times[-1] > self.t_end)
+
+    def step(self, k) -> Step:
+        """Stored step ``k`` (1-based, spanning ``step_times[k-1]`` to ``step_times[k]``)."""
+        self._need_dense()
+        if not 1 <= k <= self.n_stored_steps:
+            raise ValueError(f"k must lie in 1..{self.n_stored_steps}; got {k}")
+        old, new = self._records[k - 1], self._records[k]
+        last = new.t * self.scales.time >= self.t_end
+        return Step(k, old, new, self.scales, self._system.delta,
+                    t_end=self.t_end if last else None)
+
     def steps(self):
         """Iterate over the stored steps as :class:`sim.dense.Step` (for offline analysis)."""
-        self._need_dense()
-        for k in range(1, len(self._records)):
-            old, new = self._records[k - 1], self._records[k]
-            last = new.t * self.scales.time >= self.t_end
-            yield Step(k, old, new, self.scales, self._system.delta,
-                       t_end=self.t_end if last else None)
-            if last:
-                return
+        for k in range(1, self.n_stored_steps + 1):
+            yield self.step(k)
 
     def _to_user_u(self, record):
-        q = record.q[:-1]
-        u = np.concatenate(([q[0]], q[0] - np.cumsum(q[1:])))
-        return u * self.scales.length
+        return displacements_from_q(record.q) * self.scales.length
 
     def _need_dense(self):
         if not self.dense:
@@ -181,9 +190,9 @@ class Run:
         t_arr = np.asarray(t, dtype=float) * unit.time
         flat = np.atleast_1d(t_arr)
         if np.any(~np.isfinite(flat)) or np.any(flat < 0) or np.any(flat > self.t_end * (1 + 1e-12)):
-            raise ValueError(f"t must lie in [0, t_end = {self.t_end / unit.time:.6g}] "
-                             f"({units} units); got values from {flat.min() / unit.time:.6g} "
-                             f"to {flat.max() / unit.time:.6g}")
+            raise ValueError(f"t must lie in [0, t_end = {self.t_end / unit.time!r}] "
+                             f"({units} units); got values from {flat.min() / unit.time!r} "
+                             f"to {flat.max() / unit.time!r}")
         k = np.clip(np.searchsorted(self._times, flat, side="left"), 1, len(self._times) - 1)
         out = None
         for step_index in np.unique(k):
@@ -260,6 +269,7 @@ class Run:
             "status": self.status.value, "stop_reason": self.stop_reason, "t_end": self.t_end,
             "steps": self.stats.n_steps, "rejected": self.stats.n_rejected,
             "fev": self.stats.n_fev, "jev": self.stats.n_jev,
+            "fev_output": self.stats.n_fev_output,
             "wall_time": self.stats.wall_time, "energy_error": self.energy_error,
             "energy_error_max": self.energy_error_max, "units": self.chain.units,
         }

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numbers
 import time
 import warnings
 
@@ -54,7 +55,7 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
     energy_tol : float, optional
         Largest acceptable relative energy error; beyond it the status is
         ``Status.INACCURATE`` and an :class:`AccuracyWarning` is issued. Default
-        ``max(1e-6, 1000 rtol)``.
+        ``1000 rtol`` kept within [1e-6, 1e-2].
     raise_on_failure : bool
         Raise :class:`SimulationError` (holding the partial run as ``.run``) when the run
         fails; otherwise return the run with its failed status.
@@ -84,9 +85,9 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
     atol = rtol / 1000 if atol is None else as_float("atol", atol, positive=True)
     if keep not in KEEP:
         raise ValueError(f"keep must be one of {KEEP}; got {keep!r}")
-    if isinstance(max_steps, bool) or not isinstance(max_steps, int) or max_steps < 1:
+    if isinstance(max_steps, bool) or not isinstance(max_steps, numbers.Integral) or max_steps < 1:
         raise ValueError(f"max_steps must be a positive integer; got {max_steps!r}")
-    energy_tol = max(1e-6, 1000 * rtol) if energy_tol is None else as_float(
+    energy_tol = min(1e-2, max(1e-6, 1000 * rtol)) if energy_tol is None else as_float(
         "energy_tol", energy_tol, positive=True)
     stop_rule = as_stop_rule(stop)
     if t_end is None and stop_rule is None:
@@ -99,6 +100,10 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
         scales = Scales.identity(chain)
     elif not isinstance(scales, Scales):
         raise ValueError(f"scales must be 'scene', 'none' or a sim.Scales; got {scales!r}")
+    for name in ("mass", "length", "time"):
+        as_float(f"scales.{name}", getattr(scales, name), positive=True)
+    if callable(observers) or hasattr(observers, "update"):
+        raise ValueError("observers must be a sequence, e.g. observers=[detector]")
     observers = list(observers)
     for k, obs in enumerate(observers):
         if not (hasattr(obs, "update") or callable(obs)):
@@ -120,13 +125,21 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
         if hasattr(obs, "prepare"):
             obs.prepare(chain, state)
 
-    driver = _Driver(system, scales, integrator, energy_tol)
+    driver = _Driver(system, scales, integrator)
     started = time.perf_counter()
-    status, message, reason = driver.run(t_end, stop_rule, observers, max_steps, keep == "dense")
+    interrupt = None
+    try:
+        status, message, reason = driver.run(t_end, stop_rule, observers, max_steps,
+                                             keep == "dense")
+    except KeyboardInterrupt as err:
+        interrupt = err
+        status, message, reason = (Status.INTERRUPTED,
+                                   f"interrupted: {Status.INTERRUPTED.remedy}", "interrupted")
     wall_time = time.perf_counter() - started
-    for obs in observers:
-        if hasattr(obs, "conclude"):
-            obs.conclude()
+    if interrupt is None:
+        for obs in observers:
+            if hasattr(obs, "conclude"):
+                obs.conclude()
 
     if status is Status.SUCCESS and abs(driver.worst) > energy_tol:
         status = Status.INACCURATE
@@ -138,10 +151,13 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
         records=driver.records, dense=keep == "dense", t_end=driver.t_end,
         final_record=driver.final, status=status, message=message, stop_reason=reason,
         stats=Stats(integrator.n_steps, integrator.n_rejected, system.n_fev, system.n_jev,
-                    wall_time),
+                    system.n_fev_output, wall_time),
         energy_error=driver.error, energy_error_max=driver.worst, method=method, rtol=rtol,
         atol=atol,
     )
+    if interrupt is not None:
+        interrupt.run = run  # Ctrl-C still stops the caller; the steps so far stay reachable
+        raise interrupt
     if status.failed and raise_on_failure:
         raise SimulationError(message, run)
     return run
@@ -150,80 +166,94 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
 class _Driver:
     """The step loop: records, accuracy guard, stop rule and observers."""
 
-    def __init__(self, system: ChainODE, scales: Scales, integrator, energy_tol):
+    def __init__(self, system: ChainODE, scales: Scales, integrator):
         self.system = system
         self.scales = scales
         self.integrator = integrator
-        first = self._record(0.0, integrator.z, integrator.zdot)
+        first, self.e0 = self._record(0.0, integrator.z)
         self.records = [first]
         self.final = first
         self.t_end = 0.0  # caller's time units
-        self.e0 = system.total_energy(integrator.z)
         rest = system.total_energy(system.pack(np.zeros(system.n_beads), np.zeros(system.n_beads)))
-        self.e_in = abs(self.e0 - rest) or abs(self.e0) or 1.0
-        self.error = 0.0
-        self.worst = 0.0
+        # the energy put in; a scene started at rest (driven by external forces, or a
+        # precompressed chain left alone) is measured against the largest kinetic energy it
+        # reaches, or its stored energy if larger
+        self.e_in = abs(self.e0 - rest)
+        self.kinetic_peak = 0.0
+        self.deviation = 0.0
+        self.deviation_max = 0.0
 
-    def _record(self, t, z, zdot):
+    def _record(self, t, z):
+        """The dense-output record at ``z`` and the total energy there."""
         n = self.system.n_beads
+        acc, jerk, energy = self.system.step_end(z)
         q = np.concatenate((z[0:2 * n:2], z[-1:]))
-        return StepRecord(t, q, z[1:2 * n:2].copy(), zdot[1:2 * n:2].copy(), self.system.jerk(z))
+        return StepRecord(t, q, z[1:2 * n:2].copy(), acc, jerk), energy
 
-    def _energy_error(self, z):
-        return (self.system.total_energy(z) - self.e0) / self.e_in
+    def _account(self, z, energy):
+        """Track the energy deviation at ``z`` (whose total energy is ``energy``)."""
+        if self.e_in == 0.0:
+            self.kinetic_peak = max(self.kinetic_peak, float(np.sum(self.system.kinetic_energy(z))))
+        self.deviation = energy - self.e0
+        self.deviation_max = max(self.deviation_max, abs(self.deviation))
+
+    @property
+    def energy_scale(self):
+        return self.e_in or max(self.kinetic_peak, abs(self.e0)) or 1.0
+
+    @property
+    def error(self):
+        """Relative energy error at the last state."""
+        return self.deviation / self.energy_scale
+
+    @property
+    def worst(self):
+        """Largest relative energy error over all recorded states."""
+        return self.deviation_max / self.energy_scale
 
     def run(self, t_end, stop_rule, observers, max_steps, dense):
         integ = self.integrator
         previous = self.final
-        try:
-            while True:
-                integ.step()
-                if integ.status == "failed":
-                    return (Status.STEP_FAILED,
-                            f"{str(integ.message).rstrip('.')} at t = {integ.t * self.scales.time:.6g}: "
-                            f"{Status.STEP_FAILED.remedy}", "failure")
-                if not np.all(np.isfinite(integ.z)):
-                    return (Status.NON_FINITE,
-                            f"the state became NaN or infinite after t = "
-                            f"{integ.t_old * self.scales.time:.6g}: {Status.NON_FINITE.remedy}",
-                            "failure")
-                record = self._record(integ.t, integ.z, integ.zdot)
-                self.error = self._energy_error(integ.z)
-                self.worst = max(self.worst, abs(self.error))
-                step = Step(integ.n_steps, previous, record, self.scales, self.system.delta)
-                t_stop, reason = None, None
-                if t_end is not None and (step.t >= t_end or integ.status == "finished"):
-                    t_stop, reason = t_end, "t_end"
-                if stop_rule is not None:
-                    t_rule = stop_rule.check(step)
-                    if t_rule is not None and (t_stop is None or t_rule < t_stop):
-                        t_stop, reason = t_rule, stop_rule.reason
-                if t_stop is not None and t_stop < step.t:
-                    step = Step(integ.n_steps, previous, record, self.scales, self.system.delta,
-                                t_end=t_stop)
-                if dense:
-                    self.records.append(record)
-                for obs in observers:
-                    (obs.update if hasattr(obs, "update") else obs)(step)
-                previous = record
-                self.final, self.t_end = record, step.t
-                if t_stop is not None:
-                    self.t_end = t_stop
-                    self._cut(step, t_stop)
-                    return Status.SUCCESS, "success", reason
-                if integ.n_steps >= max_steps:
-                    return (Status.MAX_STEPS,
-                            f"stopped after max_steps = {max_steps} steps at t = "
-                            f"{step.t:.6g}: {Status.MAX_STEPS.remedy}", "failure")
-        except KeyboardInterrupt:
-            return Status.INTERRUPTED, f"interrupted: {Status.INTERRUPTED.remedy}", "interrupted"
-
-    def _cut(self, step, t_stop):
-        """End the run at ``t_stop`` inside the last step, on its dense output."""
-        t_scaled = t_stop / self.scales.time
-        if t_scaled >= step.new.t:
-            return
-        z = step.state_vector(t_stop)
-        self.final = self._record(t_scaled, z, self.system.rhs(t_scaled, z))
-        self.error = self._energy_error(z)
-        self.worst = max(self.worst, abs(self.error))
+        while True:
+            integ.step()
+            if integ.status == "failed":
+                return (Status.STEP_FAILED,
+                        f"{str(integ.message).rstrip('.')} at t = "
+                        f"{integ.t * self.scales.time:.6g}: {Status.STEP_FAILED.remedy}", "failure")
+            if not np.all(np.isfinite(integ.z)):
+                return (Status.NON_FINITE,
+                        f"the state became NaN or infinite after t = "
+                        f"{integ.t_old * self.scales.time:.6g}: {Status.NON_FINITE.remedy}",
+                        "failure")
+            record, energy = self._record(integ.t, integ.z)
+            step = Step(integ.n_steps, previous, record, self.scales, self.system.delta)
+            t_stop, reason = None, None
+            if t_end is not None and (step.t >= t_end or integ.status == "finished"):
+                t_stop, reason = t_end, "t_end"
+            if stop_rule is not None:
+                t_rule = stop_rule.check(step)
+                if t_rule is not None and (t_stop is None or t_rule < t_stop):
+                    t_stop, reason = t_rule, stop_rule.reason
+            if t_stop is not None and t_stop < step.t:
+                step = Step(integ.n_steps, previous, record, self.scales, self.system.delta,
+                            t_end=t_stop)
+            if dense:
+                self.records.append(record)
+            for obs in observers:
+                (obs.update if hasattr(obs, "update") else obs)(step)
+            previous = record
+            self.final, self.t_end = record, step.t
+            if t_stop is not None:
+                self.t_end = t_stop
+                if t_stop / self.scales.time < record.t:   # the run ends inside this step
+                    z = step.state_vector(t_stop)
+                    self.final, energy = self._record(t_stop / self.scales.time, z)
+                    self._account(z, energy)
+                else:
+                    self._account(integ.z, energy)
+                return Status.SUCCESS, "success", reason
+            self._account(integ.z, energy)
+            if integ.n_steps >= max_steps:
+                return (Status.MAX_STEPS,
+                        f"stopped after max_steps = {max_steps} steps at t = "
+                        f"{step.t:.6g}: {Status.MAX_STEPS.remedy}", "failure")

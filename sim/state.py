@@ -6,7 +6,7 @@ import dataclasses
 
 import numpy as np
 
-from sim._validate import as_array, as_float, as_index
+from sim._validate import as_array, as_float, as_index, as_real_array
 from sim.chain import Chain
 
 
@@ -26,7 +26,7 @@ class State:
     v: np.ndarray
 
     def __post_init__(self):
-        u = np.asarray(self.u, dtype=float)
+        u = as_real_array("u", self.u)
         if u.ndim != 1:
             raise ValueError(f"u must be a 1D array with one displacement per bead; got shape {u.shape}")
         object.__setattr__(self, "u", as_array("u", u, u.shape[0]))
@@ -77,9 +77,11 @@ def two_strikers(chain: Chain, velocity: float, velocity_right: float | None = N
     """Bead 0 moving right at ``velocity`` and bead N-1 moving left at ``velocity_right``.
 
     ``velocity_right`` defaults to ``velocity`` (a symmetric collision of solitary waves);
-    both are speeds, given as positive numbers.
+    both are speeds, given as positive numbers (the directions are fixed: the strikers move
+    towards each other), and a speed <= 0 is rejected.
     """
     v = np.zeros(chain.n_beads)
-    v[0] = as_float("velocity", velocity)
-    v[-1] = -as_float("velocity_right", velocity if velocity_right is None else velocity_right)
+    v[0] = as_float("velocity", velocity, positive=True)
+    v[-1] = -as_float("velocity_right", velocity if velocity_right is None else velocity_right,
+                      positive=True)
     return State(np.zeros(chain.n_beads), v)

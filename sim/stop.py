@@ -7,10 +7,12 @@ the dense output. Any callable ``f(step) -> bool`` is also a stop rule (stop at 
 
 from __future__ import annotations
 
+import numbers
+
 import numpy as np
 import scipy.optimize
 
-from sim._validate import as_float
+from sim._validate import as_float, as_index
 
 
 class StopRule:
@@ -31,6 +33,11 @@ class SteadyState(StopRule):
     Checked at step ends: no overlap anywhere, no wall touched, and
     ``v_{i+1} - v_i > -tolerance * max_j |v_j|`` for every contact; with a wall the end
     bead must also move away from it.
+
+    Only a chain without external forces has such a state: a constant force keeps
+    accelerating the beads and re-closes any gap later, so :meth:`prepare` rejects a chain
+    with a non-zero ``external_force`` (a precompressed chain among them); stop those runs
+    with ``t_end`` or another rule.
     """
 
     reason = "steady state"
@@ -39,6 +46,14 @@ class SteadyState(StopRule):
         self.tolerance = as_float("tolerance", tolerance, positive=True)
 
     def prepare(self, chain):
+        forced = np.flatnonzero(chain.external_force)
+        if forced.size:
+            raise ValueError(
+                f"external_force must be zero for sim.SteadyState: a steady state needs a chain "
+                f"without external forces (a constant force re-closes the gaps later), but bead "
+                f"{forced[0]} has external_force = {chain.external_force[forced[0]]:g}; stop the "
+                f"run with t_end or another rule (e.g. sim.PulseReaches)"
+            )
         self.chain = chain
 
     def check(self, step):
@@ -59,32 +74,48 @@ class SteadyState(StopRule):
 
 
 class PulseReaches(StopRule):
-    """A pulse reaches ``bead``: its speed first exceeds ``fraction`` of the chain's fastest.
+    """A pulse reaches ``bead``: its speed rises to ``fraction`` of the chain's fastest.
 
-    The crossing ``|v_bead(t)| = fraction * max_j |v_j(t)|`` is located on the dense output.
+    The rule fires on a crossing from below: ``|v_bead|`` going from below
+    ``fraction * max_j |v_j|`` to at or above it within one step; the crossing time
+    ``|v_bead(t)| = fraction * max_j |v_j(t)|`` is located on the dense output. A bead that is
+    already at or above the threshold when the run starts (the striker itself, or any bead of
+    a chain at rest, where ``0 >= fraction * 0``) does not stop the run: the rule waits until
+    that bead has dropped below the threshold and then crosses it again (which may never
+    happen; give ``t_end`` as well). Crossings are detected from the step ends, so a dip
+    below the threshold and back within one step is not seen.
+
+    Parameters
+    ----------
+    bead : int
+        The bead watched; negative values count from the end (``-1`` is the last bead) and
+        must lie within the chain.
+    fraction : float
+        Threshold as a fraction of the fastest bead's speed, ``0 < fraction < 1``.
     """
 
     def __init__(self, bead, fraction=0.5):
-        self.bead = bead
+        if isinstance(bead, bool) or not isinstance(bead, numbers.Integral):
+            raise ValueError(f"bead must be an integer bead index; got {bead!r}")
+        self.bead = int(bead)
         self.fraction = as_float("fraction", fraction, positive=True)
         if self.fraction >= 1:
             raise ValueError(f"fraction must be < 1; got {self.fraction}")
-        self.reason = f"pulse reached bead {bead}"
+        self.reason = f"pulse reached bead {self.bead}"
 
     def prepare(self, chain):
-        if not -chain.n_beads <= self.bead < chain.n_beads:
-            raise ValueError(f"bead must index a bead of the {chain.n_beads}-bead chain; "
-                             f"got {self.bead}")
+        n = chain.n_beads
+        as_index("bead", self.bead, -n, n)
 
     def _excess(self, step, t):
         v = np.abs(step.velocities(t))
         return v[self.bead] - self.fraction * np.max(v)
 
     def check(self, step):
-        if self._excess(step, step.t) < 0:
+        # fire only on a crossing from below; step.t_old is the previous step's end, so a
+        # bead at or above the threshold there has not (yet) come from below
+        if self._excess(step, step.t) < 0 or self._excess(step, step.t_old) >= 0:
             return None
-        if self._excess(step, step.t_old) >= 0:
-            return step.t_old
         return scipy.optimize.brentq(lambda t: self._excess(step, t), step.t_old, step.t,
                                      xtol=1e-15 * max(abs(step.t), 1e-300), rtol=1e-15)
 

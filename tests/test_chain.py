@@ -431,6 +431,80 @@ def test_spheres_bad_materials():
         Chain.spheres([4e-3, 4e-3], STEEL_Y, STEEL_SIGMA, np.nan)
 
 
+HUGE = 10**400  # a Python int beyond the float range: float(HUGE) raises OverflowError
+
+
+@pytest.mark.parametrize(("make", "pattern"), [
+    (lambda: sim.striker(Chain.uniform(5, 2.5), HUGE), r"^velocity must be a finite real number"),
+    (lambda: Chain.uniform(5, 2.5, mass=HUGE), r"^mass must be a finite real number"),
+    (lambda: Chain.uniform(5, HUGE), r"^exponents must hold finite real numbers"),
+    (lambda: Chain.uniform(5, 2.5, precompression=[0, HUGE, 0, 0]),
+     r"^precompression must hold finite real numbers; entry 1"),
+    (lambda: Chain.impurity(3.0, 2.5, at=1, n_beads=5, mass=HUGE), r"^mass must be a finite"),
+    (lambda: Chain.mass_interface(2.5, 2.0, at=2, n_beads=5, mass=HUGE), r"^mass must be a finite"),
+    (lambda: Chain.interface(3.0, 2.5, at=2, n_beads=5, mass2=HUGE), r"^mass2 must be a finite"),
+    (lambda: sim.State(u=[HUGE] * 3, v=[0] * 3), r"^u must hold finite real numbers; entry 0"),
+    (lambda: sim.State(u=[0] * 3, v=[0, 0, HUGE]), r"^v must hold finite real numbers; entry 2"),
+])
+def test_huge_integers_name_argument(make, pattern):
+    """Integers too large for a float raise ValueError naming the argument, not OverflowError."""
+    with pytest.raises(ValueError, match=pattern) as info:
+        make()
+    assert len(str(info.value)) < 300                    # the 401 digits are not all printed
+
+
+@pytest.mark.parametrize(("make", "pattern"), [
+    (lambda: sim.striker(Chain.uniform(5, 2.5), 1j), r"^velocity must be a real number"),
+    (lambda: Chain.uniform(5, 2.5, mass=1 + 0j), r"^mass must be a real number"),
+    (lambda: Chain.uniform(5, 2.5 + 0j), r"^exponents must hold real numbers, not complex"),
+    (lambda: Chain.uniform(5, 2.5, prefactor=np.ones(4, dtype=complex)),
+     r"^prefactors must hold real numbers, not complex"),
+    (lambda: Chain(masses=np.ones(4, dtype=complex), exponents=2.5, prefactors=1.0),
+     r"^masses must hold real numbers, not complex"),
+    (lambda: sim.State(u=[0, 1j, 0], v=[0] * 3), r"^u must hold real numbers, not complex"),
+    (lambda: sim.State(u=[0] * 3, v=[0, 1j, HUGE]), r"^v must hold real numbers; entry 1 is 1j"),
+])
+def test_complex_numbers_name_argument(make, pattern):
+    """Complex entries raise ValueError naming the argument (numpy would raise TypeError or
+    silently drop the imaginary part)."""
+    with pytest.raises(ValueError, match=pattern):
+        make()
+
+
+@pytest.mark.parametrize("masses", ["abc", "1.0", ["a", "b"], [[1.0, 2.0], [3.0]],
+                                    [[1.0, 2.0], [3.0, 4.0]], {"a": 1}, [1.0, None, 1.0],
+                                    [True, False], None, 2.0])
+def test_chain_wrong_type_masses_names_masses(masses):
+    """Strings, ragged or 2-D nesting, dicts, None and booleans as masses: ValueError naming
+    masses (not numpy's message about strings or inhomogeneous shapes)."""
+    with pytest.raises(ValueError, match=r"^masses must"):
+        Chain(masses=masses, exponents=2.5, prefactors=1.0)
+
+
+@pytest.mark.parametrize(("kwargs", "name"), [
+    (dict(exponents=[[2.5, 3.0], [3.5, 4.0]]), "exponents"),
+    (dict(exponents=(2.5, 3.0), masses=[[1.0, 2.0]]), "masses"),
+    (dict(exponents=np.full((1, 1, 2), 3.0)), "exponents"),
+])
+def test_periodic_rejects_2d_patterns(kwargs, name):
+    """periodic: a 2-D pattern is rejected, naming it, instead of being flattened."""
+    with pytest.raises(ValueError, match=rf"^{name} must be a 1-D pattern"):
+        Chain.periodic(10, **kwargs)
+
+
+def test_periodic_pattern_checks():
+    """periodic: empty or non-real patterns are rejected by name; a scalar is a 1-entry pattern."""
+    with pytest.raises(ValueError, match=r"^exponents pattern must not be empty"):
+        Chain.periodic(10, [])
+    with pytest.raises(ValueError, match=r"^masses pattern must not be empty"):
+        Chain.periodic(10, (2.5, 3.0), masses=())
+    with pytest.raises(ValueError, match=r"^exponents must hold real numbers"):
+        Chain.periodic(10, ("2.5", "3.0"))
+    with pytest.raises(ValueError, match=r"^masses must hold finite real numbers"):
+        Chain.periodic(10, (2.5, 3.0), masses=(1.0, HUGE))
+    np.testing.assert_array_equal(Chain.periodic(4, 3.0).exponents, [3.0, 3.0, 3.0])
+
+
 # ---------------------------------------------------------------------- initial states
 def test_striker_state():
     """striker: one bead moving, all at rest and touching."""
@@ -466,6 +540,15 @@ def test_two_strikers_state():
     np.testing.assert_array_equal(sim.two_strikers(c, 1.0).v, [1, 0, 0, 0, 0, -1])
     np.testing.assert_array_equal(sim.two_strikers(c, 1.0, 0.25).v, [1, 0, 0, 0, 0, -0.25])
     np.testing.assert_array_equal(sim.two_strikers(c, 1.0).u, np.zeros(6))
+
+
+@pytest.mark.parametrize(("args", "name"), [((-1.0,), "velocity"), ((0.0,), "velocity"),
+                                            ((-1.0, 1.0), "velocity"), ((1.0, -0.5), "velocity_right"),
+                                            ((1.0, 0.0), "velocity_right")])
+def test_two_strikers_speeds_must_be_positive(args, name):
+    """two_strikers takes speeds (directions are fixed): a speed <= 0 is rejected by name."""
+    with pytest.raises(ValueError, match=rf"^{name} must be > 0"):
+        sim.two_strikers(Chain.uniform(6, 2.5), *args)
 
 
 def test_state_validation():

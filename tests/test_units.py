@@ -145,6 +145,44 @@ def test_dissertation_si_rejects_unknown_builder():
             sim.DISSERTATION_SI.chain(name, n_beads=5)
 
 
+ALLOWED_BUILDERS = ("uniform", "segments", "interface", "mass_interface", "impurity", "periodic",
+                    "dimer", "disordered", "container")
+
+
+@pytest.mark.parametrize("name", ["precompressed", "with_walls", "with_heavy_bead", "spheres",
+                                  "positions", "n_beads", "__init__", "Uniform", None, 3])
+def test_dissertation_si_builder_allow_list(name):
+    """Convention.chain accepts only the listed builders; derivations such as precompressed or
+    with_walls (which used to fail with a TypeError) and non-strings give a ValueError naming
+    builder and listing every allowed builder."""
+    with pytest.raises(ValueError, match=r"^builder must name a Chain builder") as info:
+        sim.DISSERTATION_SI.chain(name, n_beads=5, exponent=2.5)
+    for allowed in ALLOWED_BUILDERS:
+        assert repr(allowed) in str(info.value)
+
+
+@pytest.mark.parametrize(("builder", "params"), [
+    ("uniform", dict(n_beads=6, exponent=2.5)),
+    ("segments", dict(segments=[sim.Segment(3, 3.0, M_STEEL, A_STEEL),
+                                sim.Segment(3, 2.5, M_STEEL, A_STEEL)])),
+    ("interface", dict(n1=3.0, n2=2.5, at=2, n_beads=6)),
+    ("mass_interface", dict(exponent=2.5, mass_ratio=1.0, at=2, n_beads=6)),
+    ("impurity", dict(n=3.0, n_imp=2.5, at=2, n_beads=6)),
+    ("periodic", dict(n_beads=6, exponents=(2.5, 3.0))),
+    ("dimer", dict(n_a=2.5, n_b=3.0, n_beads=6)),
+    ("disordered", dict(n_mean=3.0, epsilon=0.2, seed=1, n_beads=6, start=2)),
+    ("container", dict(n_beads=6, exponent=2.5, inside=(2, 4), mass_ratio=1.0)),
+])
+def test_dissertation_si_every_allowed_builder_builds(builder, params):
+    """Every allowed builder works in the convention: steel masses, the steel a, 8 mm beads."""
+    assert builder in ALLOWED_BUILDERS
+    c = sim.DISSERTATION_SI.chain(builder, **params)
+    assert c.n_beads == 6 and c.units == sim.DISSERTATION_SI.name
+    np.testing.assert_allclose(c.masses, M_STEEL, rtol=1e-14)
+    np.testing.assert_allclose(c.prefactors, A_STEEL, rtol=1e-14)
+    np.testing.assert_allclose(c.diameters, 8e-3, rtol=1e-15)
+
+
 # -------------------------------------------------------------------------- scales
 def test_scales_for_uniform_steel_chain():
     """for_scene: L = (V sqrt(M/a0))^(2/n0), T = L/V; reference contact scaled to a = 1, m = 1."""
