@@ -26,13 +26,17 @@ def print_table(rows):
 
 
 def cmd_demo(args):
-    """Strike a 3.0 -> 2.5 exponent interface, print a summary, draw a space-time figure."""
+    """Strike a 3.0 -> 2.5 exponent interface with the detectors live; print a summary and
+    the events at the interface; draw the space-time diagram with the events."""
+    from quasiparticle.analysis import Analysis
     from quasiparticle.plots import plot_demo
+    from quasiparticle.timeline import select
 
     conv = sim.DISSERTATION_SI
     chain, state = conv.scene("interface", n1=3.0, n2=2.5, at=args.at, n_beads=args.beads)
+    analysis = Analysis()
     run = sim.simulate(chain, state, method=args.method, rtol=args.rtol,
-                       stop=sim.PulseReaches(args.beads - 15))
+                       stop=sim.PulseReaches(args.beads - 15), observers=[analysis])
     v_end = run.final_state.v
     kinetic = 0.5 * chain.masses * v_end**2
     potential = run.potential_energy(run.t_end)
@@ -57,7 +61,17 @@ def cmd_demo(args):
          f"{v_end[args.at + 1:].max() / conv.striker_velocity:.4f}"),
     ]
     print_table(rows)
-    plot_demo(run, at=args.at, path=args.out)
+    timeline = analysis.timeline
+    near = select(timeline, kind=("gap_open", "gap_close", "cluster_birth", "cluster_merge",
+                                  "cluster_split", "cluster_death"),
+                  beads=(args.at - 2, args.at + 3))
+    near = near[near["source"].isin(["gaps", "collective_clusters"])]
+    print(f"\n{len(timeline)} events in all; at the interface (beads {args.at - 2}..{args.at + 3}; "
+          f"gaps and collectively moving clusters):")
+    shown = near.assign(t_ms=near["t"] * 1e3, mass_over_m=near["mass"] / chain.masses[0])
+    print(shown[["t_ms", "kind", "contact", "cluster", "first", "last", "mass_over_m"]].to_string(
+        index=False, float_format=lambda x: f"{x:.4f}", na_rep="-"))
+    plot_demo(run, timeline, at=args.at, path=args.out)
     print(f"wrote {args.out}")
     return 0
 
@@ -186,6 +200,31 @@ def cmd_events(args):
     return 0
 
 
+def cmd_cost(args):
+    """What the default detectors add to a run: medians of repeated runs, one process."""
+    import statistics
+
+    from quasiparticle.analysis import Analysis
+
+    chain, state = hertz_scene(args.beads)
+    stop = sim.PulseReaches(args.beads - 1 - args.beads // 100)
+    plain, detected = [], []
+    for _ in range(args.repeat):
+        plain.append(sim.simulate(chain, state, rtol=args.rtol, stop=stop,
+                                  keep="none").stats.wall_time)
+        analysis = Analysis()
+        run = sim.simulate(chain, state, rtol=args.rtol, stop=stop, keep="none",
+                           observers=[analysis])
+        detected.append(run.stats.wall_time)
+    base, with_detectors = statistics.median(plain), statistics.median(detected)
+    print(f"steel Hertz chain, N = {args.beads}, DOP853 rtol = {args.rtol:g}, "
+          f"{run.stats.n_steps} steps, {len(analysis.timeline)} events, {args.repeat} runs each")
+    print_table([("run alone (median)", f"{base:.2f} s"),
+                 ("run with the default detectors (median)", f"{with_detectors:.2f} s"),
+                 ("ratio", f"{with_detectors / base:.2f}")])
+    return 0
+
+
 def build_parser():
     parser = argparse.ArgumentParser(prog="qp", description="Granular chains, event by event.")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -216,6 +255,12 @@ def build_parser():
     events.add_argument("--out", help="write the whole timeline (.csv, or .parquet with pyarrow)")
     events.add_argument("--plot", help="write a space-time PNG with the events")
     events.set_defaults(func=cmd_events)
+
+    cost = sub.add_parser("cost", help="the detectors' cost on a long chain (a benchmark)")
+    cost.add_argument("--beads", type=int, default=1000)
+    cost.add_argument("--rtol", type=float, default=1e-10)
+    cost.add_argument("--repeat", type=int, default=3)
+    cost.set_defaults(func=cmd_cost)
 
     compare = sub.add_parser("compare", help="every method on the steel Hertz chain")
     compare.add_argument("--beads", type=int, default=200)

@@ -330,3 +330,16 @@ class CollectiveClusters(_ClusterDetector):
         keep = self._kept()
         self._events = [e for e in self._events
                         if e["cluster"] in keep and (e.get("other") is None or e["other"] in keep)]
+        # a kept life born from, or ended into, a dropped one still needs its birth and death
+        born = {e["cluster"] for e in self._events if e["kind"] in ("cluster_birth", "cluster_split")}
+        ended = {e["cluster"] for e in self._events if e["kind"] == "cluster_death"}
+        ended |= {e["other"] for e in self._events if e["kind"] == "cluster_merge"}
+        tracker = self.tracker
+        for cid in sorted(keep):
+            life = tracker.lives[cid]
+            if cid not in born:
+                tracker._emit(life["t_birth"], "cluster_birth", cid, life["birth_first"],
+                              life["birth_last"])
+            if cid not in ended and not math.isnan(life["t_death"]):
+                row = tracker.summary(cid, self.t_end)
+                tracker._emit(life["t_death"], "cluster_death", cid, row["first"], row["last"])

@@ -58,9 +58,15 @@ class GapEvents(Detector):
         p = step.compression_polynomials()
         x_end = float(step.x_of(step.t))
         b = p @ MONOMIAL_TO_BERNSTEIN
-        candidates = np.flatnonzero((b.min(axis=1) < 0) & (b.max(axis=1) > 0))
-        for i in candidates:
-            self._walk(step, int(i), p[i], x_end, eps)
+        low, high = b.min(axis=1), b.max(axis=1)
+        # a sign change is possible; from the undecided state (touching beads) only a swing
+        # beyond the band on both sides can make an event
+        candidates = np.flatnonzero((low < 0) & (high > 0)
+                                    & ((self.state != 0) | ((low < -eps) & (high > eps))))
+        if candidates.size:
+            changes = np.count_nonzero(np.diff(np.sign(b[candidates]), axis=1), axis=1)
+            for i, n_changes in zip(candidates.tolist(), changes.tolist(), strict=True):
+                self._walk(step, i, p[i].tolist(), x_end, eps, n_changes)
         # contacts without a crossing in this step keep their sign; one that leaves the band
         # on the far side of an earlier crossing changes state at that crossing
         rest = np.ones(p.shape[0], dtype=bool)
@@ -72,17 +78,15 @@ class GapEvents(Detector):
             self._crossed(step, i, int(sign[i]), self.last_root[i], self.last_rate[i])
         self.state[update] = sign[update]
 
-    def _walk(self, step, i, poly, x_end, eps):
-        """Follow contact ``i`` through its crossings in ``[0, x_end]``."""
-        roots = polynomial_roots(poly, x_end)
-        edges = np.concatenate(([0.0], roots, [x_end]))
-        slope = poly[1:] * np.arange(1, poly.shape[0])
+    def _walk(self, step, i, poly, x_end, eps, sign_changes):
+        """Follow contact ``i`` (``poly``: a list of coefficients) through ``[0, x_end]``."""
+        edges = [0.0, *polynomial_roots(poly, x_end, sign_changes), x_end]
+        slope = [k * c for k, c in enumerate(poly)][1:]
         for j in range(len(edges) - 1):
             if j > 0:  # edges[j] is a crossing
                 self.last_root[i] = step.t_of(edges[j])
-                self.last_rate[i] = (np.polynomial.polynomial.polyval(edges[j], slope)
-                                     / (step.t_solver - step.t_old))
-            value = np.polynomial.polynomial.polyval(0.5 * (edges[j] + edges[j + 1]), poly)
+                self.last_rate[i] = horner(slope, edges[j]) / (step.t_solver - step.t_old)
+            value = horner(poly, 0.5 * (edges[j] + edges[j + 1]))
             if abs(value) <= eps:
                 continue
             sign = 1 if value > 0 else -1
@@ -104,25 +108,60 @@ MONOMIAL_TO_BERNSTEIN = np.array([[math.comb(j, k) / math.comb(7, k) if k <= j e
                                    for j in range(8)] for k in range(8)])
 
 
-def polynomial_roots(poly, x_end):
-    """Real roots of ``sum_k poly[k] x**k`` in ``(0, x_end]``, sorted, Newton-polished."""
-    coef = np.trim_zeros(poly, "b")
-    if coef.size < 2:
-        return np.empty(0)
+def horner(coef, x):
+    """``sum_k coef[k] x**k`` for a list of coefficients and a float (plain Python: fast)."""
+    out = 0.0
+    for c in reversed(coef):
+        out = out * x + c
+    return out
+
+
+def polynomial_roots(poly, x_end, sign_changes=None):
+    """Real roots of ``sum_k poly[k] x**k`` in ``(0, x_end]``, sorted, to rounding precision.
+
+    With ``sign_changes == 1`` (one sign change of the Bernstein coefficients on [0, 1]) the
+    polynomial has exactly one root in [0, 1], found by safeguarded Newton iteration;
+    otherwise all roots come from the companion matrix and are polished by Newton's method.
+    """
+    coef = list(poly)
+    while coef and coef[-1] == 0.0:
+        coef.pop()
+    if len(coef) < 2:
+        return []
+    slope = [k * c for k, c in enumerate(coef)][1:]
+    if sign_changes == 1:
+        lo, hi = 0.0, 1.0
+        f_lo = horner(coef, lo)
+        x = 0.5
+        for _ in range(100):
+            f = horner(coef, x)
+            if f == 0.0:
+                break
+            if (f < 0) == (f_lo < 0):
+                lo, f_lo = x, f
+            else:
+                hi = x
+            df = horner(slope, x)
+            step_x = x - f / df if df != 0.0 else None
+            x_new = step_x if step_x is not None and lo < step_x < hi else 0.5 * (lo + hi)
+            if abs(x_new - x) <= 4e-16 * max(abs(x), 1e-300) or hi - lo <= 4e-16:
+                x = x_new
+                break
+            x = x_new
+        return [x] if 0.0 < x <= x_end else []
     roots = np.roots(coef[::-1])
-    scale = max(1.0, np.abs(roots).max()) if roots.size else 1.0
+    scale = max(1.0, float(np.abs(roots).max())) if roots.size else 1.0
     real = roots[np.abs(roots.imag) <= 1e-7 * scale].real
-    real = real[(real > -1e-9) & (real < x_end * (1 + 1e-9) + 1e-12)]
-    if real.size == 0:
-        return real
-    d = coef[1:] * np.arange(1, coef.size)
-    for _ in range(3):
-        f = np.polynomial.polynomial.polyval(real, coef)
-        df = np.polynomial.polynomial.polyval(real, d)
-        ok = df != 0
-        real[ok] -= f[ok] / df[ok]
-    real = np.sort(real[(real > 0) & (real <= x_end)])
+    real = [float(r) for r in real if -1e-9 < r < x_end * (1 + 1e-9) + 1e-12]
+    polished = []
+    for r in real:
+        for _ in range(3):
+            df = horner(slope, r)
+            if df == 0.0:
+                break
+            r -= horner(coef, r) / df
+        if 0.0 < r <= x_end:
+            polished.append(r)
+    polished.sort()
     # a double root (a tangential touch) appears twice: keep it once
-    if real.size > 1:
-        real = real[np.concatenate(([True], np.diff(real) > 1e-12))]
-    return real
+    return [r for k, r in enumerate(polished) if k == 0 or r - polished[k - 1] > 1e-12]

@@ -38,14 +38,16 @@ def space_time(run, ax=None, n_times=400, velocity_unit=None):
     return ax
 
 
-def plot_demo(run, at, path):
-    """Space-time diagram and velocity snapshots of an interface run, written to ``path``."""
+def plot_demo(run, timeline, at, path):
+    """Space-time diagram with events, and velocity snapshots, of an interface run."""
     import matplotlib.pyplot as plt
 
-    fig, (left, right) = plt.subplots(1, 2, figsize=(13, 5), constrained_layout=True)
-    space_time(run, ax=left)
+    from quasiparticle.timeline import plot_timeline
+
+    fig, (left, right) = plt.subplots(1, 2, figsize=(14, 5.5), constrained_layout=True)
+    plot_timeline(run, timeline, ax=left)
     left.axvline(at, color="k", ls="--", lw=1)
-    left.set_title(f"velocity along the chain (interface at bead {at}, dashed)")
+    left.set_title(f"velocity and events (interface at bead {at}, dashed)")
     v0 = float(np.max(np.abs(run.initial_state.v)))
     beads = np.arange(run.chain.n_beads)
     for frac in (0.25, 0.5, 0.75, 1.0):

@@ -32,3 +32,22 @@ def test_compare_lists_every_requested_method(capsys):
     assert main(["compare", "--beads", "30", "--rtol", "1e-7", "--methods", "DOP853", "VODE"]) == 0
     text = capsys.readouterr().out
     assert "DOP853" in text and "VODE" in text and "energy_error" in text
+
+
+def test_events_prints_the_gap_sequence_and_writes_csv_and_png(tmp_path, capsys):
+    out, png = tmp_path / "events.csv", tmp_path / "events.png"
+    assert main(["events", "hertz", "--beads", "40", "--rtol", "1e-9", "--out", str(out),
+                 "--plot", str(png)]) == 0
+    text = capsys.readouterr().out
+    assert "gap events on contacts" in text
+    import pandas as pd
+
+    table = pd.read_csv(out)
+    assert {"t", "kind", "contact", "bead", "cluster"} <= set(table.columns)
+    assert (table["kind"] == "gap_open").any()
+    assert png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_cost_runs_on_a_small_chain(capsys):
+    assert main(["cost", "--beads", "40", "--repeat", "1", "--rtol", "1e-8"]) == 0
+    assert "ratio" in capsys.readouterr().out
