@@ -161,6 +161,10 @@ def cmd_events(args):
     print(shown[["t", "kind", "contact", "first", "last", "velocity"]].rename(
         columns={"t": f"t_{unit}" if unit else "t", "velocity": "closing_speed/v0"}).to_string(
         index=False, float_format=lambda x: f"{x:.6f}"))
+    if args.all:
+        print(f"\nthe whole timeline ({len(timeline)} events):")
+        with pd.option_context("display.max_rows", None, "display.width", 200):
+            print(timeline.to_string(index=False))
     if at is not None:
         clusters = analysis["collective_clusters"].clusters
         right = clusters[clusters["first"] >= at].sort_values("t_birth")
@@ -252,6 +256,7 @@ def build_parser():
                         help="contacts whose gap events to print (default: the interface)")
     events.add_argument("--method", default="DOP853", choices=sorted(sim.METHODS))
     events.add_argument("--rtol", type=float, default=1e-10)
+    events.add_argument("--all", action="store_true", help="also print the whole timeline")
     events.add_argument("--out", help="write the whole timeline (.csv, or .parquet with pyarrow)")
     events.add_argument("--plot", help="write a space-time PNG with the events")
     events.set_defaults(func=cmd_events)

@@ -225,3 +225,37 @@ def test_increasing_exponent_interface_gap_sequence():
     assert reopen["velocity"] == pytest.approx(-ev.loc[first_close, "velocity"], rel=1e-6)
     later = ev[(ev["t"] > reopen["t"]) & (ev["kind"] == "gap_close")]
     assert len(later) >= 2
+
+
+def test_pulse_segmentation_cuts_the_radiated_tail_at_the_velocity_minimum():
+    """A right-moving pulse (peak at bead 10) trailing a radiated tail (a bump at beads 3-5):
+    the plain threshold would make one run of beads 2..12; the pulse ends at the minimum."""
+    v = np.zeros(16)
+    v[9:13] = [0.5, 1.0, 0.4, 0.05]
+    v[6:9] = [0.04, 0.02, 0.1]       # minimum at bead 7, behind the peak
+    v[2:6] = [0.01, 0.05, 0.06, 0.05]
+    masses = np.ones(16)
+    pulses = qp.segment_pulses(v, np.zeros(15), masses, np.full(15, 2.5), np.ones(15))
+    lead = max(pulses, key=lambda p: p["energy"])
+    assert (lead["first"], lead["last"], lead["peak"], lead["direction"]) == (7, 12, 10, 1)
+    assert lead["energy"] == pytest.approx(0.5 * np.sum(v[7:13] ** 2))
+    whole = qp.segment_pulses(v, np.zeros(15), masses, np.full(15, 2.5), np.ones(15),
+                              bound_tails=False)
+    assert [(p["first"], p["last"]) for p in whole] == [(2, 12)]
+    # a left-moving copy is cut on its right-hand side
+    mirrored = qp.segment_pulses(-v[::-1], np.zeros(15), masses, np.full(15, 2.5), np.ones(15))
+    lead = max(mirrored, key=lambda p: p["energy"])
+    assert (lead["first"], lead["last"], lead["direction"]) == (3, 8, -1)
+
+
+def test_decreasing_exponent_interface_forms_a_collective_cluster_on_the_right():
+    """Interface 3.0 -> 2.5 (PHYSICS.md §7.3): several beads right of the interface move
+    together for a while, a quasi-particle heavier than one bead."""
+    scene = sim.scene("interface-down")
+    collective = qp.CollectiveClusters()
+    sim.simulate(scene.chain, scene.state, rtol=1e-9, stop=scene.stop, observers=[collective])
+    clusters = collective.clusters
+    right = clusters[clusters["first"] >= 50]
+    assert len(right) >= 1
+    heaviest = right.sort_values("mass").iloc[-1]
+    assert heaviest["first"] == 50 and heaviest["n_beads"] >= 2
