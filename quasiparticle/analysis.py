@@ -14,7 +14,7 @@ import networkx as nx
 import pandas as pd
 
 from quasiparticle.clusters import CLUSTER_COLUMNS, CollectiveClusters, ContactClusters
-from quasiparticle.detector import Detector
+from quasiparticle.detector import Detector, Observer
 from quasiparticle.excitation import ExcitedBeads
 from quasiparticle.gaps import GapEvents
 from quasiparticle.pulses import PulseTracker
@@ -26,7 +26,7 @@ def default_detectors() -> list[Detector]:
     return [GapEvents(), ExcitedBeads(), ContactClusters(), CollectiveClusters(), PulseTracker()]
 
 
-class Analysis:
+class Analysis(Observer):
     """A bundle of detectors that is itself an observer, and the place of their results.
 
     Pass it to ``sim.simulate(..., observers=[analysis])`` to detect live, or call
@@ -58,14 +58,6 @@ class Analysis:
     def conclude(self):
         for d in self.detectors:
             d.conclude()
-
-    def run(self, run) -> Analysis:
-        """Apply every detector offline to ``run``; returns self."""
-        self.prepare(run.chain, run.initial_state)
-        for step in run.steps():
-            self.update(step)
-        self.conclude()
-        return self
 
     def __getitem__(self, name) -> Detector:
         for d in self.detectors:

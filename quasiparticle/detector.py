@@ -55,7 +55,19 @@ def event_frame(rows, sources=()) -> pd.DataFrame:
                              ignore_index=True)
 
 
-class Detector:
+class Observer:
+    """Anything with ``prepare``, ``update`` and ``conclude`` can also run offline."""
+
+    def run(self, run):
+        """Apply ``self`` offline to a run that kept its dense output; returns self."""
+        self.prepare(run.chain, run.initial_state)
+        for step in run.steps():
+            self.update(step)
+        self.conclude()
+        return self
+
+
+class Detector(Observer):
     """Base class: subclasses implement ``_prepare``, ``update`` and, if needed, ``_conclude``.
 
     Attributes
@@ -90,14 +102,6 @@ class Detector:
 
     def _conclude(self) -> None:
         pass
-
-    def run(self, run) -> Detector:
-        """Apply the detector offline to a run that kept its dense output; returns self."""
-        self.prepare(run.chain, run.initial_state)
-        for step in run.steps():
-            self.update(step)
-        self.conclude()
-        return self
 
     def _need_concluded(self):
         if not self._concluded:
