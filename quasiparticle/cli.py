@@ -236,7 +236,7 @@ def build_parser():
     demo = sub.add_parser("demo", help="strike a chain with an exponent interface")
     demo.add_argument("--beads", type=int, default=150)
     demo.add_argument("--at", type=int, default=50, help="interface bead")
-    demo.add_argument("--method", default="DOP853", choices=sorted(sim.METHODS))
+    demo.add_argument("--method", default="DOP853", choices=sorted(sim.ADAPTIVE_METHODS))
     demo.add_argument("--rtol", type=float, default=1e-9)
     demo.add_argument("--out", default="demo.png", help="PNG to write")
     demo.set_defaults(func=cmd_demo)
@@ -245,7 +245,7 @@ def build_parser():
     wave.add_argument("--beads", type=int, default=200)
     wave.add_argument("--first", type=int, default=50)
     wave.add_argument("--last", type=int, default=120)
-    wave.add_argument("--method", default="DOP853", choices=sorted(sim.METHODS))
+    wave.add_argument("--method", default="DOP853", choices=sorted(sim.ADAPTIVE_METHODS))
     wave.add_argument("--rtol", type=float, default=1e-10)
     wave.set_defaults(func=cmd_wave)
 
@@ -254,7 +254,7 @@ def build_parser():
     events.add_argument("--beads", type=int, default=None, help="chain length (default: scene's)")
     events.add_argument("--contacts", type=int, nargs=2, metavar=("FIRST", "LAST"),
                         help="contacts whose gap events to print (default: the interface)")
-    events.add_argument("--method", default="DOP853", choices=sorted(sim.METHODS))
+    events.add_argument("--method", default="DOP853", choices=sorted(sim.ADAPTIVE_METHODS))
     events.add_argument("--rtol", type=float, default=1e-10)
     events.add_argument("--all", action="store_true", help="also print the whole timeline")
     events.add_argument("--out", help="write the whole timeline (.csv, or .parquet with pyarrow)")
@@ -270,8 +270,8 @@ def build_parser():
     compare = sub.add_parser("compare", help="every method on the steel Hertz chain")
     compare.add_argument("--beads", type=int, default=200)
     compare.add_argument("--rtol", type=float, default=1e-8)
-    compare.add_argument("--methods", nargs="+", default=list(sim.METHODS),
-                         choices=sorted(sim.METHODS))
+    compare.add_argument("--methods", nargs="+", default=list(sim.ADAPTIVE_METHODS),
+                         choices=sorted(sim.ADAPTIVE_METHODS))
     compare.set_defaults(func=cmd_compare)
     return parser
 

@@ -13,16 +13,19 @@ solvers and the VODE baseline driven step by step, and :func:`simulate`, which r
 
 from sim.chain import Chain, Segment, Wall
 from sim.dense import Step
-from sim.integrators import METHODS
+from sim.integrators import ADAPTIVE_METHODS
 from sim.materials import DISSERTATION_SI, STEEL, Convention, Material, hertz_prefactor, sphere_mass
 from sim.run import AccuracyWarning, Run, SimulationError, Stats, Status
 from sim.scenes import SCENES, Scene, scene
-from sim.simulate import simulate
+from sim.simulate import METHODS, simulate
+from sim.symplectic import FIXED_STEP_METHODS
 from sim.state import State, rectangular_pulse, striker, two_strikers
 from sim.stop import PulseReaches, SteadyState, StopRule
 from sim.units import Scales
 
 __all__ = [
+    "ADAPTIVE_METHODS",
+    "FIXED_STEP_METHODS",
     "DISSERTATION_SI",
     "METHODS",
     "SCENES",

@@ -5,7 +5,7 @@ status and the counters; a scheme writes only ``_step_impl``. After each accepte
 integrator exposes ``t_old``, ``t`` and ``z``; the driver turns them into the dense-output
 records of :mod:`sim.dense`.
 
-Schemes (``METHODS``): scipy's RK45, DOP853, LSODA, Radau and BDF driven step by step (the
+Schemes (``ADAPTIVE_METHODS``): scipy's RK45, DOP853, LSODA, Radau and BDF driven step by step (the
 implicit ones with the tridiagonal Jacobian of :class:`sim.model.ChainODE`), and VODE through
 ``scipy.integrate.ode`` in its one-step mode, the dissertation's baseline, kept for comparison.
 """
@@ -209,4 +209,5 @@ class VODE(Integrator):
         return True, None
 
 
-METHODS = {cls.name: cls for cls in (RK45, DOP853, LSODA, Radau, BDF, VODE)}
+#: The adaptive schemes, by name.
+ADAPTIVE_METHODS = {cls.name: cls for cls in (RK45, DOP853, LSODA, Radau, BDF, VODE)}

@@ -91,8 +91,9 @@ class Run:
         Relative total-energy deviation at ``t_end`` (see Notes).
     energy_error_max : float
         Its largest magnitude over all step ends.
-    method, rtol, atol :
-        How it was integrated (tolerances in scaled units).
+    method, rtol, atol, dt :
+        How it was integrated: tolerances (scaled units) of an adaptive scheme, or the step
+        ``dt`` (caller's time units) of a fixed-step one; the others are None.
 
     Notes
     -----
@@ -105,8 +106,8 @@ class Run:
     def __init__(self, *, chain: Chain, initial_state: State, scales: Scales, system: ChainODE,
                  records: list[StepRecord], dense: bool, t_end: float, final_record: StepRecord,
                  status: Status, message: str, stop_reason: str, stats: Stats,
-                 energy_error: float, energy_error_max: float, method: str, rtol: float,
-                 atol: float):
+                 energy_error: float, energy_error_max: float, method: str, rtol: float | None,
+                 atol: float | None, dt: float | None = None):
         self.chain = chain
         self.initial_state = initial_state
         self.scales = scales
@@ -122,7 +123,7 @@ class Run:
         self.stats = stats
         self.energy_error = energy_error
         self.energy_error_max = energy_error_max
-        self.method, self.rtol, self.atol = method, rtol, atol
+        self.method, self.rtol, self.atol, self.dt = method, rtol, atol, dt
 
     def __repr__(self):
         return (f"Run(method={self.method!r}, status={self.status.value!r}, t_end={self.t_end:.6g}, "
@@ -265,7 +266,7 @@ class Run:
     def summary(self) -> dict:
         """One flat row describing the run (for tables)."""
         return {
-            "method": self.method, "rtol": self.rtol, "atol": self.atol,
+            "method": self.method, "rtol": self.rtol, "atol": self.atol, "dt": self.dt,
             "status": self.status.value, "stop_reason": self.stop_reason, "t_end": self.t_end,
             "steps": self.stats.n_steps, "rejected": self.stats.n_rejected,
             "fev": self.stats.n_fev, "jev": self.stats.n_jev,

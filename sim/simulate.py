@@ -11,19 +11,23 @@ import numpy as np
 from sim._validate import as_float
 from sim.chain import Chain
 from sim.dense import Step, StepRecord
-from sim.integrators import METHODS
+from sim.integrators import ADAPTIVE_METHODS
 from sim.model import ChainODE
 from sim.run import AccuracyWarning, Run, SimulationError, Stats, Status
 from sim.state import State
 from sim.stop import as_stop_rule
+from sim.symplectic import FIXED_STEP_METHODS
 from sim.units import Scales
 
 KEEP = ("dense", "none")
+#: Every scheme by name: the adaptive ones (``rtol``/``atol``) and the fixed-step ones (``dt``).
+METHODS = {**ADAPTIVE_METHODS, **FIXED_STEP_METHODS}
 
 
 def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e-9, atol=None,
              observers=(), stop=None, keep="dense", max_steps=1_000_000, energy_tol=None,
-             raise_on_failure=True, scales="scene", first_step=None, max_step=None) -> Run:
+             raise_on_failure=True, scales="scene", first_step=None, max_step=None,
+             dt=None) -> Run:
     """Integrate the chain's equations of motion and return a :class:`sim.run.Run`.
 
     Parameters
@@ -35,9 +39,11 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
     t_end : float, optional
         Stop time (chain's time units). Required unless ``stop`` is given.
     method : str
-        One of ``sim.METHODS``: "RK45", "DOP853", "LSODA", "Radau", "BDF", "VODE".
+        One of ``sim.METHODS``: the adaptive "RK45", "DOP853", "LSODA", "Radau", "BDF",
+        "VODE", or the fixed-step symplectic "verlet", "pefrl", "blanes_moan" (which take
+        ``dt`` instead of tolerances).
     rtol : float
-        Relative tolerance.
+        Relative tolerance (adaptive schemes).
     atol : float, optional
         Absolute tolerance in scaled units, where the striker speed and the wave's overlaps
         are of order one; > 0, default ``rtol / 1000``.
@@ -63,7 +69,9 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
         Internal units: derived from the scene (default), the caller's units ("none"), or
         given explicitly.
     first_step, max_step : float, optional
-        Initial and largest step sizes (chain's time units).
+        Initial and largest step sizes (chain's time units), adaptive schemes.
+    dt : float, optional
+        The step of a fixed-step scheme (chain's time units); required for those.
 
     Returns
     -------
@@ -112,12 +120,25 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
     system = ChainODE(scales.scale_chain(chain))
     z0 = system.pack(state.u / scales.length, state.v / scales.velocity)
     t_bound = np.inf if t_end is None else t_end / scales.time
-    options = {}
-    if first_step is not None:
-        options["first_step"] = as_float("first_step", first_step, positive=True) / scales.time
-    if max_step is not None:
-        options["max_step"] = as_float("max_step", max_step, positive=True) / scales.time
-    integrator = METHODS[method](system, 0.0, z0, t_bound, rtol=rtol, atol=atol, **options)
+    if method in FIXED_STEP_METHODS:
+        if dt is None:
+            raise ValueError(f"method {method!r} has a fixed step: give dt (chain's time units)")
+        if first_step is not None or max_step is not None:
+            raise ValueError(f"first_step and max_step are for adaptive schemes; {method!r} "
+                             f"takes dt")
+        dt = as_float("dt", dt, positive=True)
+        integrator = FIXED_STEP_METHODS[method](system, 0.0, z0, t_bound, dt=dt / scales.time)
+    else:
+        if dt is not None:
+            raise ValueError(f"dt is for the fixed-step schemes {sorted(FIXED_STEP_METHODS)}; "
+                             f"{method!r} adapts its step to rtol and atol")
+        options = {}
+        if first_step is not None:
+            options["first_step"] = as_float("first_step", first_step, positive=True) / scales.time
+        if max_step is not None:
+            options["max_step"] = as_float("max_step", max_step, positive=True) / scales.time
+        integrator = ADAPTIVE_METHODS[method](system, 0.0, z0, t_bound, rtol=rtol, atol=atol,
+                                              **options)
 
     if stop_rule is not None:
         stop_rule.prepare(chain)
@@ -152,8 +173,8 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
         final_record=driver.final, status=status, message=message, stop_reason=reason,
         stats=Stats(integrator.n_steps, integrator.n_rejected, system.n_fev, system.n_jev,
                     system.n_fev_output, wall_time),
-        energy_error=driver.error, energy_error_max=driver.worst, method=method, rtol=rtol,
-        atol=atol,
+        energy_error=driver.error, energy_error_max=driver.worst, method=method,
+        rtol=None if dt is not None else rtol, atol=None if dt is not None else atol, dt=dt,
     )
     if interrupt is not None:
         interrupt.run = run  # Ctrl-C still stops the caller; the steps so far stay reachable

@@ -15,7 +15,7 @@ def interface_reference():
     return chain, state, sim.simulate(chain, state, t_end=2e-3, rtol=1e-13)
 
 
-@pytest.mark.parametrize("method", sorted(sim.METHODS))
+@pytest.mark.parametrize("method", sorted(sim.ADAPTIVE_METHODS))
 def test_all_methods_agree_on_one_scene(method, interface_reference):
     """Every scheme at rtol 1e-9 lands within 2e-7 striker speeds of a tight DOP853 run."""
     chain, state, ref = interface_reference
@@ -29,7 +29,7 @@ def test_all_methods_agree_on_one_scene(method, interface_reference):
         assert run.stats.n_jev > 0
 
 
-@pytest.mark.parametrize("method", sorted(sim.METHODS))
+@pytest.mark.parametrize("method", sorted(sim.ADAPTIVE_METHODS))
 def test_dense_output_matches_step_end_points_and_is_continuous(method, hertz20):
     """At every step end the dense output returns the step's own values, bit for bit."""
     chain, state = hertz20
@@ -181,7 +181,7 @@ def test_observers_get_read_only_steps_and_lifecycle_calls(hertz20):
     assert rec.calls[1:-1] == list(range(1, run.stats.n_steps + 1))
 
 
-@pytest.mark.parametrize("method", sorted(sim.METHODS))
+@pytest.mark.parametrize("method", sorted(sim.ADAPTIVE_METHODS))
 def test_every_method_runs_to_a_stop_rule_without_t_end(method, hertz20):
     chain, state = hertz20
     run = sim.simulate(chain, state, method=method, rtol=1e-8, stop=sim.PulseReaches(15))
