@@ -18,15 +18,15 @@ from sim.materials import DISSERTATION_SI, STEEL, Convention, Material, hertz_pr
 from sim.run import AccuracyWarning, Run, SimulationError, Stats, Status
 from sim.scenes import SCENES, Scene, scene
 from sim.simulate import METHODS, simulate
-from sim.symplectic import FIXED_STEP_METHODS
 from sim.state import State, rectangular_pulse, striker, two_strikers
 from sim.stop import PulseReaches, SteadyState, StopRule
+from sim.symplectic import FIXED_STEP_METHODS
 from sim.units import Scales
 
 __all__ = [
     "ADAPTIVE_METHODS",
-    "FIXED_STEP_METHODS",
     "DISSERTATION_SI",
+    "FIXED_STEP_METHODS",
     "METHODS",
     "SCENES",
     "STEEL",
