@@ -234,13 +234,16 @@ class Step:
 
     def _evaluate(self, which, t, rows):
         """``q`` or ``v`` (scaled units) at ``t`` (caller's units), restricted to ``rows``."""
-        if t is None and self.t == self.t_solver:
-            # the step end: the record itself (what the interpolant returns there)
-            if which not in self._end:
-                self._end[which] = self.new.q if which == "q" else self.new.v
-            values = self._end[which]
+        t = self.t if t is None else t
+        if np.ndim(t) == 0 and (t == self.t_old or t == self.t_solver):
+            # a step end: the record itself (what the interpolant returns there)
+            key = (which, t == self.t_old)
+            if key not in self._end:
+                record = self.old if t == self.t_old else self.new
+                self._end[key] = record.q if which == "q" else record.v
+            values = self._end[key]
             return values if rows is None else values[rows]
-        t = np.asarray(self.t if t is None else t, dtype=float)
+        t = np.asarray(t, dtype=float)
         flat = np.atleast_1d(t)
         span = self.t - self.t_old
         slack = 1e-12 * max(abs(self.t), abs(self.t_old), 1e-300) + 1e-12 * span

@@ -33,7 +33,8 @@ class Splitting(Integrator):
     """A symmetric kick/drift composition with fixed step ``dt`` (scaled units).
 
     Subclasses set ``kicks`` and ``drifts`` (fractions of the step) and ``kick_first``; the
-    last step is shortened to land on ``t_bound``.
+    last step is shortened to land on ``t_bound``. ``compiled=True`` takes each whole step in
+    one call of the numba kernel of :mod:`sim.compiled`; ``False`` uses the NumPy kernels.
     """
 
     kicks: tuple = ()
@@ -41,12 +42,23 @@ class Splitting(Integrator):
     kick_first = True
     order = 0
 
-    def __init__(self, system, t0, z0, t_bound, *, dt):
+    def __init__(self, system, t0, z0, t_bound, *, dt, compiled=True):
         super().__init__(system, t0, z0, t_bound, rtol=None, atol=None)
         if not dt > 0 or not np.isfinite(dt):
             raise ValueError(f"dt must be a positive, finite step; got {dt}")
         self.dt = float(dt)
         self._acc = None   # forces at the current state, kept when the last stage was a kick
+        stages = _interleave(self.kicks, self.drifts, self.kick_first)
+        self._stages = stages
+        self._kernel = None
+        if compiled:
+            from sim.compiled import Kernel
+
+            self._kernel = Kernel(system)
+            self._kinds = np.array([0 if kind == "kick" else 1 for kind, _ in stages])
+            self._coefs = np.array([c for _, c in stages])
+            self._acc_buffer = np.empty(system.n_beads)
+            self._have_acc = False
 
     def _accelerations(self, z):
         self.system.n_fev += 1
@@ -58,10 +70,20 @@ class Splitting(Integrator):
         last = remaining <= self.dt * (1 + 1e-9)
         h = remaining if last else self.dt
         z = self.z.copy()
+        if self._kernel is not None:
+            self._have_acc, evaluations = self._kernel.step(z, h, self._kinds, self._coefs,
+                                                            self._acc_buffer, self._have_acc)
+            self.system.n_fev += evaluations
+        else:
+            self._numpy_step(z, h)
+        self.z = z
+        self.t = self.t_bound if last else self.t + h
+        return True, None
+
+    def _numpy_step(self, z, h):
         q, v = z[0::2], z[1::2]
-        stages = _interleave(self.kicks, self.drifts, self.kick_first)
         acc = self._acc
-        for kind, c in stages:
+        for kind, c in self._stages:
             if kind == "kick":
                 if acc is None:
                     acc = self._accelerations(z)
@@ -70,9 +92,6 @@ class Splitting(Integrator):
                 q += c * h * differences(v)
                 acc = None
         self._acc = acc
-        self.z = z
-        self.t = self.t_bound if last else self.t + h
-        return True, None
 
 
 def _interleave(kicks, drifts, kick_first):

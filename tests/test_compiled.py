@@ -1,0 +1,45 @@
+"""The compiled kernels against the NumPy ones they replace."""
+
+import numpy as np
+import pytest
+
+import sim
+from sim.compiled import FAST_EXPONENTS, Kernel
+from sim.model import ChainODE
+
+
+def mixed_chain(n_beads=12, seed=0):
+    rng = np.random.default_rng(seed)
+    exponents = rng.choice([1.5, 3.7, *FAST_EXPONENTS], n_beads - 1)
+    return sim.Chain(masses=rng.uniform(0.5, 2, n_beads), exponents=exponents,
+                     prefactors=rng.uniform(0.5, 2, n_beads - 1),
+                     precompression=rng.uniform(-0.1, 0.3, n_beads - 1),
+                     external_force=rng.normal(size=n_beads),
+                     left_wall=sim.Wall(2.5, 1.3, 0.1), right_wall=sim.Wall(3.0, 0.7, 0.05))
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_compiled_accelerations_match_numpy(seed):
+    """Every fast-path exponent, a generic one, walls, gaps and external forces."""
+    chain = mixed_chain(seed=seed)
+    system = ChainODE(chain)
+    z = np.random.default_rng(seed + 10).normal(scale=0.2, size=system.size)
+    expected = system.accelerations(z)
+    np.testing.assert_allclose(Kernel(system).accelerations(z), expected, rtol=1e-13,
+                               atol=1e-15 * np.abs(expected).max())
+
+
+@pytest.mark.parametrize("method", sorted(sim.FIXED_STEP_METHODS))
+def test_compiled_and_numpy_steps_agree(method):
+    chain = mixed_chain(seed=3)
+    system = ChainODE(chain)
+    z0 = np.random.default_rng(4).normal(scale=0.05, size=system.size)
+    scheme = sim.FIXED_STEP_METHODS[method]
+    fast = scheme(ChainODE(chain), 0.0, z0, 1.0, dt=0.01, compiled=True)
+    slow = scheme(ChainODE(chain), 0.0, z0, 1.0, dt=0.01, compiled=False)
+    while fast.status == "running":
+        fast.step()
+        slow.step()
+        assert fast.t == slow.t
+    np.testing.assert_allclose(fast.z, slow.z, rtol=1e-11, atol=1e-13)
+    assert fast.system.n_fev == slow.system.n_fev
