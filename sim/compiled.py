@@ -93,6 +93,17 @@ def splitting_step(z, h, kinds, coefs, acc, have_acc, delta, nm1, na, code, inv_
     return have_acc, evaluations
 
 
+@numba.njit(cache=True)
+def contact_crossed(z_old, z_new, delta):
+    """True when some contact's compression changed strict sign (a contact opened or closed)."""
+    for i in range(delta.shape[0]):
+        before = delta[i] + z_old[2 * i + 2]
+        after = delta[i] + z_new[2 * i + 2]
+        if (before > 0.0 and after < 0.0) or (before < 0.0 and after > 0.0):
+            return True
+    return False
+
+
 class Kernel:
     """The compiled kernels' view of a :class:`sim.model.ChainODE` (arrays laid out once)."""
 
@@ -121,3 +132,6 @@ class Kernel:
     def step(self, z, h, kinds, coefs, acc, have_acc):
         return splitting_step(z, h, kinds, coefs, acc, have_acc, self.delta, self.nm1, self.na,
                               self.code, self.inv_m, self.w_ext, self.wall)
+
+    def crossed(self, z_old, z_new):
+        return contact_crossed(z_old, z_new, self.delta)

@@ -42,11 +42,16 @@ class Splitting(Integrator):
     kick_first = True
     order = 0
 
-    def __init__(self, system, t0, z0, t_bound, *, dt, compiled=True):
+    def __init__(self, system, t0, z0, t_bound, *, dt, compiled=True, contact_substeps=1):
         super().__init__(system, t0, z0, t_bound, rtol=None, atol=None)
         if not dt > 0 or not np.isfinite(dt):
             raise ValueError(f"dt must be a positive, finite step; got {dt}")
         self.dt = float(dt)
+        if isinstance(contact_substeps, bool) or not isinstance(contact_substeps, int) \
+                or contact_substeps < 1:
+            raise ValueError(f"contact_substeps must be an integer >= 1; got {contact_substeps!r}")
+        self.contact_substeps = contact_substeps
+        self.n_refined = 0  # steps retaken in sub-steps because a contact opened or closed
         self._acc = None   # forces at the current state, kept when the last stage was a kick
         stages = _interleave(self.kicks, self.drifts, self.kick_first)
         self._stages = stages
@@ -69,16 +74,35 @@ class Splitting(Integrator):
         # the last step lands on t_bound; a rounding sliver joins the step before it
         last = remaining <= self.dt * (1 + 1e-9)
         h = remaining if last else self.dt
-        z = self.z.copy()
+        z = self._advance(self.z.copy(), h)
+        if self.contact_substeps > 1 and self._crossed(self.z, z):
+            # the force law is not smooth where a contact opens or closes: retake this step
+            # in sub-steps, which is where a fixed step loses most of its accuracy
+            self.n_refined += 1
+            self._acc, self._have_acc = None, False
+            z = self.z.copy()
+            for _ in range(self.contact_substeps):
+                z = self._advance(z, h / self.contact_substeps)
+        self.z = z
+        self.t = self.t_bound if last else self.t + h
+        return True, None
+
+    def _advance(self, z, h):
+        """One composition of step ``h`` applied to ``z`` in place; returns ``z``."""
         if self._kernel is not None:
             self._have_acc, evaluations = self._kernel.step(z, h, self._kinds, self._coefs,
                                                             self._acc_buffer, self._have_acc)
             self.system.n_fev += evaluations
         else:
             self._numpy_step(z, h)
-        self.z = z
-        self.t = self.t_bound if last else self.t + h
-        return True, None
+        return z
+
+    def _crossed(self, z_old, z_new):
+        if self._kernel is not None:
+            return self._kernel.crossed(z_old, z_new)
+        delta = self.system.delta
+        before, after = delta + z_old[2:-1:2], delta + z_new[2:-1:2]
+        return bool(np.any(((before > 0) & (after < 0)) | ((before < 0) & (after > 0))))
 
     def _numpy_step(self, z, h):
         q, v = z[0::2], z[1::2]

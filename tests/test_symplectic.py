@@ -65,7 +65,9 @@ def test_fixed_step_arguments_are_checked(hertz20):
         sim.simulate(chain, state, t_end=1.0, method="verlet")
     with pytest.raises(ValueError, match="dt must be > 0"):
         sim.simulate(chain, state, t_end=1.0, method="verlet", dt=-0.1)
-    with pytest.raises(ValueError, match="dt is for the fixed-step schemes"):
+    with pytest.raises(ValueError, match="contact_substeps must be an integer"):
+        sim.simulate(chain, state, t_end=1.0, method="verlet", dt=0.1, contact_substeps=0)
+    with pytest.raises(ValueError, match="are for the fixed-step schemes"):
         sim.simulate(chain, state, t_end=1.0, method="DOP853", dt=0.1)
     with pytest.raises(ValueError, match="first_step and max_step"):
         sim.simulate(chain, state, t_end=1.0, method="pefrl", dt=0.1, max_step=0.1)
@@ -85,3 +87,15 @@ def test_observed_order_on_a_striker_scene_drops_to_about_two(method, low, high,
                             - ref.final_state.v)) for k in ks]
     slope = -np.polyfit(np.log(ks), np.log(errors), 1)[0]
     assert low < slope < high
+
+
+def test_contact_substeps_refine_only_steps_where_a_contact_opens(hertz20):
+    """The retaken steps are few (the struck end's fragmentation) and they cut the error."""
+    chain, state = hertz20
+    ref = sim.simulate(chain, state, t_end=20.0, rtol=1e-13, atol=1e-16)
+    plain = sim.simulate(chain, state, t_end=20.0, method="blanes_moan", dt=0.005)
+    refined = sim.simulate(chain, state, t_end=20.0, method="blanes_moan", dt=0.005,
+                           contact_substeps=16)
+    error = [np.abs(r.final_state.v - ref.final_state.v).max() for r in (plain, refined)]
+    assert error[1] < error[0] / 3
+    assert refined.stats.n_fev < 1.2 * plain.stats.n_fev
