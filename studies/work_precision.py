@@ -1,0 +1,694 @@
+"""Work-precision study: how fast each integrator reaches a given accuracy on standard scenes.
+
+What it measures
+----------------
+Three scenes in the dissertation's SI convention (:data:`sim.DISSERTATION_SI`: steel beads,
+the steel Hertz prefactor on every contact, a 0.11 m/s striker at bead 0):
+
+- ``hertz``: a monodisperse Hertz chain (n = 2.5), N = 1000, watched until the pulse reaches
+  bead N - 10;
+- ``interface``: the exponent interface 3.0 -> 2.5 at bead 50, N = 150, until the pulse reaches
+  bead 134 (the set-up of ``sim.scene("interface-down")``);
+- ``disorder``: exponents ``n_i = 2.5 + 0.04 r_i`` (``r_i`` uniform in [-1, 1], seed 1) behind
+  20 monodisperse beads, N = 1000, until the pulse reaches bead N - 10.
+
+Each scene has a tight reference (DOP853 at rtol 1e-12; its own energy error is printed with
+the table) and a baseline, VODE at rtol 1e-10 (the dissertation's solver). Every method of
+:data:`sim.METHODS` runs over a range of tolerances (adaptive schemes, ``rtol``; ``atol`` is
+the engine's default ``rtol / 1000`` in scaled units) or steps (fixed-step schemes,
+``dt = tau / per_bead`` with ``tau = t_ref / stop_bead`` the pulse's mean transit time per
+bead in the reference run, so that ``per_bead`` means the same at any N). Each run gives one
+row of a tidy table (:data:`COLUMNS`):
+
+- ``wall_time``: seconds spent in :func:`sim.simulate` (the median of ``repeats`` runs), and the
+  work: accepted ``steps`` and force evaluations ``fev`` (``Run.stats.n_fev``);
+- ``energy_error``: the largest relative deviation of the total energy over the run
+  (``Run.energy_error_max``), the accuracy figure every run carries;
+- ``arrival_error``: ``|t_a - t_ref| / t_ref``, where ``t_a`` is when the pulse reaches the
+  stop bead by the rule of :class:`sim.PulseReaches` (that bead reaches half the chain's peak
+  speed) and ``t_ref`` the reference's;
+- ``velocity_error``: ``max_i |v_i(t_ref) - v_ref,i| / v0``, every bead's velocity at the
+  reference's arrival time against the reference, in units of the striker speed ``v0``;
+- ``speedup``: the baseline's wall time over this run's, both measured in the same process.
+
+How errors are measured
+-----------------------
+Every run integrates the scene to the same fixed time, ``(1 + MARGIN) t_ref``, with an
+observer that applies the :class:`sim.PulseReaches` test to each accepted step (it returns
+exactly the time at which that stop rule would have ended the run, since the steps up to the
+crossing are the same) and reads all velocities at ``t_ref`` on the step's dense output. One
+run thus gives both errors, and each measures one thing. Comparing the final states of runs
+cut by the stop rule instead would compare every run at its own arrival time: the velocity
+difference would then mix the solution's error with the arrival error (a pulse a fraction
+``e`` late is compared ``e t_ref`` before its reference position, which near the steep front
+is a velocity error of order ``e t_ref / (pulse width in time)``, amplified with N). The margin
+lets a run whose pulse is slightly late still report its arrival; a run that has not seen the
+arrival by ``(1 + MARGIN) t_ref`` reports NaN. All runs, the baseline included, pay the same
+margin, so speedups are unaffected.
+
+How to read the charts
+----------------------
+One PNG per scene, ``work_precision_<scene>.png``, with three log-log panels: energy error,
+arrival-time error and end-velocity error (vertical) against wall time (horizontal), one
+line with markers per method (solid for the adaptive schemes, dashed for the fixed-step
+ones), ordered by tolerance or step. Down and to the left is better: at a given wall time the
+lowest line is the most accurate method; at a given error the leftmost is the fastest. The
+baseline is the black star; the dotted line is its error, so any point below the dotted line
+and left of the star is both faster and more accurate than the baseline.
+
+Wall times vary from run to run and from machine to machine (and with other processes on
+the machine): read speedups as rough ratios, ``steps`` and ``fev`` as exact work counts.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import functools
+import math
+import statistics
+import sys
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+import sim
+
+#: The scenes, in the order they are reported.
+SCENES = ("hertz", "interface", "disorder")
+#: Chain length of each scene in the full study and in ``--quick`` mode. The disordered chain
+#: keeps closing contacts behind its pulse (every closing is a non-smooth event the adaptive
+#: schemes must step through), so its cost grows about like N**2: at N = 200 its reference and
+#: baseline alone take about a minute on a small machine, hence N = 100 in quick mode.
+N_BEADS = {"hertz": 1000, "interface": 150, "disorder": 1000}
+QUICK_N_BEADS = {"hertz": 200, "interface": 150, "disorder": 100}
+DESCRIPTIONS = {
+    "hertz": "steel Hertz chain (n = 2.5)",
+    "interface": "exponent interface 3.0 -> 2.5 at bead 50",
+    "disorder": "disordered exponents 2.5 +- 0.04 (seed 1) after 20 monodisperse beads",
+}
+
+#: The reference of every scene.
+REFERENCE = {"method": "DOP853", "rtol": 1e-12}
+#: The baseline of the speedups: the dissertation's solver.
+BASELINE = {"method": "VODE", "rtol": 1e-10}
+#: Every run integrates to ``(1 + MARGIN) t_ref``, so that a slightly late pulse still arrives.
+MARGIN = 0.02
+#: A run whose energy error exceeds this has status "inaccurate" (its row is kept).
+ENERGY_TOL = 1e-3
+#: Step budget of one run (a 1000-bead disordered chain needs over a million VODE steps).
+MAX_STEPS = 10_000_000
+
+#: Tolerances of the adaptive schemes, chosen (by measurement) to span energy errors from about
+#: 1e-4 to 1e-10 where the scheme gets there at a bearable cost.
+RTOLS = {
+    "DOP853": (1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11),
+    "RK45": (1e-5, 1e-6, 1e-7, 1e-8, 1e-9),
+    "LSODA": (1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10),
+    "VODE": (1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11),
+    "BDF": (1e-5, 1e-6, 1e-7, 1e-8, 1e-9),
+    "Radau": (1e-4, 1e-5, 1e-6),
+}
+#: Steps per bead transit of the fixed-step schemes (``dt = tau / per_bead``).
+PER_BEAD = {
+    "verlet": (10, 20, 50, 100, 200),
+    "pefrl": (5, 10, 20, 50, 100, 200),
+    "blanes_moan": (2, 5, 10, 20, 50, 100, 200),
+}
+#: The smaller grid of ``--quick`` (the baseline's tolerance is always measured besides).
+QUICK_RTOLS = {"DOP853": (1e-7, 1e-9), "RK45": (1e-7,), "LSODA": (1e-8,), "VODE": (1e-7,),
+               "BDF": (1e-6,), "Radau": (1e-5,)}
+QUICK_PER_BEAD = {"verlet": (20,), "pefrl": (10, 40), "blanes_moan": (10, 40)}
+
+#: The columns of the study's table, one row per run.
+COLUMNS = ("scene", "N", "method", "rtol", "dt", "per_bead", "status", "wall_time", "steps", "fev",
+           "energy_error", "arrival_error", "velocity_error", "speedup", "baseline", "t_arrival",
+           "repeats")
+
+_POINT_KEYS = {"scene", "method", "rtol", "dt", "per_bead", "n_beads"}
+
+
+# --------------------------------------------------------------------------- scenes
+@dataclasses.dataclass(frozen=True)
+class Setup:
+    """One scene: chain, initial state and the bead whose arrival ends the reference run."""
+
+    name: str
+    description: str
+    chain: sim.Chain
+    state: sim.State
+    stop_bead: int
+
+    @property
+    def v0(self) -> float:
+        """Striker speed, m/s."""
+        return float(np.max(np.abs(self.state.v)))
+
+
+@functools.lru_cache(maxsize=16)
+def build_scene(name: str, n_beads: int | None = None) -> Setup:
+    """The scene ``name`` (one of :data:`SCENES`) with ``n_beads`` beads (default: full size).
+
+    Parameters
+    ----------
+    name : str
+        "hertz", "interface" or "disorder".
+    n_beads : int, optional
+        Chain length; default :data:`N_BEADS`. The interface sits at bead 50, so that scene
+        needs more than 60 beads.
+
+    Returns
+    -------
+    Setup
+    """
+    if name not in SCENES:
+        raise ValueError(f"scene must be one of {SCENES}; got {name!r}")
+    n = N_BEADS[name] if n_beads is None else int(n_beads)
+    conv = sim.DISSERTATION_SI
+    if name == "hertz":
+        chain, state = conv.scene("uniform", exponent=2.5, n_beads=n)
+        stop_bead = n - 10
+    elif name == "interface":
+        if n <= 60:
+            raise ValueError(f"n_beads must exceed 60 for the interface at bead 50; got {n}")
+        s = sim.scene("interface-down", n_beads=n)
+        chain, state, stop_bead = s.chain, s.state, s.stop.bead
+    else:
+        chain = conv.chain("disordered", n_mean=2.5, epsilon=0.04, seed=1, n_beads=n)
+        state = conv.striker(chain)
+        stop_bead = n - 10
+    return Setup(name, DESCRIPTIONS[name], chain, state, stop_bead)
+
+
+# --------------------------------------------------------------------------- measurement
+class _Probe:
+    """Observer: when the pulse reaches ``bead`` and all velocities at ``t_probe``.
+
+    The arrival test is that of :class:`sim.PulseReaches` applied to every accepted step, so
+    ``t_arrival`` is the time at which that stop rule would end the run.
+    """
+
+    def __init__(self, bead, t_probe):
+        self.rule = sim.PulseReaches(bead)
+        self.t_probe = t_probe
+        self.t_arrival = math.nan
+        self.v = None
+
+    def prepare(self, chain, state):
+        self.rule.prepare(chain)
+
+    def update(self, step):
+        if math.isnan(self.t_arrival):
+            t = self.rule.check(step)
+            if t is not None:
+                self.t_arrival = float(t)
+        if self.v is None and step.t >= self.t_probe:
+            self.v = np.array(step.velocities(self.t_probe))
+
+
+def _simulate(setup: Setup, t_end, method, rtol, dt, observers=(), stop=None):
+    """One quiet study run (failures and inaccurate runs come back with their status)."""
+    options = {"dt": dt} if method in sim.FIXED_STEP_METHODS else {"rtol": rtol}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", sim.AccuracyWarning)
+        return sim.simulate(setup.chain, setup.state, t_end, method=method, stop=stop,
+                            observers=observers, keep="none", max_steps=MAX_STEPS,
+                            energy_tol=ENERGY_TOL, raise_on_failure=False, **options)
+
+
+@dataclasses.dataclass(frozen=True)
+class Context:
+    """What every run of one scene is compared with: the reference and the baseline.
+
+    Attributes
+    ----------
+    scene : str
+    n_beads : int
+    t_ref : float
+        The reference's arrival time at ``stop_bead``, s.
+    v_ref : ndarray, shape (n_beads,)
+        The reference's velocities at ``t_ref``, m/s.
+    reference : dict
+        The reference run: method, rtol, wall_time, steps, fev, energy_error.
+    baseline : dict
+        The baseline's row (as :func:`run_point` returns it; speedup 1).
+    """
+
+    scene: str
+    n_beads: int
+    t_ref: float
+    v_ref: np.ndarray
+    reference: dict
+    baseline: dict
+
+    @property
+    def setup(self) -> Setup:
+        return build_scene(self.scene, self.n_beads)
+
+    @property
+    def tau(self) -> float:
+        """Mean transit time of the pulse per bead in the reference run, s."""
+        return self.t_ref / self.setup.stop_bead
+
+
+_CONTEXTS: dict = {}
+
+
+def scene_context(scene: str, n_beads: int | None = None, *, repeat: int = 1) -> Context:
+    """The reference and the baseline of a scene, computed once per process and kept.
+
+    Parameters
+    ----------
+    scene : str
+        One of :data:`SCENES`.
+    n_beads : int, optional
+        Chain length (default :data:`N_BEADS`).
+    repeat : int
+        Runs of the baseline whose median wall time the speedups divide.
+
+    Returns
+    -------
+    Context
+
+    Raises
+    ------
+    RuntimeError
+        If the reference run fails or never sees the pulse arrive.
+    """
+    setup = build_scene(scene, n_beads)
+    key = (scene, setup.chain.n_beads, repeat)
+    if key in _CONTEXTS:
+        return _CONTEXTS[key]
+    ref = _simulate(setup, None, REFERENCE["method"], REFERENCE["rtol"], None,
+                    stop=sim.PulseReaches(setup.stop_bead))
+    if ref.status.failed or ref.stop_reason == "failure":
+        raise RuntimeError(f"the reference run of scene {scene!r} failed: {ref.message}")
+    v_ref = ref.final_state.v.copy()
+    v_ref.flags.writeable = False
+    reference = {**REFERENCE, "status": ref.status.value, "wall_time": ref.stats.wall_time,
+                 "steps": ref.stats.n_steps, "fev": ref.stats.n_fev,
+                 "energy_error": ref.energy_error_max}
+    partial = Context(scene, setup.chain.n_beads, ref.t_end, v_ref, reference, baseline={})
+    measured = _measure(partial, BASELINE["method"], BASELINE["rtol"], None, repeat)
+    baseline = _row(partial, BASELINE["method"], BASELINE["rtol"], None, None, measured,
+                    speedup=1.0, is_baseline=True)
+    ctx = dataclasses.replace(partial, baseline=baseline)
+    _CONTEXTS[key] = ctx
+    return ctx
+
+
+def _measure(ctx: Context, method, rtol, dt, repeat):
+    """Run ``repeat`` times to ``(1 + MARGIN) t_ref``; the errors and the median wall time."""
+    setup = ctx.setup
+    times = []
+    for _ in range(repeat):
+        probe = _Probe(setup.stop_bead, ctx.t_ref)
+        result = _simulate(setup, (1 + MARGIN) * ctx.t_ref, method, rtol, dt, observers=[probe])
+        times.append(result.stats.wall_time)
+    velocity_error = (math.nan if probe.v is None
+                      else float(np.max(np.abs(probe.v - ctx.v_ref)) / setup.v0))
+    return {"status": result.status.value, "wall_time": statistics.median(times),
+            "steps": result.stats.n_steps, "fev": result.stats.n_fev,
+            "energy_error": float(abs(result.energy_error_max)),
+            "arrival_error": abs(probe.t_arrival - ctx.t_ref) / ctx.t_ref,
+            "velocity_error": velocity_error, "t_arrival": probe.t_arrival, "repeats": repeat}
+
+
+def _row(ctx: Context, method, rtol, dt, per_bead, measured, *, speedup, is_baseline=False):
+    return {"scene": ctx.scene, "N": ctx.n_beads, "method": method, "rtol": rtol, "dt": dt,
+            "per_bead": per_bead, **{k: measured[k] for k in ("status", "wall_time", "steps", "fev",
+                                                              "energy_error", "arrival_error",
+                                                              "velocity_error")},
+            "speedup": speedup, "baseline": is_baseline, "t_arrival": measured["t_arrival"],
+            "repeats": measured["repeats"]}
+
+
+def _check_point(point: dict) -> dict:
+    """Validate one grid point; returns a copy with ``rtol``, ``dt``, ``per_bead`` all present."""
+    unknown = set(point) - _POINT_KEYS
+    if unknown:
+        raise ValueError(f"unknown grid keys {sorted(unknown)}; a point has {sorted(_POINT_KEYS)}")
+    p = {"rtol": None, "dt": None, "per_bead": None, "n_beads": None, **point}
+    if p.get("scene") not in SCENES:
+        raise ValueError(f"scene must be one of {SCENES}; got {p.get('scene')!r}")
+    method = p.get("method")
+    if method not in sim.METHODS:
+        raise ValueError(f"method must be one of {sorted(sim.METHODS)}; got {method!r}")
+    if method in sim.FIXED_STEP_METHODS:
+        if p["rtol"] is not None or (p["dt"] is None) == (p["per_bead"] is None):
+            raise ValueError(f"the fixed-step method {method!r} takes exactly one of dt (s) or "
+                             f"per_bead (steps per bead transit), and no rtol; got {point}")
+    elif p["rtol"] is None or p["dt"] is not None or p["per_bead"] is not None:
+        raise ValueError(f"the adaptive method {method!r} takes rtol (and no dt or per_bead); "
+                         f"got {point}")
+    return p
+
+
+def run_point(*, scene, method, rtol=None, dt=None, per_bead=None, n_beads=None, quick=False,
+              repeat=1, context=None) -> dict:
+    """Run one method on one scene and measure it against the reference; one table row.
+
+    Parameters
+    ----------
+    scene : str
+        One of :data:`SCENES`.
+    method : str
+        One of :data:`sim.METHODS`.
+    rtol : float, optional
+        Relative tolerance (adaptive schemes; ``atol`` is the engine's default).
+    dt : float, optional
+        Step in seconds (fixed-step schemes), or instead
+    per_bead : float, optional
+        Steps per bead transit: ``dt = tau / per_bead``, ``tau = t_ref / stop_bead``.
+    n_beads : int, optional
+        Chain length; default :data:`QUICK_N_BEADS` if ``quick``, else :data:`N_BEADS`.
+    quick : bool
+        Take the quick mode's chain length when ``n_beads`` is not given.
+    repeat : int
+        Runs whose median wall time is reported (errors and counts are deterministic).
+    context : Context, optional
+        The scene's reference and baseline; by default :func:`scene_context` (computed once per
+        process).
+
+    Returns
+    -------
+    dict
+        One row with the keys :data:`COLUMNS`: errors are NaN where the run failed before
+        ``t_ref`` or never saw the arrival; the baseline's own point returns the row measured
+        with the context (speedup exactly 1).
+    """
+    p = _check_point({"scene": scene, "method": method, "rtol": rtol, "dt": dt,
+                      "per_bead": per_bead, "n_beads": n_beads})
+    if n_beads is None:
+        n_beads = (QUICK_N_BEADS if quick else N_BEADS)[scene]
+    ctx = context if context is not None else scene_context(scene, n_beads, repeat=repeat)
+    if (ctx.scene, ctx.n_beads) != (scene, n_beads):
+        raise ValueError(f"context is for {ctx.scene!r} with {ctx.n_beads} beads, not {scene!r} "
+                         f"with {n_beads}")
+    if method == BASELINE["method"] and rtol == BASELINE["rtol"]:
+        return dict(ctx.baseline)
+    if p["per_bead"] is not None:
+        dt = ctx.tau / float(p["per_bead"])
+    elif dt is not None:
+        per_bead = ctx.tau / float(dt)
+    measured = _measure(ctx, method, rtol, dt, repeat)
+    speedup = ctx.baseline["wall_time"] / measured["wall_time"]
+    return _row(ctx, method, rtol, dt, per_bead, measured, speedup=speedup)
+
+
+def _run_params(params: dict) -> dict:
+    """``run_point(**params)``, a module-level function for process pools."""
+    return run_point(**params)
+
+
+# --------------------------------------------------------------------------- the study
+def default_grid(*, quick=False, scenes=None, methods=None, n_beads=None) -> list[dict]:
+    """The study's grid points: every method at its tolerances or steps, on every scene.
+
+    Parameters
+    ----------
+    quick : bool
+        The smaller grid and chain lengths of quick mode.
+    scenes, methods : sequence of str, optional
+        Subsets of :data:`SCENES` and :data:`sim.METHODS` (default: all).
+    n_beads : int, optional
+        One chain length for every scene instead of :data:`N_BEADS` / :data:`QUICK_N_BEADS`.
+
+    Returns
+    -------
+    list of dict
+        Points for :func:`run`; the baseline's point comes first in each scene.
+    """
+    scenes = SCENES if scenes is None else tuple(scenes)
+    methods = tuple(sim.METHODS) if methods is None else tuple(methods)
+    for s in scenes:
+        if s not in SCENES:
+            raise ValueError(f"scenes must be among {SCENES}; got {s!r}")
+    for m in methods:
+        if m not in sim.METHODS:
+            raise ValueError(f"methods must be among {sorted(sim.METHODS)}; got {m!r}")
+    rtols, per_beads = (QUICK_RTOLS, QUICK_PER_BEAD) if quick else (RTOLS, PER_BEAD)
+    grid = []
+    for s in scenes:
+        n = n_beads if n_beads is not None else (QUICK_N_BEADS if quick else N_BEADS)[s]
+        grid.append({"scene": s, "n_beads": n, **BASELINE})
+        for m in methods:
+            if m in sim.FIXED_STEP_METHODS:
+                grid += [{"scene": s, "n_beads": n, "method": m, "per_bead": k}
+                         for k in per_beads.get(m, ())]
+            else:
+                grid += [{"scene": s, "n_beads": n, "method": m, "rtol": r}
+                         for r in rtols.get(m, ()) if not (m == BASELINE["method"]
+                                                           and r == BASELINE["rtol"])]
+    return grid
+
+
+def _progress(iterable, total, desc):
+    """``tqdm`` progress if it is installed, else the iterable unchanged."""
+    try:
+        from tqdm.auto import tqdm
+    except ImportError:
+        return iterable
+    return tqdm(iterable, total=total, desc=desc, leave=False)
+
+
+def run(grid=None, *, quick=False, executor=None, cache_dir=None, repeat=1) -> pd.DataFrame:
+    """Run the study's grid and return its tidy table.
+
+    Parameters
+    ----------
+    grid : sequence of dict, optional
+        Points ``{"scene", "method", "rtol" | "dt" | "per_bead", "n_beads" (optional)}``;
+        default :func:`default_grid`.
+    quick : bool
+        The quick grid, and the quick chain lengths for points without ``n_beads``.
+    executor : concurrent.futures.Executor, optional
+        Runs the points with ``executor.map``. Every scene's reference and baseline are computed
+        first, here, so speedups divide the baseline's wall time measured in this process by
+        each point's; concurrent workers share the CPU and slow each other, so keep timings
+        serial (the default) when the speedups matter.
+    cache_dir : path, optional
+        Accepted for the common study interface and ignored: this study recomputes every run
+        (caching arrives with the study programme).
+    repeat : int
+        Runs per point whose median wall time is reported.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per grid point, columns :data:`COLUMNS`; ``table.attrs["references"]`` maps each
+        scene to its reference run (method, rtol, wall time, steps, energy error, ``t_ref``,
+        ``tau``, ``stop_bead``, ``n_beads``) and ``table.attrs["baselines"]`` to its baseline row.
+    """
+    del cache_dir
+    if isinstance(repeat, bool) or not isinstance(repeat, int) or repeat < 1:
+        raise ValueError(f"repeat must be a positive integer; got {repeat!r}")
+    points = default_grid(quick=quick) if grid is None else list(grid)
+    params = []
+    for point in points:
+        p = _check_point(point)
+        if p["n_beads"] is None:
+            p["n_beads"] = (QUICK_N_BEADS if quick else N_BEADS)[p["scene"]]
+        params.append({**p, "repeat": repeat})
+    contexts = {}
+    for p in params:
+        key = (p["scene"], p["n_beads"])
+        if key not in contexts:
+            contexts[key] = scene_context(*key, repeat=repeat)
+        p["context"] = contexts[key]
+    if executor is not None:
+        rows = list(_progress(executor.map(_run_params, params), len(params), "work-precision"))
+    else:
+        rows = [_run_params(p) for p in _progress(params, len(params), "work-precision")]
+    table = pd.DataFrame(rows, columns=list(COLUMNS))
+    table.attrs["references"] = {
+        ctx.scene: {**ctx.reference, "t_ref": ctx.t_ref, "tau": ctx.tau,
+                    "stop_bead": ctx.setup.stop_bead, "n_beads": ctx.n_beads,
+                    "description": ctx.setup.description}
+        for ctx in contexts.values()}
+    table.attrs["baselines"] = {ctx.scene: dict(ctx.baseline) for ctx in contexts.values()}
+    return table
+
+
+# --------------------------------------------------------------------------- reporting
+def _setting(row) -> str:
+    """``rtol 1e-08`` or ``dt tau/20 = 1.75e-07 s``."""
+    if isinstance(row["rtol"], float) and not math.isnan(row["rtol"]):
+        return f"rtol {row['rtol']:.0e}"
+    return f"dt tau/{row['per_bead']:g} = {row['dt']:.3g} s"
+
+
+def _ordered(rows: pd.DataFrame) -> pd.DataFrame:
+    """Rows grouped by method (in :data:`sim.METHODS` order), loosest setting first."""
+    order = {m: k for k, m in enumerate(sim.METHODS)}
+    loose = np.where(rows["rtol"].notna(), -rows["rtol"].fillna(0.0), rows["per_bead"].fillna(0.0))
+    return rows.assign(_m=rows["method"].map(order), _l=loose).sort_values(["_m", "_l"]).drop(
+        columns=["_m", "_l"])
+
+
+def best_against_baseline(rows: pd.DataFrame):
+    """The fastest successful row whose energy error is no worse than the baseline's.
+
+    Parameters
+    ----------
+    rows : pandas.DataFrame
+        The rows of one scene, the baseline's among them (``baseline`` True).
+
+    Returns
+    -------
+    pandas.Series or None
+        None when the scene has no baseline row.
+    """
+    base = rows[rows["baseline"]]
+    if base.empty:
+        return None
+    ok = rows[(rows["status"] == "success")
+              & (rows["energy_error"] <= float(base["energy_error"].iloc[0]))]
+    return ok.loc[ok["wall_time"].idxmin()] if not ok.empty else base.iloc[0]
+
+
+def format_scene(table: pd.DataFrame, scene: str) -> str:
+    """The printed report of one scene: header, the table and the best run."""
+    rows = _ordered(table[table["scene"] == scene])
+    ref = table.attrs.get("references", {}).get(scene)
+    lines = []
+    if ref is not None:
+        lines.append(f"{scene}: {ref['description']}, N = {ref['n_beads']} ({sim.DISSERTATION_SI.name}); "
+                     f"until the pulse reaches bead {ref['stop_bead']}")
+        lines.append(f"  reference {ref['method']} rtol {ref['rtol']:.0e}: arrival t_ref = "
+                     f"{ref['t_ref'] * 1e3:.6f} ms, energy error {ref['energy_error']:.1e}, "
+                     f"{ref['steps']} steps, {ref['wall_time']:.2f} s; "
+                     f"tau = t_ref / {ref['stop_bead']} = {ref['tau']:.3g} s")
+    repeats = int(rows["repeats"].max()) if len(rows) else 1
+    shown = pd.DataFrame({
+        "method": rows["method"] + np.where(rows["baseline"], " *", ""),
+        "rtol/dt": [_setting(r) for _, r in rows.iterrows()],
+        "wall_s": rows["wall_time"].map("{:.3f}".format),
+        "steps": rows["steps"], "fev": rows["fev"],
+        "energy_err": rows["energy_error"].map("{:.1e}".format),
+        "arrival_err": rows["arrival_error"].map("{:.1e}".format),
+        "velocity_err": rows["velocity_error"].map("{:.1e}".format),
+        "speedup": rows["speedup"].map("{:.2f}".format),
+        "status": rows["status"],
+    })
+    lines.append(shown.to_string(index=False))
+    lines.append(f"  * baseline (VODE rtol {BASELINE['rtol']:.0e}); wall time "
+                 f"{'median of ' + str(repeats) + ' runs' if repeats > 1 else 'one run'} per point; "
+                 f"errors: energy = worst relative, arrival = |t_a - t_ref| / t_ref, velocity = "
+                 f"max |v - v_ref| / v0 at t_ref")
+    best = best_against_baseline(rows)
+    if best is not None:
+        lines.append(f"fastest run with energy error no worse than the baseline: {best['method']} "
+                     f"({_setting(best)}), speedup {best['speedup']:.2f}")
+    return "\n".join(lines)
+
+
+_PANELS = (("energy_error", "energy error (worst, relative)"),
+           ("arrival_error", "arrival-time error |t_a - t_ref| / t_ref"),
+           ("velocity_error", "velocity error max|v - v_ref| / v0 at t_ref"))
+
+
+def plot_scene(table: pd.DataFrame, scene: str, path) -> Path:
+    """Write the work-precision chart of one scene (three log-log panels) to ``path``.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The study's table (from :func:`run`).
+    scene : str
+        The scene to draw.
+    path : str or Path
+        PNG to write.
+
+    Returns
+    -------
+    Path
+    """
+    import matplotlib.pyplot as plt
+
+    rows = _ordered(table[table["scene"] == scene])
+    ref = table.attrs.get("references", {}).get(scene)
+    fig, axes = plt.subplots(1, len(_PANELS), figsize=(16, 5), layout="constrained")
+    colours = plt.get_cmap("tab10")
+    markers = "osD^v<>ph"
+    base = rows[rows["baseline"]]
+    for ax, (column, label) in zip(axes, _PANELS, strict=True):
+        for k, method in enumerate(sim.METHODS):
+            sel = rows[(rows["method"] == method) & (rows[column] > 0) & np.isfinite(rows[column])]
+            if sel.empty:
+                continue
+            kind = "fixed step" if method in sim.FIXED_STEP_METHODS else "adaptive"
+            ax.plot(sel["wall_time"], sel[column], marker=markers[k % len(markers)],
+                    ls="--" if kind == "fixed step" else "-", color=colours(k % 10), ms=6,
+                    label=f"{method} ({kind})")
+        if not base.empty and float(base[column].iloc[0]) > 0:
+            ax.plot(base["wall_time"], base[column], marker="*", ms=18, color="black",
+                    ls="none", label=f"baseline: VODE rtol {BASELINE['rtol']:.0e}", zorder=5)
+            ax.axhline(float(base[column].iloc[0]), color="black", ls=":", lw=1)
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("wall time (s)")
+        ax.set_ylabel(label)
+        ax.grid(True, which="major", alpha=0.3)
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside right center", fontsize=9)
+    title = f"work-precision, {scene}"
+    if ref is not None:
+        title += (f": {ref['description']}, N = {ref['n_beads']}, until the pulse reaches bead "
+                  f"{ref['stop_bead']}; reference {ref['method']} rtol {ref['rtol']:.0e} "
+                  f"(energy error {ref['energy_error']:.1e})")
+    fig.suptitle(title, fontsize=10)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="python -m studies.work_precision",
+        description="Speed against accuracy of every integrator on standard granular-chain scenes.")
+    parser.add_argument("--quick", action="store_true",
+                        help=f"small chains {QUICK_N_BEADS} and few tolerance points (under a minute)")
+    parser.add_argument("--out", default="paper_figures/out", help="directory for the PNGs and CSV")
+    parser.add_argument("--scenes", nargs="+", choices=SCENES, default=list(SCENES),
+                        help="a subset of the scenes")
+    parser.add_argument("--methods", nargs="+", choices=sorted(sim.METHODS), default=None,
+                        help="a subset of the methods (the baseline always runs)")
+    parser.add_argument("--repeat", type=int, default=1,
+                        help="runs per point; wall times are their median")
+    # a tiny configuration for smoke tests: one chain length for every scene
+    parser.add_argument("--beads", type=int, default=None, help=argparse.SUPPRESS)
+    return parser
+
+
+def main(argv=None) -> int:
+    """Run the study, print a table per scene and write one chart per scene into ``--out``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    args = build_parser().parse_args(argv)
+    if args.repeat < 1:
+        raise SystemExit(f"--repeat must be >= 1; got {args.repeat}")
+    started = time.perf_counter()
+    grid = default_grid(quick=args.quick, scenes=args.scenes, methods=args.methods,
+                        n_beads=args.beads)
+    table = run(grid, quick=args.quick, repeat=args.repeat)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    for scene in args.scenes:
+        print(format_scene(table, scene))
+        path = plot_scene(table, scene, out / f"work_precision_{scene}.png")
+        print(f"wrote {path}\n")
+    csv = out / "work_precision.csv"
+    table.to_csv(csv, index=False)
+    print(f"wrote {csv} ({len(table)} runs); study took {time.perf_counter() - started:.1f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
