@@ -112,7 +112,7 @@ class _Tracker:
     def _resolve(self, t, olds, news):
         if not news:
             for first, last, cid in olds:
-                self.lives[cid]["t_death"] = t
+                self._die(cid, t, first, last)
                 self._emit(t, "cluster_death", cid, first, last)
             return []
         if not olds:
@@ -126,19 +126,26 @@ class _Tracker:
         heir = max(news, key=lambda r: self.mass(r[0], r[1]))
         cid = survivor[2]
         self._grow(cid, *heir)
-        out = [(heir[0], heir[1], cid)]
-        for _, _, other in olds:
+        ids = {heir: cid}
+        for run in news:
+            if run != heir:
+                ids[run] = self._born(t, *run)
+        # links follow the largest actual overlap, not just membership of one component
+        for first, last, other in olds:
             if other != cid:
-                self.lives[other]["t_death"] = t
-                self.edges.append((other, cid, "merge", t))
-                self._emit(t, "cluster_merge", cid, heir[0], heir[1], other=other)
-        for first, last in news:
-            if (first, last) != heir[:2]:
-                child = self._born(t, first, last)
-                self.edges.append((cid, child, "split", t))
-                self._emit(t, "cluster_split", child, first, last, other=cid)
-                out.append((first, last, child))
-        return out
+                into = max(news, key=lambda r: _overlap((first, last), r))
+                self._die(other, t, first, last)
+                self.edges.append((other, ids[into], "merge", t))
+                self._emit(t, "cluster_merge", ids[into], into[0], into[1], other=other)
+        for run in news:
+            if run != heir:
+                parent = max(olds, key=lambda o: _overlap(o[:2], run))[2]
+                self.edges.append((parent, ids[run], "split", t))
+                self._emit(t, "cluster_split", ids[run], run[0], run[1], other=parent)
+        return [(run[0], run[1], ids[run]) for run in news]
+
+    def _die(self, cid, t, first, last):
+        self.lives[cid].update(t_death=t, death_first=first, death_last=last)
 
     def summary(self, cid, t_end):
         """The public record of one life: the range it held longest and its averages."""
@@ -147,7 +154,8 @@ class _Tracker:
         first, last = max(durations, key=durations.get)
         end = t_end if math.isnan(life["t_death"]) else life["t_death"]
         lifetime = end - life["t_birth"]
-        row = {k: v for k, v in life.items() if k not in ("durations", "speed_time")}
+        row = {k: v for k, v in life.items()
+               if k not in ("durations", "speed_time", "death_first", "death_last")}
         speed = life["speed_time"] / lifetime if lifetime > 0 and self.speeds is not None \
             else math.nan
         row.update(first=first, last=last, mass=self.mass(first, last), n_beads=last - first + 1,
@@ -168,6 +176,11 @@ class _Tracker:
             if src in g and dst in g:
                 g.add_edge(src, dst, kind=kind, t=t)
         return g
+
+
+def _overlap(a, b):
+    """Number of beads two inclusive ranges share."""
+    return min(a[1], b[1]) - max(a[0], b[0]) + 1
 
 
 class _ClusterDetector(Detector):
@@ -341,5 +354,5 @@ class CollectiveClusters(_ClusterDetector):
                 tracker._emit(life["t_birth"], "cluster_birth", cid, life["birth_first"],
                               life["birth_last"])
             if cid not in ended and not math.isnan(life["t_death"]):
-                row = tracker.summary(cid, self.t_end)
-                tracker._emit(life["t_death"], "cluster_death", cid, row["first"], row["last"])
+                tracker._emit(life["t_death"], "cluster_death", cid, life["death_first"],
+                              life["death_last"])

@@ -5,7 +5,8 @@ A detector follows a fixed lifecycle, after MDAnalysis' analysis classes:
 :class:`sim.Step`), ``conclude()`` once, then its tables. The same object works live, passed
 to ``sim.simulate(..., observers=[...])``, and offline through :meth:`Detector.run` over a run
 that kept its dense output; both see the very same steps, so both give identical tables.
-Detectors keep O(N) state (plus their events), never the trajectory.
+Detectors keep O(N) working state, never the trajectory; what they output grows with what
+they find (events, cluster lives, pulse samples, one excited-bead count per step).
 
 Every event is a row of one schema (:data:`EVENT_COLUMNS`), so the timeline of all detectors
 is one tidy table:

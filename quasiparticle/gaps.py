@@ -12,9 +12,11 @@ which scipy's end-point sign test misses.
 Hysteresis: a contact counts as closed above ``+eps`` and open below ``-eps``, with
 ``eps = tolerance * L`` (``L`` the engine's length scale, :mod:`sim.units`). A gap event is a
 change between open and closed, placed at the zero crossing; touching beads at rest
-(compression exactly 0) and rounding noise inside the band produce no events. A crossing
-whose far side stays inside the band until a later step is still placed at the crossing:
-each contact remembers its last zero crossing until its state changes.
+(compression exactly 0) and rounding noise inside the band produce no events; the first
+departure of touching beads from the band sets the state without an event, so a contact's
+events alternate from then on. A crossing whose far side stays inside the band until a
+later step is still placed at the crossing: each contact remembers its last zero crossing
+until its state changes.
 """
 
 from __future__ import annotations
@@ -55,52 +57,75 @@ class GapEvents(Detector):
         if self.state is None:
             self.state = contact_state(np.zeros(self.chain.n_contacts, dtype=np.int8),
                                        step.compressions(step.t_old), eps)
-        p = step.compression_polynomials()
-        x_end = float(step.x_of(step.t))
-        b = p @ MONOMIAL_TO_BERNSTEIN
-        low, high = b.min(axis=1), b.max(axis=1)
-        # a sign change is possible; from the undecided state (touching beads) only a swing
-        # beyond the band on both sides can make an event
-        candidates = np.flatnonzero((low < 0) & (high > 0)
-                                    & ((self.state != 0) | ((low < -eps) & (high > eps))))
-        if candidates.size:
-            changes = np.count_nonzero(np.diff(np.sign(b[candidates]), axis=1), axis=1)
-            for i, n_changes in zip(candidates.tolist(), changes.tolist(), strict=True):
-                self._walk(step, i, p[i].tolist(), x_end, eps, n_changes)
-        # contacts without a crossing in this step keep their sign; one that leaves the band
-        # on the far side of an earlier crossing changes state at that crossing
-        rest = np.ones(p.shape[0], dtype=bool)
-        rest[candidates] = False
         c_end = step.compressions()
+        walked = np.zeros(self.chain.n_contacts, dtype=bool)
+        lo, hi = step.active_contacts()
+        slopes = {}
+        if hi > lo:
+            p = step.compression_polynomials(slice(lo, hi))
+            x_end = float(step.x_of(step.t))
+            b = MONOMIAL_TO_BERNSTEIN.T @ p.T            # (8, M): Bernstein coefficients
+            b[0] = step.compressions(step.t_old)[lo:hi]  # the ends exactly as recorded
+            b[7] = step.compressions(step.t_solver)[lo:hi]
+            low, high = b.min(axis=0), b.max(axis=0)
+            state = self.state[lo:hi]
+            # the compression may cross zero (tracked even inside the band, for the time of
+            # the crossing), or may leave the band on the side opposite to the state
+            candidates = np.flatnonzero(
+                ((low < 0) & (high > 0) & (state != 0))
+                | ((state >= 0) & (low < -eps)) | ((state <= 0) & (high > eps)))
+            if candidates.size:
+                changes = np.count_nonzero(np.diff(np.sign(b[:, candidates]), axis=0), axis=0)
+                for k, n_changes in zip(candidates.tolist(), changes.tolist(), strict=True):
+                    self._walk(step, lo + k, p[k].tolist(), x_end, eps, n_changes)
+                walked[lo + candidates] = True
+            slopes = p[:, 1]
+        # the others keep their sign through the step; one that leaves the band on the far
+        # side of an earlier crossing changes state at that crossing
         sign = np.where(c_end > eps, 1, np.where(c_end < -eps, -1, 0)).astype(np.int8)
-        update = rest & (sign != 0)
+        update = ~walked & (sign != 0)
         for i in np.flatnonzero(update & (self.state == -sign)).tolist():
-            self._crossed(step, i, int(sign[i]), self.last_root[i], self.last_rate[i])
+            rate = slopes[i - lo] / (step.t_solver - step.t_old) if lo <= i < hi else 0.0
+            self._crossed(step, i, int(sign[i]), rate)
         self.state[update] = sign[update]
 
     def _walk(self, step, i, poly, x_end, eps, sign_changes):
         """Follow contact ``i`` (``poly``: a list of coefficients) through ``[0, x_end]``."""
         edges = [0.0, *polynomial_roots(poly, x_end, sign_changes), x_end]
         slope = [k * c for k, c in enumerate(poly)][1:]
+        duration = step.t_solver - step.t_old
         for j in range(len(edges) - 1):
             if j > 0:  # edges[j] is a crossing
                 self.last_root[i] = step.t_of(edges[j])
-                self.last_rate[i] = horner(slope, edges[j]) / (step.t_solver - step.t_old)
-            value = horner(poly, 0.5 * (edges[j] + edges[j + 1]))
+                self.last_rate[i] = horner(slope, edges[j]) / duration
+            # a stretch between crossings has one sign; judge it by its largest magnitude
+            a, b = edges[j], edges[j + 1]
+            value = max((horner(poly, a + (b - a) * f) for f in _STRETCH_SAMPLES), key=abs)
             if abs(value) <= eps:
                 continue
             sign = 1 if value > 0 else -1
             if self.state[i] == -sign:
-                self._crossed(step, i, sign, self.last_root[i], self.last_rate[i])
+                self._crossed(step, i, sign, horner(slope, 0.0) / duration)
+            elif self.state[i] != sign:
+                self.last_root[i] = np.nan
             self.state[i] = sign
 
-    def _crossed(self, step, i, sign, t, rate):
-        """Emit the event of contact ``i`` entering state ``sign`` at its crossing ``t``."""
-        if np.isnan(t):  # the crossing predates the first step seen
-            t, rate = step.t_old, 0.0
+    def _crossed(self, step, i, sign, rate_at_start):
+        """Emit contact ``i`` entering state ``sign`` at its last crossing, and forget it.
+
+        Without a recorded crossing (it fell between two steps, within rounding of the step
+        end) the event is placed at the start of this step.
+        """
+        t, rate = self.last_root[i], self.last_rate[i]
+        if np.isnan(t):
+            t, rate = step.t_old, rate_at_start
         self._emit(t, "gap_close" if sign > 0 else "gap_open", contact=i, bead=i, first=i,
                    last=i + 1, velocity=rate)
+        self.last_root[i] = np.nan
 
+
+#: Where a stretch between two crossings is sampled for its largest magnitude.
+_STRETCH_SAMPLES = (0.5, 0.125, 0.25, 0.375, 0.625, 0.75, 0.875)
 
 #: ``b = p @ MONOMIAL_TO_BERNSTEIN``: Bernstein coefficients on [0, 1] of a degree-7
 #: polynomial ``sum_k p_k x**k``, ``b_j = sum_{k<=j} C(j, k) / C(7, k) p_k``.
@@ -116,7 +141,7 @@ def horner(coef, x):
     return out
 
 
-def polynomial_roots(poly, x_end, sign_changes=None):
+def polynomial_roots(poly, x_end, sign_changes):
     """Real roots of ``sum_k poly[k] x**k`` in ``(0, x_end]``, sorted, to rounding precision.
 
     With ``sign_changes == 1`` (one sign change of the Bernstein coefficients on [0, 1]) the
@@ -163,5 +188,11 @@ def polynomial_roots(poly, x_end, sign_changes=None):
         if 0.0 < r <= x_end:
             polished.append(r)
     polished.sort()
-    # a double root (a tangential touch) appears twice: keep it once
-    return [r for k, r in enumerate(polished) if k == 0 or r - polished[k - 1] > 1e-12]
+    # a crossing changes sign: this drops tangential touches (double roots) and the real
+    # parts of near-real complex pairs
+    out = []
+    for r in polished:
+        d = 1e-9 * max(1.0, abs(r))
+        if horner(coef, r - d) * horner(coef, r + d) < 0 and (not out or r - out[-1] > 2 * d):
+            out.append(r)
+    return out

@@ -4,21 +4,24 @@ A pulse is a maximal run of consecutive beads moving the same way with ``|v|`` a
 ``threshold`` times the largest ``|v|`` in the chain. In dimers and disordered chains a pulse
 sheds a radiated tail that such a run would swallow, corrupting the pulse's energy, so each
 run is cut at the first local minimum of ``|v|`` behind its peak (behind: on the side it moves
-away from); the cut-off rear is segmented again. Energy: kinetic energy of the pulse's beads
-plus the potential energy of the contacts among them.
+away from) that the tail behind it rises above by more than ``prominence`` times the peak;
+the cut-off rear is segmented again. A weaker pulse running just ahead of a stronger one in
+the same run is not separated (only rears are cut). Energy: kinetic energy of the pulse's
+beads plus the potential energy of the contacts among them.
 """
 
 from __future__ import annotations
 
 import numpy as np
 import pandas as pd
+import scipy.optimize
 
 from quasiparticle.detector import Detector, runs_of
 from sim.kernels import contact_potential
 
 
 def segment_pulses(v, compressions, masses, exponents, prefactors, threshold=1e-3,
-                   bound_tails=True):
+                   bound_tails=True, prominence=0.01):
     """Split one snapshot of the chain into pulses.
 
     Parameters
@@ -33,6 +36,9 @@ def segment_pulses(v, compressions, masses, exponents, prefactors, threshold=1e-
         Fraction of ``max |v|`` above which a bead belongs to a pulse.
     bound_tails : bool
         Cut each pulse at the velocity minimum behind its peak (see the module docstring).
+    prominence : float
+        How far, as a fraction of the pulse's peak speed, the tail must rise above that
+        minimum for a cut (rounding noise on a flat-topped pulse makes no cut).
 
     Returns
     -------
@@ -53,7 +59,7 @@ def segment_pulses(v, compressions, masses, exponents, prefactors, threshold=1e-
     pulses = []
     for sign in (1, -1):
         for a, b in runs_of(above & (np.sign(v) == sign)):
-            pulses.extend(_split(a, b, sign, speed, bound_tails))
+            pulses.extend(_split(a, b, sign, speed, bound_tails, prominence))
     out = []
     for a, b, sign in sorted(pulses):
         peak = a + int(np.argmax(speed[a:b + 1]))
@@ -64,21 +70,22 @@ def segment_pulses(v, compressions, masses, exponents, prefactors, threshold=1e-
     return out
 
 
-def _split(a, b, sign, speed, bound_tails):
-    """Cut run [a, b] at the first |v| minimum behind its peak; recurse on the rear."""
+def _split(a, b, sign, speed, bound_tails, prominence):
+    """Cut run [a, b] at the first prominent |v| minimum behind its peak; recurse on the rear."""
     pieces = []
     while True:
         peak = a + int(np.argmax(speed[a:b + 1]))
+        rise = prominence * speed[peak]
         cut = None
         if bound_tails:
             if sign > 0:   # moving right: behind is to the left of the peak
                 for k in range(peak - 1, a, -1):
-                    if speed[k - 1] > speed[k]:
+                    if speed[k - 1] > speed[k] and speed[a:k].max() - speed[k] > rise:
                         cut = k
                         break
             else:
                 for k in range(peak + 1, b):
-                    if speed[k + 1] > speed[k]:
+                    if speed[k + 1] > speed[k] and speed[k + 1:b + 1].max() - speed[k] > rise:
                         cut = k
                         break
         if cut is None:
@@ -104,9 +111,11 @@ def _parabola_peak(speed, k):
 class PulseTracker(Detector):
     """Track pulses over time: peak position, speed, extent and energy.
 
-    At every ``every``-th step end the chain is segmented (:func:`segment_pulses`); pulses
-    holding at least ``min_energy`` of the energy put in are matched to the track whose
-    predicted peak lies within ``max_jump`` beads, moving the same way; others start tracks.
+    At every ``every``-th step end the chain is segmented (:func:`segment_pulses`). Pulses
+    holding at least ``min_energy`` of the energy put in are assigned to tracks moving the
+    same way by the least total distance between each pulse's peak and the track's predicted
+    peak (last position plus its speed times the time since), within ``max_jump`` beads;
+    the others start tracks, and a track not matched ends.
 
     Parameters
     ----------
@@ -128,9 +137,13 @@ class PulseTracker(Detector):
         self.max_jump, self.every = float(max_jump), int(every)
 
     def _prepare(self, chain, state):
-        self.energy_in = float(0.5 * np.sum(chain.masses * state.v**2)) or 1.0
+        # the energy put in: kinetic plus contact energy above that of the chain at rest
+        compression = chain.precompression + state.u[:-1] - state.u[1:]
+        stored = contact_potential(compression, chain.exponents, chain.prefactors).sum()
+        rest = contact_potential(chain.precompression, chain.exponents, chain.prefactors).sum()
+        self.energy_in = float(0.5 * np.sum(chain.masses * state.v**2) + stored - rest)
         self._rows = []
-        self._tracks = {}      # id -> (t, position, direction)
+        self._tracks = {}      # id -> (t, position, direction, speed in beads per time)
         self._next = 0
         self._count = 0
 
@@ -141,22 +154,33 @@ class PulseTracker(Detector):
         chain = self.chain
         pulses = segment_pulses(step.velocities(), step.compressions(), chain.masses,
                                 chain.exponents, chain.prefactors, self.threshold)
-        taken = set()
-        for p in sorted(pulses, key=lambda p: -p["energy"]):
-            if p["energy"] < self.min_energy * self.energy_in:
-                continue
-            best, best_d = None, self.max_jump
-            for tid, (_, pos, direction) in self._tracks.items():
-                d = abs(p["position"] - pos)
-                if tid not in taken and direction == p["direction"] and d <= best_d:
-                    best, best_d = tid, d
-            if best is None:
-                best, self._next = self._next, self._next + 1
-            taken.add(best)
-            self._tracks[best] = (step.t, p["position"], p["direction"])
-            self._rows.append({"t": step.t, "pulse": best, **p})
-        # a track not seen in this sample ends
-        self._tracks = {k: v for k, v in self._tracks.items() if k in taken}
+        pulses = [p for p in pulses if p["energy"] >= self.min_energy * self.energy_in]
+        ids = list(self._tracks)
+        assigned = {}
+        if ids and pulses:
+            cost = np.full((len(pulses), len(ids)), np.inf)
+            for j, tid in enumerate(ids):
+                t0, pos, direction, speed = self._tracks[tid]
+                predicted = pos + speed * (step.t - t0)
+                for i, p in enumerate(pulses):
+                    d = abs(p["position"] - predicted)
+                    if p["direction"] == direction and d <= self.max_jump:
+                        cost[i, j] = d
+            big = 1e6 * (self.max_jump + 1)
+            rows, cols = scipy.optimize.linear_sum_assignment(np.where(np.isinf(cost), big, cost))
+            assigned = {i: ids[j] for i, j in zip(rows, cols, strict=True) if cost[i, j] < np.inf}
+        tracks = {}
+        for i, p in enumerate(pulses):
+            tid = assigned.get(i)
+            speed = 0.0
+            if tid is None:
+                tid, self._next = self._next, self._next + 1
+            else:
+                t0, pos, _, _ = self._tracks[tid]
+                speed = (p["position"] - pos) / (step.t - t0) if step.t > t0 else 0.0
+            tracks[tid] = (step.t, p["position"], p["direction"], speed)
+            self._rows.append({"t": step.t, "pulse": tid, **p})
+        self._tracks = tracks
 
     @property
     def table(self) -> pd.DataFrame:

@@ -270,6 +270,26 @@ class Step:
         index = np.arange(len(self.precompression))[contacts]
         return index + 1, self.precompression[index]
 
+    def active_contacts(self) -> tuple[int, int]:
+        """Contacts ``lo .. hi-1`` outside which the compression is constant over the step.
+
+        Beyond the non-zero spans of both records nothing moves (beads ahead of a pulse are
+        exactly at rest), so detectors can skip those contacts.
+        """
+        lo, hi = self.n_contacts, 0
+        for record in (self.old, self.new):
+            (_, fq, q), *beads = record._spans
+            if q.size:   # q[j] belongs to contact j - 1
+                lo, hi = min(lo, fq - 1), max(hi, fq + q.size - 1)
+            for _, first, values in beads:   # bead i touches contacts i - 1 and i
+                if values.size:
+                    lo, hi = min(lo, first - 1), max(hi, first + values.size)
+        return max(lo, 0), min(hi, self.n_contacts)
+
+    @property
+    def n_contacts(self) -> int:
+        return len(self.precompression)
+
     def state_vector(self, t):
         """The engine's state vector ``z`` (scaled units) at a scalar ``t`` (caller's units)."""
         q = self._evaluate("q", t, None)
