@@ -267,6 +267,9 @@ def build_parser():
     cost.add_argument("--repeat", type=int, default=3)
     cost.set_defaults(func=cmd_cost)
 
+    # listed for the help text; main() hands its arguments to studies.work_precision
+    sub.add_parser("bench", help="speed against accuracy of every method (qp bench --help)")
+
     compare = sub.add_parser("compare", help="every method on the steel Hertz chain")
     compare.add_argument("--beads", type=int, default=200)
     compare.add_argument("--rtol", type=float, default=1e-8)
@@ -280,6 +283,11 @@ def main(argv=None):
     import matplotlib
 
     matplotlib.use("Agg")  # the command line only writes files
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv[:1] == ["bench"]:
+        from studies import work_precision
+
+        return work_precision.main(argv[1:])
     args = build_parser().parse_args(argv)
     np.set_printoptions(precision=4)
     return args.func(args)

@@ -44,7 +44,9 @@ difference would then mix the solution's error with the arrival error (a pulse a
 is a velocity error of order ``e t_ref / (pulse width in time)``, amplified with N). The margin
 lets a run whose pulse is slightly late still report its arrival; a run that has not seen the
 arrival by ``(1 + MARGIN) t_ref`` reports NaN. All runs, the baseline included, pay the same
-margin, so speedups are unaffected.
+margin, so speedups are unaffected. The reference has an error of its own (its energy error
+is printed with each table): errors that come within about ten times that level measure the
+reference as much as the run.
 
 How to read the charts
 ----------------------
@@ -55,6 +57,11 @@ ones), ordered by tolerance or step. Down and to the left is better: at a given 
 lowest line is the most accurate method; at a given error the leftmost is the fastest. The
 baseline is the black star; the dotted line is its error, so any point below the dotted line
 and left of the star is both faster and more accurate than the baseline.
+
+``--quick`` runs one to three points per method on shorter chains (N = 200, 150 and 60), to
+check the whole pipeline in under a minute; its numbers are indicative only. The full study,
+with N = 1000 for the Hertz and disordered chains, takes hours on a small machine, most of it
+on the disordered chain, whose closing contacts make every scheme take many short steps.
 
 Wall times vary from run to run and from machine to machine (and with other processes on
 the machine): read speedups as rough ratios, ``steps`` and ``fev`` as exact work counts.
@@ -81,10 +88,11 @@ import sim
 SCENES = ("hertz", "interface", "disorder")
 #: Chain length of each scene in the full study and in ``--quick`` mode. The disordered chain
 #: keeps closing contacts behind its pulse (every closing is a non-smooth event the adaptive
-#: schemes must step through), so its cost grows about like N**2: at N = 200 its reference and
-#: baseline alone take about a minute on a small machine, hence N = 100 in quick mode.
+#: schemes must step through), so its cost grows about like N**1.7 (measured from N = 100 to
+#: 400): at N = 200 its reference and baseline alone take 25 to 50 s on a small machine, hence
+#: N = 60 in quick mode (its disordered section then spans beads 20 to 59).
 N_BEADS = {"hertz": 1000, "interface": 150, "disorder": 1000}
-QUICK_N_BEADS = {"hertz": 200, "interface": 150, "disorder": 100}
+QUICK_N_BEADS = {"hertz": 200, "interface": 150, "disorder": 60}
 DESCRIPTIONS = {
     "hertz": "steel Hertz chain (n = 2.5)",
     "interface": "exponent interface 3.0 -> 2.5 at bead 50",
@@ -119,9 +127,9 @@ PER_BEAD = {
     "blanes_moan": (2, 5, 10, 20, 50, 100, 200),
 }
 #: The smaller grid of ``--quick`` (the baseline's tolerance is always measured besides).
-QUICK_RTOLS = {"DOP853": (1e-7, 1e-9), "RK45": (1e-7,), "LSODA": (1e-8,), "VODE": (1e-7,),
-               "BDF": (1e-6,), "Radau": (1e-5,)}
-QUICK_PER_BEAD = {"verlet": (20,), "pefrl": (10, 40), "blanes_moan": (10, 40)}
+QUICK_RTOLS = {"DOP853": (1e-7, 1e-9, 1e-10), "RK45": (1e-6,), "LSODA": (1e-6,), "VODE": (1e-6,),
+               "BDF": (1e-5,), "Radau": (1e-4,)}
+QUICK_PER_BEAD = {"verlet": (10,), "pefrl": (10,), "blanes_moan": (10,)}
 
 #: The columns of the study's table, one row per run.
 COLUMNS = ("scene", "N", "method", "rtol", "dt", "per_bead", "status", "wall_time", "steps", "fev",
@@ -284,7 +292,7 @@ def scene_context(scene: str, n_beads: int | None = None, *, repeat: int = 1) ->
         return _CONTEXTS[key]
     ref = _simulate(setup, None, REFERENCE["method"], REFERENCE["rtol"], None,
                     stop=sim.PulseReaches(setup.stop_bead))
-    if ref.status.failed or ref.stop_reason == "failure":
+    if ref.status.failed:
         raise RuntimeError(f"the reference run of scene {scene!r} failed: {ref.message}")
     v_ref = ref.final_state.v.copy()
     v_ref.flags.writeable = False
@@ -556,8 +564,8 @@ def format_scene(table: pd.DataFrame, scene: str) -> str:
     ref = table.attrs.get("references", {}).get(scene)
     lines = []
     if ref is not None:
-        lines.append(f"{scene}: {ref['description']}, N = {ref['n_beads']} ({sim.DISSERTATION_SI.name}); "
-                     f"until the pulse reaches bead {ref['stop_bead']}")
+        lines.append(f"{scene}: {ref['description']}, N = {ref['n_beads']}, until the pulse reaches "
+                     f"bead {ref['stop_bead']}; units: {sim.DISSERTATION_SI.name}")
         lines.append(f"  reference {ref['method']} rtol {ref['rtol']:.0e}: arrival t_ref = "
                      f"{ref['t_ref'] * 1e3:.6f} ms, energy error {ref['energy_error']:.1e}, "
                      f"{ref['steps']} steps, {ref['wall_time']:.2f} s; "
@@ -581,8 +589,10 @@ def format_scene(table: pd.DataFrame, scene: str) -> str:
                  f"max |v - v_ref| / v0 at t_ref")
     best = best_against_baseline(rows)
     if best is not None:
+        note = (f" (the baseline itself: no faster run reached its energy error "
+                f"{best['energy_error']:.1e})" if best["baseline"] else "")
         lines.append(f"fastest run with energy error no worse than the baseline: {best['method']} "
-                     f"({_setting(best)}), speedup {best['speedup']:.2f}")
+                     f"({_setting(best)}), speedup {best['speedup']:.2f}{note}")
     return "\n".join(lines)
 
 
@@ -608,6 +618,7 @@ def plot_scene(table: pd.DataFrame, scene: str, path) -> Path:
     Path
     """
     import matplotlib.pyplot as plt
+    from matplotlib import ticker
 
     rows = _ordered(table[table["scene"] == scene])
     ref = table.attrs.get("references", {}).get(scene)
@@ -630,6 +641,10 @@ def plot_scene(table: pd.DataFrame, scene: str, path) -> Path:
             ax.axhline(float(base[column].iloc[0]), color="black", ls=":", lw=1)
         ax.set_xscale("log")
         ax.set_yscale("log")
+        # wall times often span less than a decade: label 1, 2, 5 times powers of ten
+        ax.xaxis.set_major_locator(ticker.LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+        ax.xaxis.set_major_formatter(ticker.FuncFormatter(lambda x, _: f"{x:g}"))
+        ax.xaxis.set_minor_formatter(ticker.NullFormatter())
         ax.set_xlabel("wall time (s)")
         ax.set_ylabel(label)
         ax.grid(True, which="major", alpha=0.3)
@@ -653,8 +668,9 @@ def build_parser() -> argparse.ArgumentParser:
         prog="python -m studies.work_precision",
         description="Speed against accuracy of every integrator on standard granular-chain scenes.")
     parser.add_argument("--quick", action="store_true",
-                        help=f"small chains {QUICK_N_BEADS} and few tolerance points (under a minute)")
-    parser.add_argument("--out", default="paper_figures/out", help="directory for the PNGs and CSV")
+                        help=f"short chains {QUICK_N_BEADS} and few tolerance points")
+    parser.add_argument("--out", default="paper_figures/out",
+                        help="directory for the PNGs and the CSV (default: %(default)s)")
     parser.add_argument("--scenes", nargs="+", choices=SCENES, default=list(SCENES),
                         help="a subset of the scenes")
     parser.add_argument("--methods", nargs="+", choices=sorted(sim.METHODS), default=None,

@@ -1,0 +1,145 @@
+"""The work-precision study on tiny chains: rows, measurement protocol, table and chart.
+
+Wall times are never compared: they vary from run to run on a shared machine.
+"""
+
+import concurrent.futures
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import sim
+from studies import work_precision as wp
+
+N = 40  # a tiny Hertz chain: reference, baseline and a point take a fraction of a second
+
+
+def test_run_point_returns_a_sane_row():
+    row = wp.run_point(scene="hertz", n_beads=N, method="DOP853", rtol=1e-10)
+    assert set(row) == set(wp.COLUMNS)
+    assert (row["scene"], row["N"], row["method"], row["rtol"]) == ("hertz", N, "DOP853", 1e-10)
+    assert row["dt"] is None and row["per_bead"] is None and not row["baseline"]
+    assert row["status"] == "success"
+    assert row["wall_time"] > 0 and row["steps"] > 0 and row["fev"] >= row["steps"]
+    assert 0 <= row["energy_error"] < 1e-8
+    assert 0 <= row["arrival_error"] < 1e-8
+    assert 0 <= row["velocity_error"] < 1e-6
+    assert row["speedup"] > 0 and math.isfinite(row["speedup"])
+
+
+def test_errors_grow_as_the_tolerance_loosens():
+    tight = wp.run_point(scene="hertz", n_beads=N, method="DOP853", rtol=1e-10)
+    loose = wp.run_point(scene="hertz", n_beads=N, method="DOP853", rtol=1e-5)
+    for column in ("energy_error", "arrival_error", "velocity_error"):
+        assert loose[column] > 10 * tight[column]
+    assert loose["steps"] < tight["steps"]
+
+
+def test_the_reference_against_itself_has_no_error():
+    # the probe reads the same dense output at t_ref that cut the reference run there
+    row = wp.run_point(scene="hertz", n_beads=N, **wp.REFERENCE)
+    assert row["arrival_error"] < 1e-13
+    assert row["velocity_error"] < 1e-12
+
+
+def test_arrival_is_the_stop_rule_time():
+    ctx = wp.scene_context("hertz", N)
+    row = wp.run_point(scene="hertz", n_beads=N, method="pefrl", per_bead=10)
+    assert row["dt"] == pytest.approx(ctx.tau / 10, rel=1e-14)
+    setup = wp.build_scene("hertz", N)
+    stopped = sim.simulate(setup.chain, setup.state, method="pefrl", dt=row["dt"],
+                           stop=sim.PulseReaches(setup.stop_bead), keep="none",
+                           energy_tol=wp.ENERGY_TOL)
+    assert stopped.stop_reason == f"pulse reached bead {N - 10}"
+    assert row["t_arrival"] == pytest.approx(stopped.t_end, rel=1e-13)
+    assert row["arrival_error"] == pytest.approx(abs(stopped.t_end - ctx.t_ref) / ctx.t_ref,
+                                                 rel=1e-9)
+
+
+def test_the_baseline_row_has_speedup_one():
+    row = wp.run_point(scene="hertz", n_beads=N, **wp.BASELINE)
+    assert row["baseline"] and row["speedup"] == 1.0 and row["status"] == "success"
+    assert row == wp.scene_context("hertz", N).baseline
+
+
+def test_dt_in_seconds_gives_per_bead():
+    ctx = wp.scene_context("hertz", N)
+    row = wp.run_point(scene="hertz", n_beads=N, method="verlet", dt=ctx.tau / 20)
+    assert row["per_bead"] == pytest.approx(20)
+    assert row["rtol"] is None and row["energy_error"] < 1e-2
+
+
+@pytest.mark.parametrize("point, match", [
+    ({"scene": "hertz", "method": "DOP853", "dt": 1e-6}, "takes rtol"),
+    ({"scene": "hertz", "method": "verlet", "rtol": 1e-8}, "exactly one of dt"),
+    ({"scene": "hertz", "method": "verlet", "dt": 1e-6, "per_bead": 10}, "exactly one of dt"),
+    ({"scene": "hertz", "method": "Euler", "rtol": 1e-8}, "method must be one of"),
+    ({"scene": "granite", "method": "DOP853", "rtol": 1e-8}, "scene must be one of"),
+    ({"scene": "hertz", "method": "DOP853", "rtol": 1e-8, "atol": 1.0}, "unknown grid keys"),
+])
+def test_bad_points_are_rejected(point, match):
+    with pytest.raises(ValueError, match=match):
+        wp.run(grid=[point], quick=True)
+
+
+TINY_GRID = [
+    {"scene": "hertz", "n_beads": N, "method": "DOP853", "rtol": 1e-8},
+    {"scene": "hertz", "n_beads": N, "method": "RK45", "rtol": 1e-6},
+    {"scene": "hertz", "n_beads": N, "method": "blanes_moan", "per_bead": 10},
+]
+
+
+def test_run_gives_one_row_per_grid_point():
+    table = wp.run(grid=TINY_GRID, quick=True)
+    assert isinstance(table, pd.DataFrame)
+    assert list(table.columns) == list(wp.COLUMNS)
+    assert len(table) == len(TINY_GRID)
+    assert list(table["method"]) == [p["method"] for p in TINY_GRID]
+    assert (table["speedup"] > 0).all() and (table["status"] == "success").all()
+    ref = table.attrs["references"]["hertz"]
+    assert ref["method"] == "DOP853" and ref["rtol"] == 1e-12 and ref["energy_error"] < 1e-10
+    assert ref["stop_bead"] == N - 10
+
+
+def test_run_maps_over_an_executor():
+    with concurrent.futures.ThreadPoolExecutor(max_workers=1) as pool:
+        table = wp.run(grid=TINY_GRID[:2], quick=True, executor=pool, cache_dir="unused")
+    assert len(table) == 2 and table["energy_error"].notna().all()
+
+
+def test_default_grid_covers_every_method_and_the_baseline():
+    grid = wp.default_grid(quick=True)
+    for scene in wp.SCENES:
+        points = [p for p in grid if p["scene"] == scene]
+        assert {p["method"] for p in points} == set(sim.METHODS)
+        assert sum(p.get("rtol") == wp.BASELINE["rtol"] and p["method"] == "VODE"
+                   for p in points) == 1
+        assert {p["n_beads"] for p in points} == {wp.QUICK_N_BEADS[scene]}
+    assert len(grid) < len(wp.default_grid())
+
+
+def test_best_against_baseline_picks_the_fastest_accurate_run():
+    rows = pd.DataFrame({
+        "method": ["VODE", "DOP853", "pefrl", "verlet"], "status": ["success"] * 4,
+        "energy_error": [1e-8, 5e-9, 2e-8, 1e-9], "wall_time": [10.0, 2.0, 0.5, 3.0],
+        "baseline": [True, False, False, False]})
+    assert wp.best_against_baseline(rows)["method"] == "DOP853"
+    assert wp.best_against_baseline(rows.iloc[[0, 2]])["method"] == "VODE"
+
+
+def test_main_quick_writes_a_chart(tmp_path, capsys):
+    out = tmp_path / "figures"
+    assert wp.main(["--quick", "--out", str(out), "--scenes", "hertz", "--beads", str(N),
+                    "--methods", "DOP853", "RK45", "pefrl"]) == 0
+    printed = capsys.readouterr().out
+    assert "fastest run with energy error no worse than the baseline:" in printed
+    assert "reference DOP853 rtol 1e-12" in printed
+    png = out / "work_precision_hertz.png"
+    data = png.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    assert len(data) > 10_000
+    table = pd.read_csv(out / "work_precision.csv")
+    assert set(table["method"]) == {"VODE", "DOP853", "RK45", "pefrl"}
+    assert np.isfinite(table["velocity_error"]).all()
