@@ -44,32 +44,61 @@ class StepRecord:
         Velocities, accelerations and their time derivative.
     """
 
-    __slots__ = ("_spans", "t")
+    __slots__ = ("_pending", "_spans", "t")
 
     def __init__(self, t, q, v, a, jerk):
         self.t = t
         self._spans = tuple(_span(x) for x in (q, v, a, jerk))
+        self._pending = None
+
+    @classmethod
+    def pending(cls, t, z, system) -> StepRecord:
+        """A record of state ``z`` whose accelerations and jerk are computed when first read.
+
+        A run that keeps no dense output and has no observer needs only the state at a
+        step end; this saves the force evaluation and the spans on every step.
+        """
+        record = cls.__new__(cls)
+        record.t, record._spans, record._pending = t, None, (z, system)
+        return record
+
+    def spans(self):
+        """``(length, first, values)`` of q, v, a and jerk (computing a pending record)."""
+        if self._spans is None:
+            z, system = self._pending
+            acc, jerk, _ = system.step_end(z)
+            n = system.n_beads
+            self._spans = tuple(_span(x) for x in (z[0::2], z[1:2 * n:2], acc, jerk))
+            self._pending = None
+        return self._spans
+
+    def _read(self, k, pick):
+        if self._spans is None and pick is not None:
+            out = np.array(self._pending[0][pick])
+            out.flags.writeable = False
+            return out
+        return _expand(*self.spans()[k])
 
     @property
     def q(self) -> np.ndarray:
-        return _expand(*self._spans[0])
+        return self._read(0, slice(0, None, 2))
 
     @property
     def v(self) -> np.ndarray:
-        return _expand(*self._spans[1])
+        return self._read(1, slice(1, -1, 2))
 
     @property
     def a(self) -> np.ndarray:
-        return _expand(*self._spans[2])
+        return self._read(2, None)
 
     @property
     def jerk(self) -> np.ndarray:
-        return _expand(*self._spans[3])
+        return self._read(3, None)
 
     @property
     def nbytes(self) -> int:
         """Bytes held by the stored spans."""
-        return sum(values.nbytes for _, _, values in self._spans)
+        return sum(values.nbytes for _, _, values in self.spans())
 
 
 def _span(x):
@@ -278,7 +307,7 @@ class Step:
         """
         lo, hi = self.n_contacts, 0
         for record in (self.old, self.new):
-            (_, fq, q), *beads = record._spans
+            (_, fq, q), *beads = record.spans()
             if q.size:   # q[j] belongs to contact j - 1
                 lo, hi = min(lo, fq - 1), max(hi, fq + q.size - 1)
             for _, first, values in beads:   # bead i touches contacts i - 1 and i

@@ -198,6 +198,7 @@ class _Driver:
         self.system = system
         self.scales = scales
         self.integrator = integrator
+        self.dense = True   # set by run(); the first record is always kept whole
         first, self.e0 = self._record(0.0, integrator.z)
         self.records = [first]
         self.final = first
@@ -212,7 +213,14 @@ class _Driver:
         self.deviation_max = 0.0
 
     def _record(self, t, z):
-        """The dense-output record at ``z`` and the total energy there."""
+        """The dense-output record at ``z`` and the total energy there.
+
+        Without dense output the record is pending: only the energy is evaluated now.
+        """
+        if not self.dense:
+            self.system.n_fev_output += 1
+            z = z.copy()
+            return StepRecord.pending(t, z, self.system), self.system.total_energy(z)
         n = self.system.n_beads
         acc, jerk, energy = self.system.step_end(z)
         q = np.concatenate((z[0:2 * n:2], z[-1:]))
@@ -240,6 +248,7 @@ class _Driver:
         return self.deviation_max / self.energy_scale
 
     def run(self, t_end, stop_rule, observers, max_steps, dense):
+        self.dense = dense
         integ = self.integrator
         previous = self.final
         while True:
