@@ -36,20 +36,31 @@ def _power(d, code, nm1):
 
 
 @numba.njit(cache=True)
-def accelerations(z, delta, nm1, na, code, inv_m, w_ext, wall, out):
+def accelerations(z, delta, nm1, na, code, uniform, inv_m, w_ext, wall, out, force):
     """Bead accelerations into ``out`` (N,) from the interleaved state ``z`` (2N+1,).
 
-    ``na = n a`` per contact; ``wall = [has_left, nL - 1, nL aL, deltaL, has_right, ...]``.
+    ``na = n a`` per contact; ``uniform`` the fast-path code shared by every contact (-1 if
+    they differ); ``wall = [has_left, nL - 1, nL aL, deltaL, has_right, ...]``; ``force``
+    (N-1,) is scratch space. Two passes without branches on the overlap (a
+    non-positive overlap is clamped to 0, whose power is 0), so the loops vectorise.
     """
     n_beads = out.shape[0]
-    for i in range(n_beads):
-        out[i] = w_ext[i]
-    for i in range(n_beads - 1):
-        d = delta[i] + z[2 * i + 2]
-        if d > 0.0:
-            f = na[i] * _power(d, code[i], nm1[i])
-            out[i] -= f
-            out[i + 1] += f
+    if uniform == 2:   # Hertz: one loop without a branch, which the compiler vectorises
+        for i in range(n_beads - 1):
+            d = max(delta[i] + z[2 * i + 2], 0.0)
+            force[i] = na[i] * d * math.sqrt(d)
+    elif uniform >= 0:
+        for i in range(n_beads - 1):
+            d = max(delta[i] + z[2 * i + 2], 0.0)
+            force[i] = na[i] * _power(d, uniform, nm1[i])
+    else:
+        for i in range(n_beads - 1):
+            d = max(delta[i] + z[2 * i + 2], 0.0)
+            force[i] = na[i] * _power(d, code[i], nm1[i])
+    out[0] = w_ext[0] - force[0]
+    for i in range(1, n_beads - 1):
+        out[i] = w_ext[i] + force[i - 1] - force[i]
+    out[n_beads - 1] = w_ext[n_beads - 1] + force[n_beads - 2]
     if wall[0] != 0.0:
         d = wall[3] - z[0]
         if d > 0.0:
@@ -63,8 +74,8 @@ def accelerations(z, delta, nm1, na, code, inv_m, w_ext, wall, out):
 
 
 @numba.njit(cache=True)
-def splitting_step(z, h, kinds, coefs, acc, have_acc, delta, nm1, na, code, inv_m, w_ext,
-                   wall):
+def splitting_step(z, h, kinds, coefs, acc, have_acc, delta, nm1, na, code, uniform, inv_m,
+                   w_ext, wall, force):
     """One kick/drift composition in place on ``z``; returns (have_acc, force evaluations).
 
     ``kinds[k]`` is 0 for a kick ``v += c h a`` and 1 for a drift ``q += c h D v``; ``acc``
@@ -76,7 +87,7 @@ def splitting_step(z, h, kinds, coefs, acc, have_acc, delta, nm1, na, code, inv_
         c = coefs[k] * h
         if kinds[k] == 0:
             if not have_acc:
-                accelerations(z, delta, nm1, na, code, inv_m, w_ext, wall, acc)
+                accelerations(z, delta, nm1, na, code, uniform, inv_m, w_ext, wall, acc, force)
                 evaluations += 1
                 have_acc = True
             for i in range(n_beads):
@@ -114,6 +125,7 @@ class Kernel:
         self.nm1 = np.ascontiguousarray(n - 1.0)
         self.na = np.ascontiguousarray(n * chain.prefactors)
         self.code = np.array([FAST_EXPONENTS.get(float(x), 0) for x in n], dtype=np.int64)
+        self.uniform = int(self.code[0]) if np.all(self.code == self.code[0]) else -1
         self.inv_m = 1.0 / chain.masses
         self.w_ext = np.ascontiguousarray(chain.external_force, dtype=float)
         wall = np.zeros(8)
@@ -122,16 +134,18 @@ class Kernel:
                 wall[offset:offset + 4] = (1.0, w.exponent - 1.0, w.exponent * w.prefactor,
                                            w.precompression)
         self.wall = wall
+        self.force = np.empty(len(n))
 
     def accelerations(self, z, out=None):
         out = np.empty(self.inv_m.shape[0]) if out is None else out
-        accelerations(z, self.delta, self.nm1, self.na, self.code, self.inv_m, self.w_ext,
-                      self.wall, out)
+        accelerations(z, self.delta, self.nm1, self.na, self.code, self.uniform, self.inv_m,
+                      self.w_ext, self.wall, out, self.force)
         return out
 
     def step(self, z, h, kinds, coefs, acc, have_acc):
         return splitting_step(z, h, kinds, coefs, acc, have_acc, self.delta, self.nm1, self.na,
-                              self.code, self.inv_m, self.w_ext, self.wall)
+                              self.code, self.uniform, self.inv_m, self.w_ext, self.wall,
+                              self.force)
 
     def crossed(self, z_old, z_new):
         return contact_crossed(z_old, z_new, self.delta)

@@ -1,0 +1,90 @@
+"""The compiled kernel against its floor: is a full-chain step as cheap as its forces?
+
+The floor of one step of a fixed-step scheme is (force evaluations per step) x (contacts) x
+(the cost of one contact evaluation). The cost of one contact evaluation is measured by
+timing the compiled force kernel alone on a long, fully compressed chain; the step is timed
+by calling the compiled splitting step directly, without the engine's bookkeeping. Both are
+medians of repeated timings in this process. Run ``python -m studies.kernel_floor``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+
+import numpy as np
+
+import sim
+from sim.compiled import Kernel
+from sim.model import ChainODE
+
+
+def _median_time(func, repeat):
+    func()  # compile and warm the caches
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        func()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def measure(n_beads=100_000, exponent=2.5, steps=20, repeat=7) -> list[dict]:
+    """Per scheme: ns per bead-step, the floor, and their ratio.
+
+    Every contact is compressed (a precompressed chain with a small random motion), so each
+    force evaluation does the full work of every contact.
+    """
+    chain = sim.Chain.uniform(n_beads, exponent).precompressed(1.0)
+    system = ChainODE(chain)
+    kernel = Kernel(system)
+    rng = np.random.default_rng(0)
+    z0 = system.pack(np.zeros(n_beads), 1e-3 * rng.standard_normal(n_beads))
+    acc = np.empty(n_beads)
+    per_contact = _median_time(lambda: kernel.accelerations(z0, acc), repeat) / (n_beads - 1)
+    rows = []
+    for name, scheme in sim.FIXED_STEP_METHODS.items():
+        integrator = scheme(ChainODE(chain), 0.0, z0, 1.0, dt=1e-3)
+        kinds, coefs = integrator._kinds, integrator._coefs
+
+        def run(kinds=kinds, coefs=coefs):
+            z = z0.copy()
+            have = False
+            evaluations = 0
+            for _ in range(steps):
+                have, n = kernel.step(z, 1e-3, kinds, coefs, acc, have)
+                evaluations += n
+            return evaluations
+
+        evaluations = run() / steps
+        step_time = _median_time(run, repeat) / steps
+        floor = evaluations * (n_beads - 1) * per_contact
+        rows.append({"method": name, "force_evaluations_per_step": evaluations,
+                     "ns_per_bead_step": 1e9 * step_time / n_beads,
+                     "floor_ns_per_bead_step": 1e9 * floor / n_beads,
+                     "ratio_to_floor": step_time / floor,
+                     "ns_per_contact_evaluation": 1e9 * per_contact})
+    return rows
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="qp kernel", description=__doc__.splitlines()[0])
+    parser.add_argument("--beads", type=int, default=100_000)
+    parser.add_argument("--exponent", type=float, default=2.5)
+    parser.add_argument("--repeat", type=int, default=7)
+    args = parser.parse_args(argv)
+    rows = measure(args.beads, args.exponent, repeat=args.repeat)
+    print(f"compiled full-chain step, N = {args.beads}, n = {args.exponent:g}, every contact "
+          f"closed; one contact evaluation: {rows[0]['ns_per_contact_evaluation']:.2f} ns "
+          f"(median of {args.repeat})")
+    print(f"  {'method':<12} {'evals/step':>10} {'ns/bead-step':>13} {'floor':>8} {'ratio':>6}")
+    for r in rows:
+        print(f"  {r['method']:<12} {r['force_evaluations_per_step']:>10.0f} "
+              f"{r['ns_per_bead_step']:>13.2f} {r['floor_ns_per_bead_step']:>8.2f} "
+              f"{r['ratio_to_floor']:>6.2f}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,16 @@
+"""The kernel-floor benchmark runs and reports consistent numbers (no speed is asserted)."""
+
+import pytest
+
+from studies.kernel_floor import measure
+
+
+def test_kernel_floor_rows_are_consistent():
+    rows = measure(n_beads=2000, repeat=2)
+    assert [r["method"] for r in rows] == ["verlet", "pefrl", "blanes_moan"]
+    # kick-first schemes add one evaluation at the start of the timed 20 steps
+    assert [r["force_evaluations_per_step"] for r in rows] == pytest.approx([1.05, 4, 6.05])
+    for r in rows:
+        assert r["ns_per_bead_step"] > 0 and r["floor_ns_per_bead_step"] > 0
+        ratio = r["ns_per_bead_step"] / r["floor_ns_per_bead_step"]
+        assert abs(ratio - r["ratio_to_floor"]) < 1e-9
