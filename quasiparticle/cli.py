@@ -270,6 +270,7 @@ def build_parser():
     # listed for the help text; main() hands its arguments to studies.work_precision
     sub.add_parser("bench", help="speed against accuracy of every method (qp bench --help)")
     sub.add_parser("kernel", help="the compiled step against its floor (qp kernel --help)")
+    sub.add_parser("stability", help="where every method fails, as a map (qp stability --help)")
 
     compare = sub.add_parser("compare", help="every method on the steel Hertz chain")
     compare.add_argument("--beads", type=int, default=200)
@@ -293,6 +294,10 @@ def main(argv=None):
         from studies import kernel_floor
 
         return kernel_floor.main(argv[1:])
+    if argv[:1] == ["stability"]:
+        from studies import stability
+
+        return stability.main(argv[1:])
     args = build_parser().parse_args(argv)
     np.set_printoptions(precision=4)
     return args.func(args)
