@@ -79,6 +79,7 @@ import pandas as pd
 from scipy.special import gamma
 
 import sim
+from studies.sweep import progress
 
 #: The cases, in the order they are reported.
 CASES = ("hertz", "n2.05", "n1.5", "n5", "precomp", "mass1/8", "mass8", "mass1000")
@@ -111,7 +112,7 @@ REFERENCE = {"method": "DOP853", "rtol": 1e-12}
 #: Tolerances of the adaptive schemes and steps (in units of ``t_c``) of the fixed-step ones.
 RTOLS = (1e-2, 1e-4, 1e-6, 1e-8, 1e-10)
 DT_OVER_TC = (0.01, 0.03, 0.1, 0.3, 1.0, 3.0)
-QUICK_RTOLS = (1e-2, 1e-5, 1e-8)
+QUICK_RTOLS = (1e-2, 1e-5, 1e-7)
 QUICK_DT_OVER_TC = (0.03, 0.3, 3.0)
 
 #: The outcomes of a cell, best first, and their short forms in the printed table.
@@ -483,15 +484,6 @@ def default_grid(*, quick=False, cases=None, methods=None, n_beads=None) -> list
     return grid
 
 
-def _progress(iterable, total, desc):
-    """``tqdm`` progress if it is installed, else the iterable unchanged."""
-    try:
-        from tqdm.auto import tqdm
-    except ImportError:
-        return iterable
-    return tqdm(iterable, total=total, desc=desc, leave=False)
-
-
 def run(grid=None, *, quick=False, executor=None, cache_dir=None, energy_bound=ENERGY_BOUND,
         max_steps=MAX_STEPS) -> pd.DataFrame:
     """Run the study's grid and return its tidy table.
@@ -536,9 +528,9 @@ def run(grid=None, *, quick=False, executor=None, cache_dir=None, energy_bound=E
         params.append({**p, "energy_bound": energy_bound, "max_steps": max_steps,
                        "ref": refs[key]})
     if executor is not None:
-        rows = list(_progress(executor.map(_run_params, params), len(params), "stability"))
+        rows = list(progress(executor.map(_run_params, params), len(params), "stability"))
     else:
-        rows = [_run_params(p) for p in _progress(params, len(params), "stability")]
+        rows = [_run_params(p) for p in progress(params, len(params), "stability")]
     table = pd.DataFrame(rows, columns=list(COLUMNS))
     table.attrs["cases"] = {}
     for (name, n), ref in refs.items():
@@ -636,8 +628,20 @@ def format_cases(table: pd.DataFrame) -> str:
 
 
 def inconsistent(table: pd.DataFrame) -> pd.DataFrame:
-    """The cells whose status disagrees with their outcome (a run silently wrong, or a
-    failure reported without a remedy); empty when the guarantee holds."""
+    """The cells whose status disagrees with their outcome; empty when the guarantee holds.
+
+    Such a cell is a run that was silently wrong (status "success" with an out-of-bound or
+    non-finite result), or a failure reported without a remedy.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The study's table (from :func:`run`).
+
+    Returns
+    -------
+    pandas.DataFrame
+    """
     return table[~table["consistent"].astype(bool)]
 
 

@@ -83,6 +83,7 @@ import numpy as np
 import pandas as pd
 
 import sim
+from studies.sweep import progress
 
 #: The scenes, in the order they are reported.
 SCENES = ("hertz", "interface", "disorder")
@@ -454,15 +455,6 @@ def default_grid(*, quick=False, scenes=None, methods=None, n_beads=None) -> lis
     return grid
 
 
-def _progress(iterable, total, desc):
-    """``tqdm`` progress if it is installed, else the iterable unchanged."""
-    try:
-        from tqdm.auto import tqdm
-    except ImportError:
-        return iterable
-    return tqdm(iterable, total=total, desc=desc, leave=False)
-
-
 def run(grid=None, *, quick=False, executor=None, cache_dir=None, repeat=1) -> pd.DataFrame:
     """Run the study's grid and return its tidy table.
 
@@ -508,9 +500,9 @@ def run(grid=None, *, quick=False, executor=None, cache_dir=None, repeat=1) -> p
             contexts[key] = scene_context(*key, repeat=repeat)
         p["context"] = contexts[key]
     if executor is not None:
-        rows = list(_progress(executor.map(_run_params, params), len(params), "work-precision"))
+        rows = list(progress(executor.map(_run_params, params), len(params), "work-precision"))
     else:
-        rows = [_run_params(p) for p in _progress(params, len(params), "work-precision")]
+        rows = [_run_params(p) for p in progress(params, len(params), "work-precision")]
     table = pd.DataFrame(rows, columns=list(COLUMNS))
     table.attrs["references"] = {
         ctx.scene: {**ctx.reference, "t_ref": ctx.t_ref, "tau": ctx.tau,
