@@ -36,11 +36,12 @@ class Status(enum.Enum):
 
 _REMEDIES = {
     Status.SUCCESS: "",
-    Status.INACCURATE: "tighten rtol/atol, or use a higher-order method such as DOP853",
+    Status.INACCURATE: "tighten rtol/atol or take a smaller dt (fixed-step schemes), or use a "
+                       "higher-order method such as DOP853",
     Status.STEP_FAILED: "tighten rtol/atol or pass a smaller max_step; exponents close to 1 "
                         "make first contacts infinitely stiff",
-    Status.NON_FINITE: "tighten rtol/atol or pass a smaller max_step; check the chain for "
-                       "extreme prefactors or masses",
+    Status.NON_FINITE: "tighten rtol/atol or pass a smaller max_step, or take a smaller dt "
+                       "(fixed-step schemes); check the chain for extreme prefactors or masses",
     Status.MAX_STEPS: "raise max_steps, shorten t_end, or check that the stop rule can happen",
     Status.INTERRUPTED: "run again; the steps computed before the interruption are kept",
 }

@@ -231,7 +231,9 @@ class _Driver:
         if self.e_in == 0.0:
             self.kinetic_peak = max(self.kinetic_peak, float(np.sum(self.system.kinetic_energy(z))))
         self.deviation = energy - self.e0
-        self.deviation_max = max(self.deviation_max, abs(self.deviation))
+        # a NaN energy must not hide behind max(): it counts as an infinite deviation
+        size = abs(self.deviation) if np.isfinite(self.deviation) else np.inf
+        self.deviation_max = max(self.deviation_max, size)
 
     @property
     def energy_scale(self):
