@@ -79,7 +79,7 @@ import pandas as pd
 from scipy.special import gamma
 
 import sim
-from studies.sweep import progress
+from studies.sweep import progress, save_figure
 
 #: The cases, in the order they are reported.
 CASES = ("hertz", "n2.05", "n1.5", "n5", "precomp", "mass1/8", "mass8", "mass1000")
@@ -766,11 +766,7 @@ def plot_map(table: pd.DataFrame, path) -> Path:
         title += (f"\nN = {', '.join(map(str, ns))} beads, m = a = 1, unit striker at bead 0, "
                   f"t_end = {T_PER_BEAD:g} N; max {table.attrs.get('max_steps', MAX_STEPS)} steps")
     fig.suptitle(title, fontsize=9)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -83,7 +83,7 @@ import numpy as np
 import pandas as pd
 
 import sim
-from studies.sweep import progress
+from studies.sweep import progress, save_figure
 
 #: The scenes, in the order they are reported.
 SCENES = ("hertz", "interface", "disorder")
@@ -648,11 +648,7 @@ def plot_scene(table: pd.DataFrame, scene: str, path) -> Path:
                   f"{ref['stop_bead']}; reference {ref['method']} rtol {ref['rtol']:.0e} "
                   f"(energy error {ref['energy_error']:.1e})")
     fig.suptitle(title, fontsize=10)
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save_figure(fig, path)
 
 
 def build_parser() -> argparse.ArgumentParser:
