@@ -15,6 +15,7 @@ from sim.chain import Chain, Segment, Wall
 from sim.dense import Step
 from sim.integrators import ADAPTIVE_METHODS
 from sim.materials import DISSERTATION_SI, STEEL, Convention, Material, hertz_prefactor, sphere_mass
+from sim.probe import Probe
 from sim.run import AccuracyWarning, Run, SimulationError, Stats, Status
 from sim.scenes import SCENES, Scene, scene
 from sim.simulate import METHODS, simulate
@@ -34,6 +35,7 @@ __all__ = [
     "Chain",
     "Convention",
     "Material",
+    "Probe",
     "PulseReaches",
     "Run",
     "Scales",

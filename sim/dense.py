@@ -345,6 +345,23 @@ class Step:
         """
         return self._evaluate("v", t, beads) * self.scales.velocity
 
+    def accelerations(self, t=None, beads=None):
+        """Accelerations at a scalar ``t``, shape (N,) (or the ``beads`` selected).
+
+        The time derivative of the velocity interpolant; the recorded value at a step end.
+        """
+        t = self.t if t is None else float(t)
+        for t_end, record in ((self.t_old, self.old), (self.t_solver, self.new)):
+            if t == t_end:
+                a = record.a
+                return (a if beads is None else a[beads]) * self.scales.velocity / self.scales.time
+        self._evaluate("v", t, beads)   # checks that t lies in the step
+        x = float(self.x_of(t))
+        poly = self._polynomials("v")
+        poly = poly if beads is None else poly[beads]
+        slope = poly[..., 1:] @ (np.arange(1, 8) * x ** np.arange(7))
+        return slope / self._h * self.scales.velocity / self.scales.time
+
     def compressions(self, t=None, contacts=None):
         """Signed compressions ``Delta_i + u_i - u_{i+1}``; shape (N-1,) or (N-1, len(t))."""
         rows, delta = self._contact_rows(contacts)

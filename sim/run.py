@@ -23,6 +23,7 @@ class Status(enum.Enum):
     NON_FINITE = "non_finite"
     MAX_STEPS = "max_steps"
     INTERRUPTED = "interrupted"
+    UNSTABLE = "unstable"
 
     @property
     def failed(self) -> bool:
@@ -44,6 +45,8 @@ _REMEDIES = {
                        "(fixed-step schemes); check the chain for extreme prefactors or masses",
     Status.MAX_STEPS: "raise max_steps, shorten t_end, or check that the stop rule can happen",
     Status.INTERRUPTED: "run again; the steps computed before the interruption are kept",
+    Status.UNSTABLE: "the energy error passed 100%, so the scheme blew up: take a smaller dt "
+                     "(fixed-step schemes) or tighten rtol/atol",
 }
 
 
@@ -69,6 +72,12 @@ class Stats:
     n_jev: int              #: Jacobian evaluations
     n_fev_output: int       #: force evaluations for the dense output and energy (one a step)
     wall_time: float        #: seconds
+    #: fixed-step schemes: beads integrated per step, on average, and at most (the active
+    #: window; the whole chain without it)
+    window_mean: float | None = None
+    window_widest: int | None = None
+    #: ``method="auto"``: the scheme and step picked, and why
+    picked: str | None = None
 
 
 class Run:
@@ -271,7 +280,7 @@ class Run:
             "status": self.status.value, "stop_reason": self.stop_reason, "t_end": self.t_end,
             "steps": self.stats.n_steps, "rejected": self.stats.n_rejected,
             "fev": self.stats.n_fev, "jev": self.stats.n_jev,
-            "fev_output": self.stats.n_fev_output,
+            "fev_output": self.stats.n_fev_output, "window_mean": self.stats.window_mean,
             "wall_time": self.stats.wall_time, "energy_error": self.energy_error,
             "energy_error_max": self.energy_error_max, "units": self.chain.units,
         }

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import numbers
 import time
 import warnings
@@ -13,13 +14,20 @@ from sim.chain import Chain
 from sim.dense import Step, StepRecord
 from sim.integrators import ADAPTIVE_METHODS
 from sim.model import ChainODE
+from sim.probe import Probe
 from sim.run import AccuracyWarning, Run, SimulationError, Stats, Status
 from sim.state import State
 from sim.stop import as_stop_rule
 from sim.symplectic import FIXED_STEP_METHODS
 from sim.units import Scales
+from sim.window import BLEW_UP, NON_FINITE
 
 KEEP = ("dense", "none")
+WINDOW = ("auto", True, False)
+#: A relative energy error beyond this means the scheme blew up: the run stops, UNSTABLE.
+BLOW_UP = 1.0
+#: Steps per call of the compiled loop when nothing needs each step (keeps Ctrl-C responsive).
+CHUNK = 4096
 #: Every scheme by name: the adaptive ones (``rtol``/``atol``) and the fixed-step ones (``dt``).
 METHODS = {**ADAPTIVE_METHODS, **FIXED_STEP_METHODS}
 
@@ -27,7 +35,7 @@ METHODS = {**ADAPTIVE_METHODS, **FIXED_STEP_METHODS}
 def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e-9, atol=None,
              observers=(), stop=None, keep="dense", max_steps=1_000_000, energy_tol=None,
              raise_on_failure=True, scales="scene", first_step=None, max_step=None,
-             dt=None, contact_substeps=1) -> Run:
+             dt=None, contact_substeps=1, window="auto") -> Run:
     """Integrate the chain's equations of motion and return a :class:`sim.run.Run`.
 
     Parameters
@@ -41,7 +49,9 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
     method : str
         One of ``sim.METHODS``: the adaptive "RK45", "DOP853", "LSODA", "Radau", "BDF",
         "VODE", or the fixed-step symplectic "verlet", "pefrl", "blanes_moan" (which take
-        ``dt`` instead of tolerances).
+        ``dt`` instead of tolerances); or "auto", which picks the scheme and step that meet
+        ``energy_tol`` on this scene (:func:`_simulate_auto`) and says so in
+        ``run.stats.picked``.
     rtol : float
         Relative tolerance (adaptive schemes).
     atol : float, optional
@@ -50,7 +60,9 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
     observers : sequence
         Objects with ``update(step)`` (and optionally ``prepare(chain, state)`` and
         ``conclude()``), or callables ``f(step)``, called after each accepted step with a
-        read-only :class:`sim.dense.Step`.
+        read-only :class:`sim.dense.Step`; or :class:`sim.Probe` objects, which declare the
+        beads and times they need. A fixed-step run whose observers are all probes, with
+        ``keep="none"`` and no ``stop``, never leaves its compiled loop (the fast path).
     stop : StopRule or callable, optional
         ``sim.SteadyState()``, ``sim.PulseReaches(bead)``, or ``f(step) -> bool``.
     keep : {"dense", "none"}
@@ -77,6 +89,11 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
         sub-steps (1: never). The force law is not smooth there; on a 20-bead Hertz striker
         run 16 sub-steps cut the final velocity error of PEFRL and Blanes-Moan 2-8x for ~10%
         more force evaluations, and do nothing for velocity Verlet.
+    window : "auto", True or False
+        The event-driven active window of the fixed-step schemes (:mod:`sim.window`):
+        integrate only the beads where something happens, let the others coast exactly.
+        "auto" (default) uses it wherever it applies: a fixed-step scheme on a chain without
+        external forces (under which no bead coasts).
 
     Returns
     -------
@@ -88,8 +105,15 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
         raise ValueError(f"state must be a sim.State (e.g. sim.striker(chain, v)); "
                          f"got {type(state).__name__}")
     state.check(chain)
+    if method == "auto":
+        if dt is not None or contact_substeps != 1:
+            raise ValueError("method='auto' picks the scheme and its step: give energy_tol "
+                             "(the accuracy target), not dt or contact_substeps")
+        return _simulate_auto(chain, state, t_end, observers=observers, stop=stop, keep=keep,
+                              max_steps=max_steps, energy_tol=energy_tol,
+                              raise_on_failure=raise_on_failure, scales=scales, window=window)
     if method not in METHODS:
-        raise ValueError(f"method must be one of {sorted(METHODS)}; got {method!r}")
+        raise ValueError(f"method must be one of {sorted(METHODS)} or 'auto'; got {method!r}")
     rtol = as_float("rtol", rtol, positive=True)
     if rtol >= 1:
         raise ValueError(f"rtol must be < 1; got {rtol}")
@@ -125,7 +149,13 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
     system = ChainODE(scales.scale_chain(chain))
     z0 = system.pack(state.u / scales.length, state.v / scales.velocity)
     t_bound = np.inf if t_end is None else t_end / scales.time
+    if window not in WINDOW:
+        raise ValueError(f"window must be 'auto', True or False; got {window!r}")
     if method in FIXED_STEP_METHODS:
+        if window is True and system.has_external:
+            raise ValueError("window=True needs a chain without external forces (no bead "
+                             "coasts under them); pass window=False or 'auto'")
+        window = window is True or (window == "auto" and not system.has_external)
         if dt is None:
             raise ValueError(f"method {method!r} has a fixed step: give dt (chain's time units)")
         if first_step is not None or max_step is not None:
@@ -133,8 +163,13 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
                              f"takes dt")
         dt = as_float("dt", dt, positive=True)
         integrator = FIXED_STEP_METHODS[method](system, 0.0, z0, t_bound, dt=dt / scales.time,
-                                                contact_substeps=contact_substeps)
+                                                contact_substeps=contact_substeps,
+                                                window=window)
     else:
+        if window is True:
+            raise ValueError(f"the active window is for the fixed-step schemes "
+                             f"{sorted(FIXED_STEP_METHODS)}; {method!r} integrates the whole "
+                             f"chain (pass window='auto' or False)")
         if dt is not None or contact_substeps != 1:
             raise ValueError(f"dt and contact_substeps are for the fixed-step schemes "
                              f"{sorted(FIXED_STEP_METHODS)}; {method!r} adapts its step to "
@@ -154,11 +189,17 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
             obs.prepare(chain, state)
 
     driver = _Driver(system, scales, integrator)
+    stepper = getattr(integrator, "stepper", None)
+    fast = (stepper is not None and keep == "none" and stop_rule is None and t_end is not None
+            and all(isinstance(obs, Probe) for obs in observers))
     started = time.perf_counter()
     interrupt = None
     try:
-        status, message, reason = driver.run(t_end, stop_rule, observers, max_steps,
-                                             keep == "dense")
+        if fast:
+            status, message, reason = driver.run_compiled(t_end, observers, max_steps)
+        else:
+            status, message, reason = driver.run(t_end, stop_rule, observers, max_steps,
+                                                 keep == "dense")
     except KeyboardInterrupt as err:
         interrupt = err
         status, message, reason = (Status.INTERRUPTED,
@@ -179,7 +220,10 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
         records=driver.records, dense=keep == "dense", t_end=driver.t_end,
         final_record=driver.final, status=status, message=message, stop_reason=reason,
         stats=Stats(integrator.n_steps, integrator.n_rejected, system.n_fev, system.n_jev,
-                    system.n_fev_output, wall_time),
+                    system.n_fev_output + (stepper.n_fev_output if fast else 0), wall_time,
+                    window_mean=(stepper.bead_steps / max(integrator.n_steps, 1)
+                                 if stepper is not None else None),
+                    window_widest=stepper.widest if stepper is not None else None),
         energy_error=driver.error, energy_error_max=driver.worst, method=method,
         rtol=None if dt is not None else rtol, atol=None if dt is not None else atol, dt=dt,
     )
@@ -292,7 +336,140 @@ class _Driver:
                     self._account(integ.z, energy)
                 return Status.SUCCESS, "success", reason
             self._account(integ.z, energy)
+            if self.worst > BLOW_UP:
+                return self._blew_up(step.t)
             if integ.n_steps >= max_steps:
                 return (Status.MAX_STEPS,
                         f"stopped after max_steps = {max_steps} steps at t = "
                         f"{step.t:.6g}: {Status.MAX_STEPS.remedy}", "failure")
+
+    def _blew_up(self, t):
+        return (Status.UNSTABLE, f"energy error {self.worst:.2e} at t = {t:.6g}: "
+                                 f"{Status.UNSTABLE.remedy}", "failure")
+
+    def run_compiled(self, t_end, probes, max_steps):
+        """The fast path: the compiled loop of a fixed-step scheme, left only for the probes.
+
+        Energy is checked after every step inside the loop; probes get their samples in
+        batches and their snapshots at steps that land on the requested times.
+        """
+        integ, stepper, scales = self.integrator, self.integrator.stepper, self.scales
+        stepper.set_energy_reference(self.e0, self.e_in, BLOW_UP)
+        beads = np.unique(np.concatenate([p.beads for p in probes])) if probes else \
+            np.empty(0, dtype=np.int64)
+        columns = [np.searchsorted(beads, p.beads) for p in probes]
+        a_scale = scales.velocity / scales.time
+        first = self.records[0]
+        for probe, cols in zip(probes, columns, strict=True):
+            probe.record(0.0, first.v[beads][cols] * scales.velocity,
+                         first.a[beads][cols] * a_scale)
+        rows = np.empty((CHUNK if beads.size else 1, 1 + 2 * beads.size))
+        targets = sorted({t for p in probes for t in p.times if t < t_end} | {t_end})
+        outcome = Status.SUCCESS, "success", "t_end"
+        try:
+            for target in targets:
+                while integ.t < target / scales.time and integ.status == "running":
+                    budget = min(CHUNK if beads.size else 16 * CHUNK, max_steps - integ.n_steps)
+                    if budget <= 0:
+                        outcome = (Status.MAX_STEPS,
+                                   f"stopped after max_steps = {max_steps} steps at t = "
+                                   f"{integ.t * scales.time:.6g}: {Status.MAX_STEPS.remedy}",
+                                   "failure")
+                        break
+                    done, flag = integ.advance(target / scales.time, budget, beads, rows)
+                    k = beads.size
+                    for probe, cols in zip(probes, columns, strict=True):
+                        if k and done:
+                            probe.record(rows[:done, 0] * scales.time,
+                                         rows[:done, 1:1 + k][:, cols] * scales.velocity,
+                                         rows[:done, 1 + k:][:, cols] * a_scale)
+                    if flag == NON_FINITE:
+                        outcome = (Status.NON_FINITE,
+                                   f"the state became NaN or infinite before t = "
+                                   f"{integ.t * scales.time:.6g}: {Status.NON_FINITE.remedy}",
+                                   "failure")
+                    elif flag == BLEW_UP:
+                        self._sync(stepper)
+                        outcome = self._blew_up(integ.t * scales.time)
+                    if flag in (NON_FINITE, BLEW_UP):
+                        break
+                if outcome[0] is not Status.SUCCESS:
+                    break
+                wanted = [p for p in probes if target in p.times]
+                if wanted:
+                    stepper.materialize()
+                    u = self.system.displacements(integ.z) * scales.length
+                    v = self.system.velocities(integ.z) * scales.velocity
+                    for probe in wanted:
+                        probe.snapshot(target, u, v)
+        finally:
+            # also on Ctrl-C: the run keeps the state and the energy error reached so far
+            stepper.materialize()
+            self._sync(stepper)
+            self.final = StepRecord.pending(integ.t, integ.z.copy(), self.system)
+            self.t_end = integ.t * scales.time if integ.t < t_end / scales.time else t_end
+        return outcome
+
+    def _sync(self, stepper):
+        """The energy bookkeeping of the compiled loop, in this driver's terms."""
+        self.deviation = stepper.last_deviation
+        self.deviation_max = max(self.deviation_max, stepper.worst_deviation)
+        self.kinetic_peak = max(self.kinetic_peak, stepper.kinetic_peak)
+
+
+#: ``method="auto"``: the first step tried (scaled units, where a pulse crosses a bead in a few
+#: time units), the trial runs before falling back to DOP853, and that fallback's rtol.
+AUTO_FIRST_DT = 0.1
+AUTO_TRIALS = 4
+AUTO_FALLBACK_RTOL = 1e-2
+
+
+def _simulate_auto(chain, state, t_end, *, observers, stop, keep, max_steps, energy_tol,
+                   raise_on_failure, scales, window) -> Run:
+    """``method="auto"``: the fastest scheme meeting ``energy_tol`` on this scene.
+
+    The compiled Blanes-Moan scheme with the active window is the fastest where a fixed step
+    can meet the target (the work-precision study, :mod:`studies.work_precision`). Its step
+    is found by trial runs without observers: start at ``AUTO_FIRST_DT`` scaled time units
+    and, while the energy error exceeds the target, shrink the step by the error ratio to the
+    power 1/2 (the order the energy error shows on scenes where contacts open, the lowest
+    measured) with a safety factor. If no trial meets it, DOP853 at ``rtol = energy_tol *
+    AUTO_FALLBACK_RTOL`` runs instead. The trials' wall time is counted in the run's.
+    """
+    energy_tol = 1e-6 if energy_tol is None else as_float("energy_tol", energy_tol, positive=True)
+    if scales == "scene":
+        scales = Scales.for_scene(chain, state)
+    elif scales == "none":
+        scales = Scales.identity(chain)
+    common = {"stop": stop, "max_steps": max_steps, "energy_tol": energy_tol, "scales": scales}
+    started = time.perf_counter()
+    dt = AUTO_FIRST_DT * scales.time
+    trial = None
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", AccuracyWarning)
+        for trials in range(1, AUTO_TRIALS + 1):  # noqa: B007 (quoted in picked)
+            trial = simulate(chain, state, t_end, method="blanes_moan", dt=dt, keep="none",
+                             raise_on_failure=False, window=window, **common)
+            error = abs(trial.energy_error_max)
+            if trial.status is Status.SUCCESS:
+                break
+            factor = (energy_tol / error) ** 0.5 if np.isfinite(error) and error > 0 else 0.1
+            dt *= max(min(0.8 * factor, 0.5), 0.05)
+    if trial.status is Status.SUCCESS:
+        method, options = "blanes_moan", {"dt": trial.dt, "window": window}
+        picked = (f"blanes_moan, dt = {trial.dt:.3g} ({trial.dt / scales.time:.3g} scaled): "
+                  f"energy error {abs(trial.energy_error_max):.1e} <= energy_tol "
+                  f"{energy_tol:.0e} after {trials} trial run(s)")
+    else:
+        rtol = energy_tol * AUTO_FALLBACK_RTOL
+        method, options = "DOP853", {"rtol": rtol}
+        picked = (f"DOP853, rtol = {rtol:.0e}: no step of blanes_moan met energy_tol "
+                  f"{energy_tol:.0e} in {AUTO_TRIALS} trial runs (last: {trial.status.value}, "
+                  f"energy error {abs(trial.energy_error_max):.1e})")
+    reuse = (method == "blanes_moan" and keep == "none" and not list(observers))
+    run = trial if reuse else simulate(chain, state, t_end, method=method, observers=observers,
+                                       keep=keep, raise_on_failure=raise_on_failure, **options,
+                                       **common)
+    run.stats = dataclasses.replace(run.stats, wall_time=time.perf_counter() - started,
+                                    picked=picked)
+    return run

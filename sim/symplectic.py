@@ -33,8 +33,9 @@ class Splitting(Integrator):
     """A symmetric kick/drift composition with fixed step ``dt`` (scaled units).
 
     Subclasses set ``kicks`` and ``drifts`` (fractions of the step) and ``kick_first``; the
-    last step is shortened to land on ``t_bound``. ``compiled=True`` takes each whole step in
-    one call of the numba kernel of :mod:`sim.compiled`; ``False`` uses the NumPy kernels.
+    last step is shortened to land on ``t_bound``. ``compiled=True`` takes the steps in the
+    numba loop of :mod:`sim.window` (``window=True`` moves the event-driven active window, else
+    the whole chain is integrated); ``compiled=False`` uses the NumPy kernels, whole chain.
     """
 
     kicks: tuple = ()
@@ -42,7 +43,8 @@ class Splitting(Integrator):
     kick_first = True
     order = 0
 
-    def __init__(self, system, t0, z0, t_bound, *, dt, compiled=True, contact_substeps=1):
+    def __init__(self, system, t0, z0, t_bound, *, dt, compiled=True, contact_substeps=1,
+                 window=False):
         super().__init__(system, t0, z0, t_bound, rtol=None, atol=None)
         if not dt > 0 or not np.isfinite(dt):
             raise ValueError(f"dt must be a positive, finite step; got {dt}")
@@ -51,71 +53,97 @@ class Splitting(Integrator):
                 or contact_substeps < 1:
             raise ValueError(f"contact_substeps must be an integer >= 1; got {contact_substeps!r}")
         self.contact_substeps = contact_substeps
-        self.n_refined = 0  # steps retaken in sub-steps because a contact opened or closed
+        self._n_refined = 0
         self._acc = None   # forces at the current state, kept when the last stage was a kick
-        stages = _interleave(self.kicks, self.drifts, self.kick_first)
-        self._stages = stages
-        self._kernel = None
+        self._stages = _interleave(self.kicks, self.drifts, self.kick_first)
+        self.stepper = None
+        if window and not compiled:
+            raise ValueError("the active window runs in the compiled kernel: pass compiled=True")
         if compiled:
             from sim.compiled import Kernel
+            from sim.window import WindowedStepper
 
-            self._kernel = Kernel(system)
-            self._kinds = np.array([0 if kind == "kick" else 1 for kind, _ in stages])
-            self._coefs = np.array([c for _, c in stages])
-            self._acc_buffer = np.empty(system.n_beads)
-            self._have_acc = False
+            self.stepper = WindowedStepper(Kernel(system), self.z, self.t, window=window)
+            self._kinds = np.array([0 if kind == "kick" else 1 for kind, _ in self._stages])
+            self._coefs = np.array([c for _, c in self._stages])
+            self._no_probe = np.empty(0, dtype=np.int64)
+            self._no_rows = np.empty((1, 1))
+            self._fev_seen = 0
 
-    def _accelerations(self, z):
-        self.system.n_fev += 1
-        return self.system.accelerations(z)
+    @property
+    def n_refined(self) -> int:
+        """Steps retaken in sub-steps because a contact opened or closed."""
+        return self.stepper.n_refined if self.stepper is not None else self._n_refined
 
     def _step_impl(self):
+        if self.stepper is not None:
+            self._run_compiled(self.t_bound, 1, self._no_probe, self._no_rows)
+            self.stepper.materialize()
+            return True, None
         remaining = self.t_bound - self.t
         # the last step lands on t_bound; a rounding sliver joins the step before it
         last = remaining <= self.dt * (1 + 1e-9)
         h = remaining if last else self.dt
-        z = self._advance(self.z.copy(), h)
+        z = self._numpy_advance(self.z.copy(), h)
         if self.contact_substeps > 1 and self._crossed(self.z, z):
             # the force law is not smooth where a contact opens or closes: retake this step
             # in sub-steps, which is where a fixed step loses most of its accuracy
-            self.n_refined += 1
-            self._acc, self._have_acc = None, False
+            self._n_refined += 1
+            self._acc = None
             z = self.z.copy()
             for _ in range(self.contact_substeps):
-                z = self._advance(z, h / self.contact_substeps)
+                z = self._numpy_advance(z, h / self.contact_substeps)
         self.z = z
         self.t = self.t_bound if last else self.t + h
         return True, None
 
-    def _advance(self, z, h):
-        """One composition of step ``h`` applied to ``z`` in place; returns ``z``."""
-        if self._kernel is not None:
-            self._have_acc, evaluations = self._kernel.step(z, h, self._kinds, self._coefs,
-                                                            self._acc_buffer, self._have_acc)
-            self.system.n_fev += evaluations
-        else:
-            self._numpy_step(z, h)
-        return z
+    def advance(self, t_stop, max_steps, probe_beads=None, probe_out=None):
+        """Take up to ``max_steps`` steps towards ``t_stop`` (<= ``t_bound``) in the compiled loop.
+
+        Coasting coordinates are left stale (``stepper.materialize()`` brings them up to
+        date). Returns the flag of :func:`sim.window.advance`; ``probe_out`` receives a row of
+        probe samples per step.
+        """
+        probe_beads = self._no_probe if probe_beads is None else probe_beads
+        probe_out = self._no_rows if probe_out is None else probe_out
+        done, flag = self._run_compiled(min(t_stop, self.t_bound), max_steps, probe_beads,
+                                        probe_out)
+        if done:
+            self.n_steps += done
+            if self.t >= self.t_bound:
+                self.status = "finished"
+        return done, flag
+
+    def _run_compiled(self, t_stop, max_steps, probe_beads, probe_out):
+        done, flag = self.stepper.advance(t_stop, max_steps, self.dt, self._kinds, self._coefs,
+                                          self.contact_substeps, probe_beads, probe_out)
+        self.system.n_fev += self.stepper.n_fev - self._fev_seen
+        self._fev_seen = self.stepper.n_fev
+        if done:
+            self.t_old = self.t if done == 1 else None
+            self.t = self.stepper.t
+        return done, flag
 
     def _crossed(self, z_old, z_new):
-        if self._kernel is not None:
-            return self._kernel.crossed(z_old, z_new)
         delta = self.system.delta
         before, after = delta + z_old[2:-1:2], delta + z_new[2:-1:2]
         return bool(np.any(((before > 0) & (after < 0)) | ((before < 0) & (after > 0))))
 
-    def _numpy_step(self, z, h):
+    def _numpy_advance(self, z, h):
+        """One composition of step ``h`` applied to ``z`` in place (NumPy); returns ``z``."""
         q, v = z[0::2], z[1::2]
         acc = self._acc
         for kind, c in self._stages:
             if kind == "kick":
                 if acc is None:
-                    acc = self._accelerations(z)
+                    self.system.n_fev += 1
+                    acc = self.system.accelerations(z)
                 v += c * h * acc
             else:
                 q += c * h * differences(v)
                 acc = None
         self._acc = acc
+        return z
 
 
 def _interleave(kicks, drifts, kick_first):

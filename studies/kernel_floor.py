@@ -53,7 +53,7 @@ def measure(n_beads=100_000, exponent=2.5, steps=20, repeat=7) -> list[dict]:
             have = False
             evaluations = 0
             for _ in range(steps):
-                have, n = kernel.step(z, 1e-3, kinds, coefs, acc, have)
+                have, n = kernel.step(z, 1e-3, kinds, coefs, have)
                 evaluations += n
             return evaluations
 

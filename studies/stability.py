@@ -611,7 +611,7 @@ def format_map(table: pd.DataFrame) -> str:
             f"{(SHORT[cell['outcome']] if cell is not None else '-'):>{width}}" for cell in line))
     counts = table["outcome"].value_counts()
     lines.append(f"ok: energy error <= {bound:.0e}; inacc: finished, energy error above it; FAIL: "
-                 f"non-finite state, step failure, step budget or exception.  "
+                 f"blow-up, non-finite state, step failure, step budget or exception.  "
                  + ", ".join(f"{SHORT[o]} {int(counts.get(o, 0))}" for o in OUTCOMES))
     return "\n".join(lines)
 
@@ -665,11 +665,10 @@ def format_findings(table: pd.DataFrame) -> str:
         lines.append(f"largest final-velocity error of an ok cell, max|v - v_ref| / v0 = "
                      f"{worst['velocity_error']:.1e} ({worst['case']}, {worst['method']} "
                      f"{setting_label(worst)}, energy error {worst['energy_error']:.1e})")
-    blown = table[(table["outcome"] == "inaccurate") & ~(table["energy_error"] <= 1.0)]
+    blown = table[table["status"] == sim.Status.UNSTABLE.value]
     if not blown.empty:
-        lines.append(f"{len(blown)} inaccurate cell(s) blew up (energy error above 1, i.e. more "
-                     f"than the energy put in; the state stayed finite, so the status is "
-                     f"'inaccurate', not a failure): "
+        lines.append(f"{len(blown)} cell(s) blew up (energy error above 1, i.e. more than the "
+                     f"energy put in; the run stopped there with status 'unstable'): "
                      + ", ".join(f"{r['case']} {r['method']} {setting_label(r)}"
                                  for _, r in blown.iterrows()))
     exceptions = table[table["status"] == EXCEPTION]
@@ -680,12 +679,8 @@ def format_findings(table: pd.DataFrame) -> str:
 
 COLOURS = {"ok": "#2e9e44", "inaccurate": "#f0a30a", "failed": "#d62728"}
 _FAILURE_LABELS = {"step_failed": "step failed", "non_finite": "non-finite",
-                   "max_steps": "max steps", "interrupted": "interrupted", EXCEPTION: "exception"}
-
-
-def _blew_up(cell) -> bool:
-    """An inaccurate run that gained more energy than was put in (its state stayed finite)."""
-    return cell["outcome"] == "inaccurate" and not cell["energy_error"] <= 1.0
+                   "max_steps": "max steps", "interrupted": "interrupted",
+                   "unstable": "blew up", EXCEPTION: "exception"}
 
 
 def _cell_text(cell) -> str:
@@ -713,7 +708,7 @@ def plot_map(table: pd.DataFrame, path) -> Path:
     """
     import matplotlib.pyplot as plt
     from matplotlib.colors import ListedColormap
-    from matplotlib.patches import Patch, Rectangle
+    from matplotlib.patches import Patch
 
     rows, cases, cells = outcome_matrix(table)
     code = np.full((len(rows), len(cases)), np.nan)
@@ -733,9 +728,6 @@ def plot_map(table: pd.DataFrame, path) -> Path:
                 continue
             ax.text(j, i, _cell_text(cell), ha="center", va="center", fontsize=7,
                     color="white" if cell["outcome"] != "inaccurate" else "black")
-            if _blew_up(cell):
-                ax.add_patch(Rectangle((j - 0.5, i - 0.5), 1, 1, fill=False, hatch="///",
-                                       edgecolor="#8c4a00", lw=0))
     info = table.attrs.get("cases", {})
     labels = [f"{c}\nt_c = {info[c]['t_c']:.3g}" if c in info else c for c in cases]
     ax.set_xticks(range(len(cases)), labels, rotation=0, fontsize=9)
@@ -755,10 +747,9 @@ def plot_map(table: pd.DataFrame, path) -> Path:
     bound = table.attrs.get("energy_bound", ENERGY_BOUND)
     handles = [Patch(color=COLOURS["ok"], label=f"ok: energy error <= {bound:.0e}"),
                Patch(color=COLOURS["inaccurate"], label="inaccurate: finished, energy error above"),
-               Patch(color=COLOURS["failed"], label="failed: non-finite, step failure, max steps, "
-                                                    "exception"),
-               Patch(facecolor=COLOURS["inaccurate"], edgecolor="#8c4a00", hatch="///",
-                     label="blew up (energy error > 1) with a finite state: reported inaccurate")]
+               Patch(color=COLOURS["failed"], label="failed: blew up (energy error > 1), "
+                                                    "non-finite, step failure, max steps, "
+                                                    "exception")]
     fig.legend(handles=handles, loc="outside lower center", ncol=1, fontsize=8, frameon=False)
     ns = sorted({v["N"] for v in info.values()})
     title = "Where the methods fail: outcome of each run (label: worst energy error, or what failed)"

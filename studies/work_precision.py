@@ -24,20 +24,22 @@ row of a tidy table (:data:`COLUMNS`):
   work: accepted ``steps`` and force evaluations ``fev`` (``Run.stats.n_fev``);
 - ``energy_error``: the largest relative deviation of the total energy over the run
   (``Run.energy_error_max``), the accuracy figure every run carries;
-- ``arrival_error``: ``|t_a - t_ref| / t_ref``, where ``t_a`` is when the pulse reaches the
-  stop bead by the rule of :class:`sim.PulseReaches` (that bead reaches half the chain's peak
-  speed) and ``t_ref`` the reference's;
+- ``arrival_error``: ``|t_a - t_ref| / t_ref``, where ``t_ref`` is when the pulse reaches the
+  stop bead in the reference by the rule of :class:`sim.PulseReaches` (that bead reaches half
+  the chain's peak speed ``V``), and ``t_a`` when the stop bead's speed reaches ``V / 2`` in
+  the run (the same event, measured with a fixed level);
 - ``velocity_error``: ``max_i |v_i(t_ref) - v_ref,i| / v0``, every bead's velocity at the
   reference's arrival time against the reference, in units of the striker speed ``v0``;
 - ``speedup``: the baseline's wall time over this run's, both measured in the same process.
 
 How errors are measured
 -----------------------
-Every run integrates the scene to the same fixed time, ``(1 + MARGIN) t_ref``, with an
-observer that applies the :class:`sim.PulseReaches` test to each accepted step (it returns
-exactly the time at which that stop rule would have ended the run, since the steps up to the
-crossing are the same) and reads all velocities at ``t_ref`` on the step's dense output. One
-run thus gives both errors, and each measures one thing. Comparing the final states of runs
+Every run integrates the scene to the same fixed time, ``(1 + MARGIN) t_ref``, with a
+:class:`sim.Probe` that samples the stop bead at every step end (``t_a`` is located on the
+cubic Hermite interpolant of its velocity and acceleration) and keeps the whole chain at
+``t_ref``, where a fixed-step scheme lands a step. A probe declares what it needs, so a
+fixed-step run never leaves its compiled loop, as in any real use. One run thus gives both
+errors, and each measures one thing. Comparing the final states of runs
 cut by the stop rule instead would compare every run at its own arrival time: the velocity
 difference would then mix the solution's error with the arrival error (a pulse a fraction
 ``e`` late is compared ``e t_ref`` before its reference position, which near the steep front
@@ -125,7 +127,7 @@ RTOLS = {
 PER_BEAD = {
     "verlet": (10, 20, 50, 100, 200),
     "pefrl": (5, 10, 20, 50, 100, 200),
-    "blanes_moan": (2, 5, 10, 20, 50, 100, 200),
+    "blanes_moan": (2, 5, 10, 14, 20, 50, 100, 200),
 }
 #: The smaller grid of ``--quick`` (the baseline's tolerance is always measured besides).
 QUICK_RTOLS = {"DOP853": (1e-7, 1e-9, 1e-10), "RK45": (1e-6,), "LSODA": (1e-6,), "VODE": (1e-6,),
@@ -135,7 +137,7 @@ QUICK_PER_BEAD = {"verlet": (10,), "pefrl": (10,), "blanes_moan": (10,)}
 #: The columns of the study's table, one row per run.
 COLUMNS = ("scene", "N", "method", "rtol", "dt", "per_bead", "status", "wall_time", "steps", "fev",
            "energy_error", "arrival_error", "velocity_error", "speedup", "baseline", "t_arrival",
-           "repeats")
+           "repeats", "window")
 
 _POINT_KEYS = {"scene", "method", "rtol", "dt", "per_bead", "n_beads"}
 
@@ -193,31 +195,6 @@ def build_scene(name: str, n_beads: int | None = None) -> Setup:
 
 
 # --------------------------------------------------------------------------- measurement
-class _Probe:
-    """Observer: when the pulse reaches ``bead`` and all velocities at ``t_probe``.
-
-    The arrival test is that of :class:`sim.PulseReaches` applied to every accepted step, so
-    ``t_arrival`` is the time at which that stop rule would end the run.
-    """
-
-    def __init__(self, bead, t_probe):
-        self.rule = sim.PulseReaches(bead)
-        self.t_probe = t_probe
-        self.t_arrival = math.nan
-        self.v = None
-
-    def prepare(self, chain, state):
-        self.rule.prepare(chain)
-
-    def update(self, step):
-        if math.isnan(self.t_arrival):
-            t = self.rule.check(step)
-            if t is not None:
-                self.t_arrival = float(t)
-        if self.v is None and step.t >= self.t_probe:
-            self.v = np.array(step.velocities(self.t_probe))
-
-
 def _simulate(setup: Setup, t_end, method, rtol, dt, observers=(), stop=None):
     """One quiet study run (failures and inaccurate runs come back with their status)."""
     options = {"dt": dt} if method in sim.FIXED_STEP_METHODS else {"rtol": rtol}
@@ -238,6 +215,8 @@ class Context:
     n_beads : int
     t_ref : float
         The reference's arrival time at ``stop_bead``, s.
+    level : float
+        Half the reference's peak speed at ``t_ref``, m/s: the arrival level of every run.
     v_ref : ndarray, shape (n_beads,)
         The reference's velocities at ``t_ref``, m/s.
     reference : dict
@@ -249,6 +228,7 @@ class Context:
     scene: str
     n_beads: int
     t_ref: float
+    level: float
     v_ref: np.ndarray
     reference: dict
     baseline: dict
@@ -300,7 +280,8 @@ def scene_context(scene: str, n_beads: int | None = None, *, repeat: int = 1) ->
     reference = {**REFERENCE, "status": ref.status.value, "wall_time": ref.stats.wall_time,
                  "steps": ref.stats.n_steps, "fev": ref.stats.n_fev,
                  "energy_error": ref.energy_error_max}
-    partial = Context(scene, setup.chain.n_beads, ref.t_end, v_ref, reference, baseline={})
+    partial = Context(scene, setup.chain.n_beads, ref.t_end, 0.5 * float(np.max(np.abs(v_ref))),
+                      v_ref, reference, baseline={})
     measured = _measure(partial, BASELINE["method"], BASELINE["rtol"], None, repeat)
     baseline = _row(partial, BASELINE["method"], BASELINE["rtol"], None, None, measured,
                     speedup=1.0, is_baseline=True)
@@ -314,16 +295,19 @@ def _measure(ctx: Context, method, rtol, dt, repeat):
     setup = ctx.setup
     times = []
     for _ in range(repeat):
-        probe = _Probe(setup.stop_bead, ctx.t_ref)
+        probe = sim.Probe(beads=[setup.stop_bead], times=[ctx.t_ref])
         result = _simulate(setup, (1 + MARGIN) * ctx.t_ref, method, rtol, dt, observers=[probe])
         times.append(result.stats.wall_time)
-    velocity_error = (math.nan if probe.v is None
-                      else float(np.max(np.abs(probe.v - ctx.v_ref)) / setup.v0))
+    snapshot = probe.snapshots.get(ctx.t_ref)
+    velocity_error = (math.nan if snapshot is None
+                      else float(np.max(np.abs(snapshot.v - ctx.v_ref)) / setup.v0))
+    t_arrival = probe.crossing(setup.stop_bead, ctx.level)
     return {"status": result.status.value, "wall_time": statistics.median(times),
             "steps": result.stats.n_steps, "fev": result.stats.n_fev,
             "energy_error": float(abs(result.energy_error_max)),
-            "arrival_error": abs(probe.t_arrival - ctx.t_ref) / ctx.t_ref,
-            "velocity_error": velocity_error, "t_arrival": probe.t_arrival, "repeats": repeat}
+            "arrival_error": abs(t_arrival - ctx.t_ref) / ctx.t_ref,
+            "velocity_error": velocity_error, "t_arrival": t_arrival, "repeats": repeat,
+            "window": result.stats.window_mean}
 
 
 def _row(ctx: Context, method, rtol, dt, per_bead, measured, *, speedup, is_baseline=False):
@@ -332,7 +316,7 @@ def _row(ctx: Context, method, rtol, dt, per_bead, measured, *, speedup, is_base
                                                               "energy_error", "arrival_error",
                                                               "velocity_error")},
             "speedup": speedup, "baseline": is_baseline, "t_arrival": measured["t_arrival"],
-            "repeats": measured["repeats"]}
+            "repeats": measured["repeats"], "window": measured["window"]}
 
 
 def _check_point(point: dict) -> dict:

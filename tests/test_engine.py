@@ -142,8 +142,9 @@ def test_failed_step_is_reported_not_returned(hertz20):
     chain, state = hertz20
     run = sim.simulate(chain, state, t_end=1e4, method="RK45", rtol=0.5, atol=1e8,
                        first_step=50.0, max_step=50.0, raise_on_failure=False)
-    assert run.status is sim.Status.STEP_FAILED and run.status.failed
-    assert "max_step" in run.message
+    # the solver gives up, or the energy check stops the run as soon as it blows up
+    assert run.status in (sim.Status.STEP_FAILED, sim.Status.UNSTABLE) and run.status.failed
+    assert run.status.remedy in run.message and run.stats.n_steps < 100
 
 
 def test_inaccurate_run_warns_and_says_so(hertz20):

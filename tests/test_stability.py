@@ -27,7 +27,7 @@ TINY_GRID = [
     {"case": "precomp", "n_beads": N, "method": "pefrl", "dt_over_tc": 3.0},
     {"case": "mass1000", "n_beads": N, "method": "blanes_moan", "dt_over_tc": 0.03},
 ]
-EXPECTED = ["ok", "inaccurate", "inaccurate", "inaccurate", "failed", "failed", "ok"]
+EXPECTED = ["ok", "inaccurate", "inaccurate", "failed", "failed", "failed", "ok"]
 
 
 @pytest.fixture(scope="module")
@@ -79,13 +79,13 @@ def test_a_failed_cell_never_comes_from_a_successful_run(table):
     failed = table[table["outcome"] == "failed"]
     assert not failed.empty
     assert not (failed["status"] == sim.Status.SUCCESS.value).any()
-    assert set(failed["status"]) == {sim.Status.NON_FINITE.value}
+    assert set(failed["status"]) <= {sim.Status.NON_FINITE.value, sim.Status.UNSTABLE.value}
     assert failed["velocity_error"].isna().all()  # the run stopped before t_end
 
 
-def test_a_blow_up_with_a_finite_state_is_inaccurate_and_labelled(table):
+def test_a_blow_up_with_a_finite_state_is_a_failure_and_labelled(table):
     row = table.iloc[3]
-    assert row["status"] == "inaccurate" and row["energy_error"] > 1.0
+    assert row["status"] == "unstable" and row["energy_error"] > 1.0
     assert "blew up" in st.format_findings(table)
 
 
@@ -152,14 +152,14 @@ def test_a_simulation_error_keeps_its_run(monkeypatch):
     real = sim.simulate
     failed = real(case.chain, case.state, case.t_end, method="verlet", dt=3 * case.t_c,
                   keep="none", raise_on_failure=False)
-    assert failed.status is sim.Status.NON_FINITE
+    assert failed.status in (sim.Status.NON_FINITE, sim.Status.UNSTABLE)
 
     def raising(*args, **kwargs):
         raise sim.SimulationError(failed.message, failed)
 
     monkeypatch.setattr(sim, "simulate", raising)
     row = st.run_point(case="n5", n_beads=N, method="verlet", dt_over_tc=3.0)
-    assert (row["status"], row["outcome"], row["exception"]) == ("non_finite", "failed", "")
+    assert (row["status"], row["outcome"], row["exception"]) == (failed.status.value, "failed", "")
     assert row["steps"] == failed.stats.n_steps and row["consistent"]
 
 
@@ -236,6 +236,9 @@ def test_default_grid_covers_every_method_case_and_setting():
     assert min(st.DT_OVER_TC) <= 0.01 and max(st.DT_OVER_TC) >= 3
 
 
+# warnings.catch_warnings, which each study run uses, is not thread-safe: with threads the
+# suite's "warnings are errors" filter could leak into a run, so the warning is off here
+@pytest.mark.filterwarnings("ignore::sim.run.AccuracyWarning")
 def test_run_maps_over_an_executor(table):
     with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
         again = st.run(grid=TINY_GRID[:3], executor=pool, cache_dir="unused")
@@ -252,7 +255,7 @@ def test_the_text_map_has_methods_by_settings_and_cases(table):
     assert len(dop) == 1 and dop[0].split()[:3] == ["DOP853", "rtol", "1e-02"]
     assert dop[0].split()[3] == "inacc" and dop[0].split()[4:] == ["-"] * 4
     assert any(line.split()[-3:] == ["-", "FAIL", "-"] for line in lines)
-    assert "ok 2, inacc 3, FAIL 2" in lines[-1]
+    assert "ok 2, inacc 2, FAIL 3" in lines[-1]
 
 
 def test_main_writes_the_map(tmp_path, capsys):

@@ -33,7 +33,8 @@ def test_convergence_order_on_a_smooth_scene(method, order, smooth_scene):
 @pytest.mark.parametrize("method, evaluations", [("verlet", 1), ("pefrl", 4), ("blanes_moan", 6)])
 def test_force_evaluations_per_step(method, evaluations, hertz20):
     chain, state = hertz20
-    run = sim.simulate(chain, state, t_end=5.0, method=method, dt=0.01, energy_tol=1.0)
+    run = sim.simulate(chain, state, t_end=5.0, method=method, dt=0.01, energy_tol=1.0,
+                       window=False)   # a window that changes re-evaluates its new contacts
     first_kick = 1 if method != "pefrl" else 0   # kick-first schemes evaluate once at the start
     assert run.stats.n_fev == evaluations * run.stats.n_steps + first_kick
 

@@ -40,22 +40,25 @@ def test_errors_grow_as_the_tolerance_loosens():
 def test_the_reference_against_itself_has_no_error():
     # the probe reads the same dense output at t_ref that cut the reference run there
     row = wp.run_point(scene="hertz", n_beads=N, **wp.REFERENCE)
-    assert row["arrival_error"] < 1e-13
+    assert row["arrival_error"] < 1e-9   # the floor of the cubic Hermite crossing
     assert row["velocity_error"] < 1e-12
 
 
-def test_arrival_is_the_stop_rule_time():
+def test_arrival_is_where_the_stop_bead_reaches_the_reference_level():
     ctx = wp.scene_context("hertz", N)
     row = wp.run_point(scene="hertz", n_beads=N, method="pefrl", per_bead=10)
     assert row["dt"] == pytest.approx(ctx.tau / 10, rel=1e-14)
     setup = wp.build_scene("hertz", N)
-    stopped = sim.simulate(setup.chain, setup.state, method="pefrl", dt=row["dt"],
-                           stop=sim.PulseReaches(setup.stop_bead), keep="none",
-                           energy_tol=wp.ENERGY_TOL)
-    assert stopped.stop_reason == f"pulse reached bead {N - 10}"
-    assert row["t_arrival"] == pytest.approx(stopped.t_end, rel=1e-13)
-    assert row["arrival_error"] == pytest.approx(abs(stopped.t_end - ctx.t_ref) / ctx.t_ref,
-                                                 rel=1e-9)
+    run = sim.simulate(setup.chain, setup.state, (1 + wp.MARGIN) * ctx.t_ref, method="pefrl",
+                       dt=row["dt"], energy_tol=wp.ENERGY_TOL)
+    # the dense output of the same run puts the stop bead at the level at that time ...
+    speed = abs(run.velocities(row["t_arrival"])[setup.stop_bead])
+    assert speed == pytest.approx(ctx.level, rel=1e-7)
+    assert abs(run.velocities(row["t_arrival"] * (1 - 1e-4))[setup.stop_bead]) < ctx.level
+    # ... and the level is the stop rule's at the reference's arrival
+    assert ctx.level == pytest.approx(0.5 * np.max(np.abs(ctx.v_ref)), rel=1e-15)
+    assert row["arrival_error"] == pytest.approx(abs(row["t_arrival"] - ctx.t_ref) / ctx.t_ref,
+                                                 rel=1e-12)
 
 
 def test_the_baseline_row_has_speedup_one():

@@ -1,0 +1,151 @@
+"""Probes: observers that declare what they need, so the engine records nothing else.
+
+A generic observer receives every step's full dense output, which costs O(N) per step. A
+:class:`Probe` says up front which beads it watches and at which times it wants the whole
+chain; the engine then evaluates exactly that once per step (inside the compiled loop of the
+fixed-step schemes, which never leave it for a probe) and stores nothing more.
+"""
+
+from __future__ import annotations
+
+import numbers
+
+import numpy as np
+import scipy.optimize
+
+from sim._validate import as_float
+from sim.state import State
+
+#: Interior samples per step of the generic driver.
+INTERIOR_SAMPLES = 3
+
+
+class Probe:
+    """Velocities and accelerations of some beads at every step end; snapshots at given times.
+
+    Parameters
+    ----------
+    beads : sequence of int
+        Beads sampled at every step end (negative values count from the end).
+    times : sequence of float
+        Times (chain's time units) at which the whole chain's state is kept. A fixed-step
+        scheme shortens one step to land on each; an adaptive one reads its dense output.
+
+    Attributes
+    ----------
+    t : ndarray, shape (K,)
+        The step-end times, the start included (chain's time units).
+    v, a : ndarray, shape (K, B)
+        Velocity and acceleration of each probed bead at those times.
+    snapshots : dict
+        ``{time: State}`` at each requested time the run reached.
+
+    Examples
+    --------
+    >>> import sim
+    >>> chain = sim.Chain.uniform(30, 2.5)
+    >>> probe = sim.Probe(beads=[20], times=[10.0])
+    >>> run = sim.simulate(chain, sim.striker(chain, 1.0), 30.0, method="blanes_moan", dt=0.02,
+    ...                    observers=[probe], keep="none")
+    >>> probe.v.shape[1], 10.0 in probe.snapshots
+    (1, True)
+    """
+
+    def __init__(self, beads=(), times=()):
+        beads = list(np.atleast_1d(np.asarray(beads)).ravel()) if np.size(beads) else []
+        for b in beads:
+            if isinstance(b, (bool, np.bool_)) or not isinstance(b, (numbers.Integral, np.integer)):
+                raise ValueError(f"beads must be integer bead indices; got {b!r}")
+        self._requested = [int(b) for b in beads]
+        times = [as_float("times", t, positive=True) for t in np.atleast_1d(times)] \
+            if np.size(times) else []
+        self.times = tuple(sorted(set(times)))
+        self.beads = np.array(self._requested, dtype=np.int64)
+        self._t, self._v, self._a = [], [], []
+        self.snapshots = {}
+
+    def prepare(self, chain, state):
+        n = chain.n_beads
+        for b in self._requested:
+            if not -n <= b < n:
+                raise ValueError(f"Probe beads must lie in [-{n}, {n}); got {b}")
+        self.beads = np.array([b % n for b in self._requested], dtype=np.int64)
+        self._t, self._v, self._a = [], [], []
+        self.snapshots = {}
+
+    # ---------------------------------------------------------------- filled by the engine
+    def record(self, t, v, a):
+        """Append samples: ``t`` (K,), ``v`` and ``a`` (K, B), chain's units."""
+        t = np.atleast_1d(np.asarray(t, dtype=float))
+        self._t.append(t)
+        self._v.append(np.asarray(v, dtype=float).reshape(t.size, len(self.beads)))
+        self._a.append(np.asarray(a, dtype=float).reshape(t.size, len(self.beads)))
+
+    def snapshot(self, t, u, v):
+        """Keep the whole chain's displacements and velocities at time ``t``."""
+        self.snapshots[t] = State(np.array(u, dtype=float), np.array(v, dtype=float))
+
+    def update(self, step):
+        """Sample a step given by the generic driver (adaptive schemes, or stop rules).
+
+        Adaptive steps are long (a few per bead transit), so the dense output is also sampled
+        at three interior points: the Hermite interpolation between samples then stays far
+        below the schemes' own errors.
+        """
+        if not self._t:
+            self.record(step.t_old, step.velocities(step.t_old, self.beads),
+                        step.accelerations(step.t_old, self.beads))
+        for t in np.linspace(step.t_old, step.t, INTERIOR_SAMPLES + 2)[1:]:
+            self.record(t, step.velocities(t, self.beads), step.accelerations(t, self.beads))
+        for t in self.times:
+            if step.t_old < t <= step.t and t not in self.snapshots:
+                self.snapshot(t, step.displacements(t), step.velocities(t))
+
+    # ---------------------------------------------------------------------- results
+    @property
+    def t(self) -> np.ndarray:
+        return np.concatenate(self._t) if self._t else np.empty(0)
+
+    @property
+    def v(self) -> np.ndarray:
+        return np.concatenate(self._v) if self._v else np.empty((0, len(self.beads)))
+
+    @property
+    def a(self) -> np.ndarray:
+        return np.concatenate(self._a) if self._a else np.empty((0, len(self.beads)))
+
+    def column(self, bead) -> int:
+        """Column of ``bead`` in :attr:`v` and :attr:`a`."""
+        matches = np.flatnonzero(self.beads == bead)
+        if matches.size == 0:
+            raise ValueError(f"bead {bead} is not probed; the probe watches {self.beads.tolist()}")
+        return int(matches[0])
+
+    def crossing(self, bead, level) -> float:
+        """First time ``|v_bead|`` rises to ``level`` (chain's units), or NaN if it never does.
+
+        Located on the cubic Hermite interpolant of ``v`` and ``a`` between step ends (error
+        O(h^4)); the speed must cross from below between two samples.
+        """
+        level = as_float("level", level, positive=True)
+        k = self.column(bead)
+        t, v, a = self.t, self.v[:, k], self.a[:, k]
+        sign = np.sign(v)
+        above = np.flatnonzero(np.abs(v) >= level)
+        above = above[above > 0]
+        if above.size == 0:
+            return float("nan")
+        j = int(above[0])
+        if abs(v[j - 1]) >= level:
+            return float("nan")
+        s = sign[j]
+        t0, t1, h = t[j - 1], t[j], t[j] - t[j - 1]
+
+        def excess(x):
+            h00, h10, h01, h11 = (2 * x**3 - 3 * x**2 + 1, x**3 - 2 * x**2 + x,
+                                  -2 * x**3 + 3 * x**2, x**3 - x**2)
+            value = h00 * v[j - 1] + h10 * h * a[j - 1] + h01 * v[j] + h11 * h * a[j]
+            return s * value - level
+
+        x = scipy.optimize.brentq(excess, 0.0, 1.0, xtol=1e-15, rtol=1e-15)
+        return float(t0 + x * (t1 - t0))

@@ -1,0 +1,496 @@
+"""The event-driven active window: integrate only the beads where something happens.
+
+A fixed-step scheme advances the beads ``[lo, hi)`` of the window; every other bead coasts,
+exactly, at its constant velocity: beads ahead of a pulse sit at rest, and beads behind it
+that have been thrown off fly freely. A coasting bead is left out only while its contacts are
+force-free, so leaving it out changes nothing. Coasting coordinates are brought up to date
+lazily (each relative coordinate remembers when it was last current, ``since``), so a step
+costs O(window), not O(N).
+
+The window's rules, checked before every step of size ``h`` (compressions in scaled units,
+where the striker's natural overlap is one):
+
+- **grow** at an edge when the edge contact (window bead against coasting bead) would exceed
+  the threshold within ``2 h`` at its present rate: the front of a pulse, whose tail decays
+  faster than exponentially, is taken in a bead at a time as it arrives;
+- **wake**: two coasting beads (or a coasting end bead and a wall) on a collision course
+  are scheduled when released, since their velocities are constant (a min-tree of closing
+  times finds the next in O(log N)): the window grows to take them in ``2 h`` before they
+  touch. A *gentle* collision, whose peak overlap ``(mu w**2 / 2a)**(1/n)`` at approach speed
+  ``w`` stays below ``GENTLE_OVERLAP`` (1e-6), is taken instead as instantaneous and
+  elastic: its outcome is the exact two-body result and only its timing is off, by less
+  than its duration, so gaps are off by less than that overlap. Such collisions are the
+  rounding-level residue behind a pulse (tens of thousands in a 1000-bead traversal), which
+  would otherwise hold the window open behind it;
+- **release** the last bead at an edge when the contact between it and the window stays
+  below the threshold for ``8 h`` at its present rate (the hysteresis keeps a bead from
+  leaving and returning every step). The window keeps at least two beads.
+
+The threshold is the overlap at which a contact's force is ``1e-12`` of the scale force (for
+Hertz, ``1e-8``): what is left out is far below any tolerance, while the super-exponential
+front makes the window only a few beads wider than the pulse. A window that reaches the whole
+chain (a precompressed chain, colliding pulses) simply is the full chain.
+
+The same kernel runs the full chain with the window fixed at ``[0, N)``: one step loop for
+both, which also runs many steps per call when no observer needs each step
+(:meth:`WindowedStepper.advance`).
+
+Measured (Blanes-Moan, dt = 1/20 of the bead transit, steel Hertz chain struck at 0.11 m/s):
+the window averages 9 beads for N = 1000 and for N = 10 000 alike, and agrees with the full
+chain to 2.5e-10 of the striker speed in every velocity (tests/test_window.py). A single
+window is kept, so trailing collisions in a disordered chain widen it to about half the
+chain; it then costs no more than the full chain.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+from sim.compiled import Kernel, contact_crossed, splitting_step, window_energy
+
+#: Contact force (relative to the scale force) below which a contact counts as force-free.
+FORCE_FREE = 1e-12
+#: Steps ahead over which an edge contact must stay force-free before its bead is released,
+#: and within which a contact about to carry force makes the window grow.
+RELEASE_STEPS = 8.0
+#: Peak overlap (scaled) below which a collision between coasting beads is taken as
+#: instantaneous and elastic (:func:`_bounce`).
+GENTLE_OVERLAP = 1e-6
+GROW_STEPS = 2.0
+
+# indices into the float state and the integer state of the compiled loop
+_T, _KE_OUT, _WORST, _LAST, _KE_PEAK, _BEAD_STEPS = range(6)
+_LO, _HI, _HAVE_FORCE, _N_FEV, _N_REFINED, _N_FEV_OUT, _ON, _WIDEST, _BOUNCES = range(9)
+# the flags of :func:`advance`
+REACHED, PAUSED, NON_FINITE, BLEW_UP = range(4)
+
+
+@numba.njit(cache=True, inline="always")
+def _rate(z, p, n_beads):
+    """d q_p / dt: ``v_0`` for ``u_0``, ``v_{N-1}`` for ``u_{N-1}``, else ``v_{p-1} - v_p``."""
+    if p == 0:
+        return z[1]
+    if p == n_beads:
+        return z[2 * n_beads - 1]
+    return z[2 * p - 1] - z[2 * p + 1]
+
+
+@numba.njit(cache=True, inline="always")
+def _coast(z, since, p, t, n_beads):
+    z[2 * p] += _rate(z, p, n_beads) * (t - since[p])
+    since[p] = t
+
+
+@numba.njit(cache=True)
+def _closing_time(z, since, p, t, threshold, delta, wall, n_beads):
+    """When the contact (or wall contact) of coasting coordinate ``p`` closes; inf if never."""
+    r = _rate(z, p, n_beads)
+    q = z[2 * p] + r * (t - since[p])
+    if p == 0:
+        if wall[0] == 0.0:
+            return np.inf
+        c, r = wall[3] - q, -r
+    elif p == n_beads:
+        if wall[4] == 0.0:
+            return np.inf
+        c = wall[7] + q
+    else:
+        c = delta[p - 1] + q
+    if r <= 0.0:
+        return np.inf
+    return t + max(-c, 0.0) / r
+
+
+# The closing times of the coasting coordinates live in a binary min-tree (leaves: one per
+# coordinate, inf inside the window), so the next collision is found and updated in O(log N)
+# however long the chain.
+@numba.njit(cache=True, inline="always")
+def _set_wake(tree, p, value):
+    i = tree.shape[0] // 2 + p
+    tree[i] = value
+    i //= 2
+    while i >= 1:
+        tree[i] = min(tree[2 * i], tree[2 * i + 1])
+        i //= 2
+
+
+@numba.njit(cache=True, inline="always")
+def _next_wake(tree):
+    """``(time, coordinate)`` of the earliest scheduled closing."""
+    leaves = tree.shape[0] // 2
+    i = 1
+    while i < leaves:
+        i = 2 * i if tree[2 * i] <= tree[2 * i + 1] else 2 * i + 1
+    return tree[1], i - leaves
+
+
+@numba.njit(cache=True)
+def _schedule(z, since, p, t, threshold, delta, wall, n_beads, tree):
+    _set_wake(tree, p, _closing_time(z, since, p, t, threshold, delta, wall, n_beads))
+
+
+@numba.njit(cache=True)
+def _gentle(z, p, masses, exponents, prefactors, wall, n_beads):
+    """Whether the collision at coordinate ``p`` is gentle: its peak overlap, from
+    ``mu w**2 / 2 = a overlap**n`` at approach speed ``w``, stays below GENTLE_OVERLAP."""
+    if p == 0:
+        n, a, mu, w = wall[1] + 1.0, wall[2] / (wall[1] + 1.0), masses[0], -z[1]
+    elif p == n_beads:
+        n, a, mu, w = wall[5] + 1.0, wall[6] / (wall[5] + 1.0), masses[n_beads - 1], \
+            z[2 * n_beads - 1]
+    else:
+        i, j = p - 1, p
+        n, a = exponents[i], prefactors[i]
+        mu = masses[i] * masses[j] / (masses[i] + masses[j])
+        w = z[2 * i + 1] - z[2 * j + 1]
+    return 0.5 * mu * w * w <= a * math.pow(GENTLE_OVERLAP, n)
+
+
+@numba.njit(cache=True)
+def _bounce(z, since, p, t_contact, lo, hi, masses, n_beads, fs):
+    """The elastic two-body collision at coordinate ``p`` (or off a wall), at ``t_contact``.
+
+    The coasting coordinates of both beads are brought to the contact time first, so they
+    move on from there with the new velocities.
+    """
+    for k in range(max(p - 1, 0), min(p + 1, n_beads) + 1):
+        if k < lo or k > hi:
+            _coast(z, since, k, t_contact, n_beads)
+    if p == 0:
+        z[1] = -z[1]
+    elif p == n_beads:
+        z[2 * n_beads - 1] = -z[2 * n_beads - 1]
+    else:
+        i, j = p - 1, p
+        before = _kinetic(z, masses, i) + _kinetic(z, masses, j)
+        w = z[2 * i + 1] - z[2 * j + 1]
+        total = masses[i] + masses[j]
+        z[2 * i + 1] -= 2.0 * masses[j] / total * w
+        z[2 * j + 1] += 2.0 * masses[i] / total * w
+        fs[_KE_OUT] += _kinetic(z, masses, i) + _kinetic(z, masses, j) - before
+
+
+@numba.njit(cache=True, inline="always")
+def _kinetic(z, masses, j):
+    v = z[2 * j + 1]
+    return 0.5 * masses[j] * v * v
+
+
+@numba.njit(cache=True, inline="always")
+def _predicted(c, r, horizon):
+    return c + horizon * max(r, 0.0)
+
+
+@numba.njit(cache=True)
+def _update_window(z, since, t, h, threshold, delta, wall, masses, exponents, prefactors, fs,
+                   ist, tree):
+    """Grow, wake and release (module docstring) before a step of size ``h`` at time ``t``."""
+    n_beads = masses.shape[0]
+    lo, hi = ist[_LO], ist[_HI]
+    old_lo, old_hi = lo, hi
+    grow, release = GROW_STEPS * h, RELEASE_STEPS * h
+    # collisions between coasting beads due within the next steps
+    t_wake, p = _next_wake(tree)
+    while t + grow >= t_wake:
+        if _gentle(z, p, masses, exponents, prefactors, wall, n_beads):
+            _bounce(z, since, p, t_wake, lo, hi, masses, n_beads, fs)
+            ist[_BOUNCES] += 1
+            for k in range(max(p - 1, 0), min(p + 1, n_beads) + 1):
+                if k < lo or k > hi:
+                    _schedule(z, since, k, t_wake, threshold, delta, wall, n_beads, tree)
+        elif p < lo:
+            new_lo = max(p - 1, 0)
+            for k in range(new_lo, lo):
+                _coast(z, since, k, t, n_beads)
+                _set_wake(tree, k, np.inf)
+                fs[_KE_OUT] -= _kinetic(z, masses, k)
+            lo = new_lo
+        else:
+            new_hi = min(p + 1, n_beads)
+            for k in range(hi + 1, new_hi + 1):
+                _coast(z, since, k, t, n_beads)
+                _set_wake(tree, k, np.inf)
+            for j in range(hi, new_hi):
+                fs[_KE_OUT] -= _kinetic(z, masses, j)
+            hi = new_hi
+        t_wake, p = _next_wake(tree)
+    # edges: a contact between a window bead and a coasting one about to carry force
+    while hi < n_beads and _predicted(delta[hi - 1] + z[2 * hi], _rate(z, hi, n_beads),
+                                      grow) > threshold:
+        _coast(z, since, hi + 1, t, n_beads)
+        _set_wake(tree, hi + 1, np.inf)
+        fs[_KE_OUT] -= _kinetic(z, masses, hi)
+        hi += 1
+    while lo > 0 and _predicted(delta[lo - 1] + z[2 * lo], _rate(z, lo, n_beads),
+                                grow) > threshold:
+        lo -= 1
+        _coast(z, since, lo, t, n_beads)
+        _set_wake(tree, lo, np.inf)
+        fs[_KE_OUT] -= _kinetic(z, masses, lo)
+    if lo == old_lo and hi == old_hi:
+        # release only a window that did not have to grow for this step
+        while hi - lo > 2:
+            c = delta[lo] + z[2 * lo + 2]
+            free = _predicted(c, _rate(z, lo + 1, n_beads), release) <= threshold
+            if lo == 0 and wall[0] != 0.0:
+                free = free and _predicted(wall[3] - z[0], -z[1], release) <= threshold
+            if not free:
+                break
+            since[lo] = t
+            fs[_KE_OUT] += _kinetic(z, masses, lo)
+            _schedule(z, since, lo, t, threshold, delta, wall, n_beads, tree)
+            lo += 1
+        while hi - lo > 2:
+            c = delta[hi - 2] + z[2 * hi - 2]
+            free = _predicted(c, _rate(z, hi - 1, n_beads), release) <= threshold
+            if hi == n_beads and wall[4] != 0.0:
+                free = free and _predicted(wall[7] + z[2 * n_beads], z[2 * n_beads - 1],
+                                           release) <= threshold
+            if not free:
+                break
+            since[hi] = t
+            fs[_KE_OUT] += _kinetic(z, masses, hi - 1)
+            _schedule(z, since, hi, t, threshold, delta, wall, n_beads, tree)
+            hi -= 1
+    if lo != old_lo or hi != old_hi:
+        ist[_LO], ist[_HI] = lo, hi
+        ist[_HAVE_FORCE] = 0   # the forces of the new window's contacts are not evaluated
+        ist[_WIDEST] = max(ist[_WIDEST], hi - lo)
+
+
+@numba.njit(cache=True)
+def _bead_acceleration(z, b, lo, hi, delta, nm1, na, inv_m, w_ext, wall_force):
+    """Acceleration of bead ``b`` from its window contacts (0 for a coasting bead)."""
+    if b < lo or b >= hi:
+        return 0.0
+    f = w_ext[b]
+    if b > lo:
+        d = delta[b - 1] + z[2 * b]
+        if d > 0.0:
+            f += na[b - 1] * math.pow(d, nm1[b - 1])
+    if b < hi - 1:
+        d = delta[b] + z[2 * b + 2]
+        if d > 0.0:
+            f -= na[b] * math.pow(d, nm1[b])
+    if b == lo:
+        f += wall_force[0]
+    if b == hi - 1:
+        f -= wall_force[1]
+    return f * inv_m[b]
+
+
+@numba.njit(cache=True)
+def advance(z, since, tree, fs, ist, params, t_stop, max_steps, h, kinds, coefs, kchain, masses,
+            exponents, prefactors, force, wall_force, saved, substeps, probe_beads, probe_out):
+    """Take up to ``max_steps`` steps of size ``h`` (the last one landing on ``t_stop``).
+
+    ``params = [threshold, e0, e_in, blow-up limit]``. After every step the window's energy
+    (plus the coasting beads' constant kinetic energy) is compared with ``e0``; a non-finite
+    energy or an error above the blow-up limit (relative to ``e_in``, or to the peak kinetic
+    energy when nothing was put in) stops the loop. ``probe_out`` (max_steps, 1 + 2 B) gets
+    ``t, v_b..., a_b...`` at each step end for the beads ``probe_beads`` (B,).
+
+    Returns ``(steps taken, flag)``, flag one of REACHED, PAUSED (``max_steps`` taken),
+    NON_FINITE, BLEW_UP.
+    """
+    threshold, e0, e_in, blow_up = params[0], params[1], params[2], params[3]
+    delta, nm1, na, code, uniform_code, inv_m, w_ext, wall = kchain
+    uniform = uniform_code[0]
+    n_probe = probe_beads.shape[0]
+    done = 0
+    while done < max_steps:
+        t = fs[_T]
+        remaining = t_stop - t
+        if remaining <= 0.0:
+            return done, REACHED
+        last = remaining <= h * (1.0 + 1e-9)
+        step = remaining if last else h
+        if ist[_ON] != 0:
+            _update_window(z, since, t, h, threshold, delta, wall, masses, exponents,
+                           prefactors, fs, ist, tree)
+        lo, hi = ist[_LO], ist[_HI]
+        have = ist[_HAVE_FORCE] != 0
+        if substeps > 1:
+            saved[2 * lo:2 * hi + 1] = z[2 * lo:2 * hi + 1]
+        have, evaluations = splitting_step(z, lo, hi, step, kinds, coefs, delta, nm1, na, code,
+                                           uniform, inv_m, w_ext, wall, force, wall_force, have)
+        ist[_N_FEV] += evaluations
+        if substeps > 1 and contact_crossed(saved, z, lo, hi, delta):
+            # the force law is not smooth where a contact opens or closes: retake this step
+            # in sub-steps, which is where a fixed step loses most of its accuracy
+            z[2 * lo:2 * hi + 1] = saved[2 * lo:2 * hi + 1]
+            have = False
+            ist[_N_REFINED] += 1
+            for _ in range(substeps):
+                have, evaluations = splitting_step(z, lo, hi, step / substeps, kinds, coefs,
+                                                   delta, nm1, na, code, uniform, inv_m, w_ext,
+                                                   wall, force, wall_force, have)
+                ist[_N_FEV] += evaluations
+        fs[_T] = t_stop if last else t + step
+        kinetic, potential, evaluations = window_energy(z, lo, hi, delta, nm1, na, code, uniform,
+                                                        wall, masses, exponents, force, have,
+                                                        wall_force)
+        ist[_N_FEV_OUT] += evaluations
+        ist[_HAVE_FORCE] = 1
+        kinetic += fs[_KE_OUT]
+        deviation = kinetic + potential - e0
+        fs[_KE_PEAK] = max(fs[_KE_PEAK], kinetic)
+        fs[_LAST] = deviation
+        size = abs(deviation) if np.isfinite(deviation) else np.inf
+        fs[_WORST] = max(fs[_WORST], size)
+        fs[_BEAD_STEPS] += hi - lo
+        if n_probe > 0:
+            row = probe_out[done]
+            row[0] = fs[_T]
+            for k in range(n_probe):
+                b = probe_beads[k]
+                row[1 + k] = z[2 * b + 1]
+                row[1 + n_probe + k] = _bead_acceleration(z, b, lo, hi, delta, nm1, na, inv_m,
+                                                          w_ext, wall_force)
+        done += 1
+        if size == np.inf:
+            return done, NON_FINITE
+        scale = e_in if e_in > 0.0 else max(fs[_KE_PEAK], abs(e0))
+        if scale > 0.0 and size > blow_up * scale:
+            return done, BLEW_UP
+        if last:
+            return done, REACHED
+    return done, PAUSED
+
+
+@numba.njit(cache=True)
+def _materialize(z, since, fs, ist, n_beads):
+    t, lo, hi = fs[_T], ist[_LO], ist[_HI]
+    for p in range(lo):
+        _coast(z, since, p, t, n_beads)
+    for p in range(hi + 1, n_beads + 1):
+        _coast(z, since, p, t, n_beads)
+
+
+def force_free_overlap(kernel: Kernel) -> float:
+    """The overlap below which every contact's force is under :data:`FORCE_FREE` (scaled)."""
+    n, na = kernel.exponents, kernel.exponents * kernel.prefactors
+    if n.size == 0:
+        return 0.0
+    return float(np.min((FORCE_FREE / na) ** (1.0 / (n - 1.0))))
+
+
+class WindowedStepper:
+    """The state of the compiled step loop: the chain, the window and the counters.
+
+    Parameters
+    ----------
+    kernel : Kernel
+        The compiled view of the (scaled) chain.
+    z : ndarray, shape (2N+1,)
+        Initial state; advanced in place.
+    t0 : float
+        Start time (scaled).
+    window : bool
+        Move the window (else it stays the whole chain).
+    """
+
+    def __init__(self, kernel: Kernel, z, t0, *, window):
+        self.kernel = kernel
+        n = kernel.n_beads
+        self.z = z
+        self.since = np.full(n + 1, float(t0))
+        self.saved = np.empty_like(z)
+        self.fs = np.zeros(6)
+        self.fs[_T] = t0
+        self.ist = np.zeros(9, dtype=np.int64)
+        self.ist[_ON] = int(bool(window))
+        self.tree = np.full(2 * 2 ** int(np.ceil(np.log2(n + 1))), np.inf)
+        self.params = np.array([force_free_overlap(kernel), 0.0, 0.0, np.inf])
+        lo, hi = (self._initial_window() if window else (0, n))
+        self.ist[_LO], self.ist[_HI], self.ist[_WIDEST] = lo, hi, hi - lo
+        v = z[1:2 * n:2]
+        outside = np.r_[0:lo, hi:n]
+        self.fs[_KE_OUT] = float(np.sum(0.5 * kernel.masses[outside] * v[outside] ** 2))
+        if window:
+            for p in np.r_[0:lo, hi + 1:n + 1]:
+                _schedule(z, self.since, p, float(t0), self.params[0], kernel.delta,
+                          kernel.chain[7], n, self.tree)
+
+    def _initial_window(self):
+        """The beads that move or carry force, with one neighbour on each side."""
+        n, z, threshold = self.kernel.n_beads, self.z, self.params[0]
+        busy = z[1:2 * n:2] != 0
+        loaded = self.kernel.delta + z[2:2 * n:2] > threshold
+        busy[:-1] |= loaded
+        busy[1:] |= loaded
+        wall = self.kernel.chain[7]
+        busy[0] |= wall[0] != 0 and wall[3] - z[0] > threshold
+        busy[-1] |= wall[4] != 0 and wall[7] + z[2 * n] > threshold
+        if not busy.any():
+            return 0, min(2, n)
+        first, last = np.flatnonzero(busy)[[0, -1]]
+        lo, hi = max(first - 1, 0), min(last + 2, n)
+        if hi - lo < 2:
+            lo, hi = (0, 2) if lo == 0 else (hi - 2, hi)
+        return int(lo), int(hi)
+
+    def set_energy_reference(self, e0, e_in, blow_up):
+        """The energy the steps are compared with, the energy put in and the blow-up limit."""
+        self.params[1:] = (e0, e_in, blow_up)
+
+    @property
+    def t(self) -> float:
+        return float(self.fs[_T])
+
+    @property
+    def bounds(self) -> tuple[int, int]:
+        """The window ``[lo, hi)``."""
+        return int(self.ist[_LO]), int(self.ist[_HI])
+
+    @property
+    def worst_deviation(self) -> float:
+        return float(self.fs[_WORST])
+
+    @property
+    def last_deviation(self) -> float:
+        return float(self.fs[_LAST])
+
+    @property
+    def kinetic_peak(self) -> float:
+        return float(self.fs[_KE_PEAK])
+
+    @property
+    def bead_steps(self) -> float:
+        return float(self.fs[_BEAD_STEPS])
+
+    @property
+    def widest(self) -> int:
+        return int(self.ist[_WIDEST])
+
+    @property
+    def bounces(self) -> int:
+        """Gentle collisions between coasting beads taken as instantaneous (:func:`_bounce`)."""
+        return int(self.ist[_BOUNCES])
+
+    @property
+    def n_fev(self) -> int:
+        return int(self.ist[_N_FEV])
+
+    @property
+    def n_fev_output(self) -> int:
+        return int(self.ist[_N_FEV_OUT])
+
+    @property
+    def n_refined(self) -> int:
+        return int(self.ist[_N_REFINED])
+
+    def advance(self, t_stop, max_steps, h, kinds, coefs, substeps, probe_beads, probe_out):
+        """Run :func:`advance`; returns ``(steps taken, flag)``."""
+        k = self.kernel
+        return advance(self.z, self.since, self.tree, self.fs, self.ist, self.params, float(t_stop),
+                       int(max_steps), float(h), kinds, coefs, k.chain, k.masses, k.exponents,
+                       k.prefactors, k.force, k.wall_force, self.saved, int(substeps),
+                       probe_beads, probe_out)
+
+    def materialize(self):
+        """Bring every coasting coordinate up to the current time (O(N))."""
+        _materialize(self.z, self.since, self.fs, self.ist, self.kernel.n_beads)
