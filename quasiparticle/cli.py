@@ -271,6 +271,8 @@ def build_parser():
     sub.add_parser("bench", help="speed against accuracy of every method (qp bench --help)")
     sub.add_parser("kernel", help="the compiled step against its floor (qp kernel --help)")
     sub.add_parser("stability", help="where every method fails, as a map (qp stability --help)")
+    sub.add_parser("convergence", help="observed orders of the fixed-step schemes "
+                                       "(qp convergence --help)")
 
     compare = sub.add_parser("compare", help="every method on the steel Hertz chain")
     compare.add_argument("--beads", type=int, default=200)
@@ -281,23 +283,20 @@ def build_parser():
     return parser
 
 
+#: Commands that hand their arguments to a study module's own ``main``.
+STUDY_COMMANDS = {"bench": "work_precision", "kernel": "kernel_floor", "stability": "stability",
+                  "convergence": "convergence"}
+
+
 def main(argv=None):
     import matplotlib
 
     matplotlib.use("Agg")  # the command line only writes files
     argv = sys.argv[1:] if argv is None else list(argv)
-    if argv[:1] == ["bench"]:
-        from studies import work_precision
+    if argv[:1] and argv[0] in STUDY_COMMANDS:
+        import importlib
 
-        return work_precision.main(argv[1:])
-    if argv[:1] == ["kernel"]:
-        from studies import kernel_floor
-
-        return kernel_floor.main(argv[1:])
-    if argv[:1] == ["stability"]:
-        from studies import stability
-
-        return stability.main(argv[1:])
+        return importlib.import_module(f"studies.{STUDY_COMMANDS[argv[0]]}").main(argv[1:])
     args = build_parser().parse_args(argv)
     np.set_printoptions(precision=4)
     return args.func(args)

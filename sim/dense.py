@@ -72,6 +72,17 @@ class StepRecord:
             self._pending = None
         return self._spans
 
+    def motion(self, beads):
+        """Velocity, acceleration and jerk of the selected beads, each shape (B,), scaled.
+
+        A pending record evaluates only those beads' contacts.
+        """
+        if self._spans is None:
+            z, system = self._pending
+            n = system.n_beads
+            return (z[1:2 * n:2][beads], *system.bead_motion(z, beads))
+        return self.v[beads], self.a[beads], self.jerk[beads]
+
     def _read(self, k, pick):
         if self._spans is None and pick is not None:
             out = np.array(self._pending[0][pick])
@@ -350,17 +361,28 @@ class Step:
 
         The time derivative of the velocity interpolant; the recorded value at a step end.
         """
+        return self._velocity_derivative(t, beads, 1)
+
+    def jerks(self, t=None, beads=None):
+        """Time derivatives of the accelerations at a scalar ``t``, shaped like
+        :meth:`accelerations`; the recorded value at a step end."""
+        return self._velocity_derivative(t, beads, 2)
+
+    def _velocity_derivative(self, t, beads, order):
         t = self.t if t is None else float(t)
+        unit = self.scales.velocity / self.scales.time**order
         for t_end, record in ((self.t_old, self.old), (self.t_solver, self.new)):
             if t == t_end:
-                a = record.a
-                return (a if beads is None else a[beads]) * self.scales.velocity / self.scales.time
+                values = record.a if order == 1 else record.jerk
+                return (values if beads is None else values[beads]) * unit
         self._evaluate("v", t, beads)   # checks that t lies in the step
         x = float(self.x_of(t))
         poly = self._polynomials("v")
         poly = poly if beads is None else poly[beads]
-        slope = poly[..., 1:] @ (np.arange(1, 8) * x ** np.arange(7))
-        return slope / self._h * self.scales.velocity / self.scales.time
+        k = np.arange(order, 8)
+        falling = k if order == 1 else k * (k - 1)
+        slope = poly[..., order:] @ (falling * x ** (k - order))
+        return slope / self._h**order * unit
 
     def compressions(self, t=None, contacts=None):
         """Signed compressions ``Delta_i + u_i - u_{i+1}``; shape (N-1,) or (N-1, len(t))."""

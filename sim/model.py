@@ -156,6 +156,38 @@ class ChainODE:
         jerk[-1] -= k_right * v[-1]
         return jerk / self.m
 
+    def bead_motion(self, z, beads):
+        """Accelerations and jerks of the selected beads only, each shape (B,); O(B) work.
+
+        What a probe needs at a step end, without the whole chain's forces.
+        """
+        beads = np.asarray(beads, dtype=int)
+        n = self.n_beads
+        v = z[1:2 * n:2]
+        force = self.w_ext[beads].astype(float) if self.has_external else np.zeros(beads.size)
+        rate = np.zeros(beads.size)
+        exponents = np.broadcast_to(self.n, (max(n - 1, 0),))
+        for contact, sign in ((beads - 1, 1.0), (beads, -1.0)):
+            ok = (contact >= 0) & (contact < n - 1)
+            c = contact[ok]
+            compression = self.delta[c] + z[2 * c + 2]
+            f = kernels.contact_force(compression, exponents[c], self.a[c])
+            k = kernels.contact_stiffness(compression, f, exponents[c])
+            force[ok] += sign * f
+            rate[ok] += sign * k * (v[c] - v[c + 1])
+        for wall, bead, compression, speed, sign in (
+                (self.left, 0, None if self.left is None else self.left.precompression - z[0],
+                 -v[0], 1.0),
+                (self.right, n - 1, None if self.right is None
+                 else self.right.precompression + z[-1], v[-1], -1.0)):
+            at = beads == bead
+            if wall is not None and at.any():
+                f = float(kernels.contact_force(compression, wall.exponent, wall.prefactor))
+                k = float(kernels.contact_stiffness(compression, f, wall.exponent))
+                force[at] += sign * f
+                rate[at] += sign * k * speed
+        return force / self.m[beads], rate / self.m[beads]
+
     def jac_banded(self, t, z) -> np.ndarray:
         """Jacobian in LAPACK banded form, shape (3, 2N+1): ``ab[1 + i - j, j] = J[i, j]``."""
         self.n_jev += 1

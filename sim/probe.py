@@ -16,8 +16,10 @@ import scipy.optimize
 from sim._validate import as_float
 from sim.state import State
 
-#: Interior samples per step of the generic driver.
-INTERIOR_SAMPLES = 3
+#: Quintic Hermite basis on [0, 1]: rows are the weights of (f0, h f0', h^2 f0'', f1, h f1',
+#: h^2 f1'') as polynomials in x, coefficients of x**0 ... x**5.
+_QUINTIC = np.array([[1, 0, 0, -10, 15, -6], [0, 1, 0, -6, 8, -3], [0, 0, 0.5, -1.5, 1.5, -0.5],
+                     [0, 0, 0, 10, -15, 6], [0, 0, 0, -4, 7, -3], [0, 0, 0, 0.5, -1, 0.5]])
 
 
 class Probe:
@@ -35,8 +37,8 @@ class Probe:
     ----------
     t : ndarray, shape (K,)
         The step-end times, the start included (chain's time units).
-    v, a : ndarray, shape (K, B)
-        Velocity and acceleration of each probed bead at those times.
+    v, a, jerk : ndarray, shape (K, B)
+        Velocity, acceleration and its time derivative of each probed bead at those times.
     snapshots : dict
         ``{time: State}`` at each requested time the run reached.
 
@@ -61,7 +63,7 @@ class Probe:
             if np.size(times) else []
         self.times = tuple(sorted(set(times)))
         self.beads = np.array(self._requested, dtype=np.int64)
-        self._t, self._v, self._a = [], [], []
+        self._t, self._v, self._a, self._jerk = [], [], [], []
         self.snapshots = {}
 
     def prepare(self, chain, state):
@@ -70,16 +72,16 @@ class Probe:
             if not -n <= b < n:
                 raise ValueError(f"Probe beads must lie in [-{n}, {n}); got {b}")
         self.beads = np.array([b % n for b in self._requested], dtype=np.int64)
-        self._t, self._v, self._a = [], [], []
+        self._t, self._v, self._a, self._jerk = [], [], [], []
         self.snapshots = {}
 
     # ---------------------------------------------------------------- filled by the engine
-    def record(self, t, v, a):
-        """Append samples: ``t`` (K,), ``v`` and ``a`` (K, B), chain's units."""
+    def record(self, t, v, a, jerk):
+        """Append samples: ``t`` (K,), ``v``, ``a`` and ``jerk`` (K, B), chain's units."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
         self._t.append(t)
-        self._v.append(np.asarray(v, dtype=float).reshape(t.size, len(self.beads)))
-        self._a.append(np.asarray(a, dtype=float).reshape(t.size, len(self.beads)))
+        for store, values in ((self._v, v), (self._a, a), (self._jerk, jerk)):
+            store.append(np.asarray(values, dtype=float).reshape(t.size, len(self.beads)))
 
     def snapshot(self, t, u, v):
         """Keep the whole chain's displacements and velocities at time ``t``."""
@@ -88,15 +90,19 @@ class Probe:
     def update(self, step):
         """Sample a step given by the generic driver (adaptive schemes, or stop rules).
 
-        Adaptive steps are long (a few per bead transit), so the dense output is also sampled
-        at three interior points: the Hermite interpolation between samples then stays far
-        below the schemes' own errors.
+        At a step end only the probed beads are evaluated (from the record), so a probe costs
+        O(beads) per step; a step cut by a stop rule ends on its dense output.
         """
-        if not self._t:
-            self.record(step.t_old, step.velocities(step.t_old, self.beads),
-                        step.accelerations(step.t_old, self.beads))
-        for t in np.linspace(step.t_old, step.t, INTERIOR_SAMPLES + 2)[1:]:
-            self.record(t, step.velocities(t, self.beads), step.accelerations(t, self.beads))
+        ends = [(step.t_old, step.old)] if not self._t else []
+        ends.append((step.t, step.new if step.t == step.t_solver else None))
+        velocity, time = step.scales.velocity, step.scales.time
+        for t, record in ends:
+            if record is None:
+                self.record(t, step.velocities(t, self.beads), step.accelerations(t, self.beads),
+                            step.jerks(t, self.beads))
+            else:
+                v, a, jerk = record.motion(self.beads)
+                self.record(t, v * velocity, a * velocity / time, jerk * velocity / time**2)
         for t in self.times:
             if step.t_old < t <= step.t and t not in self.snapshots:
                 self.snapshot(t, step.displacements(t), step.velocities(t))
@@ -114,6 +120,10 @@ class Probe:
     def a(self) -> np.ndarray:
         return np.concatenate(self._a) if self._a else np.empty((0, len(self.beads)))
 
+    @property
+    def jerk(self) -> np.ndarray:
+        return np.concatenate(self._jerk) if self._jerk else np.empty((0, len(self.beads)))
+
     def column(self, bead) -> int:
         """Column of ``bead`` in :attr:`v` and :attr:`a`."""
         matches = np.flatnonzero(self.beads == bead)
@@ -124,12 +134,12 @@ class Probe:
     def crossing(self, bead, level) -> float:
         """First time ``|v_bead|`` rises to ``level`` (chain's units), or NaN if it never does.
 
-        Located on the cubic Hermite interpolant of ``v`` and ``a`` between step ends (error
-        O(h^4)); the speed must cross from below between two samples.
+        Located on the quintic Hermite interpolant of ``v``, ``a`` and the jerk between step
+        ends (error O(h^6)); the speed must cross from below between two samples.
         """
         level = as_float("level", level, positive=True)
         k = self.column(bead)
-        t, v, a = self.t, self.v[:, k], self.a[:, k]
+        t, v, a, jerk = self.t, self.v[:, k], self.a[:, k], self.jerk[:, k]
         sign = np.sign(v)
         above = np.flatnonzero(np.abs(v) >= level)
         above = above[above > 0]
@@ -141,11 +151,11 @@ class Probe:
         s = sign[j]
         t0, t1, h = t[j - 1], t[j], t[j] - t[j - 1]
 
+        data = np.array([v[j - 1], h * a[j - 1], h * h * jerk[j - 1], v[j], h * a[j],
+                         h * h * jerk[j]])
+
         def excess(x):
-            h00, h10, h01, h11 = (2 * x**3 - 3 * x**2 + 1, x**3 - 2 * x**2 + x,
-                                  -2 * x**3 + 3 * x**2, x**3 - x**2)
-            value = h00 * v[j - 1] + h10 * h * a[j - 1] + h01 * v[j] + h11 * h * a[j]
-            return s * value - level
+            return s * float(np.dot(data, _QUINTIC @ x ** np.arange(6))) - level
 
         x = scipy.optimize.brentq(excess, 0.0, 1.0, xtol=1e-15, rtol=1e-15)
         return float(t0 + x * (t1 - t0))

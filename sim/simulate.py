@@ -362,8 +362,9 @@ class _Driver:
         first = self.records[0]
         for probe, cols in zip(probes, columns, strict=True):
             probe.record(0.0, first.v[beads][cols] * scales.velocity,
-                         first.a[beads][cols] * a_scale)
-        rows = np.empty((CHUNK if beads.size else 1, 1 + 2 * beads.size))
+                         first.a[beads][cols] * a_scale,
+                         first.jerk[beads][cols] * a_scale / scales.time)
+        rows = np.empty((CHUNK if beads.size else 1, 1 + 3 * beads.size))
         targets = sorted({t for p in probes for t in p.times if t < t_end} | {t_end})
         outcome = Status.SUCCESS, "success", "t_end"
         try:
@@ -382,7 +383,9 @@ class _Driver:
                         if k and done:
                             probe.record(rows[:done, 0] * scales.time,
                                          rows[:done, 1:1 + k][:, cols] * scales.velocity,
-                                         rows[:done, 1 + k:][:, cols] * a_scale)
+                                         rows[:done, 1 + k:1 + 2 * k][:, cols] * a_scale,
+                                         rows[:done, 1 + 2 * k:][:, cols] * a_scale
+                                         / scales.time)
                     if flag == NON_FINITE:
                         outcome = (Status.NON_FINITE,
                                    f"the state became NaN or infinite before t = "

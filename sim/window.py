@@ -19,9 +19,10 @@ where the striker's natural overlap is one):
   touch. A *gentle* collision, whose peak overlap ``(mu w**2 / 2a)**(1/n)`` at approach speed
   ``w`` stays below ``GENTLE_OVERLAP`` (1e-6), is taken instead as instantaneous and
   elastic: its outcome is the exact two-body result and only its timing is off, by less
-  than its duration, so gaps are off by less than that overlap. Such collisions are the
-  rounding-level residue behind a pulse (tens of thousands in a 1000-bead traversal), which
-  would otherwise hold the window open behind it;
+  than its duration, so gaps are off by less than that overlap. Approach speeds below
+  ``ROUNDING_SPEED`` (1e-12) are not scheduled at all: they are the rounding residue of
+  beads left at rest behind a pulse (tens of thousands of such "collisions" in a 1000-bead
+  traversal, whose number grows with the trail);
 - **release** the last bead at an edge when the contact between it and the window stays
   below the threshold for ``8 h`` at its present rate (the hysteresis keeps a bead from
   leaving and returning every step). The window keeps at least two beads.
@@ -56,6 +57,10 @@ FORCE_FREE = 1e-12
 #: Steps ahead over which an edge contact must stay force-free before its bead is released,
 #: and within which a contact about to carry force makes the window grow.
 RELEASE_STEPS = 8.0
+#: Approach speed (scaled: the striker's is one) below which two coasting beads are not
+#: scheduled to collide: the rounding residue of beads left at rest behind a pulse. Such a
+#: pair may drift into an overlap of at most this speed times the time elapsed.
+ROUNDING_SPEED = 1e-12
 #: Peak overlap (scaled) below which a collision between coasting beads is taken as
 #: instantaneous and elastic (:func:`_bounce`).
 GENTLE_OVERLAP = 1e-6
@@ -68,7 +73,7 @@ _LO, _HI, _HAVE_FORCE, _N_FEV, _N_REFINED, _N_FEV_OUT, _ON, _WIDEST, _BOUNCES = 
 REACHED, PAUSED, NON_FINITE, BLEW_UP = range(4)
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, _nrt=False)
 def _rate(z, p, n_beads):
     """d q_p / dt: ``v_0`` for ``u_0``, ``v_{N-1}`` for ``u_{N-1}``, else ``v_{p-1} - v_p``."""
     if p == 0:
@@ -78,13 +83,13 @@ def _rate(z, p, n_beads):
     return z[2 * p - 1] - z[2 * p + 1]
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, _nrt=False)
 def _coast(z, since, p, t, n_beads):
     z[2 * p] += _rate(z, p, n_beads) * (t - since[p])
     since[p] = t
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _closing_time(z, since, p, t, threshold, delta, wall, n_beads):
     """When the contact (or wall contact) of coasting coordinate ``p`` closes; inf if never."""
     r = _rate(z, p, n_beads)
@@ -99,7 +104,7 @@ def _closing_time(z, since, p, t, threshold, delta, wall, n_beads):
         c = wall[7] + q
     else:
         c = delta[p - 1] + q
-    if r <= 0.0:
+    if r <= ROUNDING_SPEED:
         return np.inf
     return t + max(-c, 0.0) / r
 
@@ -107,7 +112,7 @@ def _closing_time(z, since, p, t, threshold, delta, wall, n_beads):
 # The closing times of the coasting coordinates live in a binary min-tree (leaves: one per
 # coordinate, inf inside the window), so the next collision is found and updated in O(log N)
 # however long the chain.
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, _nrt=False)
 def _set_wake(tree, p, value):
     i = tree.shape[0] // 2 + p
     tree[i] = value
@@ -117,7 +122,7 @@ def _set_wake(tree, p, value):
         i //= 2
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, _nrt=False)
 def _next_wake(tree):
     """``(time, coordinate)`` of the earliest scheduled closing."""
     leaves = tree.shape[0] // 2
@@ -127,12 +132,12 @@ def _next_wake(tree):
     return tree[1], i - leaves
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _schedule(z, since, p, t, threshold, delta, wall, n_beads, tree):
     _set_wake(tree, p, _closing_time(z, since, p, t, threshold, delta, wall, n_beads))
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _gentle(z, p, masses, exponents, prefactors, wall, n_beads):
     """Whether the collision at coordinate ``p`` is gentle: its peak overlap, from
     ``mu w**2 / 2 = a overlap**n`` at approach speed ``w``, stays below GENTLE_OVERLAP."""
@@ -149,7 +154,7 @@ def _gentle(z, p, masses, exponents, prefactors, wall, n_beads):
     return 0.5 * mu * w * w <= a * math.pow(GENTLE_OVERLAP, n)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _bounce(z, since, p, t_contact, lo, hi, masses, n_beads, fs):
     """The elastic two-body collision at coordinate ``p`` (or off a wall), at ``t_contact``.
 
@@ -173,18 +178,18 @@ def _bounce(z, since, p, t_contact, lo, hi, masses, n_beads, fs):
         fs[_KE_OUT] += _kinetic(z, masses, i) + _kinetic(z, masses, j) - before
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, _nrt=False)
 def _kinetic(z, masses, j):
     v = z[2 * j + 1]
     return 0.5 * masses[j] * v * v
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, _nrt=False)
 def _predicted(c, r, horizon):
     return c + horizon * max(r, 0.0)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _update_window(z, since, t, h, threshold, delta, wall, masses, exponents, prefactors, fs,
                    ist, tree):
     """Grow, wake and release (module docstring) before a step of size ``h`` at time ``t``."""
@@ -261,28 +266,46 @@ def _update_window(z, since, t, h, threshold, delta, wall, masses, exponents, pr
         ist[_WIDEST] = max(ist[_WIDEST], hi - lo)
 
 
-@numba.njit(cache=True)
-def _bead_acceleration(z, b, lo, hi, delta, nm1, na, inv_m, w_ext, wall_force):
-    """Acceleration of bead ``b`` from its window contacts (0 for a coasting bead)."""
+@numba.njit(cache=True, _nrt=False)
+def _bead_motion(z, b, lo, hi, delta, nm1, na, inv_m, w_ext, wall):
+    """Acceleration and jerk of bead ``b`` from its window contacts (0, 0 for a coasting bead).
+
+    The jerk is ``sum_c k_c d(compression_c)/dt / m`` with the contact stiffness
+    ``k = (n - 1) n a overlap**(n-2)``.
+    """
     if b < lo or b >= hi:
-        return 0.0
-    f = w_ext[b]
+        return 0.0, 0.0
+    n_beads = inv_m.shape[0]
+    v = z[2 * b + 1]
+    f, df = w_ext[b], 0.0
     if b > lo:
         d = delta[b - 1] + z[2 * b]
         if d > 0.0:
-            f += na[b - 1] * math.pow(d, nm1[b - 1])
+            power = math.pow(d, nm1[b - 1] - 1.0)
+            f += na[b - 1] * power * d
+            df += nm1[b - 1] * na[b - 1] * power * (z[2 * b - 1] - v)
     if b < hi - 1:
         d = delta[b] + z[2 * b + 2]
         if d > 0.0:
-            f -= na[b] * math.pow(d, nm1[b])
-    if b == lo:
-        f += wall_force[0]
-    if b == hi - 1:
-        f -= wall_force[1]
-    return f * inv_m[b]
+            power = math.pow(d, nm1[b] - 1.0)
+            f -= na[b] * power * d
+            df -= nm1[b] * na[b] * power * (v - z[2 * b + 3])
+    if b == 0 and lo == 0 and wall[0] != 0.0:
+        d = wall[3] - z[0]
+        if d > 0.0:
+            power = math.pow(d, wall[1] - 1.0)
+            f += wall[2] * power * d
+            df -= wall[1] * wall[2] * power * v
+    if b == n_beads - 1 and hi == n_beads and wall[4] != 0.0:
+        d = wall[7] + z[2 * n_beads]
+        if d > 0.0:
+            power = math.pow(d, wall[5] - 1.0)
+            f -= wall[6] * power * d
+            df -= wall[5] * wall[6] * power * v
+    return f * inv_m[b], df * inv_m[b]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def advance(z, since, tree, fs, ist, params, t_stop, max_steps, h, kinds, coefs, kchain, masses,
             exponents, prefactors, force, wall_force, saved, substeps, probe_beads, probe_out):
     """Take up to ``max_steps`` steps of size ``h`` (the last one landing on ``t_stop``).
@@ -290,8 +313,8 @@ def advance(z, since, tree, fs, ist, params, t_stop, max_steps, h, kinds, coefs,
     ``params = [threshold, e0, e_in, blow-up limit]``. After every step the window's energy
     (plus the coasting beads' constant kinetic energy) is compared with ``e0``; a non-finite
     energy or an error above the blow-up limit (relative to ``e_in``, or to the peak kinetic
-    energy when nothing was put in) stops the loop. ``probe_out`` (max_steps, 1 + 2 B) gets
-    ``t, v_b..., a_b...`` at each step end for the beads ``probe_beads`` (B,).
+    energy when nothing was put in) stops the loop. ``probe_out`` (max_steps, 1 + 3 B) gets
+    ``t, v_b..., a_b..., jerk_b...`` at each step end for the beads ``probe_beads`` (B,).
 
     Returns ``(steps taken, flag)``, flag one of REACHED, PAUSED (``max_steps`` taken),
     NON_FINITE, BLEW_UP.
@@ -299,6 +322,9 @@ def advance(z, since, tree, fs, ist, params, t_stop, max_steps, h, kinds, coefs,
     threshold, e0, e_in, blow_up = params[0], params[1], params[2], params[3]
     delta, nm1, na, code, uniform_code, inv_m, w_ext, wall = kchain
     uniform = uniform_code[0]
+    external = False
+    for j in range(w_ext.shape[0]):
+        external = external or w_ext[j] != 0.0
     n_probe = probe_beads.shape[0]
     done = 0
     while done < max_steps:
@@ -314,14 +340,16 @@ def advance(z, since, tree, fs, ist, params, t_stop, max_steps, h, kinds, coefs,
         lo, hi = ist[_LO], ist[_HI]
         have = ist[_HAVE_FORCE] != 0
         if substeps > 1:
-            saved[2 * lo:2 * hi + 1] = z[2 * lo:2 * hi + 1]
+            for k in range(2 * lo, 2 * hi + 1):
+                saved[k] = z[k]
         have, evaluations = splitting_step(z, lo, hi, step, kinds, coefs, delta, nm1, na, code,
                                            uniform, inv_m, w_ext, wall, force, wall_force, have)
         ist[_N_FEV] += evaluations
         if substeps > 1 and contact_crossed(saved, z, lo, hi, delta):
             # the force law is not smooth where a contact opens or closes: retake this step
             # in sub-steps, which is where a fixed step loses most of its accuracy
-            z[2 * lo:2 * hi + 1] = saved[2 * lo:2 * hi + 1]
+            for k in range(2 * lo, 2 * hi + 1):
+                z[k] = saved[k]
             have = False
             ist[_N_REFINED] += 1
             for _ in range(substeps):
@@ -332,7 +360,7 @@ def advance(z, since, tree, fs, ist, params, t_stop, max_steps, h, kinds, coefs,
         fs[_T] = t_stop if last else t + step
         kinetic, potential, evaluations = window_energy(z, lo, hi, delta, nm1, na, code, uniform,
                                                         wall, masses, exponents, force, have,
-                                                        wall_force)
+                                                        wall_force, w_ext, external)
         ist[_N_FEV_OUT] += evaluations
         ist[_HAVE_FORCE] = 1
         kinetic += fs[_KE_OUT]
@@ -348,8 +376,8 @@ def advance(z, since, tree, fs, ist, params, t_stop, max_steps, h, kinds, coefs,
             for k in range(n_probe):
                 b = probe_beads[k]
                 row[1 + k] = z[2 * b + 1]
-                row[1 + n_probe + k] = _bead_acceleration(z, b, lo, hi, delta, nm1, na, inv_m,
-                                                          w_ext, wall_force)
+                row[1 + n_probe + k], row[1 + 2 * n_probe + k] = _bead_motion(
+                    z, b, lo, hi, delta, nm1, na, inv_m, w_ext, wall)
         done += 1
         if size == np.inf:
             return done, NON_FINITE
@@ -361,7 +389,7 @@ def advance(z, since, tree, fs, ist, params, t_stop, max_steps, h, kinds, coefs,
     return done, PAUSED
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _materialize(z, since, fs, ist, n_beads):
     t, lo, hi = fs[_T], ist[_LO], ist[_HI]
     for p in range(lo):

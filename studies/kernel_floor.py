@@ -1,10 +1,17 @@
 """The compiled kernel against its floor: is a full-chain step as cheap as its forces?
 
 The floor of one step of a fixed-step scheme is (force evaluations per step) x (contacts) x
-(the cost of one contact evaluation). The cost of one contact evaluation is measured by
-timing the compiled force kernel alone on a long, fully compressed chain; the step is timed
-by calling the compiled splitting step directly, without the engine's bookkeeping. Both are
-medians of repeated timings in this process. Run ``python -m studies.kernel_floor``.
+(the cost of one contact evaluation), on a long, fully compressed chain. Two costs of a
+contact evaluation are measured, and both floors printed:
+
+- the force pass alone (one ``n a overlap**(n-1)`` per contact): the strict floor, which
+  leaves out the kicks and drifts every scheme must also make;
+- a whole acceleration evaluation (forces, then their differences over the masses), which
+  is what one right-hand-side evaluation of any integrator costs.
+
+The step is timed by calling the compiled splitting step directly, without the engine's
+bookkeeping. All are medians of repeated timings in this process, each over as many passes
+as the timed steps make (the same cache state). Run ``python -m studies.kernel_floor``.
 """
 
 from __future__ import annotations
@@ -42,7 +49,17 @@ def measure(n_beads=100_000, exponent=2.5, steps=20, repeat=7) -> list[dict]:
     rng = np.random.default_rng(0)
     z0 = system.pack(np.zeros(n_beads), 1e-3 * rng.standard_normal(n_beads))
     acc = np.empty(n_beads)
-    per_contact = _median_time(lambda: kernel.accelerations(z0, acc), repeat) / (n_beads - 1)
+
+    def forces():
+        for _ in range(steps):
+            kernel.forces(z0)
+
+    def accelerations():
+        for _ in range(steps):
+            kernel.accelerations(z0, acc)
+
+    per_contact = _median_time(forces, repeat) / steps / (n_beads - 1)
+    per_acceleration = _median_time(accelerations, repeat) / steps / (n_beads - 1)
     rows = []
     for name, scheme in sim.FIXED_STEP_METHODS.items():
         integrator = scheme(ChainODE(chain), 0.0, z0, 1.0, dt=1e-3)
@@ -60,11 +77,14 @@ def measure(n_beads=100_000, exponent=2.5, steps=20, repeat=7) -> list[dict]:
         evaluations = run() / steps
         step_time = _median_time(run, repeat) / steps
         floor = evaluations * (n_beads - 1) * per_contact
+        rhs_floor = evaluations * (n_beads - 1) * per_acceleration
         rows.append({"method": name, "force_evaluations_per_step": evaluations,
                      "ns_per_bead_step": 1e9 * step_time / n_beads,
                      "floor_ns_per_bead_step": 1e9 * floor / n_beads,
                      "ratio_to_floor": step_time / floor,
-                     "ns_per_contact_evaluation": 1e9 * per_contact})
+                     "ratio_to_rhs_floor": step_time / rhs_floor,
+                     "ns_per_contact_evaluation": 1e9 * per_contact,
+                     "ns_per_acceleration_evaluation": 1e9 * per_acceleration})
     return rows
 
 
@@ -76,13 +96,15 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     rows = measure(args.beads, args.exponent, repeat=args.repeat)
     print(f"compiled full-chain step, N = {args.beads}, n = {args.exponent:g}, every contact "
-          f"closed; one contact evaluation: {rows[0]['ns_per_contact_evaluation']:.2f} ns "
-          f"(median of {args.repeat})")
-    print(f"  {'method':<12} {'evals/step':>10} {'ns/bead-step':>13} {'floor':>8} {'ratio':>6}")
+          f"closed; per contact: force pass {rows[0]['ns_per_contact_evaluation']:.2f} ns, "
+          f"acceleration evaluation {rows[0]['ns_per_acceleration_evaluation']:.2f} ns "
+          f"(medians of {args.repeat})")
+    print(f"  {'method':<12} {'evals/step':>10} {'ns/bead-step':>13} {'floor':>8} "
+          f"{'ratio':>6} {'ratio to rhs floor':>19}")
     for r in rows:
         print(f"  {r['method']:<12} {r['force_evaluations_per_step']:>10.0f} "
               f"{r['ns_per_bead_step']:>13.2f} {r['floor_ns_per_bead_step']:>8.2f} "
-              f"{r['ratio_to_floor']:>6.2f}")
+              f"{r['ratio_to_floor']:>6.2f} {r['ratio_to_rhs_floor']:>19.2f}")
     return 0
 
 

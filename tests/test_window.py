@@ -104,10 +104,22 @@ def test_probe_crossing_on_an_adaptive_run_matches_the_stop_rule():
     probe = sim.Probe(beads=[30])
     run = sim.simulate(chain, state, 60.0, method="DOP853", rtol=1e-10, observers=[probe])
     t_cross = probe.crossing(30, level)
-    assert abs(run.velocities(t_cross)[30]) == pytest.approx(level, rel=1e-6)
+    assert abs(run.velocities(t_cross)[30]) == pytest.approx(level, rel=1e-7)
     assert np.isnan(probe.crossing(30, 10.0))
     with pytest.raises(ValueError, match="not probed"):
         probe.crossing(5, level)
+
+
+def test_probe_crossing_on_known_samples_converges_at_sixth_order():
+    # v = sin t crosses 1/2 at pi/6, placed mid-interval so that halving h is all that changes
+    errors = []
+    for h in (0.2, 0.1):
+        probe = sim.Probe(beads=[0])
+        probe.prepare(sim.Chain.uniform(2, 2.5), None)
+        t = np.pi / 6 + (np.arange(-2, 3) + 0.5) * h
+        probe.record(t, np.sin(t), np.cos(t), -np.sin(t))
+        errors.append(abs(probe.crossing(0, 0.5) - np.pi / 6))
+    assert errors[1] < 1e-8 and 2**5.5 < errors[0] / errors[1] < 2**6.5
 
 
 def test_a_blow_up_stops_the_run_as_unstable_and_keeps_it():
@@ -172,3 +184,32 @@ def test_auto_refuses_a_step():
     chain = sim.Chain.uniform(10, 2.5)
     with pytest.raises(ValueError, match="energy_tol"):
         sim.simulate(chain, sim.striker(chain, 1.0), 5.0, method="auto", dt=0.1)
+
+
+@pytest.mark.parametrize("chain", [
+    sim.Chain.uniform(12, 2.5).precompressed(0.5),                     # external end forces
+    sim.Chain.uniform(12, 2.5).with_walls(left=sim.Wall(2.5, 1.0), right=sim.Wall(3.0, 2.0)),
+])
+def test_the_compiled_loop_measures_the_energy_as_the_engine_does(chain):
+    state = sim.State(np.zeros(12), 0.1 * np.random.default_rng(3).standard_normal(12))
+    runs = [sim.simulate(chain, state, 40.0, method="pefrl", dt=0.05, keep=keep,
+                         energy_tol=1.0) for keep in ("none", "dense")]
+    assert runs[0].energy_error_max == pytest.approx(runs[1].energy_error_max, rel=1e-6)
+    assert runs[0].energy_error == pytest.approx(runs[1].energy_error, rel=1e-6, abs=1e-15)
+
+
+def test_a_probe_evaluates_only_its_beads_and_gets_the_engines_values():
+    from sim.model import ChainODE
+
+    rng = np.random.default_rng(5)
+    chain = sim.Chain(masses=rng.uniform(0.5, 2, 9), exponents=rng.choice([1.5, 2.5, 3.7], 8),
+                      prefactors=rng.uniform(0.5, 2, 8), precompression=rng.uniform(-0.1, 0.3, 8),
+                      external_force=rng.normal(size=9), left_wall=sim.Wall(2.5, 1.3, 0.1),
+                      right_wall=sim.Wall(3.0, 0.7, 0.05))
+    system = ChainODE(chain)
+    z = rng.normal(scale=0.2, size=system.size)
+    acc, jerk, _ = system.step_end(z)
+    beads = np.array([0, 3, 8])
+    a_b, jerk_b = system.bead_motion(z, beads)
+    np.testing.assert_allclose(a_b, acc[beads], rtol=1e-12, atol=1e-14)
+    np.testing.assert_allclose(jerk_b, jerk[beads], rtol=1e-12, atol=1e-14)

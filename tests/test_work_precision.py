@@ -40,7 +40,7 @@ def test_errors_grow_as_the_tolerance_loosens():
 def test_the_reference_against_itself_has_no_error():
     # the probe reads the same dense output at t_ref that cut the reference run there
     row = wp.run_point(scene="hertz", n_beads=N, **wp.REFERENCE)
-    assert row["arrival_error"] < 1e-9   # the floor of the cubic Hermite crossing
+    assert row["arrival_error"] < 1e-10   # the floor of the quintic Hermite crossing
     assert row["velocity_error"] < 1e-12
 
 
