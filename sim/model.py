@@ -159,34 +159,41 @@ class ChainODE:
     def bead_motion(self, z, beads):
         """Accelerations and jerks of the selected beads only, each shape (B,); O(B) work.
 
-        What a probe needs at a step end, without the whole chain's forces.
+        What a probe needs at a step end, without the whole chain's forces (plain floats:
+        for a few beads, NumPy's per-call overhead would cost more than the arithmetic).
         """
-        beads = np.asarray(beads, dtype=int)
-        n = self.n_beads
-        v = z[1:2 * n:2]
-        force = self.w_ext[beads].astype(float) if self.has_external else np.zeros(beads.size)
-        rate = np.zeros(beads.size)
-        exponents = np.broadcast_to(self.n, (max(n - 1, 0),))
-        for contact, sign in ((beads - 1, 1.0), (beads, -1.0)):
-            ok = (contact >= 0) & (contact < n - 1)
-            c = contact[ok]
-            compression = self.delta[c] + z[2 * c + 2]
-            f = kernels.contact_force(compression, exponents[c], self.a[c])
-            k = kernels.contact_stiffness(compression, f, exponents[c])
-            force[ok] += sign * f
-            rate[ok] += sign * k * (v[c] - v[c + 1])
-        for wall, bead, compression, speed, sign in (
-                (self.left, 0, None if self.left is None else self.left.precompression - z[0],
-                 -v[0], 1.0),
-                (self.right, n - 1, None if self.right is None
-                 else self.right.precompression + z[-1], v[-1], -1.0)):
-            at = beads == bead
-            if wall is not None and at.any():
-                f = float(kernels.contact_force(compression, wall.exponent, wall.prefactor))
-                k = float(kernels.contact_stiffness(compression, f, wall.exponent))
-                force[at] += sign * f
-                rate[at] += sign * k * speed
-        return force / self.m[beads], rate / self.m[beads]
+        n, exponents = self.n_beads, self.chain.exponents
+        acc, jerk = np.zeros(len(beads)), np.zeros(len(beads))
+
+        def contact(compression, exponent, prefactor, rate):
+            """Force and its rate of change of one contact."""
+            if compression <= 0.0:
+                return 0.0, 0.0
+            force = exponent * prefactor * compression ** (exponent - 1.0)
+            return force, (exponent - 1.0) * force / compression * rate
+
+        for k, b in enumerate(np.asarray(beads, dtype=int)):
+            v = z[2 * b + 1]
+            f, df = (float(self.w_ext[b]) if self.has_external else 0.0), 0.0
+            if b > 0:
+                c = b - 1
+                g, dg = contact(self.delta[c] + z[2 * c + 2], exponents[c], self.a[c],
+                                z[2 * c + 1] - v)
+                f, df = f + g, df + dg
+            if b < n - 1:
+                g, dg = contact(self.delta[b] + z[2 * b + 2], exponents[b], self.a[b],
+                                v - z[2 * b + 3])
+                f, df = f - g, df - dg
+            if b == 0 and self.left is not None:
+                w = self.left
+                g, dg = contact(w.precompression - z[0], w.exponent, w.prefactor, -v)
+                f, df = f + g, df + dg
+            if b == n - 1 and self.right is not None:
+                w = self.right
+                g, dg = contact(w.precompression + z[-1], w.exponent, w.prefactor, v)
+                f, df = f - g, df - dg
+            acc[k], jerk[k] = f / self.m[b], df / self.m[b]
+        return acc, jerk
 
     def jac_banded(self, t, z) -> np.ndarray:
         """Jacobian in LAPACK banded form, shape (3, 2N+1): ``ab[1 + i - j, j] = J[i, j]``."""
