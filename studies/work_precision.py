@@ -106,6 +106,8 @@ DESCRIPTIONS = {
 REFERENCE = {"method": "DOP853", "rtol": 1e-12}
 #: The baseline of the speedups: the dissertation's solver.
 BASELINE = {"method": "VODE", "rtol": 1e-10}
+#: The speedup the fastest run at the baseline's energy error must reach, per scene.
+TARGET_SPEEDUP = {"hertz": 300.0, "interface": 50.0, "disorder": 50.0}
 #: Every run integrates to ``(1 + MARGIN) t_ref``, so that a slightly late pulse still arrives.
 MARGIN = 0.02
 #: A run whose energy error exceeds this has status "inaccurate" (its row is kept).
@@ -556,6 +558,7 @@ def format_scene(table: pd.DataFrame, scene: str) -> str:
         "arrival_err": rows["arrival_error"].map("{:.1e}".format),
         "velocity_err": rows["velocity_error"].map("{:.1e}".format),
         "speedup": rows["speedup"].map("{:.2f}".format),
+        "window": rows["window"].map(lambda w: "-" if pd.isna(w) else f"{w:.0f}"),
         "status": rows["status"],
     })
     lines.append(shown.to_string(index=False))
@@ -567,8 +570,11 @@ def format_scene(table: pd.DataFrame, scene: str) -> str:
     if best is not None:
         note = (f" (the baseline itself: no faster run reached its energy error "
                 f"{best['energy_error']:.1e})" if best["baseline"] else "")
+        target = TARGET_SPEEDUP.get(scene)
+        verdict = "" if target is None else (
+            f"; target {target:.0f}x: {'met' if best['speedup'] >= target else 'NOT met'}")
         lines.append(f"fastest run with energy error no worse than the baseline: {best['method']} "
-                     f"({_setting(best)}), speedup {best['speedup']:.2f}{note}")
+                     f"({_setting(best)}), speedup {best['speedup']:.2f}{note}{verdict}")
     return "\n".join(lines)
 
 
