@@ -11,9 +11,9 @@ Common exponents take exact fast paths instead of ``pow`` (``overlap**(n-1)`` fo
 3, 4, 5 by multiplications and one square root), which is where a generic power spends most
 of a contact's cost. A kick, the drift after it and the forces the next kick needs run in
 one pass over the beads (measured 10-15% faster per step than separate passes); the first
-force evaluation of a step is a branch-free pass of its own, which the compiler vectorises. The kernels take no part in reference counting
-(``_nrt=False``): with it, every call of a small kernel cost ~40 ns of atomic operations,
-which dominated the steps of a small window.
+force evaluation of a step is a branch-free pass of its own, which the compiler vectorises.
+The kernels take no part in reference counting (``_nrt=False``): with it, every call of a
+small kernel cost ~40 ns of atomic operations, which dominated the steps of a small window.
 """
 
 from __future__ import annotations

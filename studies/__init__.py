@@ -1,5 +1,10 @@
 """Studies: set-ups that run the engine many times and report tidy tables and figures.
 
+- :mod:`studies.sweep`: sweeps of a study's points through any executor (a process pool, or a
+  Dask cluster), cached point by point and resumable;
 - :mod:`studies.work_precision`: speed against accuracy of every integrator on three standard
-  scenes (``python -m studies.work_precision``).
+  scenes (``python -m studies.work_precision``);
+- :mod:`studies.stability`: where every method fails, as a map;
+- :mod:`studies.convergence`: the observed orders of the fixed-step schemes;
+- :mod:`studies.kernel_floor`: the compiled step against its floor.
 """

@@ -1,13 +1,13 @@
 """The compiled kernel against its floor: is a full-chain step as cheap as its forces?
 
 The floor of one step of a fixed-step scheme is (force evaluations per step) x (contacts) x
-(the cost of one contact evaluation), on a long, fully compressed chain. Two costs of a
-contact evaluation are measured, and both floors printed:
-
-- the force pass alone (one ``n a overlap**(n-1)`` per contact): the strict floor, which
-  leaves out the kicks and drifts every scheme must also make;
-- a whole acceleration evaluation (forces, then their differences over the masses), which
-  is what one right-hand-side evaluation of any integrator costs.
+(the cost of one contact evaluation), on a long, fully compressed chain. A force evaluation
+is what the engine counts as one (``Stats.n_fev``): the accelerations of every bead, i.e.
+each contact's force and its difference over the masses, the work of one right-hand side of
+any integrator; its cost per contact is the floor's unit. A stricter floor is printed too:
+the force pass alone (one ``n a overlap**(n-1)`` per contact), which leaves out the kicks
+and drifts every scheme must also make, so no scheme can reach it (velocity Verlet, with
+one evaluation a step, must still make a half kick and a kick-and-drift pass).
 
 The step is timed by calling the compiled splitting step directly, without the engine's
 bookkeeping. All are medians of repeated timings in this process, each over as many passes
@@ -76,15 +76,15 @@ def measure(n_beads=100_000, exponent=2.5, steps=20, repeat=7) -> list[dict]:
 
         evaluations = run() / steps
         step_time = _median_time(run, repeat) / steps
-        floor = evaluations * (n_beads - 1) * per_contact
-        rhs_floor = evaluations * (n_beads - 1) * per_acceleration
+        floor = evaluations * (n_beads - 1) * per_acceleration
+        strict = evaluations * (n_beads - 1) * per_contact
         rows.append({"method": name, "force_evaluations_per_step": evaluations,
                      "ns_per_bead_step": 1e9 * step_time / n_beads,
                      "floor_ns_per_bead_step": 1e9 * floor / n_beads,
                      "ratio_to_floor": step_time / floor,
-                     "ratio_to_rhs_floor": step_time / rhs_floor,
-                     "ns_per_contact_evaluation": 1e9 * per_contact,
-                     "ns_per_acceleration_evaluation": 1e9 * per_acceleration})
+                     "ratio_to_force_pass_floor": step_time / strict,
+                     "ns_per_contact_evaluation": 1e9 * per_acceleration,
+                     "ns_per_force_pass": 1e9 * per_contact})
     return rows
 
 
@@ -96,15 +96,14 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     rows = measure(args.beads, args.exponent, repeat=args.repeat)
     print(f"compiled full-chain step, N = {args.beads}, n = {args.exponent:g}, every contact "
-          f"closed; per contact: force pass {rows[0]['ns_per_contact_evaluation']:.2f} ns, "
-          f"acceleration evaluation {rows[0]['ns_per_acceleration_evaluation']:.2f} ns "
-          f"(medians of {args.repeat})")
+          f"closed; per contact: force evaluation {rows[0]['ns_per_contact_evaluation']:.2f} ns, "
+          f"force pass alone {rows[0]['ns_per_force_pass']:.2f} ns (medians of {args.repeat})")
     print(f"  {'method':<12} {'evals/step':>10} {'ns/bead-step':>13} {'floor':>8} "
-          f"{'ratio':>6} {'ratio to rhs floor':>19}")
+          f"{'ratio':>6} {'ratio to force-pass floor':>26}")
     for r in rows:
         print(f"  {r['method']:<12} {r['force_evaluations_per_step']:>10.0f} "
               f"{r['ns_per_bead_step']:>13.2f} {r['floor_ns_per_bead_step']:>8.2f} "
-              f"{r['ratio_to_floor']:>6.2f} {r['ratio_to_rhs_floor']:>19.2f}")
+              f"{r['ratio_to_floor']:>6.2f} {r['ratio_to_force_pass_floor']:>26.2f}")
     return 0
 
 

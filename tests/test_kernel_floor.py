@@ -14,4 +14,4 @@ def test_kernel_floor_rows_are_consistent():
         assert r["ns_per_bead_step"] > 0 and r["floor_ns_per_bead_step"] > 0
         ratio = r["ns_per_bead_step"] / r["floor_ns_per_bead_step"]
         assert abs(ratio - r["ratio_to_floor"]) < 1e-9
-        assert r["ratio_to_rhs_floor"] > 0 and r["ns_per_acceleration_evaluation"] > 0
+        assert r["ratio_to_force_pass_floor"] > 0 and r["ns_per_force_pass"] > 0
