@@ -273,6 +273,8 @@ def build_parser():
     sub.add_parser("stability", help="where every method fails, as a map (qp stability --help)")
     sub.add_parser("convergence", help="observed orders of the fixed-step schemes "
                                        "(qp convergence --help)")
+    sub.add_parser("study", help="one study of the programme: table and summary "
+                                 "(qp study --help)")
 
     compare = sub.add_parser("compare", help="every method on the steel Hertz chain")
     compare.add_argument("--beads", type=int, default=200)
@@ -285,7 +287,7 @@ def build_parser():
 
 #: Commands that hand their arguments to a study module's own ``main``.
 STUDY_COMMANDS = {"bench": "work_precision", "kernel": "kernel_floor", "stability": "stability",
-                  "convergence": "convergence"}
+                  "convergence": "convergence", "study": "programme"}
 
 
 def main(argv=None):

@@ -53,14 +53,14 @@ def package_version() -> str:
         return "unknown"
 
 
-def _plain(value):
+def to_plain(value):
     """``value`` as JSON-ready Python data (NumPy scalars and arrays included)."""
     if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
+        return {str(k): to_plain(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
+        return [to_plain(v) for v in value]
     if isinstance(value, np.ndarray):
-        return _plain(value.tolist())
+        return to_plain(value.tolist())
     if isinstance(value, np.generic):
         return value.item()
     return value
@@ -68,7 +68,7 @@ def _plain(value):
 
 def point_key(study: str, params: dict) -> str:
     """The cache key of one point: a hash of the study, its parameters and the version."""
-    text = json.dumps({"study": study, "params": _plain(params), "version": package_version()},
+    text = json.dumps({"study": study, "params": to_plain(params), "version": package_version()},
                       sort_keys=True, default=repr)
     return hashlib.sha256(text.encode()).hexdigest()[:32]
 
@@ -78,7 +78,7 @@ def _write_atomically(path: Path, record: dict) -> None:
     handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=".tmp")
     try:
         with os.fdopen(handle, "w") as out:
-            json.dump(_plain(record), out, allow_nan=True)
+            json.dump(to_plain(record), out, allow_nan=True)
             out.flush()
             os.fsync(out.fileno())
         os.replace(temporary, path)   # atomic: a reader sees the whole file or none

@@ -1,0 +1,246 @@
+"""Exponent interfaces (PHYSICS.md §7.2-7.3): the reflected energy over (n1, n2), and its collapse.
+
+Each point strikes a chain whose contacts have exponent ``n1`` up to bead ``at`` and ``n2``
+from there on (the dissertation's SI convention: steel beads, the steel Hertz prefactor on
+every contact, a 0.11 m/s striker at bead 0) and measures, on the run's dense output:
+
+- ``E_in``: the energy of the incoming pulse when its peak passes bead ``at // 2``, well
+  separated from the struck end (whose rebounding beads are not part of it) and from the
+  interface;
+- ``E_refl``: the energy of the reflected pulse: the most energetic pulse moving left between
+  the struck end and the interface (its beads at least ``MARGIN`` beads from both, its peak
+  within ``at / 4`` of bead ``at // 2``) over the snapshots; 0 when none forms before
+  ``t_end``;
+- ``E_trans``: the energy of the transmitted pulses (moving right beyond the interface: the
+  leading pulse and the train behind it) at the same time;
+- ``E_refl_frac = E_refl / E_in``, ``E_trans_frac = E_trans / E_in``.
+
+A pulse is a run of beads moving the same way faster than 0.1% of the fastest bead, its
+energy the kinetic energy of its beads plus the potential energy of the contacts among them
+(:func:`quasiparticle.pulses.segment_pulses`).
+
+The collapse (PHYSICS.md §7.3): the contours of ``E_refl_frac`` over the (n1, n2) plane look
+like straight lines through one point (p, p), so ``E_refl_frac ~ f((n1 - p) / (n2 - p))``.
+:func:`fit_pivot` finds p as the value that makes the points fall on one curve (the least
+sum of squared jumps between neighbours along the collapse variable), with a bootstrap
+uncertainty.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import pandas as pd
+import scipy.optimize
+
+import sim
+from quasiparticle.pulses import segment_pulses
+from studies.sweep import run_sweep
+
+#: Beads a measured pulse keeps from the struck end and from the interface.
+MARGIN = 5
+#: Run length in units of the slower medium's transit time over ``at`` beads, snapshots
+#: kept, and steps per bead transit of the faster medium.
+DURATION = 10.0
+SNAPSHOTS = 800
+PER_BEAD = 40
+MAX_STEPS = 20_000_000
+#: The full grid: n1 and n2 from 2.2 to 4.0 in steps of 0.2 (the dissertation's range).
+EXPONENTS = tuple(np.round(np.arange(2.2, 4.01, 0.2), 2))
+QUICK_EXPONENTS = (2.5, 3.0, 3.5)
+COLUMNS = ("n1", "n2", "at", "n_beads", "convention", "E_in", "E_refl", "E_trans",
+           "E_refl_frac", "E_trans_frac", "t_in", "t_refl", "v_in", "v_refl", "energy_error",
+           "status", "wall_time")
+
+
+def run_point(*, n1, n2, at=50, n_beads=150) -> dict:
+    """One interface: the incoming, reflected and transmitted pulse energies; one row.
+
+    Parameters
+    ----------
+    n1, n2 : float
+        Exponents before and after the interface (> 2).
+    at : int
+        First bead of the second medium.
+    n_beads : int
+        Chain length; the pulse must be able to travel back to ``at // 2``.
+
+    Returns
+    -------
+    dict
+        Keys :data:`COLUMNS` (energies in J, times in s, velocities in m/s).
+    """
+    for name, n in (("n1", n1), ("n2", n2)):
+        if not n > 2:
+            raise ValueError(f"{name} must be > 2 (a solitary wave needs n > 2); got {n}")
+    if not 2 * MARGIN + 2 < at < n_beads - MARGIN:
+        raise ValueError(f"at must leave room for the pulses on both sides; got at={at}, "
+                         f"n_beads={n_beads}")
+    conv = sim.DISSERTATION_SI
+    chain, state = conv.scene("interface", n1=float(n1), n2=float(n2), at=int(at),
+                              n_beads=int(n_beads))
+    started = time.perf_counter()
+    reach = sim.simulate(chain, state, method="DOP853", rtol=1e-8, keep="none",
+                         stop=sim.PulseReaches(at))
+    # each medium's transit time per bead, struck at the same speed: the step follows the
+    # faster, the run's length the slower
+    transit = [_transit(conv, n) for n in (n1, n2)]
+    # the windowed Blanes-Moan scheme (steps of 1/PER_BEAD of the transit per bead) with the
+    # whole chain kept at SNAPSHOTS times; an increasing exponent reflects late, when the
+    # gaps at the interface close (PHYSICS.md §7.2), hence the long run
+    t_end = DURATION * max(transit) * at
+    times = np.unique(np.r_[np.linspace(0.0, reach.t_end, SNAPSHOTS // 4 + 1)[1:],
+                            np.linspace(reach.t_end, t_end, SNAPSHOTS)])
+    probe = sim.Probe(times=times)
+    run = sim.simulate(chain, state, t_end, method="blanes_moan", observers=[probe],
+                       dt=min(transit) / PER_BEAD, keep="none", energy_tol=1e-4,
+                       max_steps=MAX_STEPS, raise_on_failure=False)
+    middle = at // 2
+    snapshots = [(t, probe.snapshots[t]) for t in times if t in probe.snapshots]
+    incoming = _nearest(chain, snapshots, middle, lambda t, p: (
+        t < reach.t_end and p["direction"] > 0 and MARGIN <= p["first"] and p["last"] < at))
+    reflected = _strongest(chain, snapshots, lambda t, p: (
+        t > reach.t_end and p["direction"] < 0 and p["first"] >= MARGIN
+        and p["last"] <= at - MARGIN and abs(p["position"] - middle) <= at / 4))
+    t_in, pulse_in = incoming
+    t_refl, pulse_refl = reflected
+    transmitted = None if pulse_refl is None else _pulses(chain, probe.snapshots[t_refl], lambda p: (
+        p["direction"] > 0 and p["first"] >= at))
+    e_in = pulse_in["energy"]
+    e_refl = 0.0 if pulse_refl is None else pulse_refl["energy"]
+    e_trans = math.nan if not transmitted else sum(p["energy"] for p in transmitted)
+    return {"n1": float(n1), "n2": float(n2), "at": int(at), "n_beads": int(n_beads),
+            "convention": conv.name, "E_in": e_in, "E_refl": e_refl,
+            "E_trans": e_trans, "E_refl_frac": e_refl / e_in, "E_trans_frac": e_trans / e_in,
+            "t_in": t_in, "t_refl": t_refl, "v_in": pulse_in["v_peak"],
+            "v_refl": math.nan if pulse_refl is None else pulse_refl["v_peak"],
+            "energy_error": float(abs(run.energy_error_max)), "status": run.status.value,
+            "wall_time": time.perf_counter() - started}
+
+
+def _transit(conv, n):
+    """Time per bead of the pulse in a uniform chain of exponent ``n`` (s)."""
+    chain, state = conv.scene("uniform", exponent=float(n), n_beads=40)
+    reach = sim.simulate(chain, state, method="DOP853", rtol=1e-8, keep="none",
+                         stop=sim.PulseReaches(30))
+    return reach.t_end / 30
+
+
+def _pulses(chain, state, accept):
+    """The pulses of a snapshot that ``accept(pulse)`` admits."""
+    compressions = chain.precompression + state.u[:-1] - state.u[1:]
+    return [p for p in segment_pulses(state.v, compressions, chain.masses, chain.exponents,
+                                      chain.prefactors) if accept(p)]
+
+
+def _strongest(chain, snapshots, accept):
+    """``(t, pulse)``: the most energetic pulse ``accept(t, pulse)`` admits over all
+    snapshots; ``(nan, None)`` if there is none."""
+    best = (math.nan, None)
+    for t, state in snapshots:
+        for p in _pulses(chain, state, lambda p, t=t: accept(t, p)):
+            if best[1] is None or p["energy"] > best[1]["energy"]:
+                best = (t, p)
+    return best
+
+
+def _nearest(chain, snapshots, bead, accept):
+    """``(t, pulse)``: of the pulses ``accept(t, pulse)`` admits, the one whose peak is
+    nearest ``bead`` (over all snapshots); ``(nan, None)`` if there is none."""
+    best = (math.nan, None)
+    for t, state in snapshots:
+        for p in _pulses(chain, state, lambda p, t=t: accept(t, p)):
+            if best[1] is None or abs(p["position"] - bead) < abs(best[1]["position"] - bead):
+                best = (t, p)
+    return best
+
+
+def default_grid(*, quick=False) -> list[dict]:
+    """Every (n1, n2) pair of :data:`EXPONENTS` (or :data:`QUICK_EXPONENTS`)."""
+    exponents = QUICK_EXPONENTS if quick else EXPONENTS
+    return [{"n1": float(a), "n2": float(b)} for a in exponents for b in exponents]
+
+
+def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
+        scheduler=None) -> pd.DataFrame:
+    """The interface map: one row per (n1, n2) point (:func:`run_point`), through a sweep."""
+    points = default_grid(quick=quick) if grid is None else list(grid)
+    table = run_sweep("interface", run_point, points, executor=executor, cache_dir=cache_dir,
+                      workers=workers, scheduler=scheduler)
+    return table.reindex(columns=[c for c in COLUMNS if c in table] +
+                         [c for c in table if c not in COLUMNS])
+
+
+def _collapse_misfit(p, n1, n2, y):
+    """How far the points are from one curve of ``x = log((n1 - p) / (n2 - p))``: the sum
+    of squared jumps between neighbours in x (no model of the curve is assumed)."""
+    x = np.log((n1 - p) / (n2 - p))
+    order = np.argsort(x, kind="stable")
+    return float(np.sum(np.diff(y[order]) ** 2))
+
+
+def fit_pivot(table: pd.DataFrame, *, bootstrap=200, seed=0) -> dict:
+    """The pivot p that collapses ``E_refl_frac`` onto one curve of ``(n1 - p) / (n2 - p)``.
+
+    p must lie below every exponent of the map (so the variable is positive). Sorted by the
+    collapse variable, the points of the right p trace one curve, so the sum of squared jumps
+    between neighbours is least; it is minimised over p (on a grid, then refined). The
+    uncertainty is the standard deviation of p over ``bootstrap`` resamplings of the points.
+
+    Returns
+    -------
+    dict
+        ``p``, ``p_err``, ``misfit`` (residual sum of squares at p), ``points``.
+    """
+    ok = table[(table["status"] == "success") & np.isfinite(table["E_refl_frac"])]
+    n1, n2, y = (ok[c].to_numpy(float) for c in ("n1", "n2", "E_refl_frac"))
+    if len(y) < 6:
+        raise ValueError(f"fit_pivot needs at least 6 successful points; got {len(y)}")
+    upper = min(n1.min(), n2.min()) - 1e-3
+
+    def solve(a, b, c):
+        # the misfit is piecewise (the order changes with p): a grid first, then refine
+        grid = np.linspace(0.0, upper, 400)
+        k = int(np.argmin([_collapse_misfit(p, a, b, c) for p in grid]))
+        lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
+        res = scipy.optimize.minimize_scalar(lambda p: _collapse_misfit(p, a, b, c),
+                                             bounds=(lo, hi), method="bounded",
+                                             options={"xatol": 1e-6})
+        return float(res.x), float(res.fun)
+
+    p, misfit = solve(n1, n2, y)
+    rng = np.random.default_rng(seed)
+    samples = []
+    for _ in range(bootstrap):
+        k = rng.integers(0, len(y), len(y))
+        if len(np.unique(np.c_[n1[k], n2[k]], axis=0)) >= 6:
+            samples.append(solve(n1[k], n2[k], y[k])[0])
+    return {"p": p, "p_err": float(np.std(samples)) if samples else math.nan,
+            "misfit": misfit, "points": len(y)}
+
+
+#: The unit convention of every row (PHYSICS.md §2).
+CONVENTION = sim.DISSERTATION_SI.name
+
+
+def summarize(table: pd.DataFrame) -> str:
+    """The printed summary: the map, the largest reflections and the fitted pivot."""
+    lines = []
+    ok = table[table["status"] != "exception"]
+    if not ok.empty:
+        grid = ok.pivot_table(index="n1", columns="n2", values="E_refl_frac")
+        lines.append("reflected energy fraction E_refl / E_in (rows n1, columns n2):")
+        lines.append(grid.to_string(float_format=lambda x: f"{x:.4f}"))
+    failed = table[table["status"] != "success"]
+    if not failed.empty:
+        lines.append(f"{len(failed)} point(s) did not succeed: " + ", ".join(
+            f"({r.n1}, {r.n2}) {r.status}" for r in failed.itertuples()))
+    try:
+        fit = fit_pivot(table)
+        lines.append(f"collapse E_refl ~ f((n1 - p) / (n2 - p)): p = {fit['p']:.3f} +- "
+                     f"{fit['p_err']:.3f} ({fit['points']} points, bootstrap)")
+    except ValueError as err:
+        lines.append(f"no pivot fit: {err}")
+    return "\n".join(lines)

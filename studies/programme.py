@@ -1,0 +1,51 @@
+"""``qp study NAME``: run one study of the programme, write its table, print its summary.
+
+Every study module has ``run(grid=None, *, quick, executor, cache_dir, workers, scheduler)``
+returning a tidy table, ``summarize(table) -> str`` and ``CONVENTION`` (its unit
+convention). The points are cached under ``--out``/cache, so an interrupted study started
+again resumes where it stopped.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import time
+from pathlib import Path
+
+from studies.tables import write_table
+
+#: Study name -> module.
+STUDIES = {"interface": "studies.interface"}
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="qp study", description=__doc__.splitlines()[0])
+    parser.add_argument("name", choices=sorted(STUDIES))
+    parser.add_argument("--quick", action="store_true", help="the small grid (under a minute)")
+    parser.add_argument("--out", default="studies_out", help="folder for the table and cache")
+    parser.add_argument("--workers", type=int, default=None,
+                        help="processes of the local pool (default: all cores)")
+    parser.add_argument("--scheduler", default=None,
+                        help="address of a Dask scheduler to run the points on")
+    args = parser.parse_args(argv)
+    module = importlib.import_module(STUDIES[args.name])
+    out = Path(args.out)
+    started = time.perf_counter()
+    table = module.run(quick=args.quick, cache_dir=out / "cache", workers=args.workers,
+                       scheduler=args.scheduler)
+    elapsed = time.perf_counter() - started
+    name = f"{args.name}_quick" if args.quick else args.name
+    paths = write_table(table, out, name, convention=module.CONVENTION,
+                        parameters={"quick": args.quick, "workers": args.workers,
+                                    "scheduler": args.scheduler})
+    print(module.summarize(table))
+    counts = table.attrs.get("counts", {})
+    print(f"{len(table)} points ({counts.get('run', 0)} run, {counts.get('cached', 0)} cached, "
+          f"{counts.get('failed', 0)} failed) in {elapsed:.1f} s; wrote {paths['parquet']}, "
+          f"{paths['csv']} and {paths['meta']}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,75 @@
+"""The exponent-interface study: physics of the reflection, the pivot fit, the table files."""
+
+import json
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from studies import interface, programme
+from studies.tables import read_table, write_table
+
+
+@pytest.fixture(scope="module")
+def rows():
+    points = [{"n1": 3.0, "n2": 2.5}, {"n1": 3.0, "n2": 3.5}, {"n1": 3.0, "n2": 3.0}]
+    return interface.run(points, workers=1).set_index(["n1", "n2"])
+
+
+def test_a_decreasing_exponent_reflects_and_an_increasing_one_hardly(rows):
+    down, up, same = rows.loc[(3.0, 2.5)], rows.loc[(3.0, 3.5)], rows.loc[(3.0, 3.0)]
+    assert (rows["status"] == "success").all() and (rows["energy_error"] < 1e-4).all()
+    assert down["E_refl_frac"] > 0.3                 # significant reflection (PHYSICS.md 7.3)
+    assert 0 < up["E_refl_frac"] < 0.01              # small, delayed reflection (7.2)
+    assert same["E_refl_frac"] < 1e-6                # a uniform chain reflects nothing
+    # reflected and transmitted pulses carry (almost) all the incoming energy, never more
+    for r in (down, up):
+        assert 0.95 < r["E_refl_frac"] + r["E_trans_frac"] <= 1.0 + 1e-3
+    assert down["v_refl"] < 0 < down["v_in"] and down["t_refl"] > down["t_in"]
+    assert (rows["convention"] == interface.CONVENTION).all()
+
+
+def test_the_pivot_fit_recovers_a_known_pivot():
+    n = np.arange(2.2, 4.01, 0.2)
+    n1, n2 = (a.ravel() for a in np.meshgrid(n, n))
+    xi = (n1 - 1.7) / (n2 - 1.7)
+    table = pd.DataFrame({"n1": n1, "n2": n2, "E_refl_frac": np.tanh(np.log(xi)) ** 2,
+                          "status": "success"})
+    fit = interface.fit_pivot(table, bootstrap=20)
+    assert fit["p"] == pytest.approx(1.7, abs=0.02) and fit["p_err"] < 0.05
+    with pytest.raises(ValueError, match="at least 6"):
+        interface.fit_pivot(table.head(3))
+
+
+@pytest.mark.parametrize("params, match", [({"n1": 2.0, "n2": 3.0}, "n1 must be > 2"),
+                                            ({"n1": 3.0, "n2": 3.0, "at": 149}, "room")])
+def test_bad_interface_points_say_what_to_do(params, match):
+    with pytest.raises(ValueError, match=match):
+        interface.run_point(**params)
+
+
+def test_tables_round_trip_with_their_metadata(tmp_path):
+    table = pd.DataFrame({"a": [1.0, np.nan], "steps": [[1, 2], [3]]})
+    table.attrs["counts"] = {"run": 2}
+    paths = write_table(table, tmp_path, "t", convention="SI", parameters={"grid": [1, 2]})
+    back, meta = read_table(tmp_path, "t")
+    assert back["a"].iloc[0] == 1.0 and np.isnan(back["a"].iloc[1])
+    assert json.loads(back["steps"].iloc[0]) == [1, 2]
+    assert meta["convention"] == "SI" and meta["rows"] == 2 and meta["attrs"]["counts"]["run"] == 2
+    assert pd.read_csv(paths["csv"]).shape == (2, 2)
+
+
+def test_qp_study_writes_the_table_and_prints_the_summary(tmp_path, monkeypatch, capsys, rows):
+    # the command's plumbing, on the points computed above (the sweep itself is tested apart)
+    monkeypatch.setattr(interface, "default_grid", lambda quick=False: [
+        {"n1": 3.0, "n2": 2.5}, {"n1": 3.0, "n2": 3.0}])
+    assert programme.main(["interface", "--quick", "--out", str(tmp_path), "--workers", "1"]) == 0
+    out = capsys.readouterr().out
+    assert "reflected energy fraction" in out and "2 points (2 run, 0 cached" in out
+    table, meta = read_table(tmp_path, "interface_quick")
+    assert len(table) == 2 and meta["convention"] == interface.CONVENTION
+    assert table.set_index(["n1", "n2"]).loc[(3.0, 2.5), "E_refl_frac"] == pytest.approx(
+        rows.loc[(3.0, 2.5), "E_refl_frac"], rel=1e-12)
+    # started again, it resumes from the cache
+    programme.main(["interface", "--quick", "--out", str(tmp_path), "--workers", "1"])
+    assert "2 points (0 run, 2 cached" in capsys.readouterr().out
