@@ -16,7 +16,7 @@ from pathlib import Path
 from studies.tables import write_table
 
 #: Study name -> module.
-STUDIES = {"interface": "studies.interface"}
+STUDIES = {"interface": "studies.interface", "impurity": "studies.impurity"}
 
 
 def main(argv=None) -> int:

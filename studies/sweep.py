@@ -4,7 +4,8 @@ A sweep runs a study's ``run_point(**params)`` for every point of a grid through
 :class:`concurrent.futures.Executor`: a local process pool by default, or a Dask cluster
 given its scheduler's address (``dask.distributed``). With a cache folder, every finished
 point is written at once, atomically (a temporary file renamed into place), under a hash of
-its full parameter set, the study's name and the package version: a sweep killed at any
+its full parameter set, the study's name, the package version and the source of the study's
+module (a changed study recomputes its points): a sweep killed at any
 moment and started again runs only the points it had not finished, and never writes a row
 twice. A point whose ``run_point`` raises is recorded with its error (and cached: it fails
 the same way again) without stopping the sweep.
@@ -14,6 +15,7 @@ from __future__ import annotations
 
 import concurrent.futures
 import hashlib
+import inspect
 import json
 import os
 import tempfile
@@ -66,11 +68,22 @@ def to_plain(value):
     return value
 
 
-def point_key(study: str, params: dict) -> str:
-    """The cache key of one point: a hash of the study, its parameters and the version."""
-    text = json.dumps({"study": study, "params": to_plain(params), "version": package_version()},
-                      sort_keys=True, default=repr)
+def point_key(study: str, params: dict, revision: str = "") -> str:
+    """The cache key of one point: a hash of the study, its parameters, the package version
+    and ``revision`` (the hash of the point function's source, so that a changed study does
+    not reuse rows measured by its old code)."""
+    text = json.dumps({"study": study, "params": to_plain(params), "version": package_version(),
+                       "revision": revision}, sort_keys=True, default=repr)
     return hashlib.sha256(text.encode()).hexdigest()[:32]
+
+
+def source_revision(func) -> str:
+    """A hash of the source of the module that defines ``func`` ("" if it has none)."""
+    try:
+        text = inspect.getsource(inspect.getmodule(func))
+    except (OSError, TypeError):
+        return ""
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
 def _write_atomically(path: Path, record: dict) -> None:
@@ -144,7 +157,9 @@ def run_sweep(study: str, run_point, points, *, executor=None, cache_dir=None, s
     if executor is not None and scheduler is not None:
         raise ValueError("give executor or scheduler, not both")
     folder = None if cache_dir is None else Path(cache_dir) / study
-    paths = [None if folder is None else folder / f"{point_key(study, p)}.json" for p in points]
+    revision = source_revision(run_point)
+    paths = [None if folder is None else folder / f"{point_key(study, p, revision)}.json"
+             for p in points]
     rows: list = [None] * len(points)
     counts = {"run": 0, "cached": 0, "failed": 0}
     for k, path in enumerate(paths):

@@ -35,6 +35,7 @@ def test_the_cache_key_covers_the_study_and_every_parameter():
     assert point_key("a", {"x": 1}) != point_key("b", {"x": 1})
     assert point_key("a", {"x": 1}) != point_key("a", {"x": 1, "y": 2})
     assert point_key("a", {"x": 1, "y": 2}) == point_key("a", {"y": 2, "x": 1})
+    assert point_key("a", {"x": 1}, "rev1") != point_key("a", {"x": 1}, "rev2")
 
 
 def test_a_killed_sweep_resumes_without_losing_or_duplicating_a_row(tmp_path):

@@ -1,0 +1,42 @@
+"""The impurity study against the two-body picture of PHYSICS.md §7.4."""
+
+import math
+
+import pytest
+
+from studies import impurity
+
+
+@pytest.fixture(scope="module")
+def rows():
+    points = [{"n": 4.0, "n_imp": 2.5, "s": 2}, {"n": 4.0, "n_imp": 4.0, "s": 1}]
+    return impurity.run(points, workers=1)
+
+
+def test_soft_impurity_beads_reflect_as_one_body_of_s_plus_one_masses(rows):
+    soft = rows.iloc[0]
+    assert soft["status"] == "success" and soft["energy_error"] < 1e-6
+    assert soft["two_body"] == pytest.approx(0.5)
+    assert soft["v_ratio"] == pytest.approx(soft["two_body"], rel=0.03)
+    assert soft["m_eff"] == pytest.approx(3.0, rel=0.03)
+    assert soft["m_cluster"] == pytest.approx(3.0)      # the three impurity beads, detected
+    assert soft["v_out"] < 0 < soft["v_in"] and soft["dn"] == pytest.approx(-1.5)
+
+
+def test_no_impurity_no_reflection(rows):
+    same = rows.iloc[1]
+    assert same["v_ratio"] == 0.0 and math.isnan(same["m_eff"])
+
+
+@pytest.mark.parametrize("params, match", [({"n": 4.0, "n_imp": 1.9, "s": 1}, "n_imp must be"),
+                                            ({"n": 4.0, "n_imp": 3.0, "s": 0}, "s must be"),
+                                            ({"n": 4.0, "n_imp": 3.0, "s": 1, "at": 5}, "room")])
+def test_bad_impurity_points_say_what_to_do(params, match):
+    with pytest.raises(ValueError, match=match):
+        impurity.run_point(**params)
+
+
+def test_the_grid_keeps_exponents_above_two():
+    grid = impurity.default_grid()
+    assert all(p["n_imp"] > 2 for p in grid) and {p["s"] for p in grid} == {1, 2, 3}
+    assert len(impurity.default_grid(quick=True)) == len(impurity.QUICK)
