@@ -1,4 +1,4 @@
-"""Wave measurements on a run's dense output: velocity peaks and wave speed (PHYSICS.md §5)."""
+"""Wave measurements (PHYSICS.md §5): velocity peaks, wave speed, and the shape collapse."""
 
 from __future__ import annotations
 
@@ -79,3 +79,73 @@ def wave_speed(run: Run, first: int, last: int) -> dict:
                          f"{first} (t={t1:.6g}): run long enough for the pulse to pass both")
     return {"speed": distance / (t2 - t1), "t_first": t1, "t_last": t2, "distance": distance,
             "v_first": v1, "v_last": v2}
+
+
+def continuum_shape(tau, amplitude, b, center, n):
+    """The continuum solitary-wave shape ``A |cos(B (tau - tau0))|^(2/(n-2))`` (0 outside
+    ``|tau - tau0| < pi / (2B)``), PHYSICS.md §5-§6."""
+    phase = b * (np.asarray(tau, dtype=float) - center)
+    inside = np.abs(phase) < 0.5 * np.pi
+    return np.where(inside, amplitude * np.abs(np.cos(np.where(inside, phase, 0.0)))
+                    ** (2.0 / (n - 2.0)), 0.0)
+
+
+def _fit_shape(tau, v, n):
+    """Least-squares ``(A, B, tau0)`` and the residual of the continuum shape on samples."""
+    k = int(np.argmax(v))
+    top = v[k]
+    above = tau[v >= 0.5 * top]
+    half = 0.5 * (above.max() - above.min()) if above.size > 1 else 1.0
+    # |cos(B tau)|^(2/(n-2)) = 1/2 at tau = half width
+    b0 = np.arccos(2.0 ** (-(n - 2.0) / 2.0)) / max(half, 1e-12)
+    res = scipy.optimize.least_squares(
+        lambda p: continuum_shape(tau, p[0], p[1], p[2], n) - v, x0=[top, b0, tau[k]],
+        x_scale=[top, b0, half + 1e-12])
+    return res.x, float(np.sum(res.fun**2))
+
+
+def shape_collapse(t, v, x, n, speed_guess):
+    """The wave speed that best collapses velocity samples onto the continuum shape.
+
+    Each sample ``v[k, i]`` (bead at position ``x[i]``, time ``t[k]``) is moved to the
+    co-moving coordinate ``tau = x - V t``; the continuum shape is fitted to the samples
+    above half the maximum, and ``V`` is chosen to minimise that fit's misfit (PHYSICS.md §5).
+
+    Parameters
+    ----------
+    t : ndarray, shape (K,)
+        Sample times.
+    v : ndarray, shape (K, B)
+        Velocities of B beads at those times (a single wave passing them, moving right).
+    x : ndarray, shape (B,)
+        Bead positions (length units; bead indices give beads per time unit).
+    n : float
+        Contact exponent (> 2).
+    speed_guess : float
+        A speed within 20% (e.g. from peak arrivals); the search stays within it.
+
+    Returns
+    -------
+    dict
+        ``speed``, ``b`` (so the wavelength is ``pi / b``), ``wavelength``, ``amplitude``,
+        ``misfit`` (relative residual: RMS over the peak velocity), ``samples``.
+    """
+    t, v, x = np.asarray(t, float), np.asarray(v, float), np.asarray(x, float)
+    if not n > 2:
+        raise ValueError(f"n must be > 2 for a solitary wave; got {n}")
+    if v.shape != (t.size, x.size):
+        raise ValueError(f"v must have shape (len(t), len(x)) = {(t.size, x.size)}; got {v.shape}")
+    times, places = np.meshgrid(t, x, indexing="ij")
+    keep = v >= 0.5 * v.max()
+    tk, xk, vk = times[keep], places[keep], v[keep]
+
+    def misfit(speed):
+        return _fit_shape(xk - speed * tk, vk, n)[1]
+
+    res = scipy.optimize.minimize_scalar(misfit, bounds=(0.8 * speed_guess, 1.2 * speed_guess),
+                                         method="bounded",
+                                         options={"xatol": 1e-9 * speed_guess})
+    (amplitude, b, _), rss = _fit_shape(xk - res.x * tk, vk, n)
+    return {"speed": float(res.x), "b": float(abs(b)), "wavelength": float(np.pi / abs(b)),
+            "amplitude": float(amplitude),
+            "misfit": float(np.sqrt(rss / vk.size) / vk.max()), "samples": int(vk.size)}

@@ -16,7 +16,8 @@ from pathlib import Path
 from studies.tables import write_table
 
 #: Study name -> module.
-STUDIES = {"interface": "studies.interface", "impurity": "studies.impurity"}
+STUDIES = {"interface": "studies.interface", "impurity": "studies.impurity",
+           "monodisperse": "studies.monodisperse"}
 
 
 def main(argv=None) -> int:

@@ -1,0 +1,46 @@
+"""The monodisperse study: the formed wave's speed and shape against independent measures."""
+
+import numpy as np
+import pytest
+
+import sim
+from quasiparticle.waves import continuum_shape, shape_collapse, wave_speed
+from studies import monodisperse
+
+
+@pytest.fixture(scope="module")
+def rows():
+    return monodisperse.run([{"n": 2.5}, {"n": 4.0}], workers=1).set_index("n")
+
+
+def test_the_collapse_speed_agrees_with_peak_arrivals_on_a_dense_run(rows):
+    hertz = rows.loc[2.5]
+    assert hertz["status"] == "success" and hertz["energy_error"] < 1e-4
+    assert hertz["V_fit"] == pytest.approx(hertz["V_peak"], rel=1e-4)
+    # an independent measurement: DOP853's dense output, peak arrivals at two beads
+    chain, state = sim.DISSERTATION_SI.scene("uniform", exponent=2.5, n_beads=200)
+    run = sim.simulate(chain, state, method="DOP853", rtol=1e-10, stop=sim.PulseReaches(185))
+    dense = wave_speed(run, 100, 175)["speed"]
+    assert hertz["V_fit"] == pytest.approx(dense, rel=2e-4)
+
+
+def test_the_continuum_holds_better_for_longer_waves(rows):
+    assert abs(rows.loc[2.5, "V_rel_error"]) < 0.02
+    assert abs(rows.loc[2.5, "V_rel_error"]) < abs(rows.loc[4.0, "V_rel_error"])
+    for n in (2.5, 4.0):
+        assert rows.loc[n, "L_fit"] == pytest.approx(rows.loc[n, "L_continuum"], rel=0.35)
+        assert rows.loc[n, "misfit"] < 0.01
+    assert rows.loc[2.5, "L_fit"] > rows.loc[4.0, "L_fit"]   # waves shorten as n grows
+
+
+def test_shape_collapse_recovers_a_synthetic_wave():
+    x = np.arange(20, 40, dtype=float)
+    t = np.linspace(0, 40, 400)
+    v = continuum_shape(x[None, :] - 1.3 * t[:, None], 0.7, 0.4, 5.0, 3.0)
+    fit = shape_collapse(t, v, x, 3.0, speed_guess=1.2)
+    assert fit["speed"] == pytest.approx(1.3, rel=1e-7)
+    assert fit["wavelength"] == pytest.approx(np.pi / 0.4, rel=1e-7)
+    with pytest.raises(ValueError, match="n must be > 2"):
+        shape_collapse(t, v, x, 2.0, speed_guess=1.2)
+    with pytest.raises(ValueError, match="v must have shape"):
+        shape_collapse(t, v[:, :5], x, 3.0, speed_guess=1.2)
