@@ -55,7 +55,7 @@ COLUMNS = ("n1", "n2", "at", "n_beads", "convention", "E_in", "E_refl", "E_trans
            "status", "wall_time")
 
 
-def run_point(*, n1, n2, at=50, n_beads=150) -> dict:
+def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853") -> dict:
     """One interface: the incoming, reflected and transmitted pulse energies; one row.
 
     Parameters
@@ -66,6 +66,11 @@ def run_point(*, n1, n2, at=50, n_beads=150) -> dict:
         First bead of the second medium.
     n_beads : int
         Chain length; the pulse must be able to travel back to ``at // 2``.
+    method : str
+        "DOP853" (rtol 1e-8) or "blanes_moan" (windowed, ``PER_BEAD`` steps per transit of
+        the faster medium). In the SI convention the two media's time scales differ by up to
+        three orders of magnitude (2.2 against 4.0), where the adaptive step wins by 25x;
+        for close exponents the fixed step is faster. Both agree to 1e-5 in ``E_refl_frac``.
 
     Returns
     -------
@@ -87,16 +92,15 @@ def run_point(*, n1, n2, at=50, n_beads=150) -> dict:
     # each medium's transit time per bead, struck at the same speed: the step follows the
     # faster, the run's length the slower
     transit = [_transit(conv, n) for n in (n1, n2)]
-    # the windowed Blanes-Moan scheme (steps of 1/PER_BEAD of the transit per bead) with the
-    # whole chain kept at SNAPSHOTS times; an increasing exponent reflects late, when the
-    # gaps at the interface close (PHYSICS.md §7.2), hence the long run
+    # the whole chain is kept at SNAPSHOTS times; an increasing exponent reflects late, when
+    # the gaps at the interface close (PHYSICS.md §7.2), hence the long run
     t_end = DURATION * max(transit) * at
     times = np.unique(np.r_[np.linspace(0.0, reach.t_end, SNAPSHOTS // 4 + 1)[1:],
                             np.linspace(reach.t_end, t_end, SNAPSHOTS)])
     probe = sim.Probe(times=times)
-    run = sim.simulate(chain, state, t_end, method="blanes_moan", observers=[probe],
-                       dt=min(transit) / PER_BEAD, keep="none", energy_tol=1e-4,
-                       max_steps=MAX_STEPS, raise_on_failure=False)
+    options = ({"dt": min(transit) / PER_BEAD} if method == "blanes_moan" else {"rtol": 1e-8})
+    run = sim.simulate(chain, state, t_end, method=method, observers=[probe], keep="none",
+                       energy_tol=1e-4, max_steps=MAX_STEPS, raise_on_failure=False, **options)
     middle = at // 2
     snapshots = [(t, probe.snapshots[t]) for t in times if t in probe.snapshots]
     incoming = _nearest(chain, snapshots, middle, lambda t, p: (
