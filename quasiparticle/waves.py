@@ -149,3 +149,52 @@ def shape_collapse(t, v, x, n, speed_guess):
     return {"speed": float(res.x), "b": float(abs(b)), "wavelength": float(np.pi / abs(b)),
             "amplitude": float(amplitude),
             "misfit": float(np.sqrt(rss / vk.size) / vk.max()), "samples": int(vk.size)}
+
+
+def leading_pulse(chain, state, floor=0.3):
+    """The leading pulse of a snapshot: the right-moving pulse furthest ahead that carries
+    at least ``floor`` times the energy of the strongest pulse (so a weak precursor of a
+    train is not taken for it); None if there is none.
+
+    ``state`` holds displacements ``u`` and velocities ``v`` (a :class:`sim.State`); the
+    pulses are those of :func:`quasiparticle.pulses.segment_pulses`, their radiated tails cut
+    off at the velocity minimum behind the peak.
+    """
+    from quasiparticle.pulses import segment_pulses
+
+    compressions = chain.precompression + state.u[:-1] - state.u[1:]
+    pulses = segment_pulses(state.v, compressions, chain.masses, chain.exponents,
+                            chain.prefactors)
+    if not pulses:
+        return None
+    strongest = max(p["energy"] for p in pulses)
+    ahead = [p for p in pulses if p["direction"] > 0 and p["energy"] >= floor * strongest]
+    return max(ahead, key=lambda p: p["position"]) if ahead else None
+
+
+def energy_decay(positions, energies) -> dict:
+    """Fit ``E(x) = E0 exp(-gamma x)`` by least squares on ``log E`` (PHYSICS.md §5).
+
+    Parameters
+    ----------
+    positions : array_like, shape (K,)
+        Pulse positions (bead diameters).
+    energies : array_like, shape (K,)
+        Pulse energies there (> 0).
+
+    Returns
+    -------
+    dict
+        ``gamma`` (per bead) and its standard error ``gamma_err``, ``E0``, ``points``.
+    """
+    x = np.asarray(positions, dtype=float)
+    e = np.asarray(energies, dtype=float)
+    if x.shape != e.shape or x.size < 3:
+        raise ValueError(f"need at least 3 matching positions and energies; got {x.shape} and "
+                         f"{e.shape}")
+    if np.any(~(e > 0)):
+        raise ValueError("energies must be positive to fit a logarithm")
+    coef, cov = np.polyfit(x, np.log(e), 1, cov=True) if x.size > 3 else (
+        np.polyfit(x, np.log(e), 1), np.full((2, 2), np.nan))
+    return {"gamma": float(-coef[0]), "gamma_err": float(np.sqrt(cov[0, 0])),
+            "E0": float(np.exp(coef[1])), "points": int(x.size)}

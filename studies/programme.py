@@ -17,7 +17,8 @@ from studies.tables import write_table
 
 #: Study name -> module.
 STUDIES = {"interface": "studies.interface", "impurity": "studies.impurity",
-           "monodisperse": "studies.monodisperse"}
+           "monodisperse": "studies.monodisperse", "dimer": "studies.dimer",
+           "disorder": "studies.disorder"}
 
 
 def main(argv=None) -> int:

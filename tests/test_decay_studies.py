@@ -1,0 +1,58 @@
+"""Energy decay along a chain: the fit, the minima, and the dimer study's physics."""
+
+import numpy as np
+import pytest
+
+from quasiparticle.waves import energy_decay
+from studies import dimer
+from studies.decay import local_minima
+
+
+def test_energy_decay_recovers_a_known_rate_with_its_error():
+    rng = np.random.default_rng(0)
+    x = np.linspace(30, 180, 120)
+    e = 2.0 * np.exp(-0.01 * x) * np.exp(rng.normal(scale=0.01, size=x.size))
+    fit = energy_decay(x, e)
+    assert fit["gamma"] == pytest.approx(0.01, abs=3 * fit["gamma_err"])
+    assert 0 < fit["gamma_err"] < 1e-3 and fit["E0"] == pytest.approx(2.0, rel=0.05)
+    with pytest.raises(ValueError, match="positive"):
+        energy_decay(x, -e)
+
+
+def test_local_minima_find_the_vertex_of_a_parabola():
+    x = np.linspace(-1, 1, 21)
+    y = (x - 0.13) ** 2 + 0.5
+    found = local_minima(x, y, np.full_like(y, 1e-4))
+    assert len(found) == 1 and found[0]["x_min"] == pytest.approx(0.13, abs=1e-9)
+    assert 0 < found[0]["x_err"] < 0.01 and found[0]["y_min"] == pytest.approx(0.5)
+
+
+def test_a_uniform_dimer_does_not_decay_and_a_near_uniform_one_does():
+    rows = dimer.run([{"n_a": 2.5, "n_b": 2.5}, {"n_a": 2.5, "n_b": 2.55}], workers=1)
+    uniform, near = rows.iloc[0], rows.iloc[1]
+    assert (rows["status"] == "success").all() and (rows["energy_error"] < 1e-5).all()
+    assert abs(uniform["gamma"]) < 1e-6 and uniform["points"] > 100
+    assert near["gamma"] > 1e-3 and near["gamma"] > 10 * near["gamma_err"]
+    assert near["E_last"] < near["E_first"]
+
+
+def test_disorder_decays_and_the_law_fit_recovers_known_coefficients():
+    from studies import disorder
+
+    rows = disorder.run([{"n_mean": 2.5, "eps": 0.08, "seed": 1, "n_beads": 300}], workers=1)
+    row = rows.iloc[0]
+    assert row["status"] == "success" and row["gamma"] > 3 * row["gamma_err"] > 0
+    assert row["E_last"] < row["E_first"]
+    # the law fit on synthetic rows: log gamma = 1.5 log eps - 0.4 n + 0.2, plus noise
+    rng = np.random.default_rng(2)
+    n, e = np.meshgrid([2.5, 3.0, 3.5], [0.02, 0.04, 0.08, 0.16])
+    n, e = n.ravel(), e.ravel()
+    gamma = np.exp(1.5 * np.log(e) - 0.4 * n + 0.2 + rng.normal(scale=0.01, size=n.size))
+    import pandas as pd
+
+    fit = disorder.fit_law(pd.DataFrame({"n_mean": n, "eps": e, "gamma": gamma,
+                                         "status": "success"}))
+    for key, value in (("alpha", 1.5), ("B", -0.4), ("C", 0.2)):
+        assert fit[key] == pytest.approx(value, abs=4 * fit[f"{key}_err"] + 1e-3)
+    with pytest.raises(ValueError, match="fit_law needs"):
+        disorder.fit_law(rows)
