@@ -16,6 +16,7 @@ import dataclasses
 
 import numpy as np
 
+from sim._validate import as_float
 from sim.chain import Chain
 
 
@@ -143,6 +144,15 @@ class Convention:
         from sim.state import striker
 
         return striker(chain, self.striker_velocity, bead=bead)
+
+    def with_striker(self, velocity) -> Convention:
+        """The same convention with the striker at ``velocity`` (the chain's units).
+
+        >>> DISSERTATION_SI.with_striker(1.0).striker_velocity
+        1.0
+        """
+        velocity = as_float("velocity", velocity, positive=True)
+        return dataclasses.replace(self, striker_velocity=velocity)
 
     def scene(self, builder: str, **params):
         """``(chain, striker state)`` in this convention, in one call."""

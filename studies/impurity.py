@@ -48,7 +48,7 @@ COLUMNS = ("n", "n_imp", "dn", "s", "at", "n_beads", "convention", "v_in", "v_ou
 CONVENTION = sim.DISSERTATION_SI.name
 
 
-def run_point(*, n, n_imp, s, at=60, n_beads=None, rtol=1e-9) -> dict:
+def run_point(*, n, n_imp, s, at=60, n_beads=None, rtol=1e-9, v0=None) -> dict:
     """One impurity: the reflection ratio, the two-body prediction and the masses; one row.
 
     Parameters
@@ -63,6 +63,8 @@ def run_point(*, n, n_imp, s, at=60, n_beads=None, rtol=1e-9) -> dict:
         Chain length (default ``at + PAST + 20``).
     rtol : float
         DOP853 tolerance.
+    v0 : float, optional
+        Striker speed, m/s (default the convention's 0.11 m/s).
     """
     for name, value in (("n", n), ("n_imp", n_imp)):
         if not value > 2:
@@ -74,7 +76,7 @@ def run_point(*, n, n_imp, s, at=60, n_beads=None, rtol=1e-9) -> dict:
     if not PROBE_BACK < at < n_beads - PAST - s:
         raise ValueError(f"at must leave room for the probe and the transmitted pulse; got "
                          f"at={at}, n_beads={n_beads}")
-    conv = sim.DISSERTATION_SI
+    conv = sim.DISSERTATION_SI if v0 is None else sim.DISSERTATION_SI.with_striker(v0)
     chain, state = conv.scene("impurity", n=float(n), n_imp=float(n_imp), at=int(at), s=s,
                               n_beads=n_beads)
     started = time.perf_counter()

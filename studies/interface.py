@@ -55,7 +55,7 @@ COLUMNS = ("n1", "n2", "at", "n_beads", "convention", "E_in", "E_refl", "E_trans
            "status", "wall_time")
 
 
-def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853") -> dict:
+def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853", v0=None) -> dict:
     """One interface: the incoming, reflected and transmitted pulse energies; one row.
 
     Parameters
@@ -66,6 +66,8 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853") -> dict:
         First bead of the second medium.
     n_beads : int
         Chain length; the pulse must be able to travel back to ``at // 2``.
+    v0 : float, optional
+        Striker speed, m/s (default the convention's 0.11 m/s).
     method : str
         "DOP853" (rtol 1e-8) or "blanes_moan" (windowed, ``PER_BEAD`` steps per transit of
         the faster medium). In the SI convention the two media's time scales differ by up to
@@ -83,7 +85,7 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853") -> dict:
     if not 2 * MARGIN + 2 < at < n_beads - MARGIN:
         raise ValueError(f"at must leave room for the pulses on both sides; got at={at}, "
                          f"n_beads={n_beads}")
-    conv = sim.DISSERTATION_SI
+    conv = sim.DISSERTATION_SI if v0 is None else sim.DISSERTATION_SI.with_striker(v0)
     chain, state = conv.scene("interface", n1=float(n1), n2=float(n2), at=int(at),
                               n_beads=int(n_beads))
     started = time.perf_counter()

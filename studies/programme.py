@@ -18,7 +18,7 @@ from studies.tables import write_table
 #: Study name -> module.
 STUDIES = {"interface": "studies.interface", "impurity": "studies.impurity",
            "monodisperse": "studies.monodisperse", "dimer": "studies.dimer",
-           "disorder": "studies.disorder"}
+           "disorder": "studies.disorder", "amplitude": "studies.amplitude"}
 
 
 def main(argv=None) -> int:

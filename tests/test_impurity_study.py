@@ -2,6 +2,8 @@
 
 import math
 
+import numpy as np
+
 import pytest
 
 from studies import impurity
@@ -40,3 +42,17 @@ def test_the_grid_keeps_exponents_above_two():
     grid = impurity.default_grid()
     assert all(p["n_imp"] > 2 for p in grid) and {p["s"] for p in grid} == {1, 2, 3}
     assert len(impurity.default_grid(quick=True)) == len(impurity.QUICK)
+
+
+def test_amplitude_runs_the_impurity_at_each_striker_speed():
+    from studies import amplitude
+
+    rows = amplitude.run([{"kind": "impurity", "v0": 0.01}, {"kind": "impurity", "v0": 1.0}],
+                         workers=1)
+    assert list(rows["v0"]) == [0.01, 1.0] and (rows["status"] == "success").all()
+    # a soft impurity reflects as one two-bead body at any amplitude
+    assert np.allclose(rows["v_ratio"], rows["two_body"], rtol=0.03)
+    with pytest.raises(ValueError, match="kind must be one of"):
+        amplitude.run_point(kind="granite", v0=0.1)
+    with pytest.raises(ValueError, match="velocity must be > 0"):
+        impurity.run_point(n=4.0, n_imp=2.5, s=1, v0=-1.0)
