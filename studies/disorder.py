@@ -17,6 +17,7 @@ import pandas as pd
 
 import sim
 from studies.decay import measure_decay
+from studies.interface import transit
 from studies.sweep import run_sweep
 
 N_BEADS = 1000
@@ -41,10 +42,8 @@ def run_point(*, n_mean, eps, seed, n_beads=N_BEADS) -> dict:
     chain = conv.chain("disordered", n_mean=float(n_mean), epsilon=float(eps), seed=int(seed),
                        n_beads=int(n_beads))
     started = time.perf_counter()
-    uniform, state = conv.scene("uniform", exponent=float(n_mean), n_beads=40)
-    transit = sim.simulate(uniform, state, method="DOP853", rtol=1e-8, keep="none",
-                           stop=sim.PulseReaches(30)).t_end / 30
-    decay = measure_decay(chain, conv.striker(chain), per_bead=PER_BEAD, transit=transit)
+    decay = measure_decay(chain, conv.striker(chain), per_bead=PER_BEAD,
+                          transit=transit(conv, n_mean))
     return {"n_mean": float(n_mean), "eps": float(eps), "seed": int(seed),
             "n_beads": int(n_beads), "convention": conv.name, **decay,
             "wall_time": time.perf_counter() - started}

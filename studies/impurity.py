@@ -30,12 +30,15 @@ import sim
 from quasiparticle.clusters import CollectiveClusters
 from quasiparticle.mass import effective_mass
 from quasiparticle.waves import reflection_ratio
+from studies.interface import transit
 from studies.sweep import run_sweep
 
 #: Beads before the impurity where the incoming and reflected pulses are measured.
 PROBE_BACK = 10
-#: The run ends when the transmitted pulse is this many beads past the impurity.
+#: The run ends when the transmitted pulse is this many beads past the impurity, or after
+#: BOUND transits of the whole chain at the slower exponent's pace.
 PAST = 40
+BOUND = 3.0
 #: The full grid: n = 4 (and 3) with dn from -1.5 to 1.5, s = 1, 2, 3.
 GRID_N = (3.0, 4.0)
 GRID_DN = tuple(np.round(np.arange(-1.5, 1.51, 0.25), 2))
@@ -81,7 +84,10 @@ def run_point(*, n, n_imp, s, at=60, n_beads=None, rtol=1e-9, v0=None) -> dict:
                               n_beads=n_beads)
     started = time.perf_counter()
     clusters = CollectiveClusters()
-    run = sim.simulate(chain, state, method="DOP853", rtol=rtol, observers=[clusters],
+    # until the transmitted pulse is PAST beads on, or, if it is too weak to be seen as
+    # arriving (PulseReaches compares with the fastest bead), a bounded time
+    t_bound = BOUND * max(transit(conv, n), transit(conv, n_imp)) * n_beads
+    run = sim.simulate(chain, state, t_bound, method="DOP853", rtol=rtol, observers=[clusters],
                        stop=sim.PulseReaches(at + s + PAST), raise_on_failure=False)
     probe = at - PROBE_BACK
     try:

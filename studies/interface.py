@@ -93,14 +93,15 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853", v0=None) -> dict:
                          stop=sim.PulseReaches(at))
     # each medium's transit time per bead, struck at the same speed: the step follows the
     # faster, the run's length the slower
-    transit = [_transit(conv, n) for n in (n1, n2)]
+    transit_times = [transit(conv, n) for n in (n1, n2)]
     # the whole chain is kept at SNAPSHOTS times; an increasing exponent reflects late, when
     # the gaps at the interface close (PHYSICS.md §7.2), hence the long run
-    t_end = DURATION * max(transit) * at
+    t_end = DURATION * max(transit_times) * at
     times = np.unique(np.r_[np.linspace(0.0, reach.t_end, SNAPSHOTS // 4 + 1)[1:],
                             np.linspace(reach.t_end, t_end, SNAPSHOTS)])
     probe = sim.Probe(times=times)
-    options = ({"dt": min(transit) / PER_BEAD} if method == "blanes_moan" else {"rtol": 1e-8})
+    options = ({"dt": min(transit_times) / PER_BEAD} if method == "blanes_moan"
+               else {"rtol": 1e-8})
     run = sim.simulate(chain, state, t_end, method=method, observers=[probe], keep="none",
                        energy_tol=1e-4, max_steps=MAX_STEPS, raise_on_failure=False, **options)
     middle = at // 2
@@ -126,7 +127,7 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853", v0=None) -> dict:
             "wall_time": time.perf_counter() - started}
 
 
-def _transit(conv, n):
+def transit(conv, n):
     """Time per bead of the pulse in a uniform chain of exponent ``n`` (s)."""
     chain, state = conv.scene("uniform", exponent=float(n), n_beads=40)
     reach = sim.simulate(chain, state, method="DOP853", rtol=1e-8, keep="none",
