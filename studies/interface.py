@@ -55,7 +55,7 @@ COLUMNS = ("n1", "n2", "at", "n_beads", "convention", "E_in", "E_refl", "E_trans
            "status", "wall_time")
 
 
-def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853", v0=None) -> dict:
+def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853", v0=None, mass_ratio=1.0) -> dict:
     """One interface: the incoming, reflected and transmitted pulse energies; one row.
 
     Parameters
@@ -68,6 +68,9 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853", v0=None) -> dict:
         Chain length; the pulse must be able to travel back to ``at // 2``.
     v0 : float, optional
         Striker speed, m/s (default the convention's 0.11 m/s).
+    mass_ratio : float
+        Mass of the beads after bead ``at`` over the bead mass (a combined mass and exponent
+        interface, PHYSICS.md §7.6).
     method : str
         "DOP853" (rtol 1e-8) or "blanes_moan" (windowed, ``PER_BEAD`` steps per transit of
         the faster medium). In the SI convention the two media's time scales differ by up to
@@ -86,7 +89,10 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853", v0=None) -> dict:
         raise ValueError(f"at must leave room for the pulses on both sides; got at={at}, "
                          f"n_beads={n_beads}")
     conv = sim.DISSERTATION_SI if v0 is None else sim.DISSERTATION_SI.with_striker(v0)
-    chain, state = conv.scene("interface", n1=float(n1), n2=float(n2), at=int(at),
+    if not mass_ratio > 0:
+        raise ValueError(f"mass_ratio must be a positive mass ratio; got {mass_ratio}")
+    mass2 = None if mass_ratio == 1.0 else float(mass_ratio) * conv.mass
+    chain, state = conv.scene("interface", n1=float(n1), n2=float(n2), at=int(at), mass2=mass2,
                               n_beads=int(n_beads))
     started = time.perf_counter()
     reach = sim.simulate(chain, state, method="DOP853", rtol=1e-8, keep="none",

@@ -18,7 +18,8 @@ from studies.tables import write_table
 #: Study name -> module.
 STUDIES = {"interface": "studies.interface", "impurity": "studies.impurity",
            "monodisperse": "studies.monodisperse", "dimer": "studies.dimer",
-           "disorder": "studies.disorder", "amplitude": "studies.amplitude"}
+           "disorder": "studies.disorder", "amplitude": "studies.amplitude",
+           "combined": "studies.combined"}
 
 
 def main(argv=None) -> int:

@@ -73,3 +73,22 @@ def test_qp_study_writes_the_table_and_prints_the_summary(tmp_path, monkeypatch,
     # started again, it resumes from the cache
     programme.main(["interface", "--quick", "--out", str(tmp_path), "--workers", "1"])
     assert "2 points (0 run, 2 cached" in capsys.readouterr().out
+
+
+def test_a_heavier_right_side_reflects_and_reads_back_a_heavier_mass():
+    from studies import combined
+
+    row = combined.run([{"dn": 0.0, "mass_ratio": 2.0}], workers=1).iloc[0]
+    assert row["status"] == "success" and row["E_refl_frac"] > 0.05
+    # a pure mass interface: light -> heavy reflects; the mass read back lies between
+    assert 1.0 < row["m_eff"] < 2.0 and row["n2"] == row["n1"] == combined.N1
+
+
+def test_the_balance_is_the_mass_ratio_of_least_reflection():
+    from studies import combined
+
+    ratios = 2.0 ** np.arange(-3, 4)
+    table = pd.DataFrame({"dn": 0.2, "mass_ratio": ratios, "status": "success",
+                          "E_refl_frac": (np.log2(ratios) - 0.7) ** 2})
+    found = combined.balance(table)
+    assert len(found) == 1 and found["mass_ratio"].iloc[0] == pytest.approx(2 ** 0.7, rel=1e-6)

@@ -1,0 +1,89 @@
+"""Combined mass and exponent interface (PHYSICS.md §7.6): where the reflection vanishes.
+
+Left of bead ``at`` the chain has exponent n1 = 3.0 and beads of mass m1; to its right
+exponent ``n1 + dn`` and beads of mass ``mass_ratio * m1``, in the dissertation's SI
+convention. Each point measures the reflected energy fraction as
+:func:`studies.interface.run_point` does, and the effective mass of the right-hand side that
+the two-body formula reads back from the reflected and incoming peak velocities,
+``m_eff = m1 (1 - r) / (1 + r)`` with ``r = v_refl / v_in`` (in units of m1; 1 when nothing
+is reflected).
+
+The boundary between reflection and none is where the right-hand quasi-particle's
+effective mass equals m1: :func:`balance` finds, for each dn, the mass ratio at which the
+reflected energy is least (the vertex of a parabola in log(mass_ratio) through the smallest
+value and its neighbours, with the spread over the grid's resolution as its uncertainty).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+
+import sim
+from studies import interface
+from studies.decay import local_minima
+from studies.sweep import run_sweep
+
+N1 = 3.0
+GRID_DN = tuple(np.round(np.arange(-0.5, 0.51, 0.1), 2))
+GRID_RATIO = tuple(float(r) for r in 2.0 ** np.arange(-3, 4))
+QUICK = [{"dn": -0.5, "mass_ratio": r} for r in (0.5, 1.0, 2.0)]
+COLUMNS = ("dn", "mass_ratio", "n1", "n2", "convention", "E_refl_frac", "E_trans_frac",
+           "m_eff", "energy_error", "status", "wall_time")
+#: The unit convention of every row (PHYSICS.md §2).
+CONVENTION = sim.DISSERTATION_SI.name
+
+
+def run_point(*, dn, mass_ratio) -> dict:
+    """One combined interface: reflected energy and the effective mass read back; one row."""
+    row = interface.run_point(n1=N1, n2=N1 + float(dn), mass_ratio=float(mass_ratio))
+    r = row["v_refl"] / row["v_in"] if row["E_refl"] > 0 else 0.0
+    m_eff = (1 - r) / (1 + r) if r > -1 else math.nan
+    return {"dn": float(dn), "mass_ratio": float(mass_ratio), **row, "m_eff": m_eff}
+
+
+def default_grid(*, quick=False) -> list[dict]:
+    if quick:
+        return [dict(p) for p in QUICK]
+    return [{"dn": dn, "mass_ratio": r} for dn in GRID_DN for r in GRID_RATIO]
+
+
+def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
+        scheduler=None) -> pd.DataFrame:
+    """The combined-interface map: one row per (dn, mass_ratio), through a sweep."""
+    points = default_grid(quick=quick) if grid is None else list(grid)
+    table = run_sweep("combined", run_point, points, executor=executor, cache_dir=cache_dir,
+                      workers=workers, scheduler=scheduler)
+    return table.reindex(columns=[c for c in COLUMNS if c in table] +
+                         [c for c in table if c not in COLUMNS])
+
+
+def balance(table: pd.DataFrame) -> pd.DataFrame:
+    """Per dn, the mass ratio of least reflection: ``dn, mass_ratio, log2_err, E_refl_min``."""
+    rows = []
+    ok = table[table["status"] == "success"]
+    for dn, group in ok.groupby("dn"):
+        x = np.log2(group["mass_ratio"].to_numpy(float))
+        y = group["E_refl_frac"].to_numpy(float)
+        step = np.min(np.diff(np.sort(x))) if len(x) > 1 else math.nan
+        found = local_minima(x, y, np.full_like(y, 1e-4))
+        if found:
+            best = min(found, key=lambda m: m["y_min"])
+            rows.append({"dn": dn, "mass_ratio": 2.0 ** best["x_min"],
+                         "log2_err": max(best["x_err"], step / 4),
+                         "E_refl_min": best["y_min"]})
+    return pd.DataFrame(rows, columns=["dn", "mass_ratio", "log2_err", "E_refl_min"])
+
+
+def summarize(table: pd.DataFrame) -> str:
+    lines = ["reflected energy fraction (rows dn, columns m2/m1):"]
+    ok = table[table["status"] == "success"]
+    if not ok.empty:
+        lines.append(ok.pivot_table(index="dn", columns="mass_ratio", values="E_refl_frac")
+                     .to_string(float_format=lambda x: f"{x:.3f}"))
+    for r in balance(table).itertuples():
+        lines.append(f"dn = {r.dn:+.2f}: least reflection at m2/m1 = {r.mass_ratio:.3f} "
+                     f"(x2 ** +-{r.log2_err:.2f}), E_refl = {r.E_refl_min:.2e}")
+    return "\n".join(lines)
