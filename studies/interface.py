@@ -4,9 +4,9 @@ Each point strikes a chain whose contacts have exponent ``n1`` up to bead ``at``
 from there on (the dissertation's SI convention: steel beads, the steel Hertz prefactor on
 every contact, a 0.11 m/s striker at bead 0) and measures, on the run's dense output:
 
-- ``E_in``: the energy of the incoming pulse when its peak passes bead ``at // 2``, well
-  separated from the struck end (whose rebounding beads are not part of it) and from the
-  interface;
+- ``E_in``: the energy of the incoming pulse: the most energetic pulse moving right before
+  the interface is reached, its peak within ``at / 4`` of bead ``at // 2`` (well separated
+  from the struck end, whose rebounding beads are not part of it, and from the interface);
 - ``E_refl``: the energy of the reflected pulse: the most energetic pulse moving left between
   the struck end and the interface (its beads at least ``MARGIN`` beads from both, its peak
   within ``at / 4`` of bead ``at // 2``) over the snapshots; 0 when none forms before
@@ -28,6 +28,7 @@ uncertainty.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 
@@ -47,15 +48,18 @@ DURATION = 10.0
 SNAPSHOTS = 800
 PER_BEAD = 40
 MAX_STEPS = 20_000_000
+#: Perturbed exponents stay above this (a solitary wave needs n > 2).
+NOISE_FLOOR = 2.05
 #: The full grid: n1 and n2 from 2.2 to 4.0 in steps of 0.2 (the dissertation's range).
 EXPONENTS = tuple(np.round(np.arange(2.2, 4.01, 0.2), 2))
 QUICK_EXPONENTS = (2.5, 3.0, 3.5)
-COLUMNS = ("n1", "n2", "at", "n_beads", "convention", "E_in", "E_refl", "E_trans",
+COLUMNS = ("n1", "n2", "at", "n_beads", "noise", "seed", "convention", "E_in", "E_refl", "E_trans",
            "E_refl_frac", "E_trans_frac", "t_in", "t_refl", "v_in", "v_refl", "energy_error",
            "status", "wall_time")
 
 
-def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853", v0=None, mass_ratio=1.0) -> dict:
+def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853", v0=None, mass_ratio=1.0,
+              noise=0.0, seed=0) -> dict:
     """One interface: the incoming, reflected and transmitted pulse energies; one row.
 
     Parameters
@@ -71,6 +75,9 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853", v0=None, mass_rati
     mass_ratio : float
         Mass of the beads after bead ``at`` over the bead mass (a combined mass and exponent
         interface, PHYSICS.md §7.6).
+    noise, seed : float, int
+        Gaussian noise of standard deviation ``noise`` added to every exponent (drawn from
+        ``seed``; exponents kept above ``NOISE_FLOOR``), PHYSICS.md §7.5.
     method : str
         "DOP853" (rtol 1e-8) or "blanes_moan" (windowed, ``PER_BEAD`` steps per transit of
         the faster medium). In the SI convention the two media's time scales differ by up to
@@ -94,6 +101,12 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853", v0=None, mass_rati
     mass2 = None if mass_ratio == 1.0 else float(mass_ratio) * conv.mass
     chain, state = conv.scene("interface", n1=float(n1), n2=float(n2), at=int(at), mass2=mass2,
                               n_beads=int(n_beads))
+    if noise:
+        if not noise > 0:
+            raise ValueError(f"noise must be a standard deviation >= 0; got {noise}")
+        drawn = np.random.default_rng(seed).normal(scale=noise, size=chain.n_contacts)
+        chain = dataclasses.replace(chain, exponents=np.maximum(chain.exponents + drawn,
+                                                                NOISE_FLOOR))
     started = time.perf_counter()
     reach = sim.simulate(chain, state, method="DOP853", rtol=1e-8, keep="none",
                          stop=sim.PulseReaches(at))
@@ -112,8 +125,9 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853", v0=None, mass_rati
                        energy_tol=1e-4, max_steps=MAX_STEPS, raise_on_failure=False, **options)
     middle = at // 2
     snapshots = [(t, probe.snapshots[t]) for t in times if t in probe.snapshots]
-    incoming = _nearest(chain, snapshots, middle, lambda t, p: (
-        t < reach.t_end and p["direction"] > 0 and MARGIN <= p["first"] and p["last"] < at))
+    incoming = _strongest(chain, snapshots, lambda t, p: (
+        t < reach.t_end and p["direction"] > 0 and MARGIN <= p["first"] and p["last"] < at
+        and abs(p["position"] - middle) <= at / 4))
     reflected = _strongest(chain, snapshots, lambda t, p: (
         t > reach.t_end and p["direction"] < 0 and p["first"] >= MARGIN
         and p["last"] <= at - MARGIN and abs(p["position"] - middle) <= at / 4))
@@ -125,6 +139,7 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853", v0=None, mass_rati
     e_refl = 0.0 if pulse_refl is None else pulse_refl["energy"]
     e_trans = math.nan if not transmitted else sum(p["energy"] for p in transmitted)
     return {"n1": float(n1), "n2": float(n2), "at": int(at), "n_beads": int(n_beads),
+            "noise": float(noise), "seed": int(seed),
             "convention": conv.name, "E_in": e_in, "E_refl": e_refl,
             "E_trans": e_trans, "E_refl_frac": e_refl / e_in, "E_trans_frac": e_trans / e_in,
             "t_in": t_in, "t_refl": t_refl, "v_in": pulse_in["v_peak"],
@@ -155,17 +170,6 @@ def _strongest(chain, snapshots, accept):
     for t, state in snapshots:
         for p in _pulses(chain, state, lambda p, t=t: accept(t, p)):
             if best[1] is None or p["energy"] > best[1]["energy"]:
-                best = (t, p)
-    return best
-
-
-def _nearest(chain, snapshots, bead, accept):
-    """``(t, pulse)``: of the pulses ``accept(t, pulse)`` admits, the one whose peak is
-    nearest ``bead`` (over all snapshots); ``(nan, None)`` if there is none."""
-    best = (math.nan, None)
-    for t, state in snapshots:
-        for p in _pulses(chain, state, lambda p, t=t: accept(t, p)):
-            if best[1] is None or abs(p["position"] - bead) < abs(best[1]["position"] - bead):
                 best = (t, p)
     return best
 

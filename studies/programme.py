@@ -19,7 +19,7 @@ from studies.tables import write_table
 STUDIES = {"interface": "studies.interface", "impurity": "studies.impurity",
            "monodisperse": "studies.monodisperse", "dimer": "studies.dimer",
            "disorder": "studies.disorder", "amplitude": "studies.amplitude",
-           "combined": "studies.combined"}
+           "combined": "studies.combined", "perturbation": "studies.perturbation"}
 
 
 def main(argv=None) -> int:

@@ -92,3 +92,29 @@ def test_the_balance_is_the_mass_ratio_of_least_reflection():
                           "E_refl_frac": (np.log2(ratios) - 0.7) ** 2})
     found = combined.balance(table)
     assert len(found) == 1 and found["mass_ratio"].iloc[0] == pytest.approx(2 ** 0.7, rel=1e-6)
+
+
+def test_the_survival_threshold_is_where_the_reflection_sinks_into_the_background():
+    from studies import perturbation
+
+    rows = []
+    for sigma, signal, background in ((0.0, 0.5, 0.0), (0.1, 0.45, 0.1), (0.2, 0.35, 0.2),
+                                      (0.4, 0.3, 0.4)):
+        for seed, wobble in enumerate((-0.01, 0.0, 0.01)):
+            rows.append({"dn": -0.5, "sigma": sigma, "seed": seed, "background": False,
+                         "E_refl_frac": signal + wobble, "status": "success"})
+            if sigma > 0:
+                rows.append({"dn": -0.5, "sigma": sigma, "seed": seed, "background": True,
+                             "E_refl_frac": background + wobble, "status": "success"})
+    found = perturbation.thresholds(pd.DataFrame(rows))
+    # stands out at 0.2 (0.35 against 0.2), not at 0.4: between the two
+    assert found["sigma_max"].iloc[0] == pytest.approx(0.3) and found["sigma_err"].iloc[0] == \
+        pytest.approx(0.1)
+
+
+def test_noise_perturbs_the_exponents_reproducibly():
+    a = interface.run_point(n1=3.0, n2=3.0, noise=0.05, seed=3, method="blanes_moan")
+    b = interface.run_point(n1=3.0, n2=3.0, noise=0.05, seed=3, method="blanes_moan")
+    assert a["E_refl_frac"] == b["E_refl_frac"] > 0     # noise alone reflects
+    with pytest.raises(ValueError, match="noise must be"):
+        interface.run_point(n1=3.0, n2=3.0, noise=-0.1)
