@@ -63,10 +63,12 @@ def measure_decay(chain, state, *, rtol=1e-8, per_bead=None, transit=None) -> di
             "energy_error": float(abs(run.energy_error_max)), "status": run.status.value}
 
 
-def local_minima(x, y, y_err, *, draws=400, seed=0) -> list[dict]:
+def local_minima(x, y, y_err, *, significance=0.0, draws=400, seed=0) -> list[dict]:
     """Local minima of ``y(x)`` on a grid: the vertex of the parabola through each minimum
     and its neighbours, with the spread of that vertex when ``y`` is redrawn within its
-    errors (``draws`` normal redraws).
+    errors (``draws`` normal redraws). A minimum counts only if both neighbours lie above it
+    by more than ``significance`` times their combined error (so noise on a flat stretch
+    makes none).
 
     Returns
     -------
@@ -79,7 +81,8 @@ def local_minima(x, y, y_err, *, draws=400, seed=0) -> list[dict]:
     rng = np.random.default_rng(seed)
     out = []
     for k in range(1, len(x) - 1):
-        if not (y[k] < y[k - 1] and y[k] < y[k + 1]):
+        margin = [significance * np.hypot(y_err[k], y_err[j]) for j in (k - 1, k + 1)]
+        if not (y[k - 1] - y[k] > margin[0] and y[k + 1] - y[k] > margin[1]):
             continue
         xs = x[k - 1:k + 2]
 

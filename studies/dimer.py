@@ -23,6 +23,8 @@ GRID_NA = (2.5, 4.0)
 GRID_DN = tuple(np.round(np.r_[-1.0, -0.75, np.arange(-0.5, 0.51, 0.05), 0.75, 1.0], 3))
 QUICK = [{"n_a": 2.5, "n_b": b} for b in (2.2, 2.5, 3.0)]
 N_BEADS = 200
+#: How many combined standard errors a minimum of gamma must lie below both neighbours.
+SIGNIFICANCE = 2.0
 COLUMNS = ("n_a", "n_b", "dn", "n_beads", "convention", "gamma", "gamma_err", "E0", "points",
            "E_first", "E_last", "energy_error", "status", "wall_time")
 #: The unit convention of every row (PHYSICS.md §2).
@@ -61,11 +63,18 @@ def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
 
 
 def minima(table: pd.DataFrame) -> pd.DataFrame:
-    """The local minima of gamma(dn) for each n_a: ``n_a, dn_min, dn_err, gamma_min``."""
+    """The local minima of gamma(dn) for each n_a: ``n_a, dn_min, dn_err, gamma_min``.
+
+    The uniform chain (dn = 0, no decay at all) separates the two branches dn < 0 and
+    dn > 0, searched apart; a minimum must stand out from both neighbours by two combined
+    standard errors (``SIGNIFICANCE``).
+    """
     rows = []
-    ok = table[(table["status"] == "success") & np.isfinite(table["gamma"])]
-    for n_a, group in ok.groupby("n_a"):
-        for m in local_minima(group["dn"], group["gamma"], group["gamma_err"]):
+    ok = table[(table["status"] == "success") & np.isfinite(table["gamma"])
+               & (table["dn"] != 0)]
+    for (n_a, _), group in ok.groupby(["n_a", np.sign(ok["dn"])]):
+        for m in local_minima(group["dn"], group["gamma"], group["gamma_err"],
+                              significance=SIGNIFICANCE):
             rows.append({"n_a": n_a, "dn_min": m["x_min"], "dn_err": m["x_err"],
                          "gamma_min": m["y_min"]})
     return pd.DataFrame(rows, columns=["n_a", "dn_min", "dn_err", "gamma_min"])
