@@ -42,6 +42,8 @@ def _power(d, code, nm1):
     if code == 5:
         d2 = d * d
         return d2 * d2
+    if d <= 0.0:   # an open contact: skip the generic power, the costliest call here
+        return 0.0
     return math.pow(d, nm1)
 
 

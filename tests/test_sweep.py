@@ -13,7 +13,7 @@ import pandas as pd
 import pytest
 
 from studies.sweep import EXCEPTION, point_key, run_sweep
-from tests._sweep_points import square
+from _sweep_points import square
 
 POINTS = [{"x": x} for x in range(6)]
 
@@ -43,9 +43,9 @@ def test_a_killed_sweep_resumes_without_losing_or_duplicating_a_row(tmp_path):
     points = [{"x": x, "log": str(log), "delay": 0.3} for x in range(8)]
     script = textwrap.dedent(f"""
         import sys
-        sys.path.insert(0, {str(Path(__file__).parents[1])!r})
+        sys.path.insert(0, {str(Path(__file__).parent)!r})
         from studies.sweep import run_sweep
-        from tests._sweep_points import square
+        from _sweep_points import square
         run_sweep("squares", square, {points!r}, workers=1, cache_dir={str(tmp_path)!r})
     """)
     process = subprocess.Popen([sys.executable, "-c", script])
