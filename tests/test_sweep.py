@@ -11,9 +11,9 @@ from pathlib import Path
 
 import pandas as pd
 import pytest
+from _sweep_points import square
 
 from studies.sweep import EXCEPTION, point_key, run_sweep
-from _sweep_points import square
 
 POINTS = [{"x": x} for x in range(6)]
 
