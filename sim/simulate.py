@@ -26,6 +26,9 @@ KEEP = ("dense", "none")
 WINDOW = ("auto", True, False)
 #: A relative energy error beyond this means the scheme blew up: the run stops, UNSTABLE.
 BLOW_UP = 1.0
+#: Largest adaptive step (scaled time units, where a pulse crosses a bead in a few) of a run
+#: that only a stop rule ends.
+UNBOUNDED_MAX_STEP = 1e4
 #: Steps per call of the compiled loop when nothing needs each step (keeps Ctrl-C responsive).
 CHUNK = 4096
 #: Every scheme by name: the adaptive ones (``rtol``/``atol``) and the fixed-step ones (``dt``).
@@ -179,6 +182,11 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
             options["first_step"] = as_float("first_step", first_step, positive=True) / scales.time
         if max_step is not None:
             options["max_step"] = as_float("max_step", max_step, positive=True) / scales.time
+        elif t_end is None:
+            # only a stop rule ends this run: once every bead coasts, an adaptive step would
+            # grow without bound and overflow; bounded, a rule that never fires ends in
+            # Status.MAX_STEPS with its remedy instead of a non-finite state
+            options["max_step"] = UNBOUNDED_MAX_STEP
         integrator = ADAPTIVE_METHODS[method](system, 0.0, z0, t_bound, rtol=rtol, atol=atol,
                                               **options)
 

@@ -127,3 +127,13 @@ def test_pulse_reaches_accepts_numpy_integers(striker20):
     chain, state = striker20
     run = sim.simulate(chain, state, stop=sim.PulseReaches(np.int64(12)))
     assert run.stop_reason == "pulse reached bead 12"
+
+
+def test_a_stop_rule_that_never_fires_ends_in_max_steps_not_an_overflow():
+    chain = sim.Chain.uniform(3, 2.5)
+    # beads flying apart never meet: the pulse never reaches bead 2 as the rule means it
+    state = sim.State(np.zeros(3), np.array([-1.0, 0.0, 1.0]))
+    run = sim.simulate(chain, state, method="DOP853", stop=lambda step: False, max_steps=2000,
+                       raise_on_failure=False, keep="none")
+    assert run.status is sim.Status.MAX_STEPS and np.all(np.isfinite(run.final_state.u))
+    assert sim.Status.MAX_STEPS.remedy in run.message
