@@ -54,10 +54,8 @@ def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
         scheduler=None) -> pd.DataFrame:
     """The combined-interface map: one row per (dn, mass_ratio), through a sweep."""
     points = default_grid(quick=quick) if grid is None else list(grid)
-    table = run_sweep("combined", run_point, points, executor=executor, cache_dir=cache_dir,
-                      workers=workers, scheduler=scheduler)
-    return table.reindex(columns=[c for c in COLUMNS if c in table] +
-                         [c for c in table if c not in COLUMNS])
+    return run_sweep("combined", run_point, points, columns=COLUMNS, executor=executor,
+                     cache_dir=cache_dir, workers=workers, scheduler=scheduler)
 
 
 def balance(table: pd.DataFrame) -> pd.DataFrame:

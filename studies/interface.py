@@ -124,17 +124,16 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853", v0=None, mass_rati
     run = sim.simulate(chain, state, t_end, method=method, observers=[probe], keep="none",
                        energy_tol=1e-4, max_steps=MAX_STEPS, raise_on_failure=False, **options)
     middle = at // 2
-    snapshots = [(t, probe.snapshots[t]) for t in times if t in probe.snapshots]
-    incoming = _strongest(chain, snapshots, lambda t, p: (
+    # every snapshot is segmented once; the three pulses are picked from the same lists
+    pulses = {t: _pulses(chain, probe.snapshots[t]) for t in times if t in probe.snapshots}
+    t_in, pulse_in = _strongest(pulses, lambda t, p: (
         t < reach.t_end and p["direction"] > 0 and MARGIN <= p["first"] and p["last"] < at
         and abs(p["position"] - middle) <= at / 4))
-    reflected = _strongest(chain, snapshots, lambda t, p: (
+    t_refl, pulse_refl = _strongest(pulses, lambda t, p: (
         t > reach.t_end and p["direction"] < 0 and p["first"] >= MARGIN
         and p["last"] <= at - MARGIN and abs(p["position"] - middle) <= at / 4))
-    t_in, pulse_in = incoming
-    t_refl, pulse_refl = reflected
-    transmitted = None if pulse_refl is None else _pulses(chain, probe.snapshots[t_refl], lambda p: (
-        p["direction"] > 0 and p["first"] >= at))
+    transmitted = None if pulse_refl is None else [
+        p for p in pulses[t_refl] if p["direction"] > 0 and p["first"] >= at]
     e_in = pulse_in["energy"]
     e_refl = 0.0 if pulse_refl is None else pulse_refl["energy"]
     e_trans = math.nan if not transmitted else sum(p["energy"] for p in transmitted)
@@ -156,20 +155,19 @@ def transit(conv, n):
     return reach.t_end / 30
 
 
-def _pulses(chain, state, accept):
-    """The pulses of a snapshot that ``accept(pulse)`` admits."""
+def _pulses(chain, state):
+    """The pulses of a snapshot (:func:`quasiparticle.pulses.segment_pulses`)."""
     compressions = chain.precompression + state.u[:-1] - state.u[1:]
-    return [p for p in segment_pulses(state.v, compressions, chain.masses, chain.exponents,
-                                      chain.prefactors) if accept(p)]
+    return segment_pulses(state.v, compressions, chain.masses, chain.exponents, chain.prefactors)
 
 
-def _strongest(chain, snapshots, accept):
-    """``(t, pulse)``: the most energetic pulse ``accept(t, pulse)`` admits over all
-    snapshots; ``(nan, None)`` if there is none."""
+def _strongest(pulses, accept):
+    """``(t, pulse)``: the most energetic pulse ``accept(t, pulse)`` admits over the
+    snapshots' pulses ``{t: [pulse, ...]}``; ``(nan, None)`` if there is none."""
     best = (math.nan, None)
-    for t, state in snapshots:
-        for p in _pulses(chain, state, lambda p, t=t: accept(t, p)):
-            if best[1] is None or p["energy"] > best[1]["energy"]:
+    for t, found in pulses.items():
+        for p in found:
+            if accept(t, p) and (best[1] is None or p["energy"] > best[1]["energy"]):
                 best = (t, p)
     return best
 
@@ -184,10 +182,8 @@ def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
         scheduler=None) -> pd.DataFrame:
     """The interface map: one row per (n1, n2) point (:func:`run_point`), through a sweep."""
     points = default_grid(quick=quick) if grid is None else list(grid)
-    table = run_sweep("interface", run_point, points, executor=executor, cache_dir=cache_dir,
-                      workers=workers, scheduler=scheduler)
-    return table.reindex(columns=[c for c in COLUMNS if c in table] +
-                         [c for c in table if c not in COLUMNS])
+    return run_sweep("interface", run_point, points, columns=COLUMNS, executor=executor,
+                     cache_dir=cache_dir, workers=workers, scheduler=scheduler)
 
 
 def _collapse_misfit(p, n1, n2, y):

@@ -113,10 +113,8 @@ def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
         scheduler=None) -> pd.DataFrame:
     """The monodisperse study: one row per exponent (:func:`run_point`), through a sweep."""
     points = default_grid(quick=quick) if grid is None else list(grid)
-    table = run_sweep("monodisperse", run_point, points, executor=executor,
-                      cache_dir=cache_dir, workers=workers, scheduler=scheduler)
-    return table.reindex(columns=[c for c in COLUMNS if c in table] +
-                         [c for c in table if c not in COLUMNS])
+    return run_sweep("monodisperse", run_point, points, columns=COLUMNS, executor=executor,
+                     cache_dir=cache_dir, workers=workers, scheduler=scheduler)
 
 
 def summarize(table: pd.DataFrame) -> str:

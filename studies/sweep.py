@@ -122,7 +122,7 @@ def _failed_row(params, error):
 
 
 def run_sweep(study: str, run_point, points, *, executor=None, cache_dir=None, scheduler=None,
-              workers=None) -> pd.DataFrame:
+              workers=None, columns=()) -> pd.DataFrame:
     """Run ``run_point(**p)`` for every point ``p``; one row each, in the order of ``points``.
 
     Parameters
@@ -143,6 +143,8 @@ def run_sweep(study: str, run_point, points, *, executor=None, cache_dir=None, s
         Address of a Dask scheduler (``"tcp://host:8786"``): the points run on that cluster.
     workers : int, optional
         Processes of the default pool.
+    columns : sequence of str
+        The study's columns, which come first in this order (any others follow).
 
     Returns
     -------
@@ -211,5 +213,7 @@ def run_sweep(study: str, run_point, points, *, executor=None, cache_dir=None, s
         if client is not None:
             client.close()
     table = pd.DataFrame(rows)
+    table = table.reindex(columns=[c for c in columns if c in table]
+                          + [c for c in table if c not in columns])
     table.attrs["counts"] = counts
     return table
