@@ -5,7 +5,7 @@ Gaussian noise of standard deviation ``sigma |dn|`` is added to every exponent o
 interfaces 3.0 -> 3.0 + dn (dn = +0.5 and -0.5; exponents kept above 2.05), several seeds
 each, and the reflected energy fraction is measured as :func:`studies.interface.run_point`
 does. Noise alone reflects too, so every noisy interface has a background: the uniform
-chain n = 3.0 with the same absolute noise and seeds (``dn = 0``). :func:`thresholds`
+chain n = 3.0 with the same absolute noise and seeds, run once per ``|dn|``. :func:`thresholds`
 finds, per dn, the largest ``sigma`` at which the interface's mean reflection still exceeds
 the background's by more than twice their combined standard error: the survival threshold
 of the phenomenon, with the grid's resolution as its uncertainty.
@@ -47,8 +47,13 @@ def run_point(*, dn, sigma, seed, background=False) -> dict:
 def default_grid(*, quick=False) -> list[dict]:
     if quick:
         return [dict(p) for p in QUICK]
-    return [{"dn": dn, "sigma": s, "seed": seed, "background": b} for dn in DNS for s in SIGMAS
-            for seed in SEEDS for b in (False, True) if not (s == 0.0 and (b or seed > 1))]
+    # the background depends on |dn| only (its noise is sigma |dn|): one run serves both signs
+    signals = [{"dn": dn, "sigma": s, "seed": seed, "background": False} for dn in DNS
+               for s in SIGMAS for seed in SEEDS if not (s == 0.0 and seed > 1)]
+    backgrounds = [{"dn": size, "sigma": s, "seed": seed, "background": True}
+                   for size in sorted({abs(dn) for dn in DNS}) for s in SIGMAS if s > 0
+                   for seed in SEEDS]
+    return signals + backgrounds
 
 
 def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
@@ -61,16 +66,19 @@ def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
 
 def thresholds(table: pd.DataFrame) -> pd.DataFrame:
     """Per dn: the largest sigma where the reflection stands out, ``sigma_max`` and its
-    resolution ``sigma_err`` (half the gap to the next sigma of the grid)."""
+    resolution ``sigma_err`` (half the gap to the next sigma of the grid). A background row
+    serves every dn of its size ``|dn|``."""
     ok = table[table["status"] == "success"]
+    signals = ok[~ok["background"].astype(bool)]
+    backgrounds = ok[ok["background"].astype(bool)]
     rows = []
-    for dn, group in ok.groupby("dn"):
+    for dn, group in signals.groupby("dn"):
         sigmas = sorted(group["sigma"].unique())
+        own = backgrounds[backgrounds["dn"].abs() == abs(dn)]
         survived = []
         for s in sigmas:
-            at = group[group["sigma"] == s]
-            signal = at[~at["background"]]["E_refl_frac"]
-            back = at[at["background"]]["E_refl_frac"] if s > 0 else pd.Series([0.0])
+            signal = group[group["sigma"] == s]["E_refl_frac"]
+            back = own[own["sigma"] == s]["E_refl_frac"] if s > 0 else pd.Series([0.0])
             error = math.sqrt(signal.var(ddof=1) / len(signal) if len(signal) > 1 else 0.0) + \
                 math.sqrt(back.var(ddof=1) / len(back) if len(back) > 1 else 0.0)
             survived.append(signal.mean() - back.mean() > 2 * error and signal.mean() > 0)
