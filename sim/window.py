@@ -310,8 +310,9 @@ def advance(z, since, tree, fs, ist, params, t_stop, max_steps, h, kinds, coefs,
             exponents, prefactors, force, wall_force, saved, substeps, probe_beads, probe_out):
     """Take up to ``max_steps`` steps of size ``h`` (the last one landing on ``t_stop``).
 
-    ``params = [threshold, e0, e_in, blow-up limit]``. After every step the window's energy
-    (plus the coasting beads' constant kinetic energy) is compared with ``e0``; a non-finite
+    ``params = [threshold, e0, e_in, blow-up limit, has external forces]``. After every step
+    the window's energy (plus the coasting beads' constant kinetic energy) is compared with
+    ``e0``; a non-finite
     energy or an error above the blow-up limit (relative to ``e_in``, or to the peak kinetic
     energy when nothing was put in) stops the loop. ``probe_out`` (max_steps, 1 + 3 B) gets
     ``t, v_b..., a_b..., jerk_b...`` at each step end for the beads ``probe_beads`` (B,).
@@ -322,9 +323,7 @@ def advance(z, since, tree, fs, ist, params, t_stop, max_steps, h, kinds, coefs,
     threshold, e0, e_in, blow_up = params[0], params[1], params[2], params[3]
     delta, nm1, na, code, uniform_code, inv_m, w_ext, wall = kchain
     uniform = uniform_code[0]
-    external = False
-    for j in range(w_ext.shape[0]):
-        external = external or w_ext[j] != 0.0
+    external = params[4] != 0.0
     n_probe = probe_beads.shape[0]
     done = 0
     while done < max_steps:
@@ -432,7 +431,8 @@ class WindowedStepper:
         self.ist = np.zeros(9, dtype=np.int64)
         self.ist[_ON] = int(bool(window))
         self.tree = np.full(2 * 2 ** int(np.ceil(np.log2(n + 1))), np.inf)
-        self.params = np.array([force_free_overlap(kernel), 0.0, 0.0, np.inf])
+        self.params = np.array([force_free_overlap(kernel), 0.0, 0.0, np.inf,
+                                float(np.any(kernel.chain[6] != 0.0))])
         lo, hi = (self._initial_window() if window else (0, n))
         self.ist[_LO], self.ist[_HI], self.ist[_WIDEST] = lo, hi, hi - lo
         v = z[1:2 * n:2]
@@ -463,7 +463,7 @@ class WindowedStepper:
 
     def set_energy_reference(self, e0, e_in, blow_up):
         """The energy the steps are compared with, the energy put in and the blow-up limit."""
-        self.params[1:] = (e0, e_in, blow_up)
+        self.params[1:4] = (e0, e_in, blow_up)
 
     @property
     def t(self) -> float:
