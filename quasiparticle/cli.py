@@ -275,6 +275,7 @@ def build_parser():
                                        "(qp convergence --help)")
     sub.add_parser("study", help="one study of the programme: table and summary "
                                  "(qp study --help)")
+    sub.add_parser("figures", help="regenerate every figure and its index (qp figures --help)")
 
     compare = sub.add_parser("compare", help="every method on the steel Hertz chain")
     compare.add_argument("--beads", type=int, default=200)
@@ -285,9 +286,10 @@ def build_parser():
     return parser
 
 
-#: Commands that hand their arguments to a study module's own ``main``.
-STUDY_COMMANDS = {"bench": "work_precision", "kernel": "kernel_floor", "stability": "stability",
-                  "convergence": "convergence", "study": "programme"}
+#: Commands that hand their arguments to a module's own ``main``.
+STUDY_COMMANDS = {"bench": "studies.work_precision", "kernel": "studies.kernel_floor",
+                  "stability": "studies.stability", "convergence": "studies.convergence",
+                  "study": "studies.programme", "figures": "paper_figures.build"}
 
 
 def main(argv=None):
@@ -298,7 +300,7 @@ def main(argv=None):
     if argv[:1] and argv[0] in STUDY_COMMANDS:
         import importlib
 
-        return importlib.import_module(f"studies.{STUDY_COMMANDS[argv[0]]}").main(argv[1:])
+        return importlib.import_module(STUDY_COMMANDS[argv[0]]).main(argv[1:])
     args = build_parser().parse_args(argv)
     np.set_printoptions(precision=4)
     return args.func(args)

@@ -1,0 +1,33 @@
+"""Every figure of the study programme and the comparison charts, one small module each.
+
+A figure module has ``NAME`` (the PNG's stem), ``CAPTION`` (two lines: what it shows, and how
+to read it) and ``draw(ctx) -> str``, which draws the figure from the study tables of
+:class:`paper_figures.context.FigureContext`, saves it with ``ctx.save`` and returns the key
+number it yields (one short line for the index). ``qp figures`` (:mod:`paper_figures.build`)
+runs them all and writes ``index.html`` beside the PNGs; ``python -m paper_figures.NAME``
+runs one.
+"""
+
+#: The figure modules in the order of the index (PHYSICS.md §7 order, then the comparisons).
+FIGURES = (
+    "force_law",
+    "monodisperse_emergence",
+    "monodisperse_shape",
+    "monodisperse_scaling",
+    "mass_references",
+    "interface_up",
+    "interface_down",
+    "interface_map",
+    "impurity_examples",
+    "impurity_ratio",
+    "perturbation",
+    "combined_map",
+    "disorder_decay",
+    "disorder_law",
+    "dimer_motion",
+    "dimer_gamma",
+    "work_precision",
+    "stability_map",
+    "genealogy",
+    "interface_animation",
+)

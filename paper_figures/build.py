@@ -1,0 +1,97 @@
+"""``qp figures [--quick] [--out DIR] [--tables DIR] [--only NAME ...]``: regenerate the figures.
+
+Runs every module of :data:`paper_figures.FIGURES` (with a progress bar), then writes
+``index.html`` in the output folder: each figure with its two-line caption and the key number
+it yields. A figure that fails is listed with its error and the command exits with status 1;
+the others are still drawn.
+"""
+
+from __future__ import annotations
+
+import argparse
+import html
+import importlib
+import time
+import traceback
+from pathlib import Path
+
+from tqdm import tqdm
+
+from paper_figures import FIGURES
+from paper_figures.context import FigureContext
+from studies.sweep import package_version
+
+
+def build(ctx: FigureContext, names=FIGURES, progress=True) -> list[dict]:
+    """Draw the figures ``names`` into ``ctx.out``; one record per figure.
+
+    Returns
+    -------
+    list of dict
+        ``name``, ``caption``, ``key`` (the key number, or the error), ``ok``, ``seconds``.
+    """
+    records = []
+    bar = tqdm(names, desc="figures", unit="fig", disable=not progress)
+    for name in bar:
+        bar.set_postfix_str(name)
+        module = importlib.import_module(f"paper_figures.{name}")
+        started = time.perf_counter()
+        try:
+            key, ok = module.draw(ctx), True
+        except Exception as error:   # one broken figure must not cost the others
+            key, ok = f"failed: {type(error).__name__}: {error}", False
+            traceback.print_exc()
+        records.append({"name": module.NAME, "caption": module.CAPTION, "key": key, "ok": ok,
+                        "seconds": time.perf_counter() - started})
+    return records
+
+
+def write_index(records: list[dict], ctx: FigureContext) -> Path:
+    """``index.html``: every figure with its caption and key number, on one page."""
+    mode = "quick grids" if ctx.quick else "full grids"
+    parts = ["<!doctype html><html><head><meta charset='utf-8'><title>Figures</title>",
+             "<style>body{font-family:sans-serif;max-width:1100px;margin:auto;padding:1em}"
+             "figure{margin:2em 0;border-bottom:1px solid #ddd;padding-bottom:1em}"
+             "img{max-width:100%}.key{font-weight:bold}.failed{color:#b00}</style></head><body>",
+             f"<h1>Figures of the study programme</h1><p>{html.escape(mode)}, version "
+             f"{html.escape(package_version())}, {time.strftime('%Y-%m-%d %H:%M')}.</p>"]
+    for r in records:
+        caption = "<br>".join(html.escape(line) for line in r["caption"].strip().splitlines())
+        key_class = "key" if r["ok"] else "key failed"
+        image = f"<img src='{r['name']}.png' alt='{r['name']}'>" if r["ok"] else ""
+        parts.append(f"<figure id='{r['name']}'>{image}<figcaption><b>{r['name']}</b>: "
+                     f"{caption}<br><span class='{key_class}'>{html.escape(str(r['key']))}"
+                     f"</span> ({r['seconds']:.0f} s)</figcaption></figure>")
+    parts.append("</body></html>")
+    path = ctx.out / "index.html"
+    path.write_text("\n".join(parts))
+    return path
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(prog="qp figures", description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true",
+                        help="quick study grids and short runs (minutes instead of an hour)")
+    parser.add_argument("--out", default="paper_figures/out", help="folder of the PNGs")
+    parser.add_argument("--tables", default="studies_out",
+                        help="folder of the study tables (read if present, else computed)")
+    parser.add_argument("--workers", type=int, default=None,
+                        help="processes for the studies computed here (default: all cores)")
+    parser.add_argument("--only", nargs="+", choices=FIGURES, metavar="NAME",
+                        help=f"draw only these figures (of: {', '.join(FIGURES)})")
+    args = parser.parse_args(argv)
+    ctx = FigureContext(Path(args.out), quick=args.quick, tables=Path(args.tables),
+                        workers=args.workers)
+    started = time.perf_counter()
+    records = build(ctx, args.only or FIGURES)
+    index = write_index(records, ctx)
+    for r in records:
+        print(f"{r['name']:24s} {r['seconds']:6.1f} s  {r['key']}")
+    failed = [r["name"] for r in records if not r["ok"]]
+    print(f"{len(records) - len(failed)} figures in {time.perf_counter() - started:.0f} s; "
+          f"wrote {index}" + (f"; failed: {', '.join(failed)}" if failed else ""))
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,104 @@
+"""What a figure script gets: where to write, quick or full, and the study tables.
+
+Study tables are read from the tables folder when a study has already written them (``qp
+study NAME --out DIR`` writes ``DIR/NAME.parquet``) and computed otherwise (then written
+there, so the next figure that needs the same table reads it). In quick mode the quick grids
+are used (``NAME_quick``).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")   # figures are only written to files
+
+import matplotlib.pyplot as plt  # noqa: E402
+import pandas as pd  # noqa: E402
+
+from studies.programme import STUDIES  # noqa: E402
+from studies.tables import read_table, write_table  # noqa: E402
+
+#: Resolution of every PNG (dots per inch).
+DPI = 130
+#: Shared look: readable at a glance, grids light, no chart junk.
+STYLE = {"figure.dpi": DPI, "savefig.dpi": DPI, "font.size": 10, "axes.titlesize": 11,
+         "axes.labelsize": 10, "legend.fontsize": 8.5, "axes.grid": True, "grid.alpha": 0.3,
+         "axes.spines.top": False, "axes.spines.right": False, "figure.constrained_layout.use": True}
+#: The studies a figure can ask for beyond the programme's (speed and stability).
+EXTRA_STUDIES = {"work_precision": "studies.work_precision", "stability": "studies.stability"}
+
+
+@dataclasses.dataclass
+class FigureContext:
+    """The settings of one ``qp figures`` run.
+
+    Attributes
+    ----------
+    out : Path
+        Folder of the PNGs (created).
+    quick : bool
+        Use the quick study grids and short runs (the whole set in minutes).
+    tables : Path
+        Folder of the study tables (read if present, else computed and written there).
+    workers : int or None
+        Processes of the local pool a computed study uses (default: all cores).
+    """
+
+    out: Path
+    quick: bool = False
+    tables: Path = Path("studies_out")
+    workers: int | None = None
+
+    def __post_init__(self):
+        self.out = Path(self.out)
+        self.tables = Path(self.tables)
+        self.out.mkdir(parents=True, exist_ok=True)
+
+    def table(self, study: str) -> pd.DataFrame:
+        """The table of ``study`` (a name of ``qp study``, or "work_precision", "stability")."""
+        modules = {**STUDIES, **EXTRA_STUDIES}
+        if study not in modules:
+            raise ValueError(f"study must be one of {sorted(modules)}; got {study!r}")
+        name = f"{study}_quick" if self.quick else study
+        if (self.tables / f"{name}.parquet").exists():
+            return read_table(self.tables, name)[0]
+        module = importlib.import_module(modules[study])
+        kwargs = {"workers": self.workers} if study in STUDIES else {}
+        table = module.run(quick=self.quick, cache_dir=self.tables / "cache", **kwargs)
+        write_table(table, self.tables, name, convention=getattr(module, "CONVENTION", ""),
+                    parameters={"quick": self.quick, "from": "qp figures"})
+        return read_table(self.tables, name)[0]
+
+    def figure(self, *args, **kwargs):
+        """``plt.subplots`` in the shared style."""
+        with plt.rc_context(STYLE):
+            return plt.subplots(*args, **kwargs)
+
+    def save(self, fig, name: str) -> Path:
+        """Write ``fig`` as ``out/name.png``, close it, return the path."""
+        path = self.out / f"{name}.png"
+        with plt.rc_context(STYLE):
+            fig.savefig(path, dpi=DPI)
+        plt.close(fig)
+        return path
+
+
+def main_for(module_name: str, argv=None) -> int:
+    """``python -m paper_figures.NAME [--quick] [--out DIR] [--tables DIR]``: one figure."""
+    import argparse
+
+    module = importlib.import_module(module_name)
+    parser = argparse.ArgumentParser(prog=f"python -m {module_name}",
+                                     description=module.CAPTION.splitlines()[0])
+    parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--out", default="paper_figures/out")
+    parser.add_argument("--tables", default="studies_out")
+    args = parser.parse_args(sys.argv[1:] if argv is None else argv)
+    ctx = FigureContext(Path(args.out), quick=args.quick, tables=Path(args.tables))
+    print(module.draw(ctx))
+    return 0
