@@ -17,11 +17,11 @@ import matplotlib
 
 matplotlib.use("Agg")   # figures are only written to files
 
-import matplotlib.pyplot as plt  # noqa: E402
-import pandas as pd  # noqa: E402
+import matplotlib.pyplot as plt
+import pandas as pd
 
-from studies.programme import STUDIES  # noqa: E402
-from studies.tables import read_table, write_table  # noqa: E402
+from studies.programme import STUDIES
+from studies.tables import read_table, write_table
 
 #: Resolution of every PNG (dots per inch).
 DPI = 130
@@ -59,20 +59,33 @@ class FigureContext:
         self.tables = Path(self.tables)
         self.out.mkdir(parents=True, exist_ok=True)
 
-    def table(self, study: str) -> pd.DataFrame:
-        """The table of ``study`` (a name of ``qp study``, or "work_precision", "stability")."""
+    def has_table(self, study: str, quick: bool | None = None) -> bool:
+        """Whether the table of ``study`` is on disk already (``quick`` default: ``self.quick``)."""
+        return (self.tables / f"{self._name(study, quick)}.parquet").exists()
+
+    def table(self, study: str, quick: bool | None = None) -> pd.DataFrame:
+        """The table of ``study`` (a name of ``qp study``, or "work_precision", "stability").
+
+        ``quick`` (default ``self.quick``) picks the quick grid. The table's ``attrs`` (what
+        the study attached, e.g. its references) come back with it.
+        """
         modules = {**STUDIES, **EXTRA_STUDIES}
         if study not in modules:
             raise ValueError(f"study must be one of {sorted(modules)}; got {study!r}")
-        name = f"{study}_quick" if self.quick else study
-        if (self.tables / f"{name}.parquet").exists():
-            return read_table(self.tables, name)[0]
-        module = importlib.import_module(modules[study])
-        kwargs = {"workers": self.workers} if study in STUDIES else {}
-        table = module.run(quick=self.quick, cache_dir=self.tables / "cache", **kwargs)
-        write_table(table, self.tables, name, convention=getattr(module, "CONVENTION", ""),
-                    parameters={"quick": self.quick, "from": "qp figures"})
-        return read_table(self.tables, name)[0]
+        quick = self.quick if quick is None else quick
+        name = self._name(study, quick)
+        if not self.has_table(study, quick):
+            module = importlib.import_module(modules[study])
+            kwargs = {"workers": self.workers} if study in STUDIES else {}
+            table = module.run(quick=quick, cache_dir=self.tables / "cache", **kwargs)
+            write_table(table, self.tables, name, convention=getattr(module, "CONVENTION", ""),
+                        parameters={"quick": quick, "from": "qp figures"})
+        table, meta = read_table(self.tables, name)
+        table.attrs = meta.get("attrs", {})
+        return table
+
+    def _name(self, study, quick):
+        return f"{study}_quick" if (self.quick if quick is None else quick) else study
 
     def figure(self, *args, **kwargs):
         """``plt.subplots`` in the shared style."""

@@ -198,3 +198,56 @@ def energy_decay(positions, energies) -> dict:
         np.polyfit(x, np.log(e), 1), np.full((2, 2), np.nan))
     return {"gamma": float(-coef[0]), "gamma_err": float(np.sqrt(cov[0, 0])),
             "E0": float(np.exp(coef[1])), "points": int(x.size)}
+
+
+def bead_energies(chain, state) -> np.ndarray:
+    """Energy of each bead: its kinetic energy plus half the potential energy of each of its
+    contacts (so the sum over beads is the chain's energy without walls).
+
+    Parameters
+    ----------
+    chain : sim.Chain
+    state : sim.State
+        Displacements ``u`` and velocities ``v``, shape (N,) each.
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        In the chain's energy unit (J in SI).
+    """
+    u, v = np.asarray(state.u, dtype=float), np.asarray(state.v, dtype=float)
+    overlap = np.maximum(chain.precompression + u[:-1] - u[1:], 0.0)
+    contact = chain.prefactors * overlap ** chain.exponents
+    energy = 0.5 * chain.masses * v**2
+    energy[:-1] += 0.5 * contact
+    energy[1:] += 0.5 * contact
+    return energy
+
+
+def energy_transfer(positions, energies, beads) -> np.ndarray:
+    """Energy transfer ratio ``E(i + 1) / E(i)`` of a travelling pulse at each of ``beads``.
+
+    ``log E`` of the pulse is interpolated linearly between the measured positions, so a
+    ratio below one is energy the pulse left behind between beads i and i + 1.
+
+    Parameters
+    ----------
+    positions : array_like, shape (K,)
+        Pulse positions (beads), increasing.
+    energies : array_like, shape (K,)
+        Pulse energies there (> 0).
+    beads : array_like of int, shape (B,)
+        Where to evaluate; ``i`` and ``i + 1`` must lie within the measured positions.
+
+    Returns
+    -------
+    ndarray, shape (B,)
+    """
+    x = np.asarray(positions, dtype=float)
+    log_e = np.log(np.asarray(energies, dtype=float))
+    beads = np.asarray(beads, dtype=float)
+    if x.ndim != 1 or x.shape != log_e.shape or x.size < 2 or np.any(np.diff(x) <= 0):
+        raise ValueError("positions must be increasing and match energies (at least 2 points)")
+    if beads.size and (beads.min() < x[0] or beads.max() + 1 > x[-1]):
+        raise ValueError(f"beads must lie within the measured positions [{x[0]}, {x[-1] - 1}]")
+    return np.exp(np.interp(beads + 1, x, log_e) - np.interp(beads, x, log_e))

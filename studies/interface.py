@@ -12,7 +12,9 @@ every contact, a 0.11 m/s striker at bead 0) and measures, on the run's dense ou
   within ``at / 4`` of bead ``at // 2``) over the snapshots; 0 when none forms before
   ``t_end``;
 - ``E_trans``: the energy of the transmitted pulses (moving right beyond the interface: the
-  leading pulse and the train behind it) at the same time;
+  leading pulse and the train behind it) at the same time; ``n_trans`` counts those carrying
+  at least ``TRAIN_SHARE`` (1%) of ``E_in`` (a multipulse has several); both NaN when nothing
+  reflects;
 - ``E_refl_frac = E_refl / E_in``, ``E_trans_frac = E_trans / E_in``.
 
 A pulse is a run of beads moving the same way faster than 0.1% of the fastest bead, its
@@ -48,13 +50,15 @@ DURATION = 10.0
 SNAPSHOTS = 800
 PER_BEAD = 40
 MAX_STEPS = 20_000_000
+#: Share of the incoming energy a transmitted pulse must carry to count in ``n_trans``.
+TRAIN_SHARE = 0.01
 #: Perturbed exponents stay above this (a solitary wave needs n > 2).
 NOISE_FLOOR = 2.05
 #: The full grid: n1 and n2 from 2.2 to 4.0 in steps of 0.2 (the dissertation's range).
 EXPONENTS = tuple(np.round(np.arange(2.2, 4.01, 0.2), 2))
 QUICK_EXPONENTS = (2.5, 3.0, 3.5)
 COLUMNS = ("n1", "n2", "at", "n_beads", "noise", "seed", "convention", "E_in", "E_refl", "E_trans",
-           "E_refl_frac", "E_trans_frac", "t_in", "t_refl", "v_in", "v_refl", "energy_error",
+           "E_refl_frac", "E_trans_frac", "n_trans", "t_in", "t_refl", "v_in", "v_refl", "energy_error",
            "status", "wall_time")
 
 
@@ -125,23 +129,25 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853", v0=None, mass_rati
                        energy_tol=1e-4, max_steps=MAX_STEPS, raise_on_failure=False, **options)
     middle = at // 2
     # every snapshot is segmented once; the three pulses are picked from the same lists
-    pulses = {t: _pulses(chain, probe.snapshots[t]) for t in times if t in probe.snapshots}
+    pulses = {t: snapshot_pulses(chain, probe.snapshots[t]) for t in times if t in probe.snapshots}
     t_in, pulse_in = _strongest(pulses, lambda t, p: (
         t < reach.t_end and p["direction"] > 0 and MARGIN <= p["first"] and p["last"] < at
         and abs(p["position"] - middle) <= at / 4))
     t_refl, pulse_refl = _strongest(pulses, lambda t, p: (
         t > reach.t_end and p["direction"] < 0 and p["first"] >= MARGIN
         and p["last"] <= at - MARGIN and abs(p["position"] - middle) <= at / 4))
-    transmitted = None if pulse_refl is None else [
+    transmitted = [] if pulse_refl is None else [
         p for p in pulses[t_refl] if p["direction"] > 0 and p["first"] >= at]
     e_in = pulse_in["energy"]
     e_refl = 0.0 if pulse_refl is None else pulse_refl["energy"]
     e_trans = math.nan if not transmitted else sum(p["energy"] for p in transmitted)
+    n_trans = sum(p["energy"] >= TRAIN_SHARE * e_in for p in transmitted) if transmitted \
+        else math.nan
     return {"n1": float(n1), "n2": float(n2), "at": int(at), "n_beads": int(n_beads),
             "noise": float(noise), "seed": int(seed),
             "convention": conv.name, "E_in": e_in, "E_refl": e_refl,
             "E_trans": e_trans, "E_refl_frac": e_refl / e_in, "E_trans_frac": e_trans / e_in,
-            "t_in": t_in, "t_refl": t_refl, "v_in": pulse_in["v_peak"],
+            "n_trans": n_trans, "t_in": t_in, "t_refl": t_refl, "v_in": pulse_in["v_peak"],
             "v_refl": math.nan if pulse_refl is None else pulse_refl["v_peak"],
             "energy_error": float(abs(run.energy_error_max)), "status": run.status.value,
             "wall_time": time.perf_counter() - started}
@@ -155,7 +161,7 @@ def transit(conv, n):
     return reach.t_end / 30
 
 
-def _pulses(chain, state):
+def snapshot_pulses(chain, state):
     """The pulses of a snapshot (:func:`quasiparticle.pulses.segment_pulses`)."""
     compressions = chain.precompression + state.u[:-1] - state.u[1:]
     return segment_pulses(state.v, compressions, chain.masses, chain.exponents, chain.prefactors)

@@ -19,7 +19,8 @@ from studies.tables import write_table
 STUDIES = {"interface": "studies.interface", "impurity": "studies.impurity",
            "monodisperse": "studies.monodisperse", "dimer": "studies.dimer",
            "disorder": "studies.disorder", "amplitude": "studies.amplitude",
-           "combined": "studies.combined", "perturbation": "studies.perturbation"}
+           "combined": "studies.combined", "perturbation": "studies.perturbation",
+           "mass": "studies.mass"}
 
 
 def main(argv=None) -> int:

@@ -1,0 +1,377 @@
+"""Mass-based references (PHYSICS.md §7.9): well-known mass effects, as validation.
+
+Every point is one scene of ``kind``, in the dissertation's SI convention (steel beads R = 4
+mm, the steel Hertz prefactor on every contact, n = 2.5 unless given, a 0.11 m/s striker):
+
+- ``interface``: beads ``at ..`` have ``mass_ratio`` times the mass (8: light → heavy, which
+  reflects and transmits; 1/8: heavy → light, which transmits a multipulse). ``E_refl_frac``
+  as in :func:`studies.interface.run_point`; ``E_trans_frac`` and ``n_trans``: the energy
+  (over the incoming pulse's) and number of the transmitted pulses carrying at least 1% of
+  it when the leading one reaches bead ``N - 10``;
+- ``container``: ``CONTAINER`` beads of ``mass_ratio`` times the mass inside the chain (light
+  beads inside heavy ones for ``mass_ratio < 1``). ``E_past_frac``, ``E_inside_frac``,
+  ``E_before_frac``: the shares of the energy beyond, inside and before the container once
+  the uniform chain's pulse would have travelled ``2 N`` beads;
+- ``tapered``: radii ``R_{i+1} = (1 - q) R_i`` (masses and Hertz prefactors of the spheres).
+  ``v_ratio``: the peak velocity at bead ``N - 6`` over that at bead 5; ``force_ratio``: the
+  same for the peak force on the bead, ``m |a|`` (a shrinking chain trades force for speed);
+- ``mass_disorder``: masses ``m (1 + sigma r_i)``, ``r_i`` uniform in [-1, 1] behind 20
+  uniform beads. ``gamma`` (and ``gamma_err``): the leading pulse's energy decay per bead
+  (:func:`studies.decay.measure_decay`). :func:`fit_power` tests the literature's
+  ``gamma ~ sigma**2``;
+- ``colliding``: equal strikers at both ends (two solitary waves meeting in the middle).
+  ``v_ratio``: the left-moving peak velocity at bead ``PROBE`` after the collision over the
+  right-moving one before it; ``E_primary_frac``: the share of the energy in the two
+  strongest pulses afterwards (the rest is the secondary waves the collision radiates);
+- ``mass_dimer``: masses alternating ``m, eps m`` with equal contacts. ``gamma`` as above;
+  its minima over ``eps`` are the anti-resonances (a solitary wave travels without
+  radiating) and its maxima the resonances (strongest attenuation), :func:`resonances`.
+
+Columns: :data:`COLUMNS` (a parameter that does not apply to a kind is NaN).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import pandas as pd
+
+import sim
+from quasiparticle.waves import bead_energies
+from studies import interface
+from studies.decay import local_minima, measure_decay
+from studies.interface import snapshot_pulses, transit
+from studies.sweep import run_sweep
+
+KINDS = ("interface", "container", "tapered", "mass_disorder", "colliding", "mass_dimer")
+#: Exponent of every contact (Hertz).
+EXPONENT = 2.5
+#: Container: the light (or heavy) section, its first bead, and the chain length.
+CONTAINER = 20
+CONTAINER_AT = 50
+CONTAINER_BEADS = 150
+#: Beads between the probe and each end (tapered chains and colliding waves).
+PROBE = 20
+#: Largest adaptive step of the tapered chains, per transit of their smallest beads.
+STEPS_PER_TRANSIT = 40
+#: Steps per bead transit of the fixed-step runs (scaled to the lightest pair's contact time).
+PER_BEAD = 40
+#: Mass-dimer ratios: minima and maxima of gamma(eps) must stand out by this many errors.
+SIGNIFICANCE = 2.0
+#: Disorder strengths below which gamma ~ sigma**k is fitted ("small sigma").
+SMALL_SIGMA = 0.31
+
+QUICK = [
+    {"kind": "interface", "mass_ratio": 8.0}, {"kind": "interface", "mass_ratio": 0.125},
+    {"kind": "container", "mass_ratio": 0.125}, {"kind": "tapered", "q": 0.02},
+    {"kind": "mass_disorder", "sigma": 0.2, "seed": 0, "n_beads": 120},
+    {"kind": "colliding", "n_beads": 80},
+    {"kind": "mass_dimer", "eps": 0.6, "n_beads": 120},
+]
+COLUMNS = ("kind", "mass_ratio", "q", "sigma", "seed", "eps", "n", "n_beads", "convention",
+           "E_refl_frac", "E_trans_frac", "n_trans", "E_past_frac", "E_inside_frac",
+           "E_before_frac", "v_ratio", "force_ratio", "E_primary_frac", "gamma", "gamma_err",
+           "energy_error", "status", "wall_time")
+#: The unit convention of every row (PHYSICS.md §2).
+CONVENTION = sim.DISSERTATION_SI.name
+
+
+def run_point(*, kind, mass_ratio=None, q=None, sigma=None, seed=0, eps=None, n=EXPONENT,
+              n_beads=None) -> dict:
+    """One scene of ``kind`` (module docstring) and its measurements; one row.
+
+    Parameters
+    ----------
+    kind : str
+        One of :data:`KINDS`.
+    mass_ratio : float
+        ``interface`` and ``container``: mass of the other beads over the bead mass (> 0).
+    q : float
+        ``tapered``: radius shrink per bead, in (-1, 1).
+    sigma, seed : float, int
+        ``mass_disorder``: disorder strength in [0, 1) and the seed of the draws.
+    eps : float
+        ``mass_dimer``: mass of every second bead over the bead mass, in (0, 1].
+    n : float
+        Contact exponent (> 2).
+    n_beads : int, optional
+        Chain length (defaults per kind: 150, 150, 60, 300, 100, 300).
+
+    Returns
+    -------
+    dict
+        Keys :data:`COLUMNS`; energies as fractions, ``gamma`` per bead.
+    """
+    if kind not in KINDS:
+        raise ValueError(f"kind must be one of {KINDS}; got {kind!r}")
+    if not n > 2:
+        raise ValueError(f"n must be > 2 (a solitary wave needs n > 2); got {n}")
+    row = dict.fromkeys(COLUMNS, math.nan)
+    row.update(kind=kind, seed=int(seed), n=float(n), convention=CONVENTION)
+    started = time.perf_counter()
+    measured = _MEASURE[kind](row, mass_ratio=mass_ratio, q=q, sigma=sigma, seed=int(seed),
+                              eps=eps, n=float(n), n_beads=n_beads)
+    row.update(measured, wall_time=time.perf_counter() - started)
+    return row
+
+
+def _positive(name, value):
+    if value is None or not value > 0 or not math.isfinite(value):
+        raise ValueError(f"{name} must be a positive, finite number; got {value!r}")
+    return float(value)
+
+
+def _interface(row, *, mass_ratio, n, n_beads, **_):
+    ratio = _positive("mass_ratio", mass_ratio)
+    n_beads = 150 if n_beads is None else int(n_beads)
+    at = 50
+    # one exponent, so one time scale: the windowed fixed step beats the adaptive one
+    r = interface.run_point(n1=n, n2=n, at=at, mass_ratio=ratio, n_beads=n_beads,
+                            method="blanes_moan")
+    # the transmitted train when its leading pulse nears the far end (a heavy -> light
+    # interface transmits several pulses, the second delayed)
+    conv = sim.DISSERTATION_SI
+    chain, state = conv.scene("mass_interface", exponent=n, mass_ratio=ratio, at=at,
+                              n_beads=n_beads)
+    # the transmitted pulse into heavy beads is slower than the light beads thrown back, so
+    # it "reaches" at a tenth of the fastest speed; a pulse slows ~ sqrt(mass), hence the bound
+    per_transit = transit(conv, n)
+    end = sim.simulate(chain, state, 4.0 * n_beads * per_transit * max(ratio, 1.0) ** 0.5,
+                       method="blanes_moan", keep="none", energy_tol=1e-4,
+                       dt=per_transit / PER_BEAD * min(ratio, 1.0) ** 0.4,
+                       stop=sim.PulseReaches(n_beads - 10, fraction=0.1), raise_on_failure=False)
+    train = [p for p in snapshot_pulses(chain, end.final_state)
+             if p["direction"] > 0 and p["first"] >= at
+             and p["energy"] >= interface.TRAIN_SHARE * r["E_in"]]
+    return {"mass_ratio": ratio, "n_beads": n_beads, "E_refl_frac": r["E_refl_frac"],
+            "E_trans_frac": sum(p["energy"] for p in train) / r["E_in"], "n_trans": len(train),
+            "energy_error": max(r["energy_error"], float(abs(end.energy_error_max))),
+            "status": r["status"] if r["status"] != "success" else end.status.value}
+
+
+def _container(row, *, mass_ratio, n, n_beads, **_):
+    ratio = _positive("mass_ratio", mass_ratio)
+    n_beads = CONTAINER_BEADS if n_beads is None else int(n_beads)
+    first, stop = CONTAINER_AT, CONTAINER_AT + CONTAINER
+    if stop >= n_beads:
+        raise ValueError(f"n_beads must exceed {stop} (the container ends there); got {n_beads}")
+    conv = sim.DISSERTATION_SI
+    chain, state = conv.scene("container", n_beads=n_beads, exponent=n, inside=(first, stop),
+                              mass_ratio=ratio)
+    t_end = 2.0 * n_beads * transit(conv, n)
+    dt = transit(conv, n) / PER_BEAD * min(ratio, 1.0) ** 0.4
+    probe = sim.Probe(times=[t_end])
+    run = sim.simulate(chain, state, t_end, method="blanes_moan", dt=dt, observers=[probe],
+                       keep="none", energy_tol=1e-4, raise_on_failure=False)
+    energy = bead_energies(chain, probe.snapshots[t_end])
+    total = energy.sum()
+    return {"mass_ratio": ratio, "n_beads": n_beads,
+            "E_before_frac": energy[:first].sum() / total,
+            "E_inside_frac": energy[first:stop].sum() / total,
+            "E_past_frac": energy[stop:].sum() / total,
+            "energy_error": float(abs(run.energy_error_max)), "status": run.status.value}
+
+
+def _tapered(row, *, q, n, n_beads, **_):
+    if q is None or not -1 < q < 1:
+        raise ValueError(f"q must lie in (-1, 1) (radii R_(i+1) = (1 - q) R_i); got {q!r}")
+    n_beads = 60 if n_beads is None else int(n_beads)
+    if n_beads < 20:
+        raise ValueError(f"n_beads must be at least 20 (probes at beads 5 and N - 6); got {n_beads}")
+    conv = sim.DISSERTATION_SI
+    steel = conv.material
+    chain = sim.Chain.tapered(n_beads, float(q), conv.radius, steel.young, steel.poisson,
+                              steel.density, exponent=n)
+    state = conv.striker(chain)
+    first, last = 5, n_beads - 6
+    probe = sim.Probe(beads=[first, last])
+    # a collision lasts ~ R at a given speed: the step-end samples resolve the peaks at
+    # STEPS_PER_TRANSIT of the smallest beads' transit; the pulse slows where beads grow
+    per_transit = transit(conv, n)
+    scale = (1 - q) ** (n_beads - 1)
+    t_end = 3.0 * n_beads * per_transit * max(1.0, 1 / scale)
+    run = sim.simulate(chain, state, t_end, method="DOP853", rtol=1e-9, observers=[probe],
+                       stop=sim.PulseReaches(n_beads - 2), keep="none", raise_on_failure=False,
+                       max_step=per_transit * min(1.0, scale) / STEPS_PER_TRANSIT)
+    v_first, v_last = (float(np.max(probe.v[:, probe.column(b)])) for b in (first, last))
+    # the peak force on a bead: the largest m |a| while the pulse passes
+    f_first, f_last = (float(np.max(np.abs(probe.a[:, probe.column(b)])) * chain.masses[b])
+                       for b in (first, last))
+    return {"q": float(q), "n_beads": n_beads, "v_ratio": v_last / v_first,
+            "force_ratio": f_last / f_first, "energy_error": float(abs(run.energy_error_max)),
+            "status": run.status.value}
+
+
+def _dimer_dt(conv, n, eps):
+    """The fixed step: the transit per bead over PER_BEAD, shortened with the lightest pair's
+    reduced mass (a collision lasts ~ mu**(2/5) at a given speed)."""
+    mu_ratio = 2 * eps / (1 + eps)
+    return transit(conv, n) / PER_BEAD * mu_ratio ** 0.4
+
+
+def _decay(chain, state, conv, n, dt_scale):
+    per_transit = transit(conv, n)
+    fit = measure_decay(chain, state, per_bead=PER_BEAD / dt_scale, transit=per_transit)
+    return {"gamma": fit["gamma"], "gamma_err": fit["gamma_err"],
+            "energy_error": fit["energy_error"], "status": fit["status"]}
+
+
+def _mass_disorder(row, *, sigma, seed, n, n_beads, **_):
+    if sigma is None or not 0 <= sigma < 1:
+        raise ValueError(f"sigma must lie in [0, 1) so masses stay positive; got {sigma!r}")
+    n_beads = 300 if n_beads is None else int(n_beads)
+    conv = sim.DISSERTATION_SI
+    chain = conv.chain("disordered", n_mean=n, epsilon=0.0, seed=seed, n_beads=n_beads,
+                       mass_sigma=float(sigma))
+    decay = _decay(chain, conv.striker(chain), conv, n, (1 - sigma) ** 0.4)
+    return {"sigma": float(sigma), "seed": seed, "n_beads": n_beads, **decay}
+
+
+def _colliding(row, *, n, n_beads, **_):
+    n_beads = 100 if n_beads is None else int(n_beads)
+    if n_beads < 2 * PROBE + 20:
+        raise ValueError(f"n_beads must be at least {2 * PROBE + 20}; got {n_beads}")
+    conv = sim.DISSERTATION_SI
+    chain = conv.chain("uniform", n_beads=n_beads, exponent=n)
+    state = sim.two_strikers(chain, conv.striker_velocity)
+    per_transit = transit(conv, n)
+    # the waves meet at N/2 and each travels on to the far probe
+    t_end = (n_beads - PROBE + 10) * per_transit
+    probe = sim.Probe(beads=[PROBE], times=[t_end])
+    run = sim.simulate(chain, state, t_end, method="blanes_moan", dt=per_transit / PER_BEAD,
+                       observers=[probe], keep="none", energy_tol=1e-4, raise_on_failure=False)
+    v = probe.v[:, probe.column(PROBE)]
+    t_meet = 0.5 * n_beads * per_transit
+    before, after = probe.t < t_meet, probe.t > t_meet
+    v_in, v_out = float(np.max(v[before])), float(np.min(v[after]))
+    pulses = sorted(snapshot_pulses(chain, probe.snapshots[t_end]), key=lambda p: p["energy"])
+    total = bead_energies(chain, probe.snapshots[t_end]).sum()
+    primary = sum(p["energy"] for p in pulses[-2:])
+    return {"n_beads": n_beads, "v_ratio": abs(v_out) / v_in, "E_primary_frac": primary / total,
+            "energy_error": float(abs(run.energy_error_max)), "status": run.status.value}
+
+
+def _mass_dimer(row, *, eps, n, n_beads, **_):
+    if eps is None or not 0 < eps <= 1:
+        raise ValueError(f"eps must lie in (0, 1] (the light bead's mass over the heavy's); "
+                         f"got {eps!r}")
+    n_beads = 300 if n_beads is None else int(n_beads)
+    conv = sim.DISSERTATION_SI
+    chain = conv.chain("periodic", n_beads=n_beads, exponents=(n,),
+                       masses=(conv.mass, eps * conv.mass))
+    decay = _decay(chain, conv.striker(chain), conv, n, (2 * eps / (1 + eps)) ** 0.4)
+    return {"eps": float(eps), "n_beads": n_beads, **decay}
+
+
+_MEASURE = {"interface": _interface, "container": _container, "tapered": _tapered,
+            "mass_disorder": _mass_disorder, "colliding": _colliding, "mass_dimer": _mass_dimer}
+
+#: The full grid's ranges.
+GRID_RATIOS = (1 / 8, 1 / 4, 1 / 2, 2.0, 4.0, 8.0)
+GRID_Q = (0.0, 0.01, 0.02, 0.03, 0.05)
+GRID_SIGMA = (0.05, 0.1, 0.15, 0.2, 0.3, 0.4)
+GRID_SEEDS = (0, 1, 2)
+GRID_EPS = tuple(np.round(np.arange(0.1, 1.0001, 0.025), 3))
+
+
+def default_grid(*, quick=False) -> list[dict]:
+    """:data:`QUICK`, or every kind over its range (module constants ``GRID_*``)."""
+    if quick:
+        return [dict(p) for p in QUICK]
+    points = [{"kind": "interface", "mass_ratio": r} for r in GRID_RATIOS]
+    points += [{"kind": "container", "mass_ratio": r} for r in GRID_RATIOS]
+    points += [{"kind": "tapered", "q": q} for q in GRID_Q]
+    points += [{"kind": "mass_disorder", "sigma": s, "seed": k} for s in GRID_SIGMA
+               for k in GRID_SEEDS]
+    points += [{"kind": "colliding"}]
+    points += [{"kind": "mass_dimer", "eps": float(e)} for e in GRID_EPS]
+    return points
+
+
+def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
+        scheduler=None) -> pd.DataFrame:
+    """The mass references: one row per point (:func:`run_point`), through a sweep."""
+    points = default_grid(quick=quick) if grid is None else list(grid)
+    return run_sweep("mass", run_point, points, columns=COLUMNS, executor=executor,
+                     cache_dir=cache_dir, workers=workers, scheduler=scheduler)
+
+
+def fit_power(table: pd.DataFrame, *, small=SMALL_SIGMA) -> dict:
+    """Fit ``gamma = c sigma**k`` to the mass-disorder rows with ``sigma < small``.
+
+    The seeds of one sigma are averaged (their spread is the error of the mean); the fit is
+    weighted least squares on ``log gamma``. The literature's claim is ``k = 2``.
+
+    Returns
+    -------
+    dict
+        ``k``, ``k_err``, ``c``, ``points`` (sigmas used).
+    """
+    rows = table[(table["kind"] == "mass_disorder") & (table["status"] == "success")
+                 & (table["sigma"] < small) & (table["gamma"] > 0)]
+    groups = rows.groupby("sigma")["gamma"]
+    mean, spread, count = groups.mean(), groups.std(), groups.count()
+    if len(mean) < 3:
+        raise ValueError(f"fit_power needs at least 3 disorder strengths below {small} with "
+                         f"gamma > 0; got {len(mean)}")
+    # relative error of each mean (a single seed: the largest relative spread seen)
+    rel = (spread / mean / np.sqrt(count)).to_numpy(float)
+    rel = np.where(np.isfinite(rel) & (rel > 0), rel, np.nanmax(np.r_[rel, 0.1]))
+    x, y = np.log(mean.index.to_numpy(float)), np.log(mean.to_numpy(float))
+    coef, cov = np.polyfit(x, y, 1, w=1 / rel, cov="unscaled") if len(x) > 2 else (None, None)
+    return {"k": float(coef[0]), "k_err": float(np.sqrt(cov[0, 0])), "c": float(np.exp(coef[1])),
+            "points": len(x)}
+
+
+def resonances(table: pd.DataFrame, *, significance=SIGNIFICANCE) -> dict:
+    """Anti-resonances (minima of gamma over eps) and resonances (maxima) of the mass dimers.
+
+    Returns
+    -------
+    dict
+        ``anti_resonances`` and ``resonances``: lists of ``{"eps", "eps_err", "gamma"}``.
+    """
+    rows = table[(table["kind"] == "mass_dimer") & (table["status"] == "success")
+                 & np.isfinite(table["gamma"])].sort_values("eps")
+    x, y, err = (rows[c].to_numpy(float) for c in ("eps", "gamma", "gamma_err"))
+    found = {}
+    for name, sign in (("anti_resonances", 1.0), ("resonances", -1.0)):
+        extrema = local_minima(x, sign * y, err, significance=significance)
+        found[name] = [{"eps": e["x_min"], "eps_err": e["x_err"], "gamma": sign * e["y_min"]}
+                       for e in extrema]
+    return found
+
+
+def summarize(table: pd.DataFrame) -> str:
+    """One block per kind: the headline numbers and the answers the study computes."""
+    lines = []
+    ok = table[table["status"] == "success"]
+    for kind, columns in (("interface", ("mass_ratio", "E_refl_frac", "E_trans_frac", "n_trans")),
+                          ("container", ("mass_ratio", "E_before_frac", "E_inside_frac",
+                                         "E_past_frac")),
+                          ("tapered", ("q", "v_ratio", "force_ratio")),
+                          ("colliding", ("n_beads", "v_ratio", "E_primary_frac"))):
+        rows = ok[ok["kind"] == kind]
+        if not rows.empty:
+            lines.append(f"{kind}:")
+            lines.append(rows[list(columns)].to_string(index=False, float_format=lambda v: f"{v:.4g}"))
+    try:
+        fit = fit_power(table)
+        lines.append(f"mass disorder: gamma ~ sigma^k with k = {fit['k']:.2f} +- {fit['k_err']:.2f} "
+                     f"({fit['points']} strengths below {SMALL_SIGMA}; the literature says 2)")
+    except ValueError as err:
+        lines.append(f"mass disorder: no power fit ({err})")
+    if (ok["kind"] == "mass_dimer").sum() >= 3:
+        found = resonances(table)
+        for name, label in (("anti_resonances", "anti-resonances (gamma minima)"),
+                            ("resonances", "resonances (gamma maxima)")):
+            items = ", ".join(f"eps = {e['eps']:.3f} +- {e['eps_err']:.3f} (gamma {e['gamma']:.2e})"
+                              for e in found[name]) or "none significant"
+            lines.append(f"mass dimers, {label}: {items}")
+    failed = table[table["status"] != "success"]
+    if not failed.empty:
+        lines.append(f"{len(failed)} point(s) did not succeed: "
+                     + ", ".join(f"{r.kind} {r.status}" for r in failed.itertuples()))
+    return "\n".join(lines)

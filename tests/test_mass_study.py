@@ -1,0 +1,85 @@
+"""The mass references (studies.mass) against what is known of them."""
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from studies import mass
+
+
+def test_light_to_heavy_reflects_heavy_to_light_transmits_a_train():
+    up = mass.run_point(kind="interface", mass_ratio=8.0, n_beads=100)
+    down = mass.run_point(kind="interface", mass_ratio=1 / 8, n_beads=100)
+    assert up["status"] == down["status"] == "success"
+    # a bead hitting one 8 times heavier keeps ((8 - 1) / 9)**2 = 0.60 of its energy; a wave
+    # spreads the collision over several beads, so it reflects less, but a large share
+    assert 0.3 < up["E_refl_frac"] < 0.61
+    assert up["E_refl_frac"] + up["E_trans_frac"] == pytest.approx(1.0, abs=0.05)
+    # heavy -> light: nothing comes back, and the light side carries several pulses
+    assert down["E_refl_frac"] < 1e-3
+    assert down["n_trans"] >= 2
+    assert down["E_trans_frac"] == pytest.approx(1.0, abs=0.05)
+
+
+def test_a_uniform_taper_is_the_monodisperse_chain_and_a_shrinking_one_trades_force_for_speed():
+    flat = mass.run_point(kind="tapered", q=0.0, n_beads=30)
+    shrinking = mass.run_point(kind="tapered", q=0.03, n_beads=30)
+    # q = 0: a steady solitary wave, the same peak at both probes
+    assert flat["v_ratio"] == pytest.approx(1.0, abs=0.02)
+    assert flat["force_ratio"] == pytest.approx(1.0, abs=0.03)
+    assert shrinking["v_ratio"] > 1.2 and shrinking["force_ratio"] < 0.95
+
+
+def test_colliding_solitary_waves_pass_through_each_other_almost_unchanged():
+    row = mass.run_point(kind="colliding", n_beads=70)
+    assert row["status"] == "success"
+    assert row["v_ratio"] == pytest.approx(1.0, abs=0.02)
+    assert 0.97 < row["E_primary_frac"] <= 1.0
+
+
+def test_an_equal_mass_dimer_does_not_attenuate_and_a_mismatched_one_does():
+    uniform = mass.run_point(kind="mass_dimer", eps=1.0, n_beads=100)
+    mismatched = mass.run_point(kind="mass_dimer", eps=0.45, n_beads=100)
+    assert abs(uniform["gamma"]) < 1e-3
+    assert mismatched["gamma"] > 10 * max(abs(uniform["gamma"]), 1e-5)
+
+
+def test_fit_power_recovers_a_known_exponent():
+    rows = [{"kind": "mass_disorder", "status": "success", "sigma": s, "seed": k,
+             "gamma": 0.1 * s**2 * (1 + 0.01 * (k - 1))} for s in (0.05, 0.1, 0.2) for k in range(3)]
+    fit = mass.fit_power(pd.DataFrame(rows))
+    assert fit["k"] == pytest.approx(2.0, abs=0.01)
+    assert fit["c"] == pytest.approx(0.1, rel=0.05)
+    with pytest.raises(ValueError, match="at least 3"):
+        mass.fit_power(pd.DataFrame(rows[:3]))
+
+
+def test_resonances_find_the_minima_and_maxima_of_a_known_curve():
+    eps = np.round(np.arange(0.1, 1.0001, 0.05), 3)
+    gamma = 0.02 + 0.01 * np.cos(2 * np.pi * (eps - 0.115) / 0.45)   # minima 0.34, 0.79
+    table = pd.DataFrame({"kind": "mass_dimer", "status": "success", "eps": eps,
+                          "gamma": gamma, "gamma_err": 1e-5})
+    found = mass.resonances(table)
+    assert [e["eps"] for e in found["anti_resonances"]] == pytest.approx([0.34, 0.79], abs=0.005)
+    assert [e["eps"] for e in found["resonances"]] == pytest.approx([0.565], abs=0.005)
+
+
+@pytest.mark.parametrize("params, match", [
+    ({"kind": "sphere"}, "kind must be one of"),
+    ({"kind": "mass_dimer", "eps": 1.5}, "eps must lie in"),
+    ({"kind": "mass_disorder", "sigma": 1.0}, "sigma must lie in"),
+    ({"kind": "interface", "mass_ratio": -2.0}, "mass_ratio must be"),
+    ({"kind": "tapered", "q": 1.0}, "q must lie in"),
+    ({"kind": "colliding", "n": 2.0}, "n must be > 2"),
+])
+def test_bad_parameters_are_refused_with_the_fix(params, match):
+    with pytest.raises(ValueError, match=match):
+        mass.run_point(**params)
+
+
+def test_every_column_is_present_and_unused_parameters_are_nan():
+    row = mass.run_point(kind="colliding", n_beads=70)
+    assert list(row) == list(mass.COLUMNS)
+    assert math.isnan(row["eps"]) and math.isnan(row["gamma"])
