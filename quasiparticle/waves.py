@@ -251,3 +251,32 @@ def energy_transfer(positions, energies, beads) -> np.ndarray:
     if beads.size and (beads.min() < x[0] or beads.max() + 1 > x[-1]):
         raise ValueError(f"beads must lie within the measured positions [{x[0]}, {x[-1] - 1}]")
     return np.exp(np.interp(beads + 1, x, log_e) - np.interp(beads, x, log_e))
+
+
+def sampled_peaks(t, v):
+    """Per column: the time and value of the peak of sampled velocities, from the parabola
+    through the largest sample and its two neighbours.
+
+    Parameters
+    ----------
+    t : array_like, shape (K,)
+        Sample times, increasing.
+    v : array_like, shape (K, B)
+        Samples of B beads.
+
+    Returns
+    -------
+    times, values : ndarray, shape (B,)
+        NaN where the largest sample is the first or last one (the peak was not recorded).
+    """
+    t, v = np.asarray(t, dtype=float), np.asarray(v, dtype=float)
+    k = np.argmax(v, axis=0)
+    times, values = np.full(v.shape[1], np.nan), np.full(v.shape[1], np.nan)
+    for i, j in enumerate(k):
+        if 0 < j < len(t) - 1:
+            tt, vv = t[j - 1:j + 2], v[j - 1:j + 2, i]
+            c2, c1, c0 = np.polyfit(tt - tt[1], vv, 2)
+            if c2 < 0:
+                times[i] = tt[1] - c1 / (2 * c2)
+                values[i] = c0 - c1**2 / (4 * c2)
+    return times, values

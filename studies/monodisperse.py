@@ -29,7 +29,7 @@ import pandas as pd
 import sim
 from quasiparticle.excitation import excited_beads
 from quasiparticle.theory import nesterenko_speed, nesterenko_wavelength
-from quasiparticle.waves import shape_collapse
+from quasiparticle.waves import sampled_peaks, shape_collapse
 from studies.sweep import run_sweep
 
 #: Steps per bead transit of the sampled run.
@@ -69,7 +69,7 @@ def run_point(*, n, n_beads=None) -> dict:
                        energy_tol=1e-4, raise_on_failure=False)
     d, m, a = float(chain.diameters[0]), float(chain.masses[0]), float(chain.prefactors[0])
     t, v = probe.t, probe.v
-    peak_t, peak_v = _peaks(t, v)
+    peak_t, peak_v = sampled_peaks(t, v)
     x = beads.astype(float)                       # positions in bead diameters
     ok = np.isfinite(peak_t)
     slope = np.polyfit(peak_t[ok], x[ok], 1)[0]   # beads per second
@@ -88,21 +88,6 @@ def run_point(*, n, n_beads=None) -> dict:
             "rebounding": int(np.sum(run.final_state.v[:10] < 0)),
             "energy_error": float(abs(run.energy_error_max)), "status": run.status.value,
             "wall_time": time.perf_counter() - started}
-
-
-def _peaks(t, v):
-    """Per bead: the time and value of its velocity peak, from a parabola through the largest
-    sample and its neighbours; NaN where the largest sample is at an end of the record."""
-    k = np.argmax(v, axis=0)
-    times, values = np.full(v.shape[1], np.nan), np.full(v.shape[1], np.nan)
-    for i, j in enumerate(k):
-        if 0 < j < len(t) - 1:
-            tt, vv = t[j - 1:j + 2], v[j - 1:j + 2, i]
-            c2, c1, c0 = np.polyfit(tt - tt[1], vv, 2)
-            if c2 < 0:
-                times[i] = tt[1] - c1 / (2 * c2)
-                values[i] = c0 - c1**2 / (4 * c2)
-    return times, values
 
 
 def default_grid(*, quick=False) -> list[dict]:

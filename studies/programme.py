@@ -20,7 +20,7 @@ STUDIES = {"interface": "studies.interface", "impurity": "studies.impurity",
            "monodisperse": "studies.monodisperse", "dimer": "studies.dimer",
            "disorder": "studies.disorder", "amplitude": "studies.amplitude",
            "combined": "studies.combined", "perturbation": "studies.perturbation",
-           "mass": "studies.mass"}
+           "mass": "studies.mass", "lammps_check": "studies.lammps_check"}
 
 
 def main(argv=None) -> int:
