@@ -1,0 +1,55 @@
+"""paper_figures: a figure script in quick mode writes a real PNG, and the index shows it."""
+
+import matplotlib.image
+import numpy as np
+import pytest
+
+from paper_figures import FIGURES
+from paper_figures.build import build, write_index
+from paper_figures.context import FigureContext
+
+
+def _looks_like_a_figure(path):
+    assert path.exists() and path.stat().st_size > 20_000
+    image = matplotlib.image.imread(path)
+    height, width = image.shape[:2]
+    assert width >= 600 and height >= 300
+    # not blank: a good share of the pixels is not background
+    grey = image[..., :3].mean(axis=2)
+    assert np.mean(grey < 0.9) > 0.02
+
+
+def test_one_figure_in_quick_mode_writes_its_png_and_index_entry(tmp_path):
+    ctx = FigureContext(tmp_path / "out", quick=True, tables=tmp_path / "tables")
+    records = build(ctx, ["force_law"], progress=False)
+    assert [r["ok"] for r in records] == [True]
+    _looks_like_a_figure(ctx.out / "force_law.png")
+    assert "N" in records[0]["key"]   # the key number comes with its unit
+    index = write_index(records, ctx).read_text()
+    assert "force_law.png" in index and records[0]["caption"].splitlines()[0][:40] in index
+
+
+def test_a_failing_figure_is_reported_and_does_not_stop_the_others(tmp_path, monkeypatch):
+    import paper_figures.force_law as force_law
+
+    ctx = FigureContext(tmp_path / "out", quick=True, tables=tmp_path / "tables")
+    monkeypatch.setattr(force_law, "draw", lambda ctx: 1 / 0)
+    records = build(ctx, ["force_law"], progress=False)
+    assert records[0]["ok"] is False and "ZeroDivisionError" in records[0]["key"]
+    assert "failed" in write_index(records, ctx).read_text()
+
+
+def test_every_registered_figure_has_its_module_name_caption_and_draw():
+    import importlib
+
+    for name in FIGURES:
+        module = importlib.import_module(f"paper_figures.{name}")
+        assert module.NAME == name
+        assert len(module.CAPTION.strip().splitlines()) == 2, name
+        assert callable(module.draw)
+
+
+def test_an_unknown_study_table_is_refused_with_the_choices(tmp_path):
+    ctx = FigureContext(tmp_path, quick=True, tables=tmp_path)
+    with pytest.raises(ValueError, match="study must be one of"):
+        ctx.table("nonsense")
