@@ -204,12 +204,13 @@ def splitting_step(z, lo, hi, h, kinds, coefs, delta, nm1, na, code, uniform, in
 
 
 @numba.njit(cache=True, _nrt=False)
-def contact_crossed(z_old, z_new, lo, hi, delta):
-    """True when a window contact's compression changed strict sign (opened or closed)."""
+def contact_crossed(z_old, z_new, lo, hi, delta, min_change):
+    """True when a window contact opened or closed, its compression changing by more than
+    ``min_change`` (a zero overlap counts as open: beads that just touch close a contact)."""
     for i in range(lo, hi - 1):
         before = delta[i] + z_old[2 * i + 2]
         after = delta[i] + z_new[2 * i + 2]
-        if (before > 0.0 and after < 0.0) or (before < 0.0 and after > 0.0):
+        if (before > 0.0) != (after > 0.0) and abs(after - before) > min_change:
             return True
     return False
 
@@ -299,6 +300,6 @@ class Kernel:
         return splitting_step(z, lo, hi, h, kinds, coefs, delta, nm1, na, code, uniform[0], inv_m,
                               w_ext, wall, self.force, self.wall_force, have_force)
 
-    def crossed(self, z_old, z_new, lo=0, hi=None):
+    def crossed(self, z_old, z_new, lo=0, hi=None, min_change=0.0):
         hi = self.n_beads if hi is None else hi
-        return contact_crossed(z_old, z_new, lo, hi, self.delta)
+        return contact_crossed(z_old, z_new, lo, hi, self.delta, min_change)

@@ -88,10 +88,12 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
     dt : float, optional
         The step of a fixed-step scheme (chain's time units); required for those.
     contact_substeps : int
-        Fixed-step schemes: retake a step in which a contact opens or closes in this many
-        sub-steps (1: never). The force law is not smooth there; on a 20-bead Hertz striker
-        run 16 sub-steps cut the final velocity error of PEFRL and Blanes-Moan 2-8x for ~10%
-        more force evaluations, and do nothing for velocity Verlet.
+        Fixed-step schemes: retake a step in which a contact opens or closes at more than
+        ``sim.window.HARD_CROSSING`` of the striker's speed in this many sub-steps (1:
+        never). The force law is not smooth there. On a steel Hertz chain of 200 beads
+        (Blanes-Moan, 20 steps per bead transit) 4 sub-steps cut the worst energy error from
+        3.7e-6 to 1.1e-7 for 3.5% more force evaluations; in a disordered chain, whose trail
+        opens and closes contacts nearly every step, they cost about as much as a smaller step.
     window : "auto", True or False
         The event-driven active window of the fixed-step schemes (:mod:`sim.window`):
         integrate only the beads where something happens, let the others coast exactly.

@@ -18,7 +18,8 @@ scene is lower than the nominal one. Measured on a 20-bead Hertz chain struck at
 (final velocities against a tight DOP853 run, dt = T/1000 ... T/8000, T = 20): velocity
 Verlet 2.0, PEFRL 2.2, Blanes-Moan 1.8; on a smooth (gap-free, precompressed) chain they
 show their nominal 2, 4, 4 (tests/test_symplectic.py). The error comes from the steps in
-which a contact opens or closes, which is where refining the step pays.
+which a contact opens or closes fast (the striker's first touch, the struck end's
+fragmentation), which is where refining the step pays (``contact_substeps``).
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ import numpy as np
 
 from sim.dense import differences
 from sim.integrators import Integrator
+from sim.window import HARD_CROSSING
 
 
 class Splitting(Integrator):
@@ -85,7 +87,7 @@ class Splitting(Integrator):
         last = remaining <= self.dt * (1 + 1e-9)
         h = remaining if last else self.dt
         z = self._numpy_advance(self.z.copy(), h)
-        if self.contact_substeps > 1 and self._crossed(self.z, z):
+        if self.contact_substeps > 1 and self._crossed(self.z, z, h):
             # the force law is not smooth where a contact opens or closes: retake this step
             # in sub-steps, which is where a fixed step loses most of its accuracy
             self._n_refined += 1
@@ -124,10 +126,12 @@ class Splitting(Integrator):
             self.t = self.stepper.t
         return done, flag
 
-    def _crossed(self, z_old, z_new):
+    def _crossed(self, z_old, z_new, h):
+        """The rule of :func:`sim.compiled.contact_crossed` with :data:`HARD_CROSSING`."""
         delta = self.system.delta
         before, after = delta + z_old[2:-1:2], delta + z_new[2:-1:2]
-        return bool(np.any(((before > 0) & (after < 0)) | ((before < 0) & (after > 0))))
+        return bool(np.any(((before > 0) != (after > 0))
+                           & (np.abs(after - before) > HARD_CROSSING * h)))
 
     def _numpy_advance(self, z, h):
         """One composition of step ``h`` applied to ``z`` in place (NumPy); returns ``z``."""

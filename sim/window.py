@@ -65,6 +65,11 @@ ROUNDING_SPEED = 1e-12
 #: instantaneous and elastic (:func:`_bounce`).
 GENTLE_OVERLAP = 1e-6
 GROW_STEPS = 2.0
+#: Compression rate (scaled: the striker's speed is one) below which a contact that opens or
+#: closes does not make a step be retaken in sub-steps (``contact_substeps``): the error of
+#: such a step falls with a high power of that rate, and in a disordered chain's trail slow
+#: crossings happen nearly every step, where refining them all would cost more than it gains.
+HARD_CROSSING = 0.05
 
 # indices into the float state and the integer state of the compiled loop
 _T, _KE_OUT, _WORST, _LAST, _KE_PEAK, _BEAD_STEPS = range(6)
@@ -310,7 +315,7 @@ def advance(z, since, tree, fs, ist, params, t_stop, max_steps, h, kinds, coefs,
             exponents, prefactors, force, wall_force, saved, substeps, probe_beads, probe_out):
     """Take up to ``max_steps`` steps of size ``h`` (the last one landing on ``t_stop``).
 
-    ``params = [threshold, e0, e_in, blow-up limit, has external forces]``. After every step
+    ``params = [threshold, e0, e_in, blow-up limit, has external forces, hard crossing]``. After every step
     the window's energy (plus the coasting beads' constant kinetic energy) is compared with
     ``e0``; a non-finite
     energy or an error above the blow-up limit (relative to ``e_in``, or to the peak kinetic
@@ -344,7 +349,7 @@ def advance(z, since, tree, fs, ist, params, t_stop, max_steps, h, kinds, coefs,
         have, evaluations = splitting_step(z, lo, hi, step, kinds, coefs, delta, nm1, na, code,
                                            uniform, inv_m, w_ext, wall, force, wall_force, have)
         ist[_N_FEV] += evaluations
-        if substeps > 1 and contact_crossed(saved, z, lo, hi, delta):
+        if substeps > 1 and contact_crossed(saved, z, lo, hi, delta, params[5] * step):
             # the force law is not smooth where a contact opens or closes: retake this step
             # in sub-steps, which is where a fixed step loses most of its accuracy
             for k in range(2 * lo, 2 * hi + 1):
@@ -432,7 +437,7 @@ class WindowedStepper:
         self.ist[_ON] = int(bool(window))
         self.tree = np.full(2 * 2 ** int(np.ceil(np.log2(n + 1))), np.inf)
         self.params = np.array([force_free_overlap(kernel), 0.0, 0.0, np.inf,
-                                float(np.any(kernel.chain[6] != 0.0))])
+                                float(np.any(kernel.chain[6] != 0.0)), HARD_CROSSING])
         lo, hi = (self._initial_window() if window else (0, n))
         self.ist[_LO], self.ist[_HI], self.ist[_WIDEST] = lo, hi, hi - lo
         v = z[1:2 * n:2]

@@ -100,3 +100,28 @@ def test_contact_substeps_refine_only_steps_where_a_contact_opens(hertz20):
     error = [np.abs(r.final_state.v - ref.final_state.v).max() for r in (plain, refined)]
     assert error[1] < error[0] / 3
     assert refined.stats.n_fev < 1.2 * plain.stats.n_fev
+
+
+def test_refining_the_fast_openings_and_closings_cuts_the_energy_error_for_few_evaluations():
+    """The striker's first touch (from zero overlap) and the struck end's fragmentation are
+    the steps that cost a fixed-step scheme its energy accuracy (PHYSICS.md §8)."""
+    chain = sim.Chain.uniform(60, 2.5)
+    state = sim.striker(chain, 1.0)
+    plain, refined = (sim.simulate(chain, state, t_end=40.0, method="blanes_moan", dt=0.04,
+                                   keep="none", contact_substeps=k) for k in (1, 4))
+    assert abs(refined.energy_error_max) < abs(plain.energy_error_max) / 10
+    assert refined.stats.n_fev < 1.15 * plain.stats.n_fev
+
+
+def test_a_crossing_counts_from_a_zero_overlap_and_only_above_the_hard_rate():
+    from sim.compiled import Kernel
+    from sim.model import ChainODE
+
+    system = ChainODE(sim.Chain.uniform(3, 2.5))
+    kernel = Kernel(system)
+    old = system.pack(np.zeros(3), np.zeros(3))
+    new = old.copy()
+    new[2] = 1e-3   # contact 0 closes from exactly touching
+    assert kernel.crossed(old, new)
+    assert not kernel.crossed(old, new, min_change=1e-2)   # too slow to matter
+    assert not kernel.crossed(new, new)
