@@ -128,6 +128,7 @@ def shape_collapse(t, v, x, n, speed_guess):
     -------
     dict
         ``speed``, ``b`` (so the wavelength is ``pi / b``), ``wavelength``, ``amplitude``,
+        ``center`` (the fitted shape's centre in the co-moving coordinate ``x - speed t``),
         ``misfit`` (relative residual: RMS over the peak velocity), ``samples``.
     """
     t, v, x = np.asarray(t, float), np.asarray(v, float), np.asarray(x, float)
@@ -145,9 +146,9 @@ def shape_collapse(t, v, x, n, speed_guess):
     res = scipy.optimize.minimize_scalar(misfit, bounds=(0.8 * speed_guess, 1.2 * speed_guess),
                                          method="bounded",
                                          options={"xatol": 1e-9 * speed_guess})
-    (amplitude, b, _), rss = _fit_shape(xk - res.x * tk, vk, n)
+    (amplitude, b, center), rss = _fit_shape(xk - res.x * tk, vk, n)
     return {"speed": float(res.x), "b": float(abs(b)), "wavelength": float(np.pi / abs(b)),
-            "amplitude": float(amplitude),
+            "amplitude": float(amplitude), "center": float(center),
             "misfit": float(np.sqrt(rss / vk.size) / vk.max()), "samples": int(vk.size)}
 
 

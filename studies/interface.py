@@ -130,10 +130,10 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853", v0=None, mass_rati
     middle = at // 2
     # every snapshot is segmented once; the three pulses are picked from the same lists
     pulses = {t: snapshot_pulses(chain, probe.snapshots[t]) for t in times if t in probe.snapshots}
-    t_in, pulse_in = _strongest(pulses, lambda t, p: (
+    t_in, pulse_in = strongest_pulse(pulses, lambda t, p: (
         t < reach.t_end and p["direction"] > 0 and MARGIN <= p["first"] and p["last"] < at
         and abs(p["position"] - middle) <= at / 4))
-    t_refl, pulse_refl = _strongest(pulses, lambda t, p: (
+    t_refl, pulse_refl = strongest_pulse(pulses, lambda t, p: (
         t > reach.t_end and p["direction"] < 0 and p["first"] >= MARGIN
         and p["last"] <= at - MARGIN and abs(p["position"] - middle) <= at / 4))
     transmitted = [] if pulse_refl is None else [
@@ -167,7 +167,7 @@ def snapshot_pulses(chain, state):
     return segment_pulses(state.v, compressions, chain.masses, chain.exponents, chain.prefactors)
 
 
-def _strongest(pulses, accept):
+def strongest_pulse(pulses, accept):
     """``(t, pulse)``: the most energetic pulse ``accept(t, pulse)`` admits over the
     snapshots' pulses ``{t: [pulse, ...]}``; ``(nan, None)`` if there is none."""
     best = (math.nan, None)

@@ -13,8 +13,9 @@ measures on the beads ``[N/2, N - 20)``, sampled at every step end by a :class:`
   above 0.1% of the largest), the other measure of the wavelength;
 - ``V_continuum``, ``L_continuum``: the continuum predictions at ``v_max`` (PHYSICS.md §6),
   and ``V_rel_error = V_fit / V_continuum - 1``;
-- ``rebounding``: the beads among the first ten moving backwards at the end (the struck
-  end's fragmentation).
+- ``rebounding``: the beads of the chain's first half moving backwards at the end faster
+  than ``REBOUND`` (0.1%) of the striker speed (the struck end's fragmentation; slower ones
+  are the wave's wake).
 
 The continuum model holds for long waves (n near 2); the relative error grows with n.
 """
@@ -34,6 +35,8 @@ from studies.sweep import run_sweep
 
 #: Steps per bead transit of the sampled run.
 PER_BEAD = 40
+#: A bead rebounds when it moves backwards faster than this fraction of the striker speed.
+REBOUND = 1e-3
 EXPONENTS = tuple(np.round(np.arange(2.1, 5.01, 0.1), 2))
 QUICK_EXPONENTS = (2.5, 3.0, 4.0)
 COLUMNS = ("n", "n_beads", "convention", "V_peak", "V_fit", "V_continuum", "V_rel_error",
@@ -85,7 +88,7 @@ def run_point(*, n, n_beads=None) -> dict:
             "v_max_over_v0": v_max / v0, "L_fit": collapse["wavelength"],
             "L_excited": int(excited_beads(overlaps).sum()),
             "L_continuum": float(nesterenko_wavelength(n)), "misfit": collapse["misfit"],
-            "rebounding": int(np.sum(run.final_state.v[:10] < 0)),
+            "rebounding": int(np.sum(run.final_state.v[:n_beads // 2] < -REBOUND * v0)),
             "energy_error": float(abs(run.energy_error_max)), "status": run.status.value,
             "wall_time": time.perf_counter() - started}
 
