@@ -2,9 +2,9 @@
 
 A run keeps the whole chain at ``SNAPSHOTS`` times (a :class:`sim.Probe`) until its pulse
 reaches bead ``N - MARGIN``; at each the leading pulse is found
-(:func:`quasiparticle.waves.leading_pulse`), and ``E(x) = E0 exp(-gamma x)`` is fitted to
-its energy against its position over the beads ``[START, N - MARGIN]``
-(:func:`quasiparticle.waves.energy_decay`).
+(:func:`quasiparticle.waves.leading_pulse`, :func:`track_leading_pulse`), and ``E(x) = E0
+exp(-gamma x)`` is fitted to its energy against its position over the beads ``[START, N -
+MARGIN]`` up to where the trailing noise overtakes it (:func:`fit_decay`).
 """
 
 from __future__ import annotations
@@ -14,50 +14,132 @@ import numpy as np
 import sim
 from quasiparticle.waves import energy_decay, leading_pulse
 
-SNAPSHOTS = 160
+SNAPSHOTS = 400
 #: Run length, given a transit time per bead, in units of that transit over the chain.
 TRANSITS = 1.3
 START = 30
 MARGIN = 20
+#: Robust standard deviations beyond which a point is left out of the decay fit, unless it
+#: lies within CLIP_FLOOR of the line in log E (2%: a steady pulse's scatter is rounding).
+CLIP = 3.0
+CLIP_FLOOR = 0.02
+#: Fewest points on each side of a split between the decaying pulse and the trail.
+MIN_SEGMENT = 6
 
 
-def measure_decay(chain, state, *, rtol=1e-8, per_bead=None, transit=None) -> dict:
-    """Run the chain and fit the leading pulse's energy decay.
+def track_leading_pulse(chain, state, t_end, *, dt=None, rtol=1e-8, snapshots=SNAPSHOTS,
+                        beads=()) -> dict:
+    """Run the chain to ``t_end`` and find its leading pulse at ``snapshots`` times.
 
-    DOP853 at ``rtol`` runs the snapshots, or with ``per_bead`` the windowed Blanes-Moan
-    scheme at that many steps per bead transit, which is far faster on long chains whose
-    exponents share one time scale. The run lasts until the pulse reaches bead ``N -
-    MARGIN`` (a DOP853 pilot finds when), or, given ``transit`` (s per bead, e.g. of the
-    uniform chain), ``TRANSITS`` times that over the chain: a pulse that decays slows down
-    and may never get there.
+    DOP853 at ``rtol`` runs it, or with ``dt`` the windowed Blanes-Moan scheme (far faster on
+    long chains). The pulse positions kept are those within ``[START, N - MARGIN]``.
 
     Returns
     -------
     dict
-        ``gamma``, ``gamma_err`` (per bead), ``E0``, ``points``, ``E_first``, ``E_last`` (J,
-        the leading pulse's energy at the first and last fitted positions), ``energy_error``,
-        ``status``.
+        ``t`` (s), ``x`` (beads), ``e`` (J): the kept snapshot times, the leading pulse's
+        position and energy there; ``probe`` (the run's :class:`sim.Probe`, sampling ``beads``
+        at every step), ``run``.
     """
-    n = chain.n_beads
-    stop = n - MARGIN
+    times = np.linspace(0.0, t_end, snapshots + 1)[1:]
+    probe = sim.Probe(beads=beads, times=times)
+    options = ({"method": "DOP853", "rtol": rtol} if dt is None else
+               {"method": "blanes_moan", "dt": dt})
+    run = sim.simulate(chain, state, t_end, keep="none", observers=[probe], energy_tol=1e-4,
+                       raise_on_failure=False, **options)
+    stop = chain.n_beads - MARGIN
+    kept = []
+    for t in times:
+        if t in probe.snapshots:
+            p = leading_pulse(chain, probe.snapshots[t])
+            if p is not None and START <= p["position"] <= stop:
+                kept.append((t, p["position"], p["energy"]))
+    t, x, e = np.array(kept, dtype=float).reshape(-1, 3).T
+    return {"t": t, "x": x, "e": e, "probe": probe, "run": run}
+
+
+def fit_decay(x, e) -> dict:
+    """Fit ``E(x) = E0 exp(-gamma x)`` to the leading pulse, up to where the trail overtakes it.
+
+    A decaying leading pulse sinks, at some position, into the noise it leaves behind
+    (PHYSICS.md §7.7): beyond it the "leading pulse" is trailing noise whose energy no longer
+    falls. Two straight lines in ``log E``, split at each candidate position, are compared
+    with one line by the Bayesian information criterion; when the split wins and the second
+    line falls slower than the first, only the points before it are fitted and the split is
+    reported as ``x_overtake``. Points more than ``CLIP`` robust standard deviations off the
+    line (a snapshot whose pulse was cut in two), and more than 2% in energy, are left out,
+twice.
+
+    Returns
+    -------
+    dict
+        ``gamma``, ``gamma_err`` (per bead), ``E0``, ``points`` (fitted), ``x_overtake``
+        (beads; NaN when the pulse stays ahead of the trail).
+    """
+    x, e = np.asarray(x, dtype=float), np.asarray(e, dtype=float)
+    order = np.argsort(x)
+    x, y = x[order], np.log(e[order])
+    keep = np.ones(x.size, dtype=bool)
+    for _ in range(2):
+        coef = np.polyfit(x[keep], y[keep], 1)
+        r = y - np.polyval(coef, x)
+        spread = 1.4826 * np.median(np.abs(r[keep] - np.median(r[keep])))
+        keep = np.abs(r) <= max(CLIP * spread, CLIP_FLOOR)
+    x, y = x[keep], y[keep]
+    x_overtake = np.nan
+    n = x.size
+    if n >= 2 * MIN_SEGMENT:
+        def sse(a, b):
+            coef = np.polyfit(a, b, 1)
+            return float(np.sum((b - np.polyval(coef, a)) ** 2)), coef[0]
+
+        single, _ = sse(x, y)
+        best = (np.inf, None, 0.0, 0.0)
+        for k in range(MIN_SEGMENT, n - MIN_SEGMENT + 1):
+            (s1, slope1), (s2, slope2) = sse(x[:k], y[:k]), sse(x[k:], y[k:])
+            if s1 + s2 < best[0]:
+                best = (s1 + s2, k, slope1, slope2)
+        total, k, slope1, slope2 = best
+        tiny = 1e-300
+        bic_single = n * np.log(max(single, tiny) / n) + 2 * np.log(n)
+        bic_split = n * np.log(max(total, tiny) / n) + 5 * np.log(n)
+        if bic_split < bic_single and slope2 > slope1:
+            x_overtake = float(0.5 * (x[k - 1] + x[k]))
+            x, y = x[:k], y[:k]
+    fit = energy_decay(x, np.exp(y))
+    return {**fit, "x_overtake": x_overtake}
+
+
+def measure_decay(chain, state, *, rtol=1e-8, dt=None, transit=None) -> dict:
+    """Run the chain and fit the leading pulse's energy decay (:func:`fit_decay`).
+
+    DOP853 at ``rtol`` runs the snapshots, or with ``dt`` (s) the windowed Blanes-Moan
+    scheme, which is far faster on long chains (the step must resolve the stiffest contact).
+    The run lasts until the pulse reaches bead ``N - MARGIN`` (a pilot run with the same
+    scheme finds when), or, given ``transit`` (s per bead, e.g. of the uniform chain),
+    ``TRANSITS`` times that over the chain: a pulse that decays slows down and may never get
+    there.
+
+    Returns
+    -------
+    dict
+        ``gamma``, ``gamma_err`` (per bead), ``E0``, ``points``, ``x_overtake`` (beads),
+        ``E_first``, ``E_last`` (J, the leading pulse's energy at the first and last fitted
+        positions), ``energy_error``, ``status``.
+    """
+    stop = chain.n_beads - MARGIN
     if transit is None:
-        t_end = sim.simulate(chain, state, method="DOP853", rtol=rtol, keep="none",
-                             stop=sim.PulseReaches(stop)).t_end
-        transit = t_end / stop
+        options = {"method": "DOP853", "rtol": rtol} if dt is None else \
+            {"method": "blanes_moan", "dt": dt}
+        t_end = sim.simulate(chain, state, method=options.pop("method"), keep="none",
+                             stop=sim.PulseReaches(stop), **options).t_end
     else:
         t_end = TRANSITS * transit * stop
-    times = np.linspace(0.0, t_end, SNAPSHOTS + 1)[1:]
-    probe = sim.Probe(times=times)
-    options = ({"method": "DOP853", "rtol": rtol} if per_bead is None else
-               {"method": "blanes_moan", "dt": transit / per_bead})
-    run = sim.simulate(chain, state, t_end, keep="none", observers=[probe],
-                       energy_tol=1e-4, raise_on_failure=False, **options)
-    found = [leading_pulse(chain, probe.snapshots[t]) for t in times if t in probe.snapshots]
-    found = [p for p in found if p is not None and START <= p["position"] <= stop]
-    x = np.array([p["position"] for p in found])
-    e = np.array([p["energy"] for p in found])
-    fit = energy_decay(x, e) if len(found) >= 3 else {"gamma": np.nan, "gamma_err": np.nan,
-                                                       "E0": np.nan, "points": len(found)}
+    found = track_leading_pulse(chain, state, t_end, dt=dt, rtol=rtol)
+    x, e, run = found["x"], found["e"], found["run"]
+    fit = fit_decay(x, e) if x.size >= 3 else {"gamma": np.nan, "gamma_err": np.nan,
+                                                "E0": np.nan, "points": int(x.size),
+                                                "x_overtake": np.nan}
     return {**fit, "E_first": float(e[0]) if len(e) else np.nan,
             "E_last": float(e[-1]) if len(e) else np.nan,
             "energy_error": float(abs(run.energy_error_max)), "status": run.status.value}

@@ -2,7 +2,9 @@
 
 Each point strikes a chain whose contact exponents alternate ``n_a, n_b`` (``dn = n_b -
 n_a``), in the dissertation's SI convention, and fits the exponential decay of the leading
-pulse's energy along it (:mod:`studies.decay`): ``gamma`` per bead with its standard error.
+pulse's energy along it (:mod:`studies.decay`, on the windowed Blanes-Moan scheme at
+``PER_BEAD`` steps per transit of the stiffer exponent): ``gamma`` per bead with its
+standard error, up to where the trail overtakes the pulse (``x_overtake``).
 :func:`minima` locates the local minima of gamma(dn) for each ``n_a`` (where stable,
 periodically changing waves travel) with an uncertainty from the errors of gamma.
 """
@@ -16,6 +18,7 @@ import pandas as pd
 
 import sim
 from studies.decay import local_minima, measure_decay
+from studies.interface import transit
 from studies.sweep import run_sweep
 
 GRID_NA = (2.5, 4.0)
@@ -23,10 +26,12 @@ GRID_NA = (2.5, 4.0)
 GRID_DN = tuple(np.round(np.r_[-1.0, -0.75, np.arange(-0.5, 0.51, 0.05), 0.75, 1.0], 3))
 QUICK = [{"n_a": 2.5, "n_b": b} for b in (2.2, 2.5, 3.0)]
 N_BEADS = 200
+#: Blanes-Moan steps per bead transit of the uniform chain of the stiffer exponent.
+PER_BEAD = 40
 #: How many combined standard errors a minimum of gamma must lie below both neighbours.
 SIGNIFICANCE = 2.0
 COLUMNS = ("n_a", "n_b", "dn", "n_beads", "convention", "gamma", "gamma_err", "E0", "points",
-           "E_first", "E_last", "energy_error", "status", "wall_time")
+           "x_overtake", "E_first", "E_last", "energy_error", "status", "wall_time")
 #: The unit convention of every row (PHYSICS.md §2).
 CONVENTION = sim.DISSERTATION_SI.name
 
@@ -39,7 +44,9 @@ def run_point(*, n_a, n_b, n_beads=N_BEADS) -> dict:
     conv = sim.DISSERTATION_SI
     chain = conv.chain("dimer", n_a=float(n_a), n_b=float(n_b), n_beads=int(n_beads))
     started = time.perf_counter()
-    decay = measure_decay(chain, conv.striker(chain))
+    # the step resolves the stiffer contact; the pilot run finds how long the pulse takes
+    decay = measure_decay(chain, conv.striker(chain),
+                          dt=min(transit(conv, n_a), transit(conv, n_b)) / PER_BEAD)
     return {"n_a": float(n_a), "n_b": float(n_b), "dn": float(n_b) - float(n_a),
             "n_beads": int(n_beads), "convention": conv.name, **decay,
             "wall_time": time.perf_counter() - started}

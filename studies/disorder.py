@@ -4,7 +4,8 @@ Each point strikes a chain with exponents ``n_i = n_mean + r_i eps`` (``r_i`` un
 [-1, 1], drawn from ``seed``) behind 20 monodisperse beads, N = 1000, in the dissertation's
 SI convention, and fits the exponential decay of the leading pulse's energy along it
 (:mod:`studies.decay`, on the windowed Blanes-Moan scheme): ``gamma`` per bead with its
-standard error. :func:`fit_law` fits ``log gamma = alpha log eps + B n_mean + C`` to the
+standard error, fitted up to where the trailing noise overtakes the pulse (``x_overtake``,
+PHYSICS.md §7.7). :func:`fit_law` fits ``log gamma = alpha log eps + B n_mean + C`` to the
 table, with the coefficients' standard errors.
 """
 
@@ -28,7 +29,7 @@ GRID_EPS = (0.02, 0.04, 0.08, 0.16)
 SEEDS = (1, 2, 3)
 QUICK = [{"n_mean": 2.5, "eps": e, "seed": 1, "n_beads": 300} for e in (0.04, 0.16)]
 COLUMNS = ("n_mean", "eps", "seed", "n_beads", "convention", "gamma", "gamma_err", "E0",
-           "points", "E_first", "E_last", "energy_error", "status", "wall_time")
+           "points", "x_overtake", "E_first", "E_last", "energy_error", "status", "wall_time")
 #: The unit convention of every row (PHYSICS.md §2).
 CONVENTION = sim.DISSERTATION_SI.name
 
@@ -42,8 +43,9 @@ def run_point(*, n_mean, eps, seed, n_beads=N_BEADS) -> dict:
     chain = conv.chain("disordered", n_mean=float(n_mean), epsilon=float(eps), seed=int(seed),
                        n_beads=int(n_beads))
     started = time.perf_counter()
-    decay = measure_decay(chain, conv.striker(chain), per_bead=PER_BEAD,
-                          transit=transit(conv, n_mean))
+    per_transit = transit(conv, n_mean)
+    decay = measure_decay(chain, conv.striker(chain), dt=per_transit / PER_BEAD,
+                          transit=per_transit)
     return {"n_mean": float(n_mean), "eps": float(eps), "seed": int(seed),
             "n_beads": int(n_beads), "convention": conv.name, **decay,
             "wall_time": time.perf_counter() - started}

@@ -24,8 +24,8 @@ energy the kinetic energy of its beads plus the potential energy of the contacts
 The collapse (PHYSICS.md §7.3): the contours of ``E_refl_frac`` over the (n1, n2) plane look
 like straight lines through one point (p, p), so ``E_refl_frac ~ f((n1 - p) / (n2 - p))``.
 :func:`fit_pivot` finds p as the value that makes the points fall on one curve (the least
-sum of squared jumps between neighbours along the collapse variable), with a bootstrap
-uncertainty.
+residual of one smooth curve through them against the logarithm of the collapse variable),
+with a bootstrap uncertainty.
 """
 
 from __future__ import annotations
@@ -50,6 +50,8 @@ DURATION = 10.0
 SNAPSHOTS = 800
 PER_BEAD = 40
 MAX_STEPS = 20_000_000
+#: Degree of the polynomial the collapsed points are fitted with (:func:`collapse_misfit`).
+COLLAPSE_DEGREE = 7
 #: Share of the incoming energy a transmitted pulse must carry to count in ``n_trans``.
 TRAIN_SHARE = 0.01
 #: Perturbed exponents stay above this (a solitary wave needs n > 2).
@@ -192,20 +194,21 @@ def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
                      cache_dir=cache_dir, workers=workers, scheduler=scheduler)
 
 
-def _collapse_misfit(p, n1, n2, y):
-    """How far the points are from one curve of ``x = log((n1 - p) / (n2 - p))``: the sum
-    of squared jumps between neighbours in x (no model of the curve is assumed)."""
+def collapse_misfit(p, n1, n2, y):
+    """How far the points are from one smooth curve of ``x = log((n1 - p) / (n2 - p))``: the
+    residual sum of squares of a degree-``COLLAPSE_DEGREE`` polynomial in x fitted to them
+    (a smooth function of p, unlike a criterion that depends only on the points' order)."""
     x = np.log((n1 - p) / (n2 - p))
-    order = np.argsort(x, kind="stable")
-    return float(np.sum(np.diff(y[order]) ** 2))
+    curve = np.polynomial.Polynomial.fit(x, y, COLLAPSE_DEGREE)
+    return float(np.sum((y - curve(x)) ** 2))
 
 
 def fit_pivot(table: pd.DataFrame, *, bootstrap=200, seed=0) -> dict:
     """The pivot p that collapses ``E_refl_frac`` onto one curve of ``(n1 - p) / (n2 - p)``.
 
-    p must lie below every exponent of the map (so the variable is positive). Sorted by the
-    collapse variable, the points of the right p trace one curve, so the sum of squared jumps
-    between neighbours is least; it is minimised over p (on a grid, then refined). The
+    p must lie below every exponent of the map (so the variable is positive). At the right p
+    the points trace one curve, so one smooth curve through them leaves the least residual
+    (:func:`collapse_misfit`); it is minimised over p (on a grid, then refined). The
     uncertainty is the standard deviation of p over ``bootstrap`` resamplings of the points.
 
     Returns
@@ -215,16 +218,18 @@ def fit_pivot(table: pd.DataFrame, *, bootstrap=200, seed=0) -> dict:
     """
     ok = table[(table["status"] == "success") & np.isfinite(table["E_refl_frac"])]
     n1, n2, y = (ok[c].to_numpy(float) for c in ("n1", "n2", "E_refl_frac"))
-    if len(y) < 6:
-        raise ValueError(f"fit_pivot needs at least 6 successful points; got {len(y)}")
+    least = COLLAPSE_DEGREE + 3
+    if len(y) < least:
+        raise ValueError(f"fit_pivot needs at least {least} successful points (a smooth curve of "
+                         f"degree {COLLAPSE_DEGREE} through them); got {len(y)}")
     upper = min(n1.min(), n2.min()) - 1e-3
 
     def solve(a, b, c):
-        # the misfit is piecewise (the order changes with p): a grid first, then refine
+        # the misfit may have several local minima: a grid first, then refine
         grid = np.linspace(0.0, upper, 400)
-        k = int(np.argmin([_collapse_misfit(p, a, b, c) for p in grid]))
+        k = int(np.argmin([collapse_misfit(p, a, b, c) for p in grid]))
         lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
-        res = scipy.optimize.minimize_scalar(lambda p: _collapse_misfit(p, a, b, c),
+        res = scipy.optimize.minimize_scalar(lambda p: collapse_misfit(p, a, b, c),
                                              bounds=(lo, hi), method="bounded",
                                              options={"xatol": 1e-6})
         return float(res.x), float(res.fun)
@@ -234,7 +239,7 @@ def fit_pivot(table: pd.DataFrame, *, bootstrap=200, seed=0) -> dict:
     samples = []
     for _ in range(bootstrap):
         k = rng.integers(0, len(y), len(y))
-        if len(np.unique(np.c_[n1[k], n2[k]], axis=0)) >= 6:
+        if len(np.unique(np.c_[n1[k], n2[k]], axis=0)) >= least:
             samples.append(solve(n1[k], n2[k], y[k])[0])
     return {"p": p, "p_err": float(np.std(samples)) if samples else math.nan,
             "misfit": misfit, "points": len(y)}

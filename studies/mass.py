@@ -213,7 +213,7 @@ def _dimer_dt(conv, n, eps):
 
 def _decay(chain, state, conv, n, dt_scale):
     per_transit = transit(conv, n)
-    fit = measure_decay(chain, state, per_bead=PER_BEAD / dt_scale, transit=per_transit)
+    fit = measure_decay(chain, state, dt=per_transit / PER_BEAD * dt_scale, transit=per_transit)
     return {"gamma": fit["gamma"], "gamma_err": fit["gamma_err"],
             "energy_error": fit["energy_error"], "status": fit["status"]}
 

@@ -56,3 +56,20 @@ def test_disorder_decays_and_the_law_fit_recovers_known_coefficients():
         assert fit[key] == pytest.approx(value, abs=4 * fit[f"{key}_err"] + 1e-3)
     with pytest.raises(ValueError, match="fit_law needs"):
         disorder.fit_law(rows)
+
+
+def test_fit_decay_stops_where_the_trail_overtakes_the_pulse_and_ignores_drop_outs():
+    from studies.decay import fit_decay
+
+    rng = np.random.default_rng(3)
+    x = np.linspace(30, 900, 300)
+    gamma = 0.01
+    pulse = np.exp(-gamma * x) * np.exp(0.03 * rng.standard_normal(x.size))
+    floor = np.exp(-gamma * 300) * np.exp(0.5 * rng.standard_normal(x.size))
+    e = np.where(x < 300, pulse, floor)
+    e[::9] *= 0.5   # snapshots whose pulse was cut in two
+    fit = fit_decay(x, e)
+    assert fit["x_overtake"] == pytest.approx(300, abs=25)
+    assert fit["gamma"] == pytest.approx(gamma, rel=0.03)
+    clean = fit_decay(x, np.exp(-gamma * x))
+    assert np.isnan(clean["x_overtake"]) and clean["gamma"] == pytest.approx(gamma, rel=1e-9)

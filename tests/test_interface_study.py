@@ -37,7 +37,7 @@ def test_the_pivot_fit_recovers_a_known_pivot():
                           "status": "success"})
     fit = interface.fit_pivot(table, bootstrap=20)
     assert fit["p"] == pytest.approx(1.7, abs=0.02) and fit["p_err"] < 0.05
-    with pytest.raises(ValueError, match="at least 6"):
+    with pytest.raises(ValueError, match="at least 10"):
         interface.fit_pivot(table.head(3))
 
 
