@@ -225,33 +225,27 @@ def bead_energies(chain, state) -> np.ndarray:
     return energy
 
 
-def energy_transfer(positions, energies, beads) -> np.ndarray:
-    """Energy transfer ratio ``E(i + 1) / E(i)`` of a travelling pulse at each of ``beads``.
-
-    ``log E`` of the pulse is interpolated linearly between the measured positions, so a
-    ratio below one is energy the pulse left behind between beads i and i + 1.
+def energy_transfer(v, masses) -> np.ndarray:
+    """Bead-to-bead energy transfer ratios ``E_i / E_(i-1)`` of a passing pulse, with ``E_i``
+    the largest kinetic energy of bead i over the samples.
 
     Parameters
     ----------
-    positions : array_like, shape (K,)
-        Pulse positions (beads), increasing.
-    energies : array_like, shape (K,)
-        Pulse energies there (> 0).
-    beads : array_like of int, shape (B,)
-        Where to evaluate; ``i`` and ``i + 1`` must lie within the measured positions.
+    v : array_like, shape (K, B)
+        Velocities of B consecutive beads at K times (the pulse passes all of them).
+    masses : array_like, shape (B,)
 
     Returns
     -------
-    ndarray, shape (B,)
+    ndarray, shape (B - 1,)
+        Above one: bead i got more energy than bead i - 1.
     """
-    x = np.asarray(positions, dtype=float)
-    log_e = np.log(np.asarray(energies, dtype=float))
-    beads = np.asarray(beads, dtype=float)
-    if x.ndim != 1 or x.shape != log_e.shape or x.size < 2 or np.any(np.diff(x) <= 0):
-        raise ValueError("positions must be increasing and match energies (at least 2 points)")
-    if beads.size and (beads.min() < x[0] or beads.max() + 1 > x[-1]):
-        raise ValueError(f"beads must lie within the measured positions [{x[0]}, {x[-1] - 1}]")
-    return np.exp(np.interp(beads + 1, x, log_e) - np.interp(beads, x, log_e))
+    v, masses = np.asarray(v, dtype=float), np.asarray(masses, dtype=float)
+    if v.ndim != 2 or masses.shape != (v.shape[1],) or v.shape[1] < 2:
+        raise ValueError(f"v must have shape (K, B) with B >= 2 and masses shape (B,); got "
+                         f"{v.shape} and {masses.shape}")
+    peak = 0.5 * masses * np.max(v**2, axis=0)
+    return peak[1:] / peak[:-1]
 
 
 def sampled_peaks(t, v):

@@ -1,0 +1,33 @@
+"""Per-bead energy measures of quasiparticle.waves on known answers."""
+
+import numpy as np
+import pytest
+
+import sim
+from quasiparticle.waves import bead_energies, energy_transfer, sampled_peaks
+from studies.stability import energy
+
+
+def test_bead_energies_add_up_to_the_chain_energy():
+    chain = sim.Chain.disordered(2.5, 0.3, seed=4, n_beads=30, mass_sigma=0.5)
+    rng = np.random.default_rng(0)
+    state = sim.State(1e-2 * np.cumsum(rng.standard_normal(30)), rng.standard_normal(30))
+    per_bead = bead_energies(chain, state)
+    assert per_bead.shape == (30,) and np.all(per_bead >= 0)
+    assert per_bead.sum() == pytest.approx(energy(chain, state), rel=1e-12)
+
+
+def test_energy_transfer_is_the_ratio_of_peak_kinetic_energies():
+    t = np.linspace(0, 10, 2001)
+    v = np.stack([np.exp(-(t - 3) ** 2), 2 * np.exp(-(t - 5) ** 2), np.exp(-(t - 7) ** 2)], axis=1)
+    masses = np.array([1.0, 1.0, 8.0])
+    assert energy_transfer(v, masses) == pytest.approx([4.0, 2.0], rel=1e-9)
+    with pytest.raises(ValueError, match="shape"):
+        energy_transfer(v, masses[:2])
+
+
+def test_sampled_peaks_find_a_parabola_vertex_between_samples():
+    t = np.linspace(0, 1, 11)
+    v = (1 - (t - 0.437) ** 2)[:, None]
+    times, values = sampled_peaks(t, v)
+    assert times[0] == pytest.approx(0.437, abs=1e-12) and values[0] == pytest.approx(1.0)
