@@ -4,9 +4,10 @@ Left of bead ``at`` the chain has exponent n1 = 3.0 and beads of mass m1; to its
 exponent ``n1 + dn`` and beads of mass ``mass_ratio * m1``, in the dissertation's SI
 convention. Each point measures the reflected energy fraction as
 :func:`studies.interface.run_point` does, and the effective mass of the right-hand side that
-the two-body formula reads back from the reflected and incoming peak velocities,
-``m_eff = m1 (1 - r) / (1 + r)`` with ``r = v_refl / v_in`` (in units of m1; 1 when nothing
-is reflected).
+the two-body formula reads back from it: a bead of mass m1 bouncing off a heavier one at
+rest keeps ``r**2`` of its energy with ``r = (M - m1) / (M + m1)``, so
+``m_eff = M / m1 = (1 + r) / (1 - r)`` with ``r = sqrt(E_refl_frac)`` (1 when nothing is
+reflected; a lighter right-hand side reflects nothing, so this reads the heavier branch).
 
 The boundary between reflection and none is where the right-hand quasi-particle's
 effective mass equals m1: :func:`balance` finds, for each dn, the mass ratio at which the
@@ -39,8 +40,10 @@ CONVENTION = sim.DISSERTATION_SI.name
 def run_point(*, dn, mass_ratio) -> dict:
     """One combined interface: reflected energy and the effective mass read back; one row."""
     row = interface.run_point(n1=N1, n2=N1 + float(dn), mass_ratio=float(mass_ratio))
-    r = row["v_refl"] / row["v_in"] if row["E_refl"] > 0 else 0.0
-    m_eff = (1 - r) / (1 + r) if r > -1 else math.nan
+    # the reflected energy share is a pulse integral, unlike a snapshot's peak velocity,
+    # which depends on where the pulse sits between beads
+    r = math.sqrt(row["E_refl_frac"]) if row["E_refl_frac"] >= 0 else math.nan
+    m_eff = (1 + r) / (1 - r) if r < 1 else math.nan
     return {"dn": float(dn), "mass_ratio": float(mass_ratio), **row, "m_eff": m_eff}
 
 

@@ -84,7 +84,10 @@ twice.
         coef = np.polyfit(x[keep], y[keep], 1)
         r = y - np.polyval(coef, x)
         spread = 1.4826 * np.median(np.abs(r[keep] - np.median(r[keep])))
-        keep = np.abs(r) <= max(CLIP * spread, CLIP_FLOOR)
+        clipped = np.abs(r) <= max(CLIP * spread, CLIP_FLOOR)
+        if clipped.sum() < max(3, x.size // 2):   # not outliers: the data are not one line
+            break
+        keep = clipped
     x, y = x[keep], y[keep]
     x_overtake = np.nan
     n = x.size

@@ -39,6 +39,8 @@ PROBE_BACK = 10
 #: BOUND transits of the whole chain at the slower exponent's pace.
 PAST = 40
 BOUND = 3.0
+#: Backward speed (over the striker's) above which the probe has seen a reflected pulse.
+REFLECTED = 1e-3
 #: The full grid: n = 4 (and 3) with dn from -1.5 to 1.5, s = 1, 2, 3.
 GRID_N = (3.0, 4.0)
 GRID_DN = tuple(np.round(np.arange(-1.5, 1.51, 0.25), 2))
@@ -84,12 +86,14 @@ def run_point(*, n, n_imp, s, at=60, n_beads=None, rtol=1e-9, v0=None) -> dict:
                               n_beads=n_beads)
     started = time.perf_counter()
     clusters = CollectiveClusters()
-    # until the transmitted pulse is PAST beads on, or, if it is too weak to be seen as
-    # arriving (PulseReaches compares with the fastest bead), a bounded time
+    # until the transmitted pulse is PAST beads on and a reflected pulse has passed the
+    # probe, or, if either never shows (PulseReaches compares with the fastest bead), a
+    # bounded time
     t_bound = BOUND * max(transit(conv, n), transit(conv, n_imp)) * n_beads
-    run = sim.simulate(chain, state, t_bound, method="DOP853", rtol=rtol, observers=[clusters],
-                       stop=sim.PulseReaches(at + s + PAST), raise_on_failure=False)
     probe = at - PROBE_BACK
+    stop = PulsesMeasured(at + s + PAST, probe, REFLECTED * conv.striker_velocity)
+    run = sim.simulate(chain, state, t_bound, method="DOP853", rtol=rtol, observers=[clusters],
+                       stop=stop, raise_on_failure=False)
     try:
         r = reflection_ratio(run, probe)
         v_in, v_out = r["v_in"], r["v_out"]
@@ -106,6 +110,30 @@ def run_point(*, n, n_imp, s, at=60, n_beads=None, rtol=1e-9, v0=None) -> dict:
             "m_cluster": float(holding["mass"].max()) / m if len(holding) else math.nan,
             "energy_error": float(abs(run.energy_error_max)), "status": run.status.value,
             "wall_time": time.perf_counter() - started}
+
+
+class PulsesMeasured(sim.StopRule):
+    """Fires once the transmitted pulse has reached bead ``far`` and a reflected pulse has
+    passed bead ``probe``: its backward speed rose above ``floor`` (m/s) and has fallen back
+    to half its largest. A slow impurity reflects late, after the transmitted pulse is gone.
+    """
+
+    reason = "transmitted and reflected pulses measured"
+
+    def __init__(self, far, probe, floor):
+        self.reaches = sim.PulseReaches(far)
+        self.probe, self.floor = int(probe), float(floor)
+
+    def prepare(self, chain):
+        self.reaches.prepare(chain)
+        self.reached, self.lowest = False, 0.0
+
+    def check(self, step):
+        self.reached = self.reached or self.reaches.check(step) is not None
+        v = float(step.velocities(step.t, beads=[self.probe])[0])
+        self.lowest = min(self.lowest, v)
+        passed = self.lowest < -self.floor and v > 0.5 * self.lowest
+        return step.t if self.reached and passed else None
 
 
 def default_grid(*, quick=False) -> list[dict]:

@@ -108,11 +108,7 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853", v0=None, mass_rati
     chain, state = conv.scene("interface", n1=float(n1), n2=float(n2), at=int(at), mass2=mass2,
                               n_beads=int(n_beads))
     if noise:
-        if not noise > 0:
-            raise ValueError(f"noise must be a standard deviation >= 0; got {noise}")
-        drawn = np.random.default_rng(seed).normal(scale=noise, size=chain.n_contacts)
-        chain = dataclasses.replace(chain, exponents=np.maximum(chain.exponents + drawn,
-                                                                NOISE_FLOOR))
+        chain = noisy_chain(chain, noise, seed)
     started = time.perf_counter()
     reach = sim.simulate(chain, state, method="DOP853", rtol=1e-8, keep="none",
                          stop=sim.PulseReaches(at))
@@ -153,6 +149,16 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853", v0=None, mass_rati
             "v_refl": math.nan if pulse_refl is None else pulse_refl["v_peak"],
             "energy_error": float(abs(run.energy_error_max)), "status": run.status.value,
             "wall_time": time.perf_counter() - started}
+
+
+def noisy_chain(chain, noise, seed):
+    """``chain`` with Gaussian noise of standard deviation ``noise`` added to every contact
+    exponent, drawn from ``numpy.random.default_rng(seed)`` and kept above ``NOISE_FLOOR``
+    (PHYSICS.md §7.5)."""
+    if not noise >= 0:
+        raise ValueError(f"noise must be a standard deviation >= 0; got {noise}")
+    drawn = np.random.default_rng(seed).normal(scale=noise, size=chain.n_contacts)
+    return dataclasses.replace(chain, exponents=np.maximum(chain.exponents + drawn, NOISE_FLOOR))
 
 
 def transit(conv, n):

@@ -1,0 +1,106 @@
+"""Combined mass and exponent interface (PHYSICS.md §7.6): the reflection map and its balance line."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import matplotlib.colors as mcolors
+import matplotlib.pyplot as plt
+import numpy as np
+
+from paper_figures.context import main_for
+from studies import combined
+
+NAME = "combined_map"
+CAPTION = """Reflected energy of the interface n1 = 3.0, m1 -> 3.0 + Δn, m2 (SI) over Δn and m2/m1 (log axis);
+white: least reflection per Δn (combined.balance, m_eff = m1); right: m_eff read back from each reflection."""
+
+
+def _edges(centres, default_step):
+    """Cell edges around sorted grid centres (a single centre gets ``default_step``)."""
+    c = np.asarray(centres, dtype=float)
+    if c.size == 1:
+        return np.array([c[0] - default_step / 2, c[0] + default_step / 2])
+    mid = 0.5 * (c[1:] + c[:-1])
+    return np.r_[2 * c[0] - mid[0], mid, 2 * c[-1] - mid[-1]]
+
+
+def _dn(value):
+    """``value`` without the sign of a rounding-level zero (no "-0.0" in labels)."""
+    return round(float(value), 9) + 0.0
+
+
+def _ratio_label(log2_ratio):
+    """``m2/m1`` as a fraction: 1/8, 1/2, 1, 4 ..."""
+    return str(Fraction(2.0**log2_ratio).limit_denominator(64))
+
+
+def draw(ctx) -> str:
+    table = ctx.table("combined")
+    ok = table[(table["status"] == "success") & np.isfinite(table["E_refl_frac"])]
+    found = combined.balance(table)
+    grid = ok.pivot_table(index="dn", columns="mass_ratio", values="E_refl_frac")
+    dn = grid.index.to_numpy(float)
+    x = np.log2(grid.columns.to_numpy(float))
+    dn_step = float(np.min(np.diff(combined.GRID_DN)))
+    x_step = float(np.min(np.diff(np.log2(combined.GRID_RATIO))))
+
+    fig, (mapping, mass_ax) = ctx.figure(1, 2, figsize=(11, 4.6), gridspec_kw={"width_ratios": (1.2, 1)})
+    values = grid.to_numpy()
+    image = mapping.pcolormesh(_edges(x, x_step), _edges(dn, dn_step), values, cmap="viridis",
+                               vmin=0.0, vmax=float(np.nanmax(values)))
+    fig.colorbar(image, ax=mapping, label="E_refl / E_in")
+    if values.size <= 30:   # a coarse grid: print the values
+        for (i, j), value in np.ndenumerate(values):
+            if np.isfinite(value):
+                mapping.text(x[j], dn[i], f"{value:.2f}", ha="center", va="center", fontsize=8,
+                             color="w" if value < 0.6 * np.nanmax(values) else "k")
+    if not found.empty:
+        mapping.errorbar(np.log2(found["mass_ratio"]), found["dn"], xerr=found["log2_err"],
+                         color="w", marker="o", ms=5, mec="k", capsize=3, lw=1.5)
+    mapping.set_xticks(x, [_ratio_label(v) for v in x])
+    if len(dn) <= 12:
+        mapping.set_yticks(dn, [f"{_dn(v):+.1f}" for v in dn])
+    title = "white: least reflection per Δn" if not found.empty else "no interior minimum per Δn"
+    mapping.set(xlabel="mass ratio m2 / m1 (log scale)", ylabel="Δn = n2 - n1",
+                title=f"E_refl / E_in ({len(ok)} runs); {title}")
+    mapping.grid(False)
+
+    # the effective mass of the right-hand side, read back from each reflection
+    reach = float(np.max(np.abs(dn))) or 1.0
+    norm = mcolors.Normalize(-reach, reach)   # symmetric: grey at Δn = 0
+    cmap = mcolors.LinearSegmentedColormap.from_list("dn", ["tab:blue", "0.75", "tab:red"])
+    for value, rows in ok.groupby("dn"):
+        rows = rows.sort_values("mass_ratio")
+        mass_ax.plot(np.log2(rows["mass_ratio"]), rows["m_eff"], marker="o", ms=4, lw=1,
+                     color=cmap(norm(value)))
+    mass_ax.axhline(1.0, color="k", ls="--", lw=1, label="m_eff = m1 (no reflection)")
+    mass_ax.plot(x, 2.0**x, color="0.5", ls=":", lw=1, label="m_eff = m2")
+    mass_ax.set_yscale("log", base=2)
+    mass_ax.set_xticks(x, [_ratio_label(v) for v in x])
+    mass_ax.yaxis.set_major_formatter(lambda v, _: _ratio_label(np.log2(v)))
+    mass_ax.set(xlabel="mass ratio m2 / m1 (log scale)", ylabel="effective mass m_eff / m1",
+                title="m_eff = m1 (1 - r)/(1 + r), r = v_refl / v_in")
+    mass_ax.legend(loc="best", fontsize=8)
+    fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap=cmap), ax=mass_ax, label="Δn = n2 - n1")
+    ctx.save(fig, NAME)
+
+    if found.empty:
+        return (f"no interior minimum of E_refl/E_in over m2/m1 on this grid (E_refl/E_in "
+                f"{np.nanmin(values):.2f} to {np.nanmax(values):.2f}; m_eff/m1 "
+                f"{ok['m_eff'].min():.2g} to {ok['m_eff'].max():.2g})")
+    picks = found.iloc[sorted({0, int(np.argmin(np.abs(found["dn"]))), len(found) - 1})]
+    parts = [f"Δn = {_dn(r.dn):+.1f}: m2/m1 = {r.mass_ratio:.2f} (x2^±{r.log2_err:.2f}, E_refl = "
+             f"{r.E_refl_min:.2g})" for r in picks.itertuples()]
+    # the study's m_eff at the grid point nearest each balance: is it m1 there?
+    nearest = []
+    for r in found.itertuples():
+        rows = ok[ok["dn"] == r.dn]
+        k = int(np.argmin(np.abs(np.log2(rows["mass_ratio"].to_numpy(float) / r.mass_ratio))))
+        nearest.append(float(rows["m_eff"].iloc[k]))
+    return (f"least reflection (the balance m_eff = m1) for {len(found)} of {len(dn)} Δn; "
+            + "; ".join(parts) + f"; m_eff/m1 at the nearest grid points: median "
+            f"{np.nanmedian(nearest):.2f}")
+
+if __name__ == "__main__":
+    raise SystemExit(main_for(__name__))

@@ -1,0 +1,178 @@
+"""Exponent disorder (PHYSICS.md §7.7): the leading pulse decays exponentially; bead-to-bead transfer.
+
+Each case is the disorder study's measurement (:mod:`studies.disorder`, :mod:`studies.decay`):
+a chain ``n_i = n_mean + r_i eps`` behind 20 monodisperse beads, struck at bead 0 in the
+dissertation's SI convention, run on the windowed Blanes-Moan scheme at ``PER_BEAD`` steps
+per uniform-chain bead transit for ``TRANSITS`` transits over the chain, with the leading
+pulse (:func:`quasiparticle.waves.leading_pulse`) found on ``SNAPSHOTS`` snapshots and
+``E0 exp(-gamma x)`` fitted over the beads ``[START, N - MARGIN]``
+(:func:`quasiparticle.waves.energy_decay`); a case of the study's grid gives the study's
+gamma exactly. The same runs give the transfer ``E_i / E_(i-1)`` of the largest kinetic
+energies of neighbouring beads against ``n_i - n_(i-1)``, the exponents right and left of
+bead ``i`` (PHYSICS.md §5).
+
+:func:`track_leading_pulse` and :func:`space_time_snapshots` are shared with the dimer
+figures.
+"""
+
+from __future__ import annotations
+
+import matplotlib.colors as mcolors
+import numpy as np
+
+import sim
+from paper_figures.context import main_for
+from quasiparticle.waves import energy_transfer
+from studies import decay
+from studies.decay import MARGIN, SNAPSHOTS, START, TRANSITS
+from studies.disorder import N_BEADS, PER_BEAD
+from studies.interface import transit
+
+NAME = "disorder_decay"
+CAPTION = ("Exponent disorder n_i = n̄ + r_i ε (SI convention): space-time diagram, leading-pulse energy "
+           "against its position with fits E0 exp(-gamma x), and the bead-to-bead transfer E_i/E_(i-1) "
+           "against n_i - n_(i-1).\n"
+           "Straight lines on the log scale are exponential decay; a large scatter about them means the "
+           "trailing radiation competes with the leading pulse; transfer > 1: bead i got more than bead i-1.")
+#: (n_mean, eps) of the shown cases; the space-time diagram shows ``SPACE_TIME``. Seed 1 of
+#: the study's seeds throughout.
+CASES = ((2.5, 0.04), (2.5, 0.16), (3.5, 0.04), (3.5, 0.16))
+QUICK_CASES = ((2.5, 0.04), (2.5, 0.16), (3.0, 0.16))
+SPACE_TIME = (2.5, 0.16)
+SEED = 1
+#: Quick mode: the quick grid's 300 beads.
+QUICK_BEADS = 300
+#: Beads probed at every step for the transfer (from START on; bounds the memory in full mode).
+TRANSFER_BEADS = 300
+#: The transfer is taken only this many beads behind the furthest leading-pulse position.
+REACH_MARGIN = 5
+
+
+def track_leading_pulse(chain, state, *, t_end, dt, snapshots=SNAPSHOTS, beads=()):
+    """The study's measurement (:func:`studies.decay.track_leading_pulse` and
+    :func:`studies.decay.fit_decay`) on windowed Blanes-Moan at step ``dt`` to ``t_end``, with
+    the snapshots' velocities kept for drawing.
+
+    Returns
+    -------
+    dict
+        ``run``, ``probe``, ``times`` (K,), ``v`` (K, N) velocities of the snapshots, the
+        leading pulse kept in ``[START, N - MARGIN]``: ``t``, ``x`` (beads), ``e`` (J), and
+        ``fit`` (with ``x_overtake``, where the trail overtakes the pulse).
+    """
+    res = decay.track_leading_pulse(chain, state, t_end, dt=dt, snapshots=snapshots,
+                                    beads=beads)
+    run, probe = res["run"], res["probe"]
+    if run.status.failed:
+        raise RuntimeError(f"run failed ({run.status.value}): {run.status.remedy}")
+    times = np.array(sorted(probe.snapshots))
+    fit = decay.fit_decay(res["x"], res["e"]) if res["x"].size >= 3 else {
+        "gamma": np.nan, "gamma_err": np.nan, "E0": np.nan, "points": res["x"].size,
+        "x_overtake": np.nan}
+    return {**res, "times": times, "v": np.array([probe.snapshots[t].v for t in times]),
+            "fit": fit}
+
+
+def space_time_snapshots(ax, times, v, unit, *, beads=None, colorbar=True):
+    """Bead index against time (ms), coloured by ``v / unit`` on a symmetric log scale (the
+    look of :func:`quasiparticle.plots.space_time`, which needs a dense run, from snapshots).
+
+    ``times`` (K,) in s, ``v`` (K, N) in m/s. Returns the image.
+    """
+    beads = np.arange(v.shape[1]) if beads is None else np.asarray(beads)
+    image = ax.pcolormesh(beads, np.asarray(times) * 1e3, np.asarray(v) / unit,
+                          shading="nearest", cmap="RdBu_r", rasterized=True,
+                          norm=mcolors.SymLogNorm(linthresh=1e-2, vmin=-1, vmax=1))
+    ax.set(xlabel="bead index", ylabel="time (ms)")
+    ax.grid(False)
+    if colorbar:
+        ax.figure.colorbar(image, ax=ax, label="velocity / striker speed", pad=0.01)
+    return image
+
+
+def transfer(chain, probe, first, last):
+    """``dn_i = n_i - n_(i-1)`` and ``E_i / E_(i-1)`` (:func:`quasiparticle.waves.energy_transfer`)
+    for the beads ``first < i <= last`` (all probed, and all reached by the pulse)."""
+    k = np.array([probe.column(b) for b in range(first, last + 1)])
+    beads = np.arange(first + 1, last + 1)
+    return (chain.exponents[beads] - chain.exponents[beads - 1],
+            energy_transfer(probe.v[:, k], chain.masses[first:last + 1]))
+
+
+def scatter(res) -> float:
+    """RMS of ``log E`` about the exponential fit of :func:`track_leading_pulse` over the
+    fitted range (before the trail overtakes the pulse; 0: exact)."""
+    fit = res["fit"]
+    fitted = ~(res["x"] > fit["x_overtake"])
+    x, e = res["x"][fitted], res["e"][fitted]
+    return float(np.sqrt(np.mean((np.log(e / fit["E0"]) + fit["gamma"] * x) ** 2)))
+
+
+def _gamma_label(fit) -> str:
+    return rf"$\gamma$ = ({fit['gamma'] * 1e3:.2f} ± {fit['gamma_err'] * 1e3:.2f})·10⁻³"
+
+
+def draw(ctx) -> str:
+    conv = sim.DISSERTATION_SI
+    cases = QUICK_CASES if ctx.quick else CASES
+    n_beads = QUICK_BEADS if ctx.quick else N_BEADS
+    v0 = conv.striker_velocity
+    transits = {n: transit(conv, n) for n in sorted({c[0] for c in cases})}
+    fig, (st, dec, tr) = ctx.figure(1, 3, figsize=(15, 4.6),
+                                    gridspec_kw={"width_ratios": [1.15, 1, 1]})
+    colors = {case: f"C{k}" for k, case in enumerate(cases)}
+    first, last = START, min(START + TRANSFER_BEADS, n_beads - MARGIN)
+    keys, slopes, top = [], [], 0.0
+    for n_mean, eps in cases:
+        chain, state = conv.scene("disordered", n_mean=n_mean, epsilon=eps, seed=SEED,
+                                  n_beads=n_beads)
+        tau = transits[n_mean]
+        res = track_leading_pulse(chain, state, t_end=TRANSITS * tau * (n_beads - MARGIN),
+                                  dt=tau / PER_BEAD, beads=np.arange(first, last + 1))
+        fit, c = res["fit"], colors[(n_mean, eps)]
+        label = f"n̄ = {n_mean:g}, ε = {eps:g}"
+        dec.semilogy(res["x"], res["e"], ".", ms=3, color=c, alpha=0.6)
+        # the fit runs up to where the trail overtakes the pulse (dotted beyond)
+        end = fit["x_overtake"] if np.isfinite(fit["x_overtake"]) else res["x"].max()
+        xs = np.array([res["x"].min(), end])
+        dec.semilogy(xs, fit["E0"] * np.exp(-fit["gamma"] * xs), "-", color=c, lw=1.5,
+                     label=f"{label}: {_gamma_label(fit)}, rms {scatter(res):.2f}")
+        if np.isfinite(fit["x_overtake"]):
+            dec.axvline(end, color=c, ls=":", lw=1)
+        overtake = (f", trail overtakes at bead {fit['x_overtake']:.0f}"
+                    if np.isfinite(fit["x_overtake"]) else "")
+        keys.append(f"n̄={n_mean:g} ε={eps:g}: gamma = {fit['gamma']:.3g} ± {fit['gamma_err']:.2g} "
+                    f"(rms {scatter(res):.2f}{overtake})")
+        top = max(top, res["e"].max())
+        reached = min(last, int(res["x"].max()) - REACH_MARGIN)   # beads the pulse passed
+        dn, ratio = transfer(chain, res["probe"], first, reached)
+        slope, intercept = np.polyfit(dn, ratio, 1)
+        slopes.append(f"{slope:.1f} (ε={eps:g}, n̄={n_mean:g})")
+        tr.plot(dn, ratio, ".", ms=3, alpha=0.4, color=c)
+        grid = np.array([dn.min(), dn.max()])
+        tr.plot(grid, intercept + slope * grid, "-", color=c, lw=1.5,
+                label=f"{label}: {intercept:.2f} {slope:+.1f}·Δn")
+        if (n_mean, eps) == SPACE_TIME:
+            space_time_snapshots(st, res["times"], res["v"], v0)
+            st.plot(res["x"], res["t"] * 1e3, "k.", ms=2,
+                    label="leading pulse (fitted part)")
+            st.legend(loc="upper left", fontsize=8)
+            st.set_title(f"space-time, {label} (N = {n_beads}, seed {SEED})")
+    dec.set(xlabel="leading-pulse position x (beads)", ylabel="leading-pulse energy (J)",
+            title="leading-pulse energy, fits $E_0\\,e^{-\\gamma x}$ ($\\gamma$ per bead;\n"
+                  "rms: scatter of ln E about the fit)")
+    dec.set_ylim(top=top * 4)   # room for the legend above the data
+    dec.legend(fontsize=7.5, loc="upper right")
+    tr.axhline(1.0, color="0.5", lw=0.8, ls=":")
+    tr.set(xlabel="n_i - n_(i-1)  (right minus left exponent of bead i)",
+           ylabel="transfer E_i / E_(i-1) (max kinetic energies)",
+           title="bead-to-bead transfer, linear fits")
+    tr.legend(fontsize=7.5, loc="upper left")
+    ctx.save(fig, NAME)
+    return (f"{'; '.join(keys)} per bead (N = {n_beads}; rms: scatter of ln E about the fit); "
+            f"transfer slope d(E_i/E_(i-1))/dΔn = "
+            f"{', '.join(slopes)}")
+
+
+if __name__ == "__main__":
+    raise SystemExit(main_for(__name__))

@@ -1,0 +1,88 @@
+"""The reflected energy fraction over (n1, n2) and its collapse onto (n1 - p)/(n2 - p) (PHYSICS.md §7.3)."""
+
+from __future__ import annotations
+
+import matplotlib.ticker as mticker
+import numpy as np
+
+from paper_figures.context import main_for
+from studies.interface import collapse_misfit, fit_pivot
+
+NAME = "interface_map"
+CAPTION = """Reflected energy fraction E_refl / E_in of an exponent interface n1 -> n2 (SI convention), its
+collapse against (n1 - p)/(n2 - p) at the study's fitted pivot p, and the misfit fit_pivot minimises in p."""
+
+
+def draw(ctx) -> str:
+    table = ctx.table("interface")
+    ok = table[(table["status"] == "success") & np.isfinite(table["E_refl_frac"])]
+    fit = fit_pivot(table)
+    p = fit["p"]
+    n1, n2, y = (ok[c].to_numpy(float) for c in ("n1", "n2", "E_refl_frac"))
+
+    fig, (mapping, collapse, misfit) = ctx.figure(1, 3, figsize=(14, 4.4),
+                                                   gridspec_kw={"width_ratios": [1.15, 1, 0.8]})
+    fig.get_layout_engine().set(wspace=0.06)
+    # the map: rows n2, columns n1
+    grid = ok.pivot_table(index="n2", columns="n1", values="E_refl_frac")
+    x1, x2 = grid.columns.to_numpy(float), grid.index.to_numpy(float)
+    image = mapping.pcolormesh(x1, x2, grid.to_numpy(), shading="nearest", cmap="viridis",
+                               vmin=0.0, vmax=float(np.nanmax(grid.to_numpy())))
+    fig.colorbar(image, ax=mapping, label="E_refl / E_in")
+    if min(grid.shape) >= 5:   # contours of a coarse grid would only show the interpolation
+        levels = [level for level in (0.05, 0.1, 0.2, 0.4, 0.6, 0.8) if level < np.nanmax(y)]
+        lines = mapping.contour(x1, x2, grid.to_numpy(), levels=levels, colors="w",
+                                linewidths=0.8)
+        mapping.clabel(lines, fmt="%.2g", fontsize=7)
+    if grid.size <= 25:   # a coarse (quick) grid: print the values
+        for (b, a), value in np.ndenumerate(grid.to_numpy()):
+            if np.isfinite(value):
+                mapping.text(x1[a], x2[b], f"{value:.2g}", ha="center", va="center", fontsize=8,
+                             color="w" if value < 0.5 * np.nanmax(y) else "k")
+    # straight lines through (p, p): the collapse variable is constant on each
+    lo, hi = min(x1.min(), x2.min()), max(x1.max(), x2.max())
+    x = (n1 - p) / (n2 - p)
+    for ratio in np.geomspace(x.min(), x.max(), 7)[1:-1]:
+        ends = np.array([lo, hi])
+        mapping.plot(ends, p + (ends - p) / ratio, color="0.85", ls=":", lw=0.9)
+    mapping.set(xlim=(x1.min() - 0.1, x1.max() + 0.1), ylim=(x2.min() - 0.1, x2.max() + 0.1),
+                xlabel="n1 (exponent before the interface)", ylabel="n2 (exponent after)",
+                title=f"reflected energy fraction ({len(y)} runs)")
+    mapping.grid(False)
+
+    # the collapse
+    order = np.argsort(x)
+    collapse.plot(x[order], y[order], color="0.7", lw=0.8, zorder=1)
+    points = collapse.scatter(x, y, c=n1, cmap="plasma", s=28, edgecolor="k", linewidths=0.4,
+                              zorder=2)
+    fig.colorbar(points, ax=collapse, label="n1")
+    collapse.set_xscale("log")
+    collapse.xaxis.set_major_locator(mticker.MaxNLocator(6))
+    collapse.xaxis.set_major_formatter(mticker.ScalarFormatter())
+    collapse.xaxis.set_minor_locator(mticker.NullLocator())
+    collapse.set(xlabel=f"(n1 - p) / (n2 - p), p = {p:.3f}", ylabel="E_refl / E_in",
+                 title="collapse: n1 > n2 reflects")
+
+    # the criterion fit_pivot minimises, against p
+    upper = min(n1.min(), n2.min()) - 1e-3
+    trial = np.linspace(0.0, upper, 300)
+    values = np.array([collapse_misfit(q, n1, n2, y) for q in trial])
+    flat = np.ptp(values) <= 1e-12 * max(values.max(), 1e-300)   # p is then not determined
+    misfit.plot(trial, values, color="tab:blue", lw=1.1, drawstyle="steps-mid")
+    misfit.axvline(p, color="tab:red", lw=1, label=f"p = {p:.3f} ± {fit['p_err']:.3f}")
+    if np.isfinite(fit["p_err"]) and fit["p_err"] > 0:
+        misfit.axvspan(p - fit["p_err"], p + fit["p_err"], color="tab:red", alpha=0.15)
+    misfit.set(xlabel="pivot p", ylabel="sum of squared neighbour jumps",
+               title="collapse misfit (fit_pivot)")
+    if flat:
+        misfit.text(0.5, 0.22, "flat in p:\nthis grid does not\ndetermine p", ha="center",
+                    transform=misfit.transAxes, fontsize=9, color="0.3")
+    misfit.legend(loc="best")
+    ctx.save(fig, NAME)
+    return (f"pivot p = {p:.3f} ± {fit['p_err']:.3f} (bootstrap, {fit['points']} runs"
+            + ("; misfit flat in p: undetermined on this grid" if flat else "") + "); "
+            f"largest reflection {y.max():.3f} at n1 = {n1[np.argmax(y)]:g}, n2 = {n2[np.argmax(y)]:g}")
+
+
+if __name__ == "__main__":
+    raise SystemExit(main_for(__name__))

@@ -1,0 +1,137 @@
+"""The increasing exponent interface 3.0 -> 3.5 (PHYSICS.md §7.2): gaps open, beads fly, gaps close."""
+
+from __future__ import annotations
+
+import matplotlib.colors as mcolors
+import numpy as np
+
+import quasiparticle as qp
+import sim
+from paper_figures.context import main_for
+from quasiparticle.timeline import _MARKERS
+from quasiparticle.waves import reflection_ratio
+from studies.interface import MARGIN, snapshot_pulses
+
+NAME = "interface_up"
+CAPTION = """Exponent interface 3.0 -> 3.5 at bead 50 (SI): velocities, gaps at the interface with their
+detected openings (▼) and closings (▲), snapshots at those events; late closings launch the small pulses."""
+#: Solver tolerance in both modes (the run costs ~5 s).
+RTOL = 1e-10
+#: Contacts watched on each side of the interface contact (which joins beads at-1 and at).
+SIDE = 1
+#: Beads shown on each side of the interface in the event snapshots.
+ZOOM = 8
+
+
+def _pulse_peaks(chain, state, at):
+    """The two foremost transmitted pulses and the strongest reflected one of a snapshot."""
+    pulses = snapshot_pulses(chain, state)
+    right = sorted((p for p in pulses if p["direction"] > 0 and p["first"] >= at),
+                   key=lambda p: -p["position"])
+    left = [p for p in pulses if p["direction"] < 0 and MARGIN <= p["first"] and p["last"] < at]
+    reflected = max(left, key=lambda p: p["energy"]) if left else None
+    return right[:2], reflected
+
+
+def draw(ctx) -> str:
+    scene = sim.scene("interface-up")
+    chain, at = scene.chain, scene.interface
+    v0 = float(scene.state.v.max())
+    gaps = qp.GapEvents()
+    run = sim.simulate(chain, scene.state, rtol=RTOL, stop=scene.stop,
+                       observers=[gaps])
+    contacts = np.arange(at - 1 - SIDE, at + SIDE)
+    events = gaps.events
+    events = events[events["contact"].isin(contacts)].reset_index(drop=True)
+    events["contact"] = events["contact"].astype(int)
+    ms = 1e3
+
+    fig, axes = ctx.figure(2, 2, figsize=(11, 8.2))
+    (snap, gap), (strobe, spacetime) = axes
+
+    # (a) before and after: the incoming pulse, then (when the reflection passes bead at/2)
+    # the leading and secondary transmitted pulses and the reflected one
+    t_arrive = float(events["t"].iloc[0])
+    t_after = reflection_ratio(run, at // 2)["t_out"]
+    beads = np.arange(chain.n_beads)
+    for t, label, colour in ((0.75 * t_arrive, "before", "0.35"), (t_after, "after", "tab:red")):
+        snap.plot(beads, run.velocities(t) * ms, color=colour, lw=1.2,
+                  label=f"{label}: t = {t * ms:.1f} ms")
+    after = sim.State(run.displacements(t_after), run.velocities(t_after))
+    (lead, *second), reflected = _pulse_peaks(chain, after, at)
+    named = [(lead, "leading"), *((p, "secondary") for p in second), (reflected, "reflected")]
+    for p, label in named:
+        if p is not None:
+            snap.annotate(label, (p["peak"], p["v_peak"] * ms), ha="center", fontsize=8,
+                          xytext=(0, 6 if p["v_peak"] > 0 else -16), textcoords="offset points")
+    # amplitudes from the peak velocities of single beads (refined on the dense output)
+    probe_right, probe_left = at + 10, at // 2
+    _, v_lead = qp.peak(run, probe_right)
+    t_passed = qp.peak(run, probe_right + 10)[0]
+    _, v_second = qp.peak(run, probe_right, after=t_passed)
+    reflection = reflection_ratio(run, probe_left)
+    snap.text(0.02, 0.97, f"bead {probe_right}: secondary / leading peak = {v_second / v_lead:.3f}\n"
+              f"bead {probe_left}: reflected / incoming peak = {reflection['ratio']:.3f}",
+              transform=snap.transAxes, va="top", fontsize=8,
+              bbox={"boxstyle": "round", "fc": "white", "ec": "0.7"})
+    snap.axvline(at - 0.5, color="k", ls="--", lw=0.8)
+    snap.set_yscale("symlog", linthresh=0.1)
+    snap.set(xlabel="bead index", ylabel="velocity (mm/s, symlog)", ylim=(-30, 2000),
+             title=f"velocities before and after (interface at bead {at}, dashed)")
+    snap.legend(loc="lower right")
+
+    # (b) the signed compression of the interface contacts, with the detected events
+    times = np.linspace(0.6 * t_arrive, run.t_end, 1500)
+    compression = run.compressions(times)
+    colours = dict(zip(contacts, ("tab:blue", "k", "tab:orange"), strict=True))
+    for c in contacts:
+        gap.plot(times * ms, compression[c] * 1e6, color=colours[c], lw=1.1,
+                 label=f"contact {c} (beads {c}|{c + 1}, n = {chain.exponents[c]:g})")
+    for kind in ("gap_open", "gap_close"):
+        rows = events[events["kind"] == kind]
+        marker, colour = _MARKERS[kind]
+        gap.scatter(rows["t"] * ms, np.zeros(len(rows)), marker=marker, s=40, color=colour,
+                    edgecolor="k", linewidths=0.5, zorder=4, label=kind.replace("_", " "))
+    gap.axhline(0, color="0.5", lw=0.6)
+    gap.set_yscale("symlog", linthresh=0.1)
+    gap.set(xlabel="time (ms)", ylabel="signed compression (µm, symlog)", ylim=(-3e3, 3e3),
+            title="interface contacts: compression > 0 in contact, < 0 a gap")
+    gap.legend(loc="upper right", fontsize=7.5)
+
+    # (c) the chain near the interface at each event (one row per event)
+    shown = np.arange(at - ZOOM, at + ZOOM)
+    v_events = run.velocities(events["t"].to_numpy())[shown].T / v0
+    image = strobe.pcolormesh(shown, np.arange(len(events)), v_events, shading="nearest",
+                              cmap="RdBu_r", norm=mcolors.SymLogNorm(linthresh=1e-4, vmin=-0.3, vmax=0.3))
+    for k, row in events.iterrows():
+        marker, _ = _MARKERS[row["kind"]]
+        strobe.scatter(row["contact"] + 0.5, k, marker=marker, s=30, color="k", zorder=3)
+    strobe.set_yticks(np.arange(len(events)),
+                      [f"{r.t * ms:.2f} ms  {r.kind.replace('gap_', '')} {r.contact}"
+                       for r in events.itertuples()], fontsize=7.5)
+    strobe.invert_yaxis()
+    strobe.axvline(at - 0.5, color="k", ls="--", lw=0.8)
+    strobe.grid(False)
+    strobe.set(xlabel="bead index", title="snapshots at the gap events (▼ open, ▲ close)")
+    fig.colorbar(image, ax=strobe, label="velocity / striker speed")
+
+    # (d) the space-time diagram around the interface with the same events
+    qp.plot_timeline(run, events, ax=spacetime, kinds=("gap_open", "gap_close"))
+    spacetime.axvline(at - 0.5, color="k", ls="--", lw=0.8)
+    spacetime.set_xlim(at - 25, at + 40)
+    spacetime.set_title("space-time: secondary pulse and reflection leave as gaps close")
+    ctx.save(fig, NAME)
+
+    interface = events[events["contact"] == at - 1]
+    t_open = float(interface.loc[interface["kind"] == "gap_open", "t"].iloc[0])
+    t_close = float(interface.loc[(interface["kind"] == "gap_close") & (interface["t"] > t_open),
+                                  "t"].iloc[0])
+    parts = [f"interface gap (beads {at - 1}|{at}) open {(t_close - t_open) * ms:.2f} ms "
+             f"({t_open * ms:.2f} -> {t_close * ms:.2f} ms)"]
+    parts.append(f"secondary/leading peak {v_second / v_lead:.3f} (bead {probe_right}), "
+                 f"reflected/incoming {reflection['ratio']:.3f} (bead {probe_left})")
+    return "; ".join(parts) + f"; {len(events)} gap events on contacts {contacts[0]}..{contacts[-1]}"
+
+
+if __name__ == "__main__":
+    raise SystemExit(main_for(__name__))

@@ -1,0 +1,132 @@
+"""Interfaces under exponent noise (PHYSICS.md §7.5), from the perturbation study."""
+
+from __future__ import annotations
+
+import numpy as np
+
+import sim
+from paper_figures.context import main_for
+from quasiparticle.plots import space_time
+from studies import perturbation
+from studies.interface import NOISE_FLOOR, noisy_chain, transit
+
+NAME = "perturbation"
+CAPTION = """Interfaces 3.0 -> 3.0 ± 0.5 with noise sigma |Δn| on every exponent: top an example noisy chain;
+bottom E_refl/E_in against sigma/|Δn| (grey: noise alone), its excess, and the study's survival thresholds."""
+COLOURS = {0.5: "tab:blue", -0.5: "tab:red"}
+#: The example run: the study's set-up in full mode, a shorter chain in quick (same draws).
+FULL = {"at": 50, "n_beads": 150}
+QUICK = {"at": 25, "n_beads": 60}
+#: The example run lasts this many transits of the first medium over ``at`` beads.
+EXAMPLE_TRANSITS = 2.3
+SEED = 1
+#: The noise symbol in figure text (mathtext).
+SIGMA = r"$\sigma$"
+
+
+def _noisy_chain(conv, dn, noise, seed, at, n_beads):
+    """The interface chain with the exponent noise of :func:`studies.interface.run_point`."""
+    chain, state = conv.scene("interface", n1=perturbation.N1, n2=perturbation.N1 + dn, at=at,
+                              n_beads=n_beads)
+    return noisy_chain(chain, noise, seed), state
+
+
+def _colour(dn):
+    return COLOURS.get(round(float(dn), 3), "tab:green" if dn > 0 else "tab:purple")
+
+
+def _survival(r, sigma="sigma"):
+    """The threshold row ``r`` of :func:`studies.perturbation.thresholds` in words."""
+    if not np.isfinite(r.sigma_max):
+        return "never stands out"
+    if r.sigma_err == 0:   # it survived at the grid's largest sigma: only a lower bound
+        return f"survives at every {sigma}/|Δn| tested (≥ {r.sigma_max:.3g})"
+    return f"survives to {sigma}/|Δn| = {r.sigma_max:.3g} ± {r.sigma_err:.2g}"
+
+
+def _stats(rows):
+    """Mean and standard error of ``E_refl_frac`` per sigma (0 error for a single seed)."""
+    g = rows.groupby("sigma")["E_refl_frac"]
+    se = (g.std(ddof=1) / np.sqrt(g.count())).fillna(0.0)
+    return g.mean(), se
+
+
+def draw(ctx) -> str:
+    conv = sim.DISSERTATION_SI
+    table = ctx.table("perturbation")
+    ok = table[table["status"] == "success"]
+    background = ok["background"].astype(bool)
+    signals, backs = ok[~background], ok[background]
+    found = perturbation.thresholds(table)
+    setup = QUICK if ctx.quick else FULL
+    sigma_ex = float(signals["sigma"].max())
+    dn_ex = float(min(signals["dn"]))   # the decreasing interface reflects most
+
+    fig, axes = ctx.figure(2, 2, figsize=(10, 8))
+    (profile_ax, map_ax), (refl_ax, excess_ax) = axes
+    # --- top left: the exponents of the example chains
+    for dn in sorted(signals["dn"].unique(), reverse=True):
+        chain, _ = _noisy_chain(conv, dn, sigma_ex * abs(dn), SEED, **setup)
+        contacts = np.arange(chain.n_contacts) + 0.5
+        clean = np.where(contacts < setup["at"], perturbation.N1, perturbation.N1 + dn)
+        profile_ax.plot(contacts, chain.exponents, color=_colour(dn), lw=0.9, marker=".", ms=3,
+                        label=f"Δn = {dn:+.1f}")
+        profile_ax.plot(contacts, clean, color=_colour(dn), lw=1.5, ls="--", alpha=0.7)
+    profile_ax.axhline(NOISE_FLOOR, color="0.5", ls=":", lw=1)
+    profile_ax.text(0.99, NOISE_FLOOR, f"floor {NOISE_FLOOR:g}", transform=profile_ax.get_yaxis_transform(),
+                    ha="right", va="bottom", fontsize=8, color="0.4")
+    low, high = profile_ax.get_ylim()
+    profile_ax.set(xlabel="contact (between beads i and i + 1)", ylabel="contact exponent n_i",
+                   title=f"exponents at {SIGMA}/|Δn| = {sigma_ex:g} (seed {SEED}); dashed: none",
+                   ylim=(min(low, NOISE_FLOOR - 0.05), high + 0.25 * (high - low)))
+    profile_ax.legend(loc="upper right", ncol=2)
+    # --- top right: the noisy decreasing interface, run
+    chain, state = _noisy_chain(conv, dn_ex, sigma_ex * abs(dn_ex), SEED, **setup)
+    t_end = EXAMPLE_TRANSITS * transit(conv, perturbation.N1) * setup["at"]
+    run = sim.simulate(chain, state, t_end, method="DOP853", rtol=1e-8, max_steps=2_000_000)
+    space_time(run, ax=map_ax)
+    map_ax.axvline(setup["at"] - 0.5, color="k", ls="--", lw=0.8)
+    map_ax.set_title(f"Δn = {dn_ex:+.1f}, {SIGMA}/|Δn| = {sigma_ex:g}: noise scatters everywhere")
+    # --- bottom: reflection against noise, and its excess over noise alone
+    for dn, rows in signals.groupby("dn"):
+        colour = _colour(dn)
+        mean, se = _stats(rows)
+        own = backs[backs["dn"].abs() == abs(dn)]
+        b_mean, b_se = _stats(own)
+        b_mean, b_se = b_mean.reindex(mean.index).fillna(0.0), b_se.reindex(mean.index).fillna(0.0)
+        refl_ax.scatter(rows["sigma"], rows["E_refl_frac"], color=colour, s=10, alpha=0.4, lw=0)
+        refl_ax.errorbar(mean.index, mean, yerr=se, color=colour, marker="o", ms=5, capsize=3,
+                         label=f"interface Δn = {dn:+.1f}")
+        excess_ax.errorbar(mean.index, mean - b_mean, yerr=2 * (se + b_se), color=colour, marker="o",
+                           ms=5, capsize=3)
+    for size, own in backs.groupby(backs["dn"].abs()):
+        b_mean, b_se = _stats(own)
+        refl_ax.errorbar(b_mean.index, b_mean, yerr=b_se, color="0.45", ls="--", marker="s", ms=4,
+                         capsize=3, label=f"noise alone (n = {perturbation.N1:g}), |Δn| = {size:g}")
+    for r in found.itertuples():
+        if not np.isfinite(r.sigma_max):
+            continue
+        for ax in (refl_ax, excess_ax):
+            ax.axvline(r.sigma_max, color=_colour(r.dn), ls=":", lw=1.2)
+            if r.sigma_err > 0:
+                ax.axvspan(r.sigma_max - r.sigma_err, r.sigma_max + r.sigma_err,
+                           color=_colour(r.dn), alpha=0.08, lw=0)
+        refl_ax.plot([], [], color=_colour(r.dn), ls=":", label=f"Δn = {r.dn:+.1f} {_survival(r, SIGMA)}")
+    excess_ax.axhline(0, color="0.4", lw=0.8)
+    refl_ax.set(xlabel=f"noise {SIGMA} / |Δn|", ylabel="reflected energy E_refl / E_in", ylim=(0, None),
+                title="reflection (dots: seeds, bars: standard error)")
+    excess_ax.set(xlabel=f"noise {SIGMA} / |Δn|", ylabel="excess E_refl / E_in over noise alone",
+                  title="excess ± 2 standard errors; dotted: threshold")
+    handles, labels = refl_ax.get_legend_handles_labels()
+    order = sorted(range(len(labels)), key=lambda k: "survives" in labels[k])   # data first
+    handles, labels = [handles[k] for k in order], [labels[k] for k in order]
+    fig.legend(handles, labels, loc="outside lower center", ncol=2, frameon=False)
+    for ax in (refl_ax, excess_ax):
+        ax.set_xlim(-0.02, max(0.1, ok["sigma"].max()) * 1.08)
+    ctx.save(fig, NAME)
+    parts = [f"Δn = {r.dn:+.1f} {_survival(r)}" for r in found.itertuples()]
+    return "the reflection stands out over noise alone: " + "; ".join(parts)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main_for(__name__))
