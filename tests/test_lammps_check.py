@@ -1,5 +1,6 @@
 """studies.lammps_check: LAMMPS and this toolkit on the same steel chain."""
 
+import pandas as pd
 import pytest
 
 from studies import lammps_check
@@ -15,7 +16,7 @@ def test_without_lammps_its_rows_are_skipped_with_the_install_command(monkeypatc
     row = lammps_check.run_point(engine="lammps", method="verlet", n_beads=N)
     assert row["status"] == "skipped"
     assert lammps_check.INSTALL in row["message"]
-    assert "skipped" in lammps_check.summarize(__import__("pandas").DataFrame([row]))
+    assert "skipped" in lammps_check.summarize(pd.DataFrame([row]))
 
 
 def test_the_windowed_scheme_matches_the_tight_reference():
