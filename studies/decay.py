@@ -148,12 +148,13 @@ def measure_decay(chain, state, *, rtol=1e-8, dt=None, transit=None) -> dict:
             "energy_error": float(abs(run.energy_error_max)), "status": run.status.value}
 
 
-def local_minima(x, y, y_err, *, significance=0.0, draws=400, seed=0) -> list[dict]:
+def local_minima(x, y, y_err, *, significance=0.0, width=1, draws=400, seed=0) -> list[dict]:
     """Local minima of ``y(x)`` on a grid: the vertex of the parabola through each minimum
     and its neighbours, with the spread of that vertex when ``y`` is redrawn within its
-    errors (``draws`` normal redraws). A minimum counts only if both neighbours lie above it
-    by more than ``significance`` times their combined error (so noise on a flat stretch
-    makes none).
+    errors (``draws`` normal redraws). A minimum counts only if it is the least of the
+    ``width`` points on each side and the points ``width`` away lie above it by more than
+    ``significance`` times their combined error (so noise on a flat stretch makes none; a
+    ``width`` above one finds broad minima whose nearest neighbours are level with them).
 
     Returns
     -------
@@ -165,9 +166,12 @@ def local_minima(x, y, y_err, *, significance=0.0, draws=400, seed=0) -> list[di
     x, y, y_err = x[order], y[order], np.nan_to_num(y_err[order])
     rng = np.random.default_rng(seed)
     out = []
-    for k in range(1, len(x) - 1):
-        margin = [significance * np.hypot(y_err[k], y_err[j]) for j in (k - 1, k + 1)]
-        if not (y[k - 1] - y[k] > margin[0] and y[k + 1] - y[k] > margin[1]):
+    for k in range(width, len(x) - width):
+        near = y[k - width:k + width + 1]
+        if y[k] > near.min() or np.count_nonzero(near == y[k]) > 1:
+            continue
+        margin = [significance * np.hypot(y_err[k], y_err[j]) for j in (k - width, k + width)]
+        if not (y[k - width] - y[k] > margin[0] and y[k + width] - y[k] > margin[1]):
             continue
         xs = x[k - 1:k + 2]
 

@@ -60,6 +60,10 @@ STEPS_PER_TRANSIT = 40
 PER_BEAD = 40
 #: Mass-dimer ratios: minima and maxima of gamma(eps) must stand out by this many errors.
 SIGNIFICANCE = 2.0
+#: Grid points on each side an extremum of gamma(eps) must stand out against (broad peaks).
+WIDTH = 2
+#: Decay per bead below which a mass dimer counts as not attenuating (1% over 100 beads).
+QUIET_GAMMA = 1e-4
 #: Disorder strengths below which gamma ~ sigma**k is fitted ("small sigma").
 SMALL_SIGMA = 0.31
 
@@ -331,16 +335,29 @@ def resonances(table: pd.DataFrame, *, significance=SIGNIFICANCE) -> dict:
     Returns
     -------
     dict
-        ``anti_resonances`` and ``resonances``: lists of ``{"eps", "eps_err", "gamma"}``.
+        ``anti_resonances`` and ``resonances``: lists of ``{"eps", "eps_err", "gamma"}``;
+        ``quiet_bands``: ``(first, last)`` eps of each run of grid points whose gamma is
+        within ``significance`` errors (plus ``QUIET_GAMMA``) of zero.
     """
     rows = table[(table["kind"] == "mass_dimer") & (table["status"] == "success")
                  & np.isfinite(table["gamma"])].sort_values("eps")
     x, y, err = (rows[c].to_numpy(float) for c in ("eps", "gamma", "gamma_err"))
     found = {}
     for name, sign in (("anti_resonances", 1.0), ("resonances", -1.0)):
-        extrema = local_minima(x, sign * y, err, significance=significance)
+        extrema = local_minima(x, sign * y, err, significance=significance, width=WIDTH)
         found[name] = [{"eps": e["x_min"], "eps_err": e["x_err"], "gamma": sign * e["y_min"]}
                        for e in extrema]
+    # runs of grid points without measurable attenuation (gamma within `significance`
+    # errors of zero): a flat anti-resonance the extremum test cannot single out
+    quiet = np.abs(y) <= significance * err + QUIET_GAMMA
+    bands, start = [], None
+    for k in range(len(x) + 1):
+        if k < len(x) and quiet[k]:
+            start = k if start is None else start
+        elif start is not None:
+            bands.append((float(x[start]), float(x[k - 1])))
+            start = None
+    found["quiet_bands"] = bands
     return found
 
 
@@ -370,6 +387,8 @@ def summarize(table: pd.DataFrame) -> str:
             items = ", ".join(f"eps = {e['eps']:.3f} +- {e['eps_err']:.3f} (gamma {e['gamma']:.2e})"
                               for e in found[name]) or "none significant"
             lines.append(f"mass dimers, {label}: {items}")
+        bands = ", ".join(f"{a:.3f}-{b:.3f}" if b > a else f"{a:.3f}" for a, b in found["quiet_bands"])
+        lines.append(f"mass dimers without measurable attenuation at eps = {bands or 'none'}")
     failed = table[table["status"] != "success"]
     if not failed.empty:
         lines.append(f"{len(failed)} point(s) did not succeed: "
