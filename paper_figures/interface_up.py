@@ -8,7 +8,7 @@ import numpy as np
 import quasiparticle as qp
 import sim
 from paper_figures.context import main_for
-from quasiparticle.timeline import _MARKERS
+from quasiparticle.timeline import EVENT_MARKERS
 from quasiparticle.waves import reflection_ratio
 from studies.interface import MARGIN, snapshot_pulses
 
@@ -89,7 +89,7 @@ def draw(ctx) -> str:
                  label=f"contact {c} (beads {c}|{c + 1}, n = {chain.exponents[c]:g})")
     for kind in ("gap_open", "gap_close"):
         rows = events[events["kind"] == kind]
-        marker, colour = _MARKERS[kind]
+        marker, colour = EVENT_MARKERS[kind]
         gap.scatter(rows["t"] * ms, np.zeros(len(rows)), marker=marker, s=40, color=colour,
                     edgecolor="k", linewidths=0.5, zorder=4, label=kind.replace("_", " "))
     gap.axhline(0, color="0.5", lw=0.6)
@@ -104,7 +104,7 @@ def draw(ctx) -> str:
     image = strobe.pcolormesh(shown, np.arange(len(events)), v_events, shading="nearest",
                               cmap="RdBu_r", norm=mcolors.SymLogNorm(linthresh=1e-4, vmin=-0.3, vmax=0.3))
     for k, row in events.iterrows():
-        marker, _ = _MARKERS[row["kind"]]
+        marker, _ = EVENT_MARKERS[row["kind"]]
         strobe.scatter(row["contact"] + 0.5, k, marker=marker, s=30, color="k", zorder=3)
     strobe.set_yticks(np.arange(len(events)),
                       [f"{r.t * ms:.2f} ms  {r.kind.replace('gap_', '')} {r.contact}"

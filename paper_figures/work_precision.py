@@ -22,7 +22,7 @@ def draw(ctx) -> str:
     colours = {m: f"C{k}" for k, m in enumerate(sim.METHODS)}
     speedups = []
     for ax, scene in zip(axes, wp.SCENES, strict=True):
-        rows = wp._ordered(table[table["scene"] == scene])
+        rows = wp.ordered_rows(table[table["scene"] == scene])
         for method in sim.METHODS:
             sel = rows[(rows["method"] == method) & (rows["energy_error"] > 0)
                        & np.isfinite(rows["energy_error"])]

@@ -47,9 +47,10 @@ def select(timeline, kind=None, beads=None, window=None) -> pd.DataFrame:
     return timeline[keep].reset_index(drop=True)
 
 
-_MARKERS = {"gap_open": ("v", "tab:orange"), "gap_close": ("^", "tab:green"),
-            "cluster_birth": ("o", "tab:purple"), "cluster_merge": ("s", "tab:brown"),
-            "cluster_split": ("D", "tab:pink"), "cluster_death": ("x", "tab:purple")}
+#: Marker and colour of each event kind in the plots.
+EVENT_MARKERS = {"gap_open": ("v", "tab:orange"), "gap_close": ("^", "tab:green"),
+                 "cluster_birth": ("o", "tab:purple"), "cluster_merge": ("s", "tab:brown"),
+                 "cluster_split": ("D", "tab:pink"), "cluster_death": ("x", "tab:purple")}
 
 
 def plot_timeline(run, timeline, ax=None, kinds=("gap_open", "gap_close", "cluster_birth",
@@ -69,7 +70,7 @@ def plot_timeline(run, timeline, ax=None, kinds=("gap_open", "gap_close", "clust
         rows = timeline[timeline["kind"] == kind]
         if rows.empty:
             continue
-        marker, colour = _MARKERS.get(kind, ("o", "k"))
+        marker, colour = EVENT_MARKERS.get(kind, ("o", "k"))
         x = rows["bead"].to_numpy(dtype=float) + (0.5 if kind.startswith("gap") else 0.0)
         ax.scatter(x, rows["t"].to_numpy() * scale, marker=marker, s=14, color=colour,
                    label=kind.replace("_", " "), zorder=3, linewidths=0.8)

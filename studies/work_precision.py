@@ -507,7 +507,7 @@ def _setting(row) -> str:
     return f"dt tau/{row['per_bead']:g} = {row['dt']:.3g} s"
 
 
-def _ordered(rows: pd.DataFrame) -> pd.DataFrame:
+def ordered_rows(rows: pd.DataFrame) -> pd.DataFrame:
     """Rows grouped by method (in :data:`sim.METHODS` order), loosest setting first."""
     order = {m: k for k, m in enumerate(sim.METHODS)}
     loose = np.where(rows["rtol"].notna(), -rows["rtol"].fillna(0.0), rows["per_bead"].fillna(0.0))
@@ -538,7 +538,7 @@ def best_against_baseline(rows: pd.DataFrame):
 
 def format_scene(table: pd.DataFrame, scene: str) -> str:
     """The printed report of one scene: header, the table and the best run."""
-    rows = _ordered(table[table["scene"] == scene])
+    rows = ordered_rows(table[table["scene"] == scene])
     ref = table.attrs.get("references", {}).get(scene)
     lines = []
     if ref is not None:
@@ -602,7 +602,7 @@ def plot_scene(table: pd.DataFrame, scene: str, path) -> Path:
     import matplotlib.pyplot as plt
     from matplotlib import ticker
 
-    rows = _ordered(table[table["scene"] == scene])
+    rows = ordered_rows(table[table["scene"] == scene])
     ref = table.attrs.get("references", {}).get(scene)
     fig, axes = plt.subplots(1, len(_PANELS), figsize=(16, 5), layout="constrained")
     colours = plt.get_cmap("tab10")
