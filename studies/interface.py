@@ -50,6 +50,8 @@ DURATION = 10.0
 SNAPSHOTS = 800
 PER_BEAD = 40
 MAX_STEPS = 20_000_000
+#: Speed (over the fastest bead's) at which the pulse counts as having reached the interface.
+REACH_FRACTION = 0.2
 #: Degree of the polynomial the collapsed points are fitted with (:func:`collapse_misfit`).
 COLLAPSE_DEGREE = 7
 #: Share of the incoming energy a transmitted pulse must carry to count in ``n_trans``.
@@ -110,19 +112,23 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853", v0=None, mass_rati
     if noise:
         chain = noisy_chain(chain, noise, seed)
     started = time.perf_counter()
-    reach = sim.simulate(chain, state, method="DOP853", rtol=1e-8, keep="none",
-                         stop=sim.PulseReaches(at))
     # each medium's transit time per bead, struck at the same speed: the step follows the
     # faster, the run's length the slower
     transit_times = [transit(conv, n) for n in (n1, n2)]
     # the whole chain is kept at SNAPSHOTS times; an increasing exponent reflects late, when
     # the gaps at the interface close (PHYSICS.md §7.2), hence the long run
     t_end = DURATION * max(transit_times) * at
+    options = ({"dt": min(transit_times) / PER_BEAD} if method == "blanes_moan"
+               else {"rtol": 1e-8})
+    # when the pulse reaches the interface: a fifth of the fastest speed, which a pulse
+    # weakened by noise still reaches (half of it may never come; then the whole run counts
+    # as before the interface)
+    reach = sim.simulate(chain, state, t_end, method=method, keep="none", energy_tol=1e-4,
+                         max_steps=MAX_STEPS, raise_on_failure=False,
+                         stop=sim.PulseReaches(at, fraction=REACH_FRACTION), **options)
     times = np.unique(np.r_[np.linspace(0.0, reach.t_end, SNAPSHOTS // 4 + 1)[1:],
                             np.linspace(reach.t_end, t_end, SNAPSHOTS)])
     probe = sim.Probe(times=times)
-    options = ({"dt": min(transit_times) / PER_BEAD} if method == "blanes_moan"
-               else {"rtol": 1e-8})
     run = sim.simulate(chain, state, t_end, method=method, observers=[probe], keep="none",
                        energy_tol=1e-4, max_steps=MAX_STEPS, raise_on_failure=False, **options)
     middle = at // 2
