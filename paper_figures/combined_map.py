@@ -13,7 +13,7 @@ from studies import combined
 
 NAME = "combined_map"
 CAPTION = """Reflected energy of the interface n1 = 3.0, m1 -> 3.0 + Δn, m2 (SI) over Δn and m2/m1 (log axis);
-white: least reflection per Δn (combined.balance, m_eff = m1); right: m_eff read back from each reflection."""
+white: where reflection sets in (combined.balance, m_qp m2 = m1); right: m_eff read back per run."""
 
 
 def _edges(centres, default_step):
@@ -55,15 +55,22 @@ def draw(ctx) -> str:
             if np.isfinite(value):
                 mapping.text(x[j], dn[i], f"{value:.2f}", ha="center", va="center", fontsize=8,
                              color="w" if value < 0.6 * np.nanmax(values) else "k")
+    inside = found[~found["below_grid"].astype(bool)]
+    if not inside.empty:
+        mapping.errorbar(np.log2(inside["mass_ratio"]), inside["dn"], xerr=inside["log2_err"],
+                         color="w", marker="o", ms=5, mec="k", capsize=3, lw=1.5,
+                         label="reflection sets in (m_qp m2 = m1)")
+    below = found[found["below_grid"].astype(bool)]
+    if not below.empty:
+        mapping.plot(np.log2(below["mass_ratio"]) - 0.5 * x_step, below["dn"], "w<", ms=7,
+                     mec="k", label="onset below the grid")
     if not found.empty:
-        mapping.errorbar(np.log2(found["mass_ratio"]), found["dn"], xerr=found["log2_err"],
-                         color="w", marker="o", ms=5, mec="k", capsize=3, lw=1.5)
+        mapping.legend(loc="lower right", fontsize=8)
     mapping.set_xticks(x, [_ratio_label(v) for v in x])
     if len(dn) <= 12:
         mapping.set_yticks(dn, [f"{_dn(v):+.1f}" for v in dn])
-    title = "white: least reflection per Δn" if not found.empty else "no interior minimum per Δn"
     mapping.set(xlabel="mass ratio m2 / m1 (log scale)", ylabel="Δn = n2 - n1",
-                title=f"E_refl / E_in ({len(ok)} runs); {title}")
+                title=f"E_refl / E_in ({len(ok)} runs); white: where reflection sets in")
     mapping.grid(False)
 
     # the effective mass of the right-hand side, read back from each reflection
@@ -80,27 +87,19 @@ def draw(ctx) -> str:
     mass_ax.set_xticks(x, [_ratio_label(v) for v in x])
     mass_ax.yaxis.set_major_formatter(lambda v, _: _ratio_label(np.log2(v)))
     mass_ax.set(xlabel="mass ratio m2 / m1 (log scale)", ylabel="effective mass m_eff / m1",
-                title="m_eff = m1 (1 - r)/(1 + r), r = v_refl / v_in")
+                title="m_eff = m1 (1 + r)/(1 - r), r = sqrt(E_refl / E_in)")
     mass_ax.legend(loc="best", fontsize=8)
     fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap=cmap), ax=mass_ax, label="Δn = n2 - n1")
     ctx.save(fig, NAME)
 
-    if found.empty:
-        return (f"no interior minimum of E_refl/E_in over m2/m1 on this grid (E_refl/E_in "
-                f"{np.nanmin(values):.2f} to {np.nanmax(values):.2f}; m_eff/m1 "
-                f"{ok['m_eff'].min():.2g} to {ok['m_eff'].max():.2g})")
-    picks = found.iloc[sorted({0, int(np.argmin(np.abs(found["dn"]))), len(found) - 1})]
-    parts = [f"Δn = {_dn(r.dn):+.1f}: m2/m1 = {r.mass_ratio:.2f} (x2^±{r.log2_err:.2f}, E_refl = "
-             f"{r.E_refl_min:.2g})" for r in picks.itertuples()]
-    # the study's m_eff at the grid point nearest each balance: is it m1 there?
-    nearest = []
-    for r in found.itertuples():
-        rows = ok[ok["dn"] == r.dn]
-        k = int(np.argmin(np.abs(np.log2(rows["mass_ratio"].to_numpy(float) / r.mass_ratio))))
-        nearest.append(float(rows["m_eff"].iloc[k]))
-    return (f"least reflection (the balance m_eff = m1) for {len(found)} of {len(dn)} Δn; "
-            + "; ".join(parts) + f"; m_eff/m1 at the nearest grid points: median "
-            f"{np.nanmedian(nearest):.2f}")
+    if inside.empty:
+        return (f"reflection sets in inside the grid for no Δn (E_refl/E_in "
+                f"{np.nanmin(values):.2f} to {np.nanmax(values):.2f})")
+    parts = [f"Δn = {_dn(r.dn):+.1f}: m2/m1 = {r.mass_ratio:.2f} (x2^±{r.log2_err:.2f}), "
+             f"quasi-particle of {r.m_qp:.1f} beads" for r in inside.itertuples()]
+    return ("reflection sets in (the balance m_qp m2 = m1) at: " + "; ".join(parts)
+            + (f"; below the grid for Δn <= {_dn(below['dn'].max()):+.1f}" if len(below) else ""))
+
 
 if __name__ == "__main__":
     raise SystemExit(main_for(__name__))

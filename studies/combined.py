@@ -9,10 +9,10 @@ rest keeps ``r**2`` of its energy with ``r = (M - m1) / (M + m1)``, so
 ``m_eff = M / m1 = (1 + r) / (1 - r)`` with ``r = sqrt(E_refl_frac)`` (1 when nothing is
 reflected; a lighter right-hand side reflects nothing, so this reads the heavier branch).
 
-The boundary between reflection and none is where the right-hand quasi-particle's
-effective mass equals m1: :func:`balance` finds, for each dn, the mass ratio at which the
-reflected energy is least (the vertex of a parabola in log(mass_ratio) through the smallest
-value and its neighbours, with the spread over the grid's resolution as its uncertainty).
+The boundary between reflection and none is where the right-hand quasi-particle's mass
+equals m1: :func:`balance` finds, for each dn, the mass ratio at which the reflection sets
+in (rises through ``ONSET``, 1% of the incoming energy), and the quasi-particle's size in
+right-hand beads that this implies.
 """
 
 from __future__ import annotations
@@ -24,10 +24,11 @@ import pandas as pd
 
 import sim
 from studies import interface
-from studies.decay import local_minima
 from studies.sweep import run_sweep
 
 N1 = 3.0
+#: Reflected energy share at which reflection counts as set in (:func:`balance`).
+ONSET = 0.01
 GRID_DN = tuple(np.round(np.arange(-0.5, 0.51, 0.1), 2))
 GRID_RATIO = tuple(float(r) for r in 2.0 ** np.arange(-3, 4))
 QUICK = [{"dn": -0.5, "mass_ratio": r} for r in (0.5, 1.0, 2.0)]
@@ -61,21 +62,42 @@ def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
                      cache_dir=cache_dir, workers=workers, scheduler=scheduler)
 
 
-def balance(table: pd.DataFrame) -> pd.DataFrame:
-    """Per dn, the mass ratio of least reflection: ``dn, mass_ratio, log2_err, E_refl_min``."""
+def balance(table: pd.DataFrame, *, onset=ONSET) -> pd.DataFrame:
+    """Per dn, the mass ratio where reflection sets in: the balance ``m_eff = m1``.
+
+    Below it the right-hand side, a quasi-particle of ``m_qp`` right-hand beads, is lighter
+    than a left bead and nothing comes back; above it the reflection grows. The onset is
+    where ``E_refl_frac`` rises through ``onset`` (1%), linearly interpolated in
+    ``log2(mass_ratio)`` between the grid points around it; its uncertainty is half that
+    grid step. There the quasi-particle balances a left bead, ``m_qp m2 = m1``, so
+    ``m_qp = 1 / mass_ratio``.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``dn, mass_ratio, log2_err, m_qp``; ``below_grid`` is True where even the lightest
+        right-hand beads reflect more than ``onset`` (then ``mass_ratio`` is the grid's
+        lowest, an upper bound).
+    """
     rows = []
-    ok = table[table["status"] == "success"]
+    ok = table[(table["status"] == "success") & np.isfinite(table["E_refl_frac"])]
     for dn, group in ok.groupby("dn"):
+        group = group.sort_values("mass_ratio")
         x = np.log2(group["mass_ratio"].to_numpy(float))
         y = group["E_refl_frac"].to_numpy(float)
-        step = np.min(np.diff(np.sort(x))) if len(x) > 1 else math.nan
-        found = local_minima(x, y, np.full_like(y, 1e-4))
-        if found:
-            best = min(found, key=lambda m: m["y_min"])
-            rows.append({"dn": dn, "mass_ratio": 2.0 ** best["x_min"],
-                         "log2_err": max(best["x_err"], step / 4),
-                         "E_refl_min": best["y_min"]})
-    return pd.DataFrame(rows, columns=["dn", "mass_ratio", "log2_err", "E_refl_min"])
+        above = np.flatnonzero(y > onset)
+        if above.size == 0:
+            continue
+        k = int(above[0])
+        if k == 0:
+            rows.append({"dn": dn, "mass_ratio": 2.0 ** x[0], "log2_err": math.nan,
+                         "m_qp": 2.0 ** -x[0], "below_grid": True})
+            continue
+        fraction = (onset - y[k - 1]) / (y[k] - y[k - 1])
+        at = x[k - 1] + fraction * (x[k] - x[k - 1])
+        rows.append({"dn": dn, "mass_ratio": 2.0 ** at, "log2_err": 0.5 * (x[k] - x[k - 1]),
+                     "m_qp": 2.0 ** -at, "below_grid": False})
+    return pd.DataFrame(rows, columns=["dn", "mass_ratio", "log2_err", "m_qp", "below_grid"])
 
 
 def summarize(table: pd.DataFrame) -> str:
@@ -85,6 +107,11 @@ def summarize(table: pd.DataFrame) -> str:
         lines.append(ok.pivot_table(index="dn", columns="mass_ratio", values="E_refl_frac")
                      .to_string(float_format=lambda x: f"{x:.3f}"))
     for r in balance(table).itertuples():
-        lines.append(f"dn = {r.dn:+.2f}: least reflection at m2/m1 = {r.mass_ratio:.3f} "
-                     f"(x2 ** +-{r.log2_err:.2f}), E_refl = {r.E_refl_min:.2e}")
+        if r.below_grid:
+            lines.append(f"dn = {r.dn:+.2f}: reflects at every mass ratio of the grid "
+                         f"(onset below m2/m1 = {r.mass_ratio:.3f})")
+        else:
+            lines.append(f"dn = {r.dn:+.2f}: reflection sets in at m2/m1 = {r.mass_ratio:.3f} "
+                         f"(x2 ** +-{r.log2_err:.2f}): the right-hand quasi-particle holds "
+                         f"{r.m_qp:.2f} beads")
     return "\n".join(lines)

@@ -84,14 +84,21 @@ def test_a_heavier_right_side_reflects_and_reads_back_a_heavier_mass():
     assert 1.0 < row["m_eff"] < 2.0 and row["n2"] == row["n1"] == combined.N1
 
 
-def test_the_balance_is_the_mass_ratio_of_least_reflection():
+def test_the_balance_is_where_reflection_sets_in():
     from studies import combined
 
     ratios = 2.0 ** np.arange(-3, 4)
-    table = pd.DataFrame({"dn": 0.2, "mass_ratio": ratios, "status": "success",
-                          "E_refl_frac": (np.log2(ratios) - 0.7) ** 2})
-    found = combined.balance(table)
-    assert len(found) == 1 and found["mass_ratio"].iloc[0] == pytest.approx(2 ** 0.7, rel=1e-6)
+    x = np.log2(ratios)
+    # E_refl rises linearly from zero at the lightest ratio, log2(m2/m1) = -3
+    rows = [{"dn": 0.2, "mass_ratio": r, "status": "success", "E_refl_frac": 0.004 * (v + 3)}
+            for r, v in zip(ratios, x, strict=True)]
+    rows += [{"dn": -0.5, "mass_ratio": r, "status": "success", "E_refl_frac": 0.2}
+             for r in ratios]
+    found = combined.balance(pd.DataFrame(rows)).set_index("dn")
+    expected = -3 + combined.ONSET / 0.004   # where the line reaches the onset share
+    assert found.loc[0.2, "mass_ratio"] == pytest.approx(2**expected, rel=1e-9)
+    assert found.loc[0.2, "m_qp"] == pytest.approx(2**-expected, rel=1e-9)
+    assert found.loc[-0.5, "below_grid"] and found.loc[-0.5, "mass_ratio"] == 0.125
 
 
 def test_the_survival_threshold_is_where_the_reflection_sinks_into_the_background():
