@@ -34,7 +34,7 @@ def draw(ctx) -> str:
         lines = mapping.contour(x1, x2, grid.to_numpy(), levels=levels, colors="w",
                                 linewidths=0.8)
         mapping.clabel(lines, fmt="%.2g", fontsize=7)
-    if grid.size <= 25:   # a coarse (quick) grid: print the values
+    if grid.size <= 16:   # a coarse (quick) grid: print the values
         for (b, a), value in np.ndenumerate(grid.to_numpy()):
             if np.isfinite(value):
                 mapping.text(x1[a], x2[b], f"{value:.2g}", ha="center", va="center", fontsize=8,
@@ -68,11 +68,11 @@ def draw(ctx) -> str:
     trial = np.linspace(0.0, upper, 300)
     values = np.array([collapse_misfit(q, n1, n2, y) for q in trial])
     flat = np.ptp(values) <= 1e-12 * max(values.max(), 1e-300)   # p is then not determined
-    misfit.plot(trial, values, color="tab:blue", lw=1.1, drawstyle="steps-mid")
+    misfit.plot(trial, values, color="tab:blue", lw=1.1)
     misfit.axvline(p, color="tab:red", lw=1, label=f"p = {p:.3f} ± {fit['p_err']:.3f}")
     if np.isfinite(fit["p_err"]) and fit["p_err"] > 0:
         misfit.axvspan(p - fit["p_err"], p + fit["p_err"], color="tab:red", alpha=0.15)
-    misfit.set(xlabel="pivot p", ylabel="sum of squared neighbour jumps",
+    misfit.set(xlabel="pivot p", ylabel="residual of one smooth curve",
                title="collapse misfit (fit_pivot)")
     if flat:
         misfit.text(0.5, 0.22, "flat in p:\nthis grid does not\ndetermine p", ha="center",

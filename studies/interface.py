@@ -60,7 +60,7 @@ TRAIN_SHARE = 0.01
 NOISE_FLOOR = 2.05
 #: The full grid: n1 and n2 from 2.2 to 4.0 in steps of 0.2 (the dissertation's range).
 EXPONENTS = tuple(np.round(np.arange(2.2, 4.01, 0.2), 2))
-QUICK_EXPONENTS = (2.5, 3.0, 3.5)
+QUICK_EXPONENTS = (2.5, 3.0, 3.5, 4.0)   # 16 points: enough for the pivot fit
 COLUMNS = ("n1", "n2", "at", "n_beads", "noise", "seed", "convention", "E_in", "E_refl", "E_trans",
            "E_refl_frac", "E_trans_frac", "n_trans", "t_in", "t_refl", "v_in", "v_refl", "energy_error",
            "status", "wall_time")
