@@ -418,20 +418,25 @@ def run_point(*, case, method, rtol=None, dt=None, dt_over_tc=None, n_beads=None
         row["wall_time"] = time.perf_counter() - started
     finite = True
     if result is not None:
-        final = result.final_state
+        try:
+            final = result.final_state
+        except ValueError:   # a state that overflowed is no State: the run left the finite
+            final = None
         with np.errstate(all="ignore"):
             e0 = energy(setup.chain, setup.state)
-            rest = sim.State(np.zeros_like(final.u), np.zeros_like(final.v))
+            rest = sim.State(np.zeros(setup.n_beads), np.zeros(setup.n_beads))
             e_in = abs(e0 - energy(setup.chain, rest)) or 1.0
-            own = abs(energy(setup.chain, final) - e0) / e_in
-        finite = bool(np.all(np.isfinite(final.u)) and np.all(np.isfinite(final.v)))
+            own = math.inf if final is None else abs(energy(setup.chain, final) - e0) / e_in
+        finite = final is not None and bool(np.all(np.isfinite(final.u))
+                                            and np.all(np.isfinite(final.v)))
         worst = abs(float(result.energy_error_max))
         # a state so large that its energy overflows counts as an infinite energy error
         error = max(worst, own) if not (math.isnan(own) or math.isnan(worst)) else math.inf
         ref = ref if ref is not None else reference(case, setup.n_beads)
         reached = result.t_end >= setup.t_end * (1 - 1e-12) and not result.status.failed
         with np.errstate(all="ignore"):
-            velocity_error = float(np.max(np.abs(final.v - ref["v"])) / V0)
+            velocity_error = (math.inf if final is None
+                              else float(np.max(np.abs(final.v - ref["v"])) / V0))
         row.update(energy_error=error, steps=result.stats.n_steps,
                    wall_time=result.stats.wall_time,
                    velocity_error=velocity_error if finite and reached else math.nan)

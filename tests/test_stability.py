@@ -272,3 +272,10 @@ def test_main_writes_the_map(tmp_path, capsys):
     assert len(saved) == 2 * (len(st.QUICK_RTOLS) + len(st.QUICK_DT_OVER_TC))
     assert set(saved["outcome"]) <= set(st.OUTCOMES) and saved["consistent"].all()
     assert set(saved["case"]) == {"hertz", "n5"} and (saved["N"] == N).all()
+
+
+def test_a_run_whose_state_overflowed_is_a_failed_cell_not_an_error():
+    # Blanes-Moan at one contact time on n = 5 overflows to -inf before the blow-up check
+    row = st.run_point(case="n5", method="blanes_moan", dt_over_tc=1.0)
+    assert row["outcome"] == "failed" and row["consistent"]
+    assert row["status"] in ("non_finite", "unstable") and row["energy_error"] == math.inf
