@@ -134,7 +134,7 @@ PER_BEAD = {
 #: The smaller grid of ``--quick`` (the baseline's tolerance is always measured besides).
 QUICK_RTOLS = {"DOP853": (1e-7, 1e-9, 1e-10), "RK45": (1e-6,), "LSODA": (1e-6,), "VODE": (1e-6,),
                "BDF": (1e-5,), "Radau": (1e-4,)}
-QUICK_PER_BEAD = {"verlet": (10,), "pefrl": (10,), "blanes_moan": (10,)}
+QUICK_PER_BEAD = {"verlet": (20, 100), "pefrl": (10, 40), "blanes_moan": (10, 30, 60)}
 
 #: The columns of the study's table, one row per run.
 COLUMNS = ("scene", "N", "method", "rtol", "dt", "per_bead", "status", "wall_time", "steps", "fev",
