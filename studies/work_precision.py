@@ -295,6 +295,10 @@ def scene_context(scene: str, n_beads: int | None = None, *, repeat: int = 1) ->
 def _measure(ctx: Context, method, rtol, dt, repeat):
     """Run ``repeat`` times to ``(1 + MARGIN) t_ref``; the errors and the median wall time."""
     setup = ctx.setup
+    if method in sim.FIXED_STEP_METHODS:
+        # load the compiled kernels first (tens of ms the first time in a process), so a
+        # millisecond run is not timed with them
+        _simulate(setup, 10 * dt, method, rtol, dt)
     times = []
     for _ in range(repeat):
         probe = sim.Probe(beads=[setup.stop_bead], times=[ctx.t_ref])
