@@ -33,6 +33,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
+import warnings
 
 import numpy as np
 import pandas as pd
@@ -211,7 +212,9 @@ def collapse_misfit(p, n1, n2, y):
     residual sum of squares of a degree-``COLLAPSE_DEGREE`` polynomial in x fitted to them
     (a smooth function of p, unlike a criterion that depends only on the points' order)."""
     x = np.log((n1 - p) / (n2 - p))
-    curve = np.polynomial.Polynomial.fit(x, y, COLLAPSE_DEGREE)
+    with warnings.catch_warnings():   # bootstrap resamples repeat points: few distinct x
+        warnings.simplefilter("ignore", np.exceptions.RankWarning)
+        curve = np.polynomial.Polynomial.fit(x, y, COLLAPSE_DEGREE)
     return float(np.sum((y - curve(x)) ** 2))
 
 
@@ -238,7 +241,7 @@ def fit_pivot(table: pd.DataFrame, *, bootstrap=200, seed=0) -> dict:
 
     def solve(a, b, c):
         # the misfit may have several local minima: a grid first, then refine
-        grid = np.linspace(0.0, upper, 400)
+        grid = np.linspace(0.0, upper, 100)   # the misfit is smooth: refined below
         k = int(np.argmin([collapse_misfit(p, a, b, c) for p in grid]))
         lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
         res = scipy.optimize.minimize_scalar(lambda p: collapse_misfit(p, a, b, c),
