@@ -86,6 +86,7 @@ import pandas as pd
 
 import sim
 from studies.sweep import progress, save_figure
+from studies.tables import write_table
 
 #: The scenes, in the order they are reported.
 SCENES = ("hertz", "interface", "disorder")
@@ -657,6 +658,9 @@ def build_parser() -> argparse.ArgumentParser:
                         help="a subset of the scenes")
     parser.add_argument("--methods", nargs="+", choices=sorted(sim.METHODS), default=None,
                         help="a subset of the methods (the baseline always runs)")
+    parser.add_argument("--tables", default="studies_out",
+                        help="folder where the table is written for `qp figures` (default: "
+                             "%(default)s)")
     parser.add_argument("--repeat", type=int, default=1,
                         help="runs per point; wall times are their median")
     # a tiny configuration for smoke tests: one chain length for every scene
@@ -684,6 +688,12 @@ def main(argv=None) -> int:
         print(f"wrote {path}\n")
     csv = out / "work_precision.csv"
     table.to_csv(csv, index=False)
+    if args.scenes == list(SCENES) and args.methods is None and args.beads is None:
+        # the whole grid: the table the work-precision figure reads
+        name = "work_precision_quick" if args.quick else "work_precision"
+        paths = write_table(table, args.tables, name, convention=sim.DISSERTATION_SI.name,
+                            parameters={"quick": args.quick, "repeat": args.repeat})
+        print(f"wrote {paths['parquet']}")
     print(f"wrote {csv} ({len(table)} runs); study took {time.perf_counter() - started:.1f} s")
     return 0
 

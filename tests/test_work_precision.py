@@ -146,3 +146,15 @@ def test_main_quick_writes_a_chart(tmp_path, capsys):
     table = pd.read_csv(out / "work_precision.csv")
     assert set(table["method"]) == {"VODE", "DOP853", "RK45", "pefrl"}
     assert np.isfinite(table["velocity_error"]).all()
+
+
+def test_the_whole_grid_leaves_its_table_for_the_figures(tmp_path, monkeypatch):
+    # every scene, a tiny grid each: main() writes the table `qp figures` reads
+    grid = [dict(p, scene=s) for s in wp.SCENES for p in TINY_GRID[:1]]
+    for p in grid:
+        p["n_beads"] = wp.QUICK_N_BEADS[p["scene"]] if p["scene"] != "hertz" else N
+    monkeypatch.setattr(wp, "default_grid", lambda **kwargs: grid)
+    tables = tmp_path / "tables"
+    assert wp.main(["--quick", "--out", str(tmp_path / "out"), "--tables", str(tables)]) == 0
+    table = pd.read_parquet(tables / "work_precision_quick.parquet")
+    assert set(table["scene"]) == set(wp.SCENES)
