@@ -74,7 +74,9 @@ twice.
     -------
     dict
         ``gamma``, ``gamma_err`` (per bead), ``E0``, ``points`` (fitted), ``x_overtake``
-        (beads; NaN when the pulse stays ahead of the trail).
+        (beads; NaN when the pulse stays ahead of the trail) and ``gamma_late``, the decay
+        per bead of what is tracked beyond it (trailing noise in a disordered chain; in a mass
+        dimer, the steady wave left once a transient has been shed).
     """
     x, e = np.asarray(x, dtype=float), np.asarray(e, dtype=float)
     order = np.argsort(x)
@@ -89,7 +91,7 @@ twice.
             break
         keep = clipped
     x, y = x[keep], y[keep]
-    x_overtake = np.nan
+    x_overtake, gamma_late = np.nan, np.nan
     n = x.size
     if n >= 2 * MIN_SEGMENT:
         def sse(a, b):
@@ -108,9 +110,10 @@ twice.
         bic_split = n * np.log(max(total, tiny) / n) + 5 * np.log(n)
         if bic_split < bic_single and slope2 > slope1:
             x_overtake = float(0.5 * (x[k - 1] + x[k]))
+            gamma_late = float(-slope2)
             x, y = x[:k], y[:k]
     fit = energy_decay(x, np.exp(y))
-    return {**fit, "x_overtake": x_overtake}
+    return {**fit, "x_overtake": x_overtake, "gamma_late": gamma_late}
 
 
 def measure_decay(chain, state, *, rtol=1e-8, dt=None, transit=None) -> dict:
@@ -127,7 +130,7 @@ def measure_decay(chain, state, *, rtol=1e-8, dt=None, transit=None) -> dict:
     -------
     dict
         ``gamma``, ``gamma_err`` (per bead), ``E0``, ``points``, ``x_overtake`` (beads),
-        ``E_first``, ``E_last`` (J, the leading pulse's energy at the first and last fitted
+        ``gamma_late``, ``E_first``, ``E_last`` (J, the leading pulse's energy at the first and last fitted
         positions), ``energy_error``, ``status``.
     """
     stop = chain.n_beads - MARGIN
@@ -142,7 +145,7 @@ def measure_decay(chain, state, *, rtol=1e-8, dt=None, transit=None) -> dict:
     x, e, run = found["x"], found["e"], found["run"]
     fit = fit_decay(x, e) if x.size >= 3 else {"gamma": np.nan, "gamma_err": np.nan,
                                                 "E0": np.nan, "points": int(x.size),
-                                                "x_overtake": np.nan}
+                                                "x_overtake": np.nan, "gamma_late": np.nan}
     return {**fit, "E_first": float(e[0]) if len(e) else np.nan,
             "E_last": float(e[-1]) if len(e) else np.nan,
             "energy_error": float(abs(run.energy_error_max)), "status": run.status.value}

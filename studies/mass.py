@@ -26,6 +26,8 @@ mm, the steel Hertz prefactor on every contact, n = 2.5 unless given, a 0.11 m/s
 - ``mass_dimer``: masses alternating ``m, eps m`` with equal contacts. ``gamma`` as above;
   its minima over ``eps`` are the anti-resonances (a solitary wave travels without
   radiating) and its maxima the resonances (strongest attenuation), :func:`resonances`.
+  Where the pulse first sheds energy and then travels on steadily, the decay fit splits
+  there (``x_split``) and ``gamma_late`` is the decay beyond it.
 
 Columns: :data:`COLUMNS` (a parameter that does not apply to a kind is NaN).
 """
@@ -77,7 +79,7 @@ QUICK = [
 COLUMNS = ("kind", "mass_ratio", "q", "sigma", "seed", "eps", "n", "n_beads", "convention",
            "E_refl_frac", "E_trans_frac", "n_trans", "E_past_frac", "E_inside_frac",
            "E_before_frac", "v_ratio", "force_ratio", "E_primary_frac", "gamma", "gamma_err",
-           "energy_error", "status", "wall_time")
+           "x_split", "gamma_late", "energy_error", "status", "wall_time")
 #: The unit convention of every row (PHYSICS.md §2).
 CONVENTION = sim.DISSERTATION_SI.name
 
@@ -218,8 +220,9 @@ def _dimer_dt(conv, n, eps):
 def _decay(chain, state, conv, n, dt_scale):
     per_transit = transit(conv, n)
     fit = measure_decay(chain, state, dt=per_transit / PER_BEAD * dt_scale, transit=per_transit)
-    return {"gamma": fit["gamma"], "gamma_err": fit["gamma_err"],
-            "energy_error": fit["energy_error"], "status": fit["status"]}
+    return {"gamma": fit["gamma"], "gamma_err": fit["gamma_err"], "x_split": fit["x_overtake"],
+            "gamma_late": fit["gamma_late"], "energy_error": fit["energy_error"],
+            "status": fit["status"]}
 
 
 def _mass_disorder(row, *, sigma, seed, n, n_beads, **_):
@@ -389,6 +392,12 @@ def summarize(table: pd.DataFrame) -> str:
             lines.append(f"mass dimers, {label}: {items}")
         bands = ", ".join(f"{a:.3f}-{b:.3f}" if b > a else f"{a:.3f}" for a, b in found["quiet_bands"])
         lines.append(f"mass dimers without measurable attenuation at eps = {bands or 'none'}")
+        dimers = ok[ok["kind"] == "mass_dimer"]
+        steady = dimers[np.isfinite(dimers["x_split"])
+                        & (dimers["gamma_late"].abs() < QUIET_GAMMA)]
+        items = ", ".join(f"{r.eps:.3f} (from bead {r.x_split:.0f})" for r in steady.itertuples())
+        lines.append(f"mass dimers that shed a transient, then travel without measurable "
+                     f"attenuation: eps = {items or 'none'}")
     failed = table[table["status"] != "success"]
     if not failed.empty:
         lines.append(f"{len(failed)} point(s) did not succeed: "

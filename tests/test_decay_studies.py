@@ -71,5 +71,7 @@ def test_fit_decay_stops_where_the_trail_overtakes_the_pulse_and_ignores_drop_ou
     fit = fit_decay(x, e)
     assert fit["x_overtake"] == pytest.approx(300, abs=25)
     assert fit["gamma"] == pytest.approx(gamma, rel=0.03)
+    assert abs(fit["gamma_late"]) < 2e-3   # the floor beyond does not decay
     clean = fit_decay(x, np.exp(-gamma * x))
     assert np.isnan(clean["x_overtake"]) and clean["gamma"] == pytest.approx(gamma, rel=1e-9)
+    assert np.isnan(clean["gamma_late"])
