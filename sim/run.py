@@ -142,8 +142,17 @@ class Run:
     # ------------------------------------------------------------------ access
     @property
     def final_state(self) -> State:
-        """State at ``t_end`` in the caller's units."""
-        return State(self._to_user_u(self._final), self._final.v * self.scales.velocity)
+        """State at ``t_end`` in the caller's units.
+
+        Raises ``ValueError`` when that state is not finite (a run that overflowed), naming
+        how the run ended and its remedy; the steps before it stay readable.
+        """
+        u, v = self._to_user_u(self._final), self._final.v * self.scales.velocity
+        if not (np.all(np.isfinite(u)) and np.all(np.isfinite(v))):
+            raise ValueError(f"the final state at t = {self.t_end:.6g} is not finite: the run "
+                             f"ended {self.status.value} ({self.message}); the steps before it "
+                             f"are still in run.step_times and the dense output")
+        return State(u, v)
 
     @property
     def nbytes(self) -> int:

@@ -279,3 +279,11 @@ def test_a_run_whose_state_overflowed_is_a_failed_cell_not_an_error():
     row = st.run_point(case="n5", method="blanes_moan", dt_over_tc=1.0)
     assert row["outcome"] == "failed" and row["consistent"]
     assert row["status"] in ("non_finite", "unstable") and row["energy_error"] == math.inf
+
+
+def test_the_final_state_of_an_overflowed_run_says_how_the_run_ended():
+    case = st.build_case("n5", st.N_BEADS)
+    run = st._quiet_simulate(case, "blanes_moan", None, case.t_c, st.ENERGY_BOUND, st.MAX_STEPS)
+    assert run.status == sim.Status.NON_FINITE
+    with pytest.raises(ValueError, match=f"not finite: the run ended {run.status.value}"):
+        _ = run.final_state
