@@ -8,7 +8,7 @@ import scipy.signal
 import sim
 from paper_figures.context import main_for
 from quasiparticle.plots import space_time
-from studies.interface import MARGIN, snapshot_pulses, strongest_pulse
+from studies.interface import incoming_and_reflected, snapshot_pulses
 
 NAME = "mass_references"
 CAPTION = """Hertz chains (n = 2.5, SI, 0.11 m/s strikers): mass interfaces of ratio 8 and 1/8 (dashed),
@@ -35,19 +35,12 @@ def _dense(chain, state, t_end):
 
 
 def _reflected_fraction(run, at, t_at):
-    """Reflected over incoming pulse energy, measured as :func:`studies.interface.run_point`
-    does: the most energetic right-moving pulse before ``t_at`` and left-moving pulse after
-    it, both peaked within ``at / 4`` of bead ``at // 2`` and ``MARGIN`` beads from the ends."""
+    """Reflected over incoming pulse energy, picked as :func:`studies.interface.run_point`
+    picks them (:func:`studies.interface.incoming_and_reflected`) on the dense run."""
     times = np.linspace(0.0, run.t_end, SNAPSHOTS + 1)[1:]
     u, v = run.displacements(times), run.velocities(times)
     pulses = {t: snapshot_pulses(run.chain, sim.State(u[:, k], v[:, k])) for k, t in enumerate(times)}
-    middle = at // 2
-    _, incoming = strongest_pulse(pulses, lambda t, p: (
-        t < t_at and p["direction"] > 0 and MARGIN <= p["first"] and p["last"] < at
-        and abs(p["position"] - middle) <= at / 4))
-    _, reflected = strongest_pulse(pulses, lambda t, p: (
-        t > t_at and p["direction"] < 0 and p["first"] >= MARGIN
-        and p["last"] <= at - MARGIN and abs(p["position"] - middle) <= at / 4))
+    (_, incoming), (_, reflected) = incoming_and_reflected(pulses, at, t_at)
     return 0.0 if reflected is None else reflected["energy"] / incoming["energy"]
 
 

@@ -132,15 +132,9 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853", v0=None, mass_rati
     probe = sim.Probe(times=times)
     run = sim.simulate(chain, state, t_end, method=method, observers=[probe], keep="none",
                        energy_tol=1e-4, max_steps=MAX_STEPS, raise_on_failure=False, **options)
-    middle = at // 2
     # every snapshot is segmented once; the three pulses are picked from the same lists
     pulses = {t: snapshot_pulses(chain, probe.snapshots[t]) for t in times if t in probe.snapshots}
-    t_in, pulse_in = strongest_pulse(pulses, lambda t, p: (
-        t < reach.t_end and p["direction"] > 0 and MARGIN <= p["first"] and p["last"] < at
-        and abs(p["position"] - middle) <= at / 4))
-    t_refl, pulse_refl = strongest_pulse(pulses, lambda t, p: (
-        t > reach.t_end and p["direction"] < 0 and p["first"] >= MARGIN
-        and p["last"] <= at - MARGIN and abs(p["position"] - middle) <= at / 4))
+    (t_in, pulse_in), (t_refl, pulse_refl) = incoming_and_reflected(pulses, at, reach.t_end)
     transmitted = [] if pulse_refl is None else [
         p for p in pulses[t_refl] if p["direction"] > 0 and p["first"] >= at]
     e_in = pulse_in["energy"]
@@ -180,6 +174,34 @@ def snapshot_pulses(chain, state):
     """The pulses of a snapshot (:func:`quasiparticle.pulses.segment_pulses`)."""
     compressions = chain.precompression + state.u[:-1] - state.u[1:]
     return segment_pulses(state.v, compressions, chain.masses, chain.exponents, chain.prefactors)
+
+
+def incoming_and_reflected(pulses, at, t_reach):
+    """The incoming and the reflected pulse of an interface at bead ``at`` (module docstring).
+
+    Parameters
+    ----------
+    pulses : dict
+        ``{t: [pulse, ...]}`` of the snapshots (:func:`snapshot_pulses`).
+    at : int
+        First bead of the second medium.
+    t_reach : float
+        When the pulse reaches the interface: the incoming pulse is taken before, the
+        reflected one after.
+
+    Returns
+    -------
+    ((t_in, incoming), (t_refl, reflected))
+        Each ``(nan, None)`` when no pulse qualifies.
+    """
+    middle = at // 2
+    incoming = strongest_pulse(pulses, lambda t, p: (
+        t < t_reach and p["direction"] > 0 and MARGIN <= p["first"] and p["last"] < at
+        and abs(p["position"] - middle) <= at / 4))
+    reflected = strongest_pulse(pulses, lambda t, p: (
+        t > t_reach and p["direction"] < 0 and p["first"] >= MARGIN
+        and p["last"] <= at - MARGIN and abs(p["position"] - middle) <= at / 4))
+    return incoming, reflected
 
 
 def strongest_pulse(pulses, accept):
