@@ -17,7 +17,8 @@ import numpy as np
 
 import sim
 from paper_figures.context import main_for
-from paper_figures.disorder_decay import scatter, space_time_snapshots, track_leading_pulse
+from paper_figures.disorder_decay import scatter, track_leading_pulse
+from quasiparticle.plots import velocity_map
 from studies.decay import MARGIN, TRANSITS
 from studies.dimer import N_BEADS
 from studies.interface import transit
@@ -114,7 +115,7 @@ def draw(ctx) -> str:
                            rf"{fit['gamma_err'] * 1e3:.2f})·10⁻³, rms {scatter(res):.2f}")
         gammas.append(f"{fit['gamma']:.3g} ± {fit['gamma_err']:.2g} (dn = {dn:+g}, rms {scatter(res):.2f})")
         if k == len(DECAY_DN) // 2:
-            space_time_snapshots(st, res["times"], res["v"], v0)
+            velocity_map(st, res["times"], res["v"], v0)
             st.set_title(f"space-time, n_a = {DECAY_NA:g}, dn = {dn:+g} (N = {n_beads})")
     dec.set(xlabel="leading-pulse position x (beads)", ylabel="leading-pulse energy (J)",
             title=rf"intermediate dn (n_a = {DECAY_NA:g}): fits $E_0\,e^{{-\gamma x}}$, $\gamma$ per bead"

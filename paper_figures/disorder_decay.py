@@ -11,17 +11,17 @@ gamma exactly. The same runs give the transfer ``E_i / E_(i-1)`` of the largest 
 energies of neighbouring beads against ``n_i - n_(i-1)``, the exponents right and left of
 bead ``i`` (PHYSICS.md §5).
 
-:func:`track_leading_pulse` and :func:`space_time_snapshots` are shared with the dimer
+:func:`track_leading_pulse` is shared with the dimer
 figures.
 """
 
 from __future__ import annotations
 
-import matplotlib.colors as mcolors
 import numpy as np
 
 import sim
 from paper_figures.context import main_for
+from quasiparticle.plots import velocity_map
 from quasiparticle.waves import energy_transfer
 from studies import decay
 from studies.decay import MARGIN, SNAPSHOTS, START, TRANSITS
@@ -71,23 +71,6 @@ def track_leading_pulse(chain, state, *, t_end, dt, snapshots=SNAPSHOTS, beads=(
         "x_overtake": np.nan}
     return {**res, "times": times, "v": np.array([probe.snapshots[t].v for t in times]),
             "fit": fit}
-
-
-def space_time_snapshots(ax, times, v, unit, *, beads=None, colorbar=True):
-    """Bead index against time (ms), coloured by ``v / unit`` on a symmetric log scale (the
-    look of :func:`quasiparticle.plots.space_time`, which needs a dense run, from snapshots).
-
-    ``times`` (K,) in s, ``v`` (K, N) in m/s. Returns the image.
-    """
-    beads = np.arange(v.shape[1]) if beads is None else np.asarray(beads)
-    image = ax.pcolormesh(beads, np.asarray(times) * 1e3, np.asarray(v) / unit,
-                          shading="nearest", cmap="RdBu_r", rasterized=True,
-                          norm=mcolors.SymLogNorm(linthresh=1e-2, vmin=-1, vmax=1))
-    ax.set(xlabel="bead index", ylabel="time (ms)")
-    ax.grid(False)
-    if colorbar:
-        ax.figure.colorbar(image, ax=ax, label="velocity / striker speed", pad=0.01)
-    return image
 
 
 def transfer(chain, probe, first, last):
@@ -153,7 +136,7 @@ def draw(ctx) -> str:
         tr.plot(grid, intercept + slope * grid, "-", color=c, lw=1.5,
                 label=f"{label}: {intercept:.2f} {slope:+.1f}·Δn")
         if (n_mean, eps) == SPACE_TIME:
-            space_time_snapshots(st, res["times"], res["v"], v0)
+            velocity_map(st, res["times"], res["v"], v0)
             st.plot(res["x"], res["t"] * 1e3, "k.", ms=2,
                     label="leading pulse (fitted part)")
             st.legend(loc="upper left", fontsize=8)

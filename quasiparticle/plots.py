@@ -22,20 +22,34 @@ def space_time(run, ax=None, n_times=400, velocity_unit=None):
     -------
     matplotlib Axes
     """
-    import matplotlib.colors as mcolors
     import matplotlib.pyplot as plt
 
     ax = ax or plt.gca()
     unit = velocity_unit or float(np.max(np.abs(run.initial_state.v))) or 1.0
     t = np.linspace(0.0, run.t_end, n_times)
-    v = run.velocities(t) / unit
-    image = ax.pcolormesh(np.arange(run.chain.n_beads), t * 1e3, v.T, shading="nearest",
-                          cmap="RdBu_r", rasterized=True,
-                          norm=mcolors.SymLogNorm(linthresh=1e-2, vmin=-1, vmax=1))
-    ax.set_xlabel("bead index")
+    velocity_map(ax, t, run.velocities(t).T, unit)
     ax.set_ylabel("time (ms)" if "SI" in run.chain.units else "time (1e-3 units)")
-    ax.figure.colorbar(image, ax=ax, label="velocity / striker speed")
     return ax
+
+
+def velocity_map(ax, times, v, unit, *, colorbar=True):
+    """Bead index against time (x 1e3: ms in SI) coloured by ``v / unit`` on a symmetric log
+    scale, from velocities sampled at ``times`` (K,): ``v`` has shape (K, N).
+
+    The image of :func:`space_time`, for velocities kept without a dense run (snapshots).
+    Returns the image.
+    """
+    import matplotlib.colors as mcolors
+
+    v = np.asarray(v)
+    image = ax.pcolormesh(np.arange(v.shape[1]), np.asarray(times) * 1e3, v / unit,
+                          shading="nearest", cmap="RdBu_r", rasterized=True,
+                          norm=mcolors.SymLogNorm(linthresh=1e-2, vmin=-1, vmax=1))
+    ax.set(xlabel="bead index", ylabel="time (ms)")
+    ax.grid(False)
+    if colorbar:
+        ax.figure.colorbar(image, ax=ax, label="velocity / striker speed", pad=0.01)
+    return image
 
 
 def plot_demo(run, timeline, at, path):
