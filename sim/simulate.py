@@ -89,7 +89,7 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
         The step of a fixed-step scheme (chain's time units); required for those.
     contact_substeps : int
         Fixed-step schemes: retake a step in which a contact opens or closes at more than
-        ``sim.window.HARD_CROSSING`` of the striker's speed in this many sub-steps (1:
+        ``sim.symplectic.HARD_CROSSING`` of the striker's speed in this many sub-steps (1:
         never). The force law is not smooth there. On a steel Hertz chain of 200 beads
         (Blanes-Moan, 20 steps per bead transit) 4 sub-steps cut the worst energy error from
         3.7e-6 to 1.1e-7 for 3.5% more force evaluations; in a disordered chain, whose trail

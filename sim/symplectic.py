@@ -28,7 +28,12 @@ import numpy as np
 
 from sim.dense import differences
 from sim.integrators import Integrator
-from sim.window import HARD_CROSSING
+
+#: Compression rate (scaled: the striker's speed is one) below which a contact that opens or
+#: closes does not make a step be retaken in sub-steps (``contact_substeps``): the error of
+#: such a step falls with a high power of that rate, and in a disordered chain's trail slow
+#: crossings happen nearly every step, where refining them all would cost more than it gains.
+HARD_CROSSING = 0.05
 
 
 class Splitting(Integrator):

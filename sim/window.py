@@ -51,6 +51,7 @@ import numba
 import numpy as np
 
 from sim.compiled import Kernel, contact_crossed, splitting_step, window_energy
+from sim.symplectic import HARD_CROSSING
 
 #: Contact force (relative to the scale force) below which a contact counts as force-free.
 FORCE_FREE = 1e-12
@@ -65,11 +66,6 @@ ROUNDING_SPEED = 1e-12
 #: instantaneous and elastic (:func:`_bounce`).
 GENTLE_OVERLAP = 1e-6
 GROW_STEPS = 2.0
-#: Compression rate (scaled: the striker's speed is one) below which a contact that opens or
-#: closes does not make a step be retaken in sub-steps (``contact_substeps``): the error of
-#: such a step falls with a high power of that rate, and in a disordered chain's trail slow
-#: crossings happen nearly every step, where refining them all would cost more than it gains.
-HARD_CROSSING = 0.05
 
 # indices into the float state and the integer state of the compiled loop
 _T, _KE_OUT, _WORST, _LAST, _KE_PEAK, _BEAD_STEPS = range(6)
