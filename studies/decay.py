@@ -79,6 +79,11 @@ twice.
         dimer, the steady wave left once a transient has been shed).
     """
     x, e = np.asarray(x, dtype=float), np.asarray(e, dtype=float)
+    if x.ndim != 1 or x.shape != e.shape or x.size < 3:
+        raise ValueError(f"x and e must be matching 1-D arrays of at least 3 points; got shapes "
+                         f"{x.shape} and {e.shape}")
+    if not (np.all(np.isfinite(x)) and np.all(e > 0) and np.all(np.isfinite(e))):
+        raise ValueError("x must be finite and e finite and > 0 (energies, fitted in log E)")
     order = np.argsort(x)
     x, y = x[order], np.log(e[order])
     keep = np.ones(x.size, dtype=bool)

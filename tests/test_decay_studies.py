@@ -75,3 +75,13 @@ def test_fit_decay_stops_where_the_trail_overtakes_the_pulse_and_ignores_drop_ou
     clean = fit_decay(x, np.exp(-gamma * x))
     assert np.isnan(clean["x_overtake"]) and clean["gamma"] == pytest.approx(gamma, rel=1e-9)
     assert np.isnan(clean["gamma_late"])
+
+
+@pytest.mark.parametrize("x, e, match", [([1.0, 2.0], [1.0, 0.5], "at least 3"),
+                                         ([1.0, 2.0, 3.0], [1.0, 0.0, 0.5], "> 0"),
+                                         ([1.0, 2.0, 3.0], [1.0, 0.5], "matching")])
+def test_fit_decay_refuses_what_it_cannot_fit(x, e, match):
+    from studies.decay import fit_decay
+
+    with pytest.raises(ValueError, match=match):
+        fit_decay(x, e)
