@@ -117,7 +117,7 @@ def run_point(*, kind, mass_ratio=None, q=None, sigma=None, seed=0, eps=None, n=
     row = dict.fromkeys(COLUMNS, math.nan)
     row.update(kind=kind, seed=int(seed), n=float(n), convention=CONVENTION)
     started = time.perf_counter()
-    measured = _MEASURE[kind](row, mass_ratio=mass_ratio, q=q, sigma=sigma, seed=int(seed),
+    measured = _MEASURE[kind](mass_ratio=mass_ratio, q=q, sigma=sigma, seed=int(seed),
                               eps=eps, n=float(n), n_beads=n_beads)
     row.update(measured, wall_time=time.perf_counter() - started)
     return row
@@ -129,7 +129,7 @@ def _positive(name, value):
     return float(value)
 
 
-def _interface(row, *, mass_ratio, n, n_beads, **_):
+def _interface(*, mass_ratio, n, n_beads, **_):
     ratio = _positive("mass_ratio", mass_ratio)
     n_beads = 150 if n_beads is None else int(n_beads)
     at = 50
@@ -146,7 +146,7 @@ def _interface(row, *, mass_ratio, n, n_beads, **_):
     per_transit = transit(conv, n)
     end = sim.simulate(chain, state, 4.0 * n_beads * per_transit * max(ratio, 1.0) ** 0.5,
                        method="blanes_moan", keep="none", energy_tol=1e-4,
-                       dt=per_transit / PER_BEAD * min(ratio, 1.0) ** 0.4,
+                       dt=_step(conv, n, min(ratio, 1.0)),
                        stop=sim.PulseReaches(n_beads - 10, fraction=0.1), raise_on_failure=False)
     train = [p for p in snapshot_pulses(chain, end.final_state)
              if p["direction"] > 0 and p["first"] >= at
@@ -157,7 +157,7 @@ def _interface(row, *, mass_ratio, n, n_beads, **_):
             "status": r["status"] if r["status"] != "success" else end.status.value}
 
 
-def _container(row, *, mass_ratio, n, n_beads, **_):
+def _container(*, mass_ratio, n, n_beads, **_):
     ratio = _positive("mass_ratio", mass_ratio)
     n_beads = CONTAINER_BEADS if n_beads is None else int(n_beads)
     first, stop = CONTAINER_AT, CONTAINER_AT + CONTAINER
@@ -167,9 +167,9 @@ def _container(row, *, mass_ratio, n, n_beads, **_):
     chain, state = conv.scene("container", n_beads=n_beads, exponent=n, inside=(first, stop),
                               mass_ratio=ratio)
     t_end = 2.0 * n_beads * transit(conv, n)
-    dt = transit(conv, n) / PER_BEAD * min(ratio, 1.0) ** 0.4
     probe = sim.Probe(times=[t_end])
-    run = sim.simulate(chain, state, t_end, method="blanes_moan", dt=dt, observers=[probe],
+    run = sim.simulate(chain, state, t_end, method="blanes_moan", dt=_step(conv, n, min(ratio, 1.0)),
+                       observers=[probe],
                        keep="none", energy_tol=1e-4, raise_on_failure=False)
     energy = bead_energies(chain, probe.snapshots[t_end])
     total = energy.sum()
@@ -180,7 +180,7 @@ def _container(row, *, mass_ratio, n, n_beads, **_):
             "energy_error": float(abs(run.energy_error_max)), "status": run.status.value}
 
 
-def _tapered(row, *, q, n, n_beads, **_):
+def _tapered(*, q, n, n_beads, **_):
     if q is None or not -1 < q < 1:
         raise ValueError(f"q must lie in (-1, 1) (radii R_(i+1) = (1 - q) R_i); got {q!r}")
     n_beads = 60 if n_beads is None else int(n_beads)
@@ -210,33 +210,32 @@ def _tapered(row, *, q, n, n_beads, **_):
             "status": run.status.value}
 
 
-def _dimer_dt(conv, n, eps):
-    """The fixed step: the transit per bead over PER_BEAD, shortened with the lightest pair's
-    reduced mass (a collision lasts ~ mu**(2/5) at a given speed)."""
-    mu_ratio = 2 * eps / (1 + eps)
+def _step(conv, n, mu_ratio=1.0):
+    """The fixed step: the uniform chain's transit per bead over PER_BEAD, shortened for the
+    lightest pair, whose reduced mass is ``mu_ratio`` times the uniform chain's (a collision
+    lasts ~ mu**(2/5) at a given speed)."""
     return transit(conv, n) / PER_BEAD * mu_ratio ** 0.4
 
 
-def _decay(chain, state, conv, n, dt_scale):
-    per_transit = transit(conv, n)
-    fit = measure_decay(chain, state, dt=per_transit / PER_BEAD * dt_scale, transit=per_transit)
+def _decay(chain, state, conv, n, mu_ratio):
+    fit = measure_decay(chain, state, dt=_step(conv, n, mu_ratio), transit=transit(conv, n))
     return {"gamma": fit["gamma"], "gamma_err": fit["gamma_err"], "x_split": fit["x_overtake"],
             "gamma_late": fit["gamma_late"], "energy_error": fit["energy_error"],
             "status": fit["status"]}
 
 
-def _mass_disorder(row, *, sigma, seed, n, n_beads, **_):
+def _mass_disorder(*, sigma, seed, n, n_beads, **_):
     if sigma is None or not 0 <= sigma < 1:
         raise ValueError(f"sigma must lie in [0, 1) so masses stay positive; got {sigma!r}")
     n_beads = 300 if n_beads is None else int(n_beads)
     conv = sim.DISSERTATION_SI
     chain = conv.chain("disordered", n_mean=n, epsilon=0.0, seed=seed, n_beads=n_beads,
                        mass_sigma=float(sigma))
-    decay = _decay(chain, conv.striker(chain), conv, n, (1 - sigma) ** 0.4)
+    decay = _decay(chain, conv.striker(chain), conv, n, 1 - sigma)
     return {"sigma": float(sigma), "seed": seed, "n_beads": n_beads, **decay}
 
 
-def _colliding(row, *, n, n_beads, **_):
+def _colliding(*, n, n_beads, **_):
     n_beads = 100 if n_beads is None else int(n_beads)
     if n_beads < 2 * PROBE + 20:
         raise ValueError(f"n_beads must be at least {2 * PROBE + 20}; got {n_beads}")
@@ -247,7 +246,7 @@ def _colliding(row, *, n, n_beads, **_):
     # the waves meet at N/2 and each travels on to the far probe
     t_end = (n_beads - PROBE + 10) * per_transit
     probe = sim.Probe(beads=[PROBE], times=[t_end])
-    run = sim.simulate(chain, state, t_end, method="blanes_moan", dt=per_transit / PER_BEAD,
+    run = sim.simulate(chain, state, t_end, method="blanes_moan", dt=_step(conv, n),
                        observers=[probe], keep="none", energy_tol=1e-4, raise_on_failure=False)
     v = probe.v[:, probe.column(PROBE)]
     t_meet = 0.5 * n_beads * per_transit
@@ -260,7 +259,7 @@ def _colliding(row, *, n, n_beads, **_):
             "energy_error": float(abs(run.energy_error_max)), "status": run.status.value}
 
 
-def _mass_dimer(row, *, eps, n, n_beads, **_):
+def _mass_dimer(*, eps, n, n_beads, **_):
     if eps is None or not 0 < eps <= 1:
         raise ValueError(f"eps must lie in (0, 1] (the light bead's mass over the heavy's); "
                          f"got {eps!r}")
@@ -268,7 +267,7 @@ def _mass_dimer(row, *, eps, n, n_beads, **_):
     conv = sim.DISSERTATION_SI
     chain = conv.chain("periodic", n_beads=n_beads, exponents=(n,),
                        masses=(conv.mass, eps * conv.mass))
-    decay = _decay(chain, conv.striker(chain), conv, n, (2 * eps / (1 + eps)) ** 0.4)
+    decay = _decay(chain, conv.striker(chain), conv, n, 2 * eps / (1 + eps))
     return {"eps": float(eps), "n_beads": n_beads, **decay}
 
 
