@@ -31,6 +31,7 @@ with a bootstrap uncertainty.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import time
 import warnings
@@ -163,8 +164,16 @@ def noisy_chain(chain, noise, seed):
 
 
 def transit(conv, n):
-    """Time per bead of the pulse in a uniform chain of exponent ``n`` (s)."""
-    chain, state = conv.scene("uniform", exponent=float(n), n_beads=40)
+    """Time per bead of the pulse in a uniform chain of exponent ``n`` (s).
+
+    Kept per process (a short run each time, asked for several times by every point).
+    """
+    return _transit(conv, float(n))
+
+
+@functools.lru_cache(maxsize=256)
+def _transit(conv, n):
+    chain, state = conv.scene("uniform", exponent=n, n_beads=40)
     reach = sim.simulate(chain, state, method="DOP853", rtol=1e-8, keep="none",
                          stop=sim.PulseReaches(30))
     return reach.t_end / 30
