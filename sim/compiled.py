@@ -9,11 +9,15 @@ but exert no force (the window keeps them force-free, :mod:`sim.window`).
 
 Common exponents take exact fast paths instead of ``pow`` (``overlap**(n-1)`` for n = 2, 5/2,
 3, 4, 5 by multiplications and one square root), which is where a generic power spends most
-of a contact's cost. A kick, the drift after it and the forces the next kick needs run in
-one pass over the beads (measured 10-15% faster per step than separate passes); the first
-force evaluation of a step is a branch-free pass of its own, which the compiler vectorises.
-The kernels take no part in reference counting (``_nrt=False``): with it, every call of a
-small kernel cost ~40 ns of atomic operations, which dominated the steps of a small window.
+of a contact's cost. A chain with one such exponent on every contact gets loops specialised
+for it, which have no branch and vectorise. A kick, the drift after it, the forces the next
+kick needs and, at the end of a step, that kick too run in one pass over the beads, so a
+velocity Verlet step is a single pass. Measured (``qp kernel``, N = 1e5 Hertz, every contact
+closed): 3.0-3.4 ns per bead-step for velocity Verlet, 13-14 for PEFRL and 16-19 for
+Blanes-Moan, 0.9-1.1 times the floor of one contact evaluation per force evaluation (before
+the vectorised single pass: 10.9, 33 and 36-50). The kernels take no part in reference
+counting (``_nrt=False``): with it, every call of a small kernel cost ~40 ns of atomic
+operations, which dominated the steps of a small window.
 """
 
 from __future__ import annotations
@@ -27,10 +31,20 @@ from sim.model import ChainODE
 
 #: exponent -> fast-path code (0: generic power)
 FAST_EXPONENTS = {2.0: 1, 2.5: 2, 3.0: 3, 4.0: 4, 5.0: 5}
+#: the "code" of a pass that updates no forces (:func:`_kick_drift_pass`)
+_NO_FORCES = -2
+
+# Loops over beads run over unsigned indices: numba then leaves out its negative-index
+# wraparound, whose per-access select otherwise keeps LLVM from vectorising them (measured:
+# the Hertz force pass 2x and a velocity Verlet step 2.6x faster). Unsigned and signed
+# integers mix into floats in numba, hence the unsigned constants.
+_1 = np.uint64(1)
+_2 = np.uint64(2)
 
 
-@numba.njit(cache=True, _nrt=False)
+@numba.njit(cache=True, _nrt=False, inline="always")
 def _power(d, code, nm1):
+    """``d**nm1`` for an overlap ``d >= 0`` by the fast path ``code``."""
     if code == 2:
         return d * math.sqrt(d)
     if code == 3:
@@ -47,27 +61,36 @@ def _power(d, code, nm1):
     return math.pow(d, nm1)
 
 
+@numba.njit(cache=True, _nrt=False, inline="always")
+def _force_pass(z, lo, hi, delta, nm1, na, code, force, uniform):
+    """``force[i]`` for ``lo <= i < hi - 1``; ``uniform`` is every contact's fast-path code or
+    -1 (each its own, ``code[i]``). Inlined with ``uniform`` a constant, the loop has no branch
+    on the exponent and vectorises."""
+    for i in range(np.uint64(lo), np.uint64(hi - 1)):
+        d = max(delta[i] + z[_2 * i + _2], 0.0)
+        force[i] = na[i] * _power(d, uniform if uniform >= 0 else code[i], nm1[i])
+
+
 @numba.njit(cache=True, _nrt=False)
 def contact_forces(z, lo, hi, delta, nm1, na, code, uniform, wall, force, wall_force):
     """Forces ``n a overlap**(n-1)`` of the contacts between window beads, into ``force``.
 
     ``force[i]`` is the contact between beads i and i+1, written for ``lo <= i < hi - 1``;
     ``wall_force`` (2,) the left and right wall forces (0 unless the window reaches that end).
-    Without branches on the overlap (a non-positive overlap is clamped to 0, whose power is 0),
-    so the loops vectorise.
+    A non-positive overlap is clamped to 0, whose power is 0, so the loop has no branch on it.
     """
-    if uniform == 2:   # Hertz: one loop without a branch, which the compiler vectorises
-        for i in range(lo, hi - 1):
-            d = max(delta[i] + z[2 * i + 2], 0.0)
-            force[i] = na[i] * d * math.sqrt(d)
-    elif uniform >= 0:
-        for i in range(lo, hi - 1):
-            d = max(delta[i] + z[2 * i + 2], 0.0)
-            force[i] = na[i] * _power(d, uniform, nm1[i])
+    if uniform == 2:
+        _force_pass(z, lo, hi, delta, nm1, na, code, force, 2)
+    elif uniform == 3:
+        _force_pass(z, lo, hi, delta, nm1, na, code, force, 3)
+    elif uniform == 1:
+        _force_pass(z, lo, hi, delta, nm1, na, code, force, 1)
+    elif uniform == 4:
+        _force_pass(z, lo, hi, delta, nm1, na, code, force, 4)
+    elif uniform == 5:
+        _force_pass(z, lo, hi, delta, nm1, na, code, force, 5)
     else:
-        for i in range(lo, hi - 1):
-            d = max(delta[i] + z[2 * i + 2], 0.0)
-            force[i] = na[i] * _power(d, code[i], nm1[i])
+        _force_pass(z, lo, hi, delta, nm1, na, code, force, -1)
     _wall_forces(z, lo, hi, wall, wall_force)
 
 
@@ -91,26 +114,27 @@ def accelerations(z, lo, hi, chain, force, wall_force, out):
     """Accelerations of the window beads into ``out[lo:hi]`` from one force evaluation."""
     delta, nm1, na, code, uniform, inv_m, w_ext, wall = chain
     contact_forces(z, lo, hi, delta, nm1, na, code, uniform[0], wall, force, wall_force)
-    left = 0.0
-    for j in range(lo, hi - 1):
-        out[j] = (w_ext[j] + left - force[j]) * inv_m[j]
-        left = force[j]
-    out[hi - 1] = (w_ext[hi - 1] + left) * inv_m[hi - 1]
-    out[lo] += wall_force[0] * inv_m[lo]
-    out[hi - 1] -= wall_force[1] * inv_m[hi - 1]
+    last = hi - 1
+    if last == lo:
+        out[lo] = (w_ext[lo] + wall_force[0] - wall_force[1]) * inv_m[lo]
+        return
+    out[lo] = (w_ext[lo] + wall_force[0] - force[lo]) * inv_m[lo]
+    for j in range(np.uint64(lo + 1), np.uint64(last)):
+        out[j] = (w_ext[j] + force[j - _1] - force[j]) * inv_m[j]
+    out[last] = (w_ext[last] + force[last - 1] - wall_force[1]) * inv_m[last]
 
 
 @numba.njit(cache=True, _nrt=False)
 def _kick(z, lo, hi, c, inv_m, w_ext, force, wall_force):
-    left = 0.0
-    for j in range(lo, hi - 1):
-        right = force[j]
-        z[2 * j + 1] += c * (w_ext[j] + left - right) * inv_m[j]
-        left = right
-    j = hi - 1
-    z[2 * j + 1] += c * (w_ext[j] + left) * inv_m[j]
-    z[2 * lo + 1] += c * wall_force[0] * inv_m[lo]
-    z[2 * j + 1] -= c * wall_force[1] * inv_m[j]
+    """``v += c a`` on the window beads, from the forces at the current state."""
+    last = hi - 1
+    if last == lo:
+        z[2 * lo + 1] += c * (w_ext[lo] + wall_force[0] - wall_force[1]) * inv_m[lo]
+        return
+    z[2 * lo + 1] += c * (w_ext[lo] + wall_force[0] - force[lo]) * inv_m[lo]
+    for j in range(np.uint64(lo + 1), np.uint64(last)):
+        z[_2 * j + _1] += c * (w_ext[j] + force[j - _1] - force[j]) * inv_m[j]
+    z[2 * last + 1] += c * (w_ext[last] + force[last - 1] - wall_force[1]) * inv_m[last]
 
 
 @numba.njit(cache=True, _nrt=False)
@@ -121,53 +145,101 @@ def _drift(z, lo, hi, c):
         z[0] += c * z[1]
     else:
         z[2 * lo] += c * (z[2 * lo - 1] - z[2 * lo + 1])
-    for i in range(lo + 1, hi):
-        z[2 * i] += c * (z[2 * i - 1] - z[2 * i + 1])
+    for i in range(np.uint64(lo + 1), np.uint64(hi)):
+        z[_2 * i] += c * (z[_2 * i - _1] - z[_2 * i + _1])
     if hi == n_beads:
         z[2 * n_beads] += c * z[2 * n_beads - 1]
     else:
         z[2 * hi] += c * (z[2 * hi - 1] - z[2 * hi + 1])
 
 
-@numba.njit(cache=True, _nrt=False)
-def _kick_drift(z, lo, hi, c, d, delta, nm1, na, code, uniform, inv_m, w_ext, wall, force,
-                wall_force, with_forces):
-    """A kick ``v += c a``, the drift ``q += d D v`` after it and, ``with_forces``, the forces
-    at the drifted state, in one pass over the beads (each drifted coordinate's contact force
-    is written once its old value has been used by the kick)."""
+@numba.njit(cache=True, _nrt=False, inline="always")
+def _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, code, inv_m, w_ext, force,
+                     wall_force, uniform):
+    """The pass of :func:`_kick_drift` with the force law's code ``uniform`` (as in
+    :func:`_force_pass`, or ``_NO_FORCES``), a constant once inlined.
+
+    Bead ``j - 1`` is finished while bead ``j`` is kicked and drifted: its right contact's
+    new force is known then (its left one's was found the bead before), so the kick after
+    the drift is made on it, and its velocity stored, without a second pass.
+    """
     n_beads = (z.shape[0] - 1) // 2
-    j = lo
-    right = force[j] if j < hi - 1 else 0.0
-    v = z[2 * j + 1] + c * (w_ext[j] - right + wall_force[0]) * inv_m[j]
-    if j == hi - 1:
-        v -= c * wall_force[1] * inv_m[j]
-    z[2 * j + 1] = v
+    forces = uniform != _NO_FORCES
+    last = hi - 1
+    right = force[lo] if lo < last else wall_force[1]
+    v = z[2 * lo + 1] + c * (w_ext[lo] + wall_force[0] - right) * inv_m[lo]
     if lo == 0:
         z[0] += d * v
     else:
         z[2 * lo] += d * (z[2 * lo - 1] - v)
-    previous, left = v, right
-    last = hi - 1
-    for j in range(lo + 1, hi):
-        right = force[j] if j < last else wall_force[1]
-        v = z[2 * j + 1] + c * (w_ext[j] + left - right) * inv_m[j]
-        z[2 * j + 1] = v
-        q = z[2 * j] + d * (previous - v)
-        z[2 * j] = q
-        if with_forces:
-            overlap = max(delta[j - 1] + q, 0.0)
-            if uniform == 2:
-                force[j - 1] = na[j - 1] * overlap * math.sqrt(overlap)
-            else:
-                force[j - 1] = na[j - 1] * _power(overlap, uniform if uniform >= 0
-                                                  else code[j - 1], nm1[j - 1])
-        previous, left = v, right
+    previous = v
+    left_force = 0.0   # the new force of the left window contact of bead j - 1
+    # force[j - 1] is read (old) before it is overwritten (new), and force[j] is still old
+    for j in range(np.uint64(lo + 1), np.uint64(last)):
+        i = j - _1
+        v = z[_2 * j + _1] + c * (w_ext[j] + force[i] - force[j]) * inv_m[j]
+        q = z[_2 * j] + d * (previous - v)
+        z[_2 * j] = q
+        if forces:
+            overlap = max(delta[i] + q, 0.0)
+            f = na[i] * _power(overlap, uniform if uniform >= 0 else code[i], nm1[i])
+            force[i] = f
+            previous += c_after * (w_ext[i] + left_force - f) * inv_m[i]
+            left_force = f
+        z[_2 * i + _1] = previous
+        previous = v
+    if last > lo:
+        i = last - 1
+        v = z[2 * last + 1] + c * (w_ext[last] + force[i] - wall_force[1]) * inv_m[last]
+        q = z[2 * last] + d * (previous - v)
+        z[2 * last] = q
+        if forces:
+            overlap = max(delta[i] + q, 0.0)
+            f = na[i] * _power(overlap, uniform if uniform >= 0 else code[i], nm1[i])
+            force[i] = f
+            previous += c_after * (w_ext[i] + left_force - f) * inv_m[i]
+            left_force = f
+        z[2 * i + 1] = previous
     if hi == n_beads:
-        z[2 * n_beads] += d * previous
+        z[2 * n_beads] += d * v
     else:
-        z[2 * hi] += d * (previous - z[2 * hi + 1])
-    if with_forces:
-        _wall_forces(z, lo, hi, wall, wall_force)
+        z[2 * hi] += d * (v - z[2 * hi + 1])
+    z[2 * last + 1] = v + c_after * (w_ext[last] + left_force) * inv_m[last] if forces else v
+
+
+@numba.njit(cache=True, _nrt=False)
+def _kick_drift(z, lo, hi, c, d, c_after, delta, nm1, na, code, uniform, inv_m, w_ext, wall,
+                force, wall_force, with_forces):
+    """A kick ``v += c a``, the drift ``q += d D v`` after it and, ``with_forces``, the forces
+    at the drifted state and the kick ``v += c_after a`` with them (``c_after`` may be 0), in
+    one pass over the beads (each drifted coordinate's contact force is written once its old
+    value has been used by the kick)."""
+    if not with_forces:
+        _kick_drift_pass(z, lo, hi, c, d, 0.0, delta, nm1, na, code, inv_m, w_ext, force,
+                         wall_force, _NO_FORCES)
+        return
+    if uniform == 2:
+        _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, code, inv_m, w_ext, force,
+                         wall_force, 2)
+    elif uniform == 3:
+        _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, code, inv_m, w_ext, force,
+                         wall_force, 3)
+    elif uniform == 1:
+        _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, code, inv_m, w_ext, force,
+                         wall_force, 1)
+    elif uniform == 4:
+        _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, code, inv_m, w_ext, force,
+                         wall_force, 4)
+    elif uniform == 5:
+        _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, code, inv_m, w_ext, force,
+                         wall_force, 5)
+    else:
+        _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, code, inv_m, w_ext, force,
+                         wall_force, -1)
+    # the walls' new forces, and their part of the kick after the drift
+    _wall_forces(z, lo, hi, wall, wall_force)
+    z[2 * lo + 1] += c_after * wall_force[0] * inv_m[lo]
+    z[2 * hi - 1] -= c_after * wall_force[1] * inv_m[hi - 1]
 
 
 @numba.njit(cache=True, _nrt=False)
@@ -188,12 +260,16 @@ def splitting_step(z, lo, hi, h, kinds, coefs, delta, nm1, na, code, uniform, in
                 contact_forces(z, lo, hi, delta, nm1, na, code, uniform, wall, force, wall_force)
                 evaluations += 1
                 have_force = True
-            if k + 1 < kinds.shape[0]:   # a drift follows (and a kick after it: its forces)
-                have_force = k + 2 < kinds.shape[0]
-                _kick_drift(z, lo, hi, c, coefs[k + 1] * h, delta, nm1, na, code, uniform,
-                            inv_m, w_ext, wall, force, wall_force, have_force)
-                evaluations += int(have_force)
-                k += 1
+            if k + 1 < kinds.shape[0]:   # a drift follows
+                with_forces = k + 2 < kinds.shape[0]   # and a kick after it: its forces
+                # when that kick ends the composition, it is made in the same pass
+                fused = k + 3 == kinds.shape[0]
+                _kick_drift(z, lo, hi, c, coefs[k + 1] * h, coefs[k + 2] * h if fused else 0.0,
+                            delta, nm1, na, code, uniform, inv_m, w_ext, wall, force, wall_force,
+                            with_forces)
+                have_force = with_forces
+                evaluations += int(with_forces)
+                k += 2 if fused else 1
             else:
                 _kick(z, lo, hi, c, inv_m, w_ext, force, wall_force)
         else:
@@ -207,15 +283,16 @@ def splitting_step(z, lo, hi, h, kinds, coefs, delta, nm1, na, code, uniform, in
 def contact_crossed(z_old, z_new, lo, hi, delta, min_change):
     """True when a window contact opened or closed, its compression changing by more than
     ``min_change`` (a zero overlap counts as open: beads that just touch close a contact)."""
-    for i in range(lo, hi - 1):
-        before = delta[i] + z_old[2 * i + 2]
-        after = delta[i] + z_new[2 * i + 2]
-        if (before > 0.0) != (after > 0.0) and abs(after - before) > min_change:
-            return True
-    return False
+    crossed = False   # a reduction over every contact, not an early return: it vectorises
+    for i in range(np.uint64(lo), np.uint64(hi - 1)):
+        before = delta[i] + z_old[_2 * i + _2]
+        after = delta[i] + z_new[_2 * i + _2]
+        crossed |= ((before > 0.0) != (after > 0.0)) & (abs(after - before) > min_change)
+    return crossed
 
 
-@numba.njit(cache=True, _nrt=False)
+# reassociating the two sums lets them vectorise; it changes them only by rounding
+@numba.njit(cache=True, _nrt=False, fastmath={"reassoc"})
 def window_energy(z, lo, hi, delta, nm1, na, code, uniform, wall, masses, exponents, force,
                   have_force, wall_force, w_ext, external):
     """Kinetic and potential energy of the window beads and their contacts.
@@ -230,12 +307,13 @@ def window_energy(z, lo, hi, delta, nm1, na, code, uniform, wall, masses, expone
         contact_forces(z, lo, hi, delta, nm1, na, code, uniform, wall, force, wall_force)
         evaluations = 1
     kinetic = 0.0
-    for j in range(lo, hi):
-        v = z[2 * j + 1]
-        kinetic += 0.5 * masses[j] * v * v
+    for j in range(np.uint64(lo), np.uint64(hi)):
+        v = z[_2 * j + _1]
+        kinetic += masses[j] * v * v
+    kinetic *= 0.5
     potential = 0.0
-    for i in range(lo, hi - 1):
-        d = max(delta[i] + z[2 * i + 2], 0.0)
+    for i in range(np.uint64(lo), np.uint64(hi - 1)):
+        d = max(delta[i] + z[_2 * i + _2], 0.0)
         potential += d * force[i] / exponents[i]
     n_beads = masses.shape[0]
     if wall_force[0] != 0.0:

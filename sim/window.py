@@ -340,7 +340,7 @@ def advance(z, since, tree, fs, ist, params, t_stop, max_steps, h, kinds, coefs,
         lo, hi = ist[_LO], ist[_HI]
         have = ist[_HAVE_FORCE] != 0
         if substeps > 1:
-            for k in range(2 * lo, 2 * hi + 1):
+            for k in range(np.uint64(2 * lo), np.uint64(2 * hi + 1)):
                 saved[k] = z[k]
         have, evaluations = splitting_step(z, lo, hi, step, kinds, coefs, delta, nm1, na, code,
                                            uniform, inv_m, w_ext, wall, force, wall_force, have)
@@ -348,7 +348,7 @@ def advance(z, since, tree, fs, ist, params, t_stop, max_steps, h, kinds, coefs,
         if substeps > 1 and contact_crossed(saved, z, lo, hi, delta, params[5] * step):
             # the force law is not smooth where a contact opens or closes: retake this step
             # in sub-steps, which is where a fixed step loses most of its accuracy
-            for k in range(2 * lo, 2 * hi + 1):
+            for k in range(np.uint64(2 * lo), np.uint64(2 * hi + 1)):
                 z[k] = saved[k]
             have = False
             ist[_N_REFINED] += 1

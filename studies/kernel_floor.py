@@ -10,8 +10,9 @@ and drifts every scheme must also make, so no scheme can reach it (velocity Verl
 one evaluation a step, must still make a half kick and a kick-and-drift pass).
 
 The step is timed by calling the compiled splitting step directly, without the engine's
-bookkeeping. All are medians of repeated timings in this process, each over as many passes
-as the timed steps make (the same cache state). Run ``python -m studies.kernel_floor``.
+bookkeeping. The floor and the steps are timed in turn, round after round, in this process,
+each over as many passes as the timed steps make (the same cache state); the ratios are
+medians of the ratios within a round. Run ``qp kernel`` (``python -m studies.kernel_floor``).
 """
 
 from __future__ import annotations
@@ -27,21 +28,20 @@ from sim.compiled import Kernel
 from sim.model import ChainODE
 
 
-def _median_time(func, repeat):
-    func()  # compile and warm the caches
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        func()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+def _timed(func):
+    start = time.perf_counter()
+    func()
+    return time.perf_counter() - start
 
 
 def measure(n_beads=100_000, exponent=2.5, steps=20, repeat=7) -> list[dict]:
     """Per scheme: ns per bead-step, the floor, and their ratio.
 
     Every contact is compressed (a precompressed chain with a small random motion), so each
-    force evaluation does the full work of every contact.
+    force evaluation does the full work of every contact. The floor and the schemes are timed
+    in turn, ``repeat`` rounds of each, and every ratio is the median of the ratios within a
+    round: a machine whose speed drifts (other processes, clock changes) then shifts the
+    times of a round together and leaves their ratio alone.
     """
     chain = sim.Chain.uniform(n_beads, exponent).precompressed(1.0)
     system = ChainODE(chain)
@@ -58,14 +58,8 @@ def measure(n_beads=100_000, exponent=2.5, steps=20, repeat=7) -> list[dict]:
         for _ in range(steps):
             kernel.accelerations(z0, acc)
 
-    per_contact = _median_time(forces, repeat) / steps / (n_beads - 1)
-    per_acceleration = _median_time(accelerations, repeat) / steps / (n_beads - 1)
-    rows = []
-    for name, scheme in sim.FIXED_STEP_METHODS.items():
-        integrator = scheme(ChainODE(chain), 0.0, z0, 1.0, dt=1e-3)
-        kinds, coefs = integrator._kinds, integrator._coefs
-
-        def run(kinds=kinds, coefs=coefs):
+    def scheme_run(kinds, coefs):
+        def run():
             z = z0.copy()
             have = False
             evaluations = 0
@@ -73,16 +67,36 @@ def measure(n_beads=100_000, exponent=2.5, steps=20, repeat=7) -> list[dict]:
                 have, n = kernel.step(z, 1e-3, kinds, coefs, have)
                 evaluations += n
             return evaluations
+        return run
 
-        evaluations = run() / steps
-        step_time = _median_time(run, repeat) / steps
-        floor = evaluations * (n_beads - 1) * per_acceleration
-        strict = evaluations * (n_beads - 1) * per_contact
-        rows.append({"method": name, "force_evaluations_per_step": evaluations,
+    runs = {}
+    for name, scheme in sim.FIXED_STEP_METHODS.items():
+        integrator = scheme(ChainODE(chain), 0.0, z0, 1.0, dt=1e-3)
+        runs[name] = scheme_run(integrator._kinds, integrator._coefs)
+    timed = {"forces": forces, "accelerations": accelerations, **runs}
+    evaluations = {name: run() / steps for name, run in runs.items()}   # also compiles
+    forces()
+    accelerations()
+    rounds = [{name: _timed(func) / steps for name, func in timed.items()}
+              for _ in range(repeat)]
+
+    def median(values):
+        return statistics.median(values)
+
+    per_contact = median([r["forces"] for r in rounds]) / (n_beads - 1)
+    per_acceleration = median([r["accelerations"] for r in rounds]) / (n_beads - 1)
+    rows = []
+    for name in runs:
+        contacts = evaluations[name] * (n_beads - 1)
+        step_time = median([r[name] for r in rounds])
+        rows.append({"method": name, "force_evaluations_per_step": evaluations[name],
                      "ns_per_bead_step": 1e9 * step_time / n_beads,
-                     "floor_ns_per_bead_step": 1e9 * floor / n_beads,
-                     "ratio_to_floor": step_time / floor,
-                     "ratio_to_force_pass_floor": step_time / strict,
+                     "floor_ns_per_bead_step": 1e9 * contacts * per_acceleration / n_beads,
+                     "ratio_to_floor": median([r[name] / (contacts * r["accelerations"]
+                                                          / (n_beads - 1)) for r in rounds]),
+                     "ratio_to_force_pass_floor": median([r[name] / (contacts * r["forces"]
+                                                                     / (n_beads - 1))
+                                                          for r in rounds]),
                      "ns_per_contact_evaluation": 1e9 * per_acceleration,
                      "ns_per_force_pass": 1e9 * per_contact})
     return rows

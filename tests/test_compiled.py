@@ -29,9 +29,19 @@ def test_compiled_accelerations_match_numpy(seed):
                                atol=1e-15 * np.abs(expected).max())
 
 
+def uniform_chain(exponent, n_beads=12, seed=0):
+    """One exponent on every contact: the kernels' specialised loop for it, with walls."""
+    mixed = mixed_chain(n_beads, seed)
+    return sim.Chain(masses=mixed.masses, exponents=np.full(n_beads - 1, exponent),
+                     prefactors=mixed.prefactors, precompression=mixed.precompression,
+                     external_force=mixed.external_force, left_wall=mixed.left_wall,
+                     right_wall=mixed.right_wall)
+
+
 @pytest.mark.parametrize("method", sorted(sim.FIXED_STEP_METHODS))
-def test_compiled_and_numpy_steps_agree(method):
-    chain = mixed_chain(seed=3)
+@pytest.mark.parametrize("exponent", [None, 3.7, *FAST_EXPONENTS])
+def test_compiled_and_numpy_steps_agree(method, exponent):
+    chain = mixed_chain(seed=3) if exponent is None else uniform_chain(exponent, seed=3)
     system = ChainODE(chain)
     z0 = np.random.default_rng(4).normal(scale=0.05, size=system.size)
     scheme = sim.FIXED_STEP_METHODS[method]
