@@ -23,14 +23,14 @@ def draw(ctx) -> str:
     speedups = []
     for ax, scene in zip(axes, wp.SCENES, strict=True):
         rows = wp.ordered_rows(table[table["scene"] == scene])
-        for method in sim.METHODS:
-            sel = rows[(rows["method"] == method) & (rows["energy_error"] > 0)
-                       & np.isfinite(rows["energy_error"])]
+        for name, method, refined, sel in wp.series(rows):
+            sel = sel[(sel["energy_error"] > 0) & np.isfinite(sel["energy_error"])]
             if sel.empty:
                 continue
             fixed = method in sim.FIXED_STEP_METHODS
             ax.loglog(sel["wall_time"], sel["energy_error"], marker="o" if fixed else "s",
-                      ms=4, ls="--" if fixed else "-", color=colours[method], label=method)
+                      ms=4, ls="-." if refined else "--" if fixed else "-",
+                      mfc="none" if refined else None, color=colours[method], label=name)
         base = rows[rows["baseline"]]
         if not base.empty:
             ax.loglog(base["wall_time"], base["energy_error"], "k*", ms=14, label="VODE baseline")
@@ -39,7 +39,7 @@ def draw(ctx) -> str:
         n = int(rows["N"].iloc[0])
         if best is not None and not base.empty:
             ratio = float(base["wall_time"].iloc[0]) / float(best["wall_time"])
-            speedups.append(f"{scene} {ratio:.0f}x ({best['method']})")
+            speedups.append(f"{scene} {ratio:.0f}x ({best['method']}, {wp.setting(best)})")
             ax.set_title(f"{scene}, N = {n}: best {ratio:.0f}x the baseline")
         else:
             ax.set_title(f"{scene}, N = {n}")

@@ -17,8 +17,10 @@ the table) and a baseline, VODE at rtol 1e-10 (the dissertation's solver). Every
 :data:`sim.METHODS` runs over a range of tolerances (adaptive schemes, ``rtol``; ``atol`` is
 the engine's default ``rtol / 1000`` in scaled units) or steps (fixed-step schemes,
 ``dt = tau / per_bead`` with ``tau = t_ref / stop_bead`` the pulse's mean transit time per
-bead in the reference run, so that ``per_bead`` means the same at any N). Each run gives one
-row of a tidy table (:data:`COLUMNS`):
+bead in the reference run, so that ``per_bead`` means the same at any N), each also with
+``contact_substeps`` (:data:`REFINED_PER_BEAD`: a step in which a contact opens or closes fast
+is retaken in that many sub-steps, :func:`sim.simulate`). Each run gives one row of a tidy
+table (:data:`COLUMNS`):
 
 - ``wall_time``: seconds spent in :func:`sim.simulate` (the median of ``repeats`` runs), and the
   work: accepted ``steps`` and force evaluations ``fev`` (``Run.stats.n_fev``);
@@ -55,7 +57,8 @@ How to read the charts
 One PNG per scene, ``work_precision_<scene>.png``, with three log-log panels: energy error,
 arrival-time error and end-velocity error (vertical) against wall time (horizontal), one
 line with markers per method (solid for the adaptive schemes, dashed for the fixed-step
-ones), ordered by tolerance or step. Down and to the left is better: at a given wall time the
+ones, dash-dotted with open markers for those refined at contacts), ordered by tolerance or
+step. Down and to the left is better: at a given wall time the
 lowest line is the most accurate method; at a given error the leftmost is the fastest. The
 baseline is the black star; the dotted line is its error, so any point below the dotted line
 and left of the star is both faster and more accurate than the baseline.
@@ -136,13 +139,22 @@ PER_BEAD = {
 QUICK_RTOLS = {"DOP853": (1e-7, 1e-9, 1e-10), "RK45": (1e-6,), "LSODA": (1e-6,), "VODE": (1e-6,),
                "BDF": (1e-5,), "Radau": (1e-4,)}
 QUICK_PER_BEAD = {"verlet": (20, 100), "pefrl": (10, 40), "blanes_moan": (10, 30, 60)}
+#: Sub-steps of the refined fixed-step runs: a step in which a contact opens or closes faster
+#: than :data:`sim.symplectic.HARD_CROSSING` is retaken in that many sub-steps.
+REFINED_SUBSTEPS = 4
+#: Steps per bead transit of the refined runs (``contact_substeps = REFINED_SUBSTEPS``). The
+#: disordered chain is where they pay: its energy error comes from the contacts that close and
+#: open behind the pulse, not from the travelling pulse.
+REFINED_PER_BEAD = {"verlet": (20, 50, 100), "pefrl": (10, 20, 50), "blanes_moan": (10, 20, 30, 50)}
+QUICK_REFINED_PER_BEAD = {"verlet": (20,), "pefrl": (10,), "blanes_moan": (10, 30)}
 
 #: The columns of the study's table, one row per run.
-COLUMNS = ("scene", "N", "method", "rtol", "dt", "per_bead", "status", "wall_time", "steps", "fev",
+COLUMNS = ("scene", "N", "method", "rtol", "dt", "per_bead", "contact_substeps", "status",
+           "wall_time", "steps", "fev",
            "energy_error", "arrival_error", "velocity_error", "speedup", "baseline", "t_arrival",
            "repeats", "window")
 
-_POINT_KEYS = {"scene", "method", "rtol", "dt", "per_bead", "n_beads"}
+_POINT_KEYS = {"scene", "method", "rtol", "dt", "per_bead", "contact_substeps", "n_beads"}
 
 
 # --------------------------------------------------------------------------- scenes
@@ -198,9 +210,10 @@ def build_scene(name: str, n_beads: int | None = None) -> Setup:
 
 
 # --------------------------------------------------------------------------- measurement
-def _simulate(setup: Setup, t_end, method, rtol, dt, observers=(), stop=None):
+def _simulate(setup: Setup, t_end, method, rtol, dt, observers=(), stop=None, substeps=None):
     """One quiet study run (failures and inaccurate runs come back with their status)."""
-    options = {"dt": dt} if method in sim.FIXED_STEP_METHODS else {"rtol": rtol}
+    options = ({"dt": dt, "contact_substeps": substeps or 1} if method in sim.FIXED_STEP_METHODS
+               else {"rtol": rtol})
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", sim.AccuracyWarning)
         return sim.simulate(setup.chain, setup.state, t_end, method=method, stop=stop,
@@ -293,17 +306,18 @@ def scene_context(scene: str, n_beads: int | None = None, *, repeat: int = 1) ->
     return ctx
 
 
-def _measure(ctx: Context, method, rtol, dt, repeat):
+def _measure(ctx: Context, method, rtol, dt, repeat, substeps=None):
     """Run ``repeat`` times to ``(1 + MARGIN) t_ref``; the errors and the median wall time."""
     setup = ctx.setup
     if method in sim.FIXED_STEP_METHODS:
         # load the compiled kernels first (tens of ms the first time in a process), so a
         # millisecond run is not timed with them
-        _simulate(setup, 10 * dt, method, rtol, dt)
+        _simulate(setup, 10 * dt, method, rtol, dt, substeps=substeps)
     times = []
     for _ in range(repeat):
         probe = sim.Probe(beads=[setup.stop_bead], times=[ctx.t_ref])
-        result = _simulate(setup, (1 + MARGIN) * ctx.t_ref, method, rtol, dt, observers=[probe])
+        result = _simulate(setup, (1 + MARGIN) * ctx.t_ref, method, rtol, dt, observers=[probe],
+                           substeps=substeps)
         times.append(result.stats.wall_time)
     snapshot = probe.snapshots.get(ctx.t_ref)
     velocity_error = (math.nan if snapshot is None
@@ -317,9 +331,10 @@ def _measure(ctx: Context, method, rtol, dt, repeat):
             "window": result.stats.window_mean}
 
 
-def _row(ctx: Context, method, rtol, dt, per_bead, measured, *, speedup, is_baseline=False):
+def _row(ctx: Context, method, rtol, dt, per_bead, measured, *, speedup, is_baseline=False,
+         substeps=None):
     return {"scene": ctx.scene, "N": ctx.n_beads, "method": method, "rtol": rtol, "dt": dt,
-            "per_bead": per_bead, **{k: measured[k] for k in ("status", "wall_time", "steps", "fev",
+            "per_bead": per_bead, "contact_substeps": substeps, **{k: measured[k] for k in ("status", "wall_time", "steps", "fev",
                                                               "energy_error", "arrival_error",
                                                               "velocity_error")},
             "speedup": speedup, "baseline": is_baseline, "t_arrival": measured["t_arrival"],
@@ -327,11 +342,13 @@ def _row(ctx: Context, method, rtol, dt, per_bead, measured, *, speedup, is_base
 
 
 def _check_point(point: dict) -> dict:
-    """Validate one grid point; returns a copy with ``rtol``, ``dt``, ``per_bead`` all present."""
+    """Validate one grid point; returns a copy with every key of a point present
+    (``contact_substeps`` 1 for a fixed-step method without it, None for an adaptive one)."""
     unknown = set(point) - _POINT_KEYS
     if unknown:
         raise ValueError(f"unknown grid keys {sorted(unknown)}; a point has {sorted(_POINT_KEYS)}")
-    p = {"rtol": None, "dt": None, "per_bead": None, "n_beads": None, **point}
+    p = {"rtol": None, "dt": None, "per_bead": None, "contact_substeps": None, "n_beads": None,
+         **point}
     if p.get("scene") not in SCENES:
         raise ValueError(f"scene must be one of {SCENES}; got {p.get('scene')!r}")
     method = p.get("method")
@@ -341,14 +358,21 @@ def _check_point(point: dict) -> dict:
         if p["rtol"] is not None or (p["dt"] is None) == (p["per_bead"] is None):
             raise ValueError(f"the fixed-step method {method!r} takes exactly one of dt (s) or "
                              f"per_bead (steps per bead transit), and no rtol; got {point}")
-    elif p["rtol"] is None or p["dt"] is not None or p["per_bead"] is not None:
-        raise ValueError(f"the adaptive method {method!r} takes rtol (and no dt or per_bead); "
+        substeps = 1 if p["contact_substeps"] is None else p["contact_substeps"]
+        if isinstance(substeps, bool) or not isinstance(substeps, int) or substeps < 1:
+            raise ValueError(f"contact_substeps must be a positive integer (1: no refinement); "
+                             f"got {substeps!r}")
+        p["contact_substeps"] = substeps
+    elif (p["rtol"] is None or p["dt"] is not None or p["per_bead"] is not None
+          or p["contact_substeps"] is not None):
+        raise ValueError(f"the adaptive method {method!r} takes rtol (and no dt, per_bead or "
+                         f"contact_substeps); "
                          f"got {point}")
     return p
 
 
-def run_point(*, scene, method, rtol=None, dt=None, per_bead=None, n_beads=None, quick=False,
-              repeat=1, context=None) -> dict:
+def run_point(*, scene, method, rtol=None, dt=None, per_bead=None, contact_substeps=None,
+              n_beads=None, quick=False, repeat=1, context=None) -> dict:
     """Run one method on one scene and measure it against the reference; one table row.
 
     Parameters
@@ -363,6 +387,9 @@ def run_point(*, scene, method, rtol=None, dt=None, per_bead=None, n_beads=None,
         Step in seconds (fixed-step schemes), or instead
     per_bead : float, optional
         Steps per bead transit: ``dt = tau / per_bead``, ``tau = t_ref / stop_bead``.
+    contact_substeps : int, optional
+        Fixed-step schemes: sub-steps of a step in which a contact opens or closes fast
+        (default 1, no refinement).
     n_beads : int, optional
         Chain length; default :data:`QUICK_N_BEADS` if ``quick``, else :data:`N_BEADS`.
     quick : bool
@@ -381,7 +408,8 @@ def run_point(*, scene, method, rtol=None, dt=None, per_bead=None, n_beads=None,
         with the context (speedup exactly 1).
     """
     p = _check_point({"scene": scene, "method": method, "rtol": rtol, "dt": dt,
-                      "per_bead": per_bead, "n_beads": n_beads})
+                      "per_bead": per_bead, "contact_substeps": contact_substeps,
+                      "n_beads": n_beads})
     if n_beads is None:
         n_beads = (QUICK_N_BEADS if quick else N_BEADS)[scene]
     ctx = context if context is not None else scene_context(scene, n_beads, repeat=repeat)
@@ -394,9 +422,10 @@ def run_point(*, scene, method, rtol=None, dt=None, per_bead=None, n_beads=None,
         dt = ctx.tau / float(p["per_bead"])
     elif dt is not None:
         per_bead = ctx.tau / float(dt)
-    measured = _measure(ctx, method, rtol, dt, repeat)
+    substeps = p["contact_substeps"]
+    measured = _measure(ctx, method, rtol, dt, repeat, substeps)
     speedup = ctx.baseline["wall_time"] / measured["wall_time"]
-    return _row(ctx, method, rtol, dt, per_bead, measured, speedup=speedup)
+    return _row(ctx, method, rtol, dt, per_bead, measured, speedup=speedup, substeps=substeps)
 
 
 def _run_params(params: dict) -> dict:
@@ -430,7 +459,8 @@ def default_grid(*, quick=False, scenes=None, methods=None, n_beads=None) -> lis
     for m in methods:
         if m not in sim.METHODS:
             raise ValueError(f"methods must be among {sorted(sim.METHODS)}; got {m!r}")
-    rtols, per_beads = (QUICK_RTOLS, QUICK_PER_BEAD) if quick else (RTOLS, PER_BEAD)
+    rtols, per_beads, refined = ((QUICK_RTOLS, QUICK_PER_BEAD, QUICK_REFINED_PER_BEAD) if quick
+                                 else (RTOLS, PER_BEAD, REFINED_PER_BEAD))
     grid = []
     for s in scenes:
         n = n_beads if n_beads is not None else (QUICK_N_BEADS if quick else N_BEADS)[s]
@@ -439,6 +469,8 @@ def default_grid(*, quick=False, scenes=None, methods=None, n_beads=None) -> lis
             if m in sim.FIXED_STEP_METHODS:
                 grid += [{"scene": s, "n_beads": n, "method": m, "per_bead": k}
                          for k in per_beads.get(m, ())]
+                grid += [{"scene": s, "n_beads": n, "method": m, "per_bead": k,
+                          "contact_substeps": REFINED_SUBSTEPS} for k in refined.get(m, ())]
             else:
                 grid += [{"scene": s, "n_beads": n, "method": m, "rtol": r}
                          for r in rtols.get(m, ()) if not (m == BASELINE["method"]
@@ -452,7 +484,8 @@ def run(grid=None, *, quick=False, executor=None, cache_dir=None, repeat=1) -> p
     Parameters
     ----------
     grid : sequence of dict, optional
-        Points ``{"scene", "method", "rtol" | "dt" | "per_bead", "n_beads" (optional)}``;
+        Points ``{"scene", "method", "rtol" | "dt" | "per_bead", "contact_substeps" and
+        "n_beads" (optional)}``;
         default :func:`default_grid`.
     quick : bool
         The quick grid, and the quick chain lengths for points without ``n_beads``.
@@ -505,19 +538,40 @@ def run(grid=None, *, quick=False, executor=None, cache_dir=None, repeat=1) -> p
 
 
 # --------------------------------------------------------------------------- reporting
-def _setting(row) -> str:
-    """``rtol 1e-08`` or ``dt tau/20 = 1.75e-07 s``."""
+def setting(row) -> str:
+    """``rtol 1e-08``, ``dt tau/20 = 1.75e-07 s`` or ``dt tau/20 = 1.75e-07 s x4 at contacts``."""
     if isinstance(row["rtol"], float) and not math.isnan(row["rtol"]):
         return f"rtol {row['rtol']:.0e}"
-    return f"dt tau/{row['per_bead']:g} = {row['dt']:.3g} s"
+    refined = _substeps(row)
+    return f"dt tau/{row['per_bead']:g} = {row['dt']:.3g} s" + (
+        f" x{refined} at contacts" if refined > 1 else "")
+
+
+def _substeps(row) -> int:
+    """The row's contact sub-steps (1 for adaptive rows and tables written without them)."""
+    value = row.get("contact_substeps", 1)
+    return 1 if value is None or pd.isna(value) else int(value)
+
+
+def series(rows: pd.DataFrame):
+    """The lines of a work-precision chart: ``(label, method, refined, rows)`` per method and
+    contact sub-steps, in :data:`sim.METHODS` order, each ordered loosest setting first."""
+    rows = ordered_rows(rows)
+    refined = np.array([_substeps(r) for _, r in rows.iterrows()], dtype=int)
+    for method in sim.METHODS:
+        for k in sorted(set(refined[(rows["method"] == method).to_numpy()])):
+            sel = rows[(rows["method"] == method).to_numpy() & (refined == k)]
+            yield (method if k == 1 else f"{method} x{k} at contacts"), method, k > 1, sel
 
 
 def ordered_rows(rows: pd.DataFrame) -> pd.DataFrame:
-    """Rows grouped by method (in :data:`sim.METHODS` order), loosest setting first."""
+    """Rows grouped by method (in :data:`sim.METHODS` order) and contact sub-steps, loosest
+    setting first."""
     order = {m: k for k, m in enumerate(sim.METHODS)}
     loose = np.where(rows["rtol"].notna(), -rows["rtol"].fillna(0.0), rows["per_bead"].fillna(0.0))
-    return rows.assign(_m=rows["method"].map(order), _l=loose).sort_values(["_m", "_l"]).drop(
-        columns=["_m", "_l"])
+    refined = [_substeps(r) for _, r in rows.iterrows()]
+    return rows.assign(_m=rows["method"].map(order), _s=refined, _l=loose).sort_values(
+        ["_m", "_s", "_l"], kind="stable").drop(columns=["_m", "_s", "_l"])
 
 
 def best_against_baseline(rows: pd.DataFrame):
@@ -556,7 +610,7 @@ def format_scene(table: pd.DataFrame, scene: str) -> str:
     repeats = int(rows["repeats"].max()) if len(rows) else 1
     shown = pd.DataFrame({
         "method": rows["method"] + np.where(rows["baseline"], " *", ""),
-        "rtol/dt": [_setting(r) for _, r in rows.iterrows()],
+        "rtol/dt": [setting(r) for _, r in rows.iterrows()],
         "wall_s": rows["wall_time"].map("{:.3f}".format),
         "steps": rows["steps"], "fev": rows["fev"],
         "energy_err": rows["energy_error"].map("{:.1e}".format),
@@ -579,7 +633,7 @@ def format_scene(table: pd.DataFrame, scene: str) -> str:
         verdict = "" if target is None else (
             f"; target {target:.0f}x: {'met' if best['speedup'] >= target else 'NOT met'}")
         lines.append(f"fastest run with energy error no worse than the baseline: {best['method']} "
-                     f"({_setting(best)}), speedup {best['speedup']:.2f}{note}{verdict}")
+                     f"({setting(best)}), speedup {best['speedup']:.2f}{note}{verdict}")
     return "\n".join(lines)
 
 
@@ -614,14 +668,16 @@ def plot_scene(table: pd.DataFrame, scene: str, path) -> Path:
     markers = "osD^v<>ph"
     base = rows[rows["baseline"]]
     for ax, (column, label) in zip(axes, _PANELS, strict=True):
-        for k, method in enumerate(sim.METHODS):
-            sel = rows[(rows["method"] == method) & (rows[column] > 0) & np.isfinite(rows[column])]
+        for name, method, refined, sel in series(rows):
+            sel = sel[(sel[column] > 0) & np.isfinite(sel[column])]
             if sel.empty:
                 continue
+            k = list(sim.METHODS).index(method)
             kind = "fixed step" if method in sim.FIXED_STEP_METHODS else "adaptive"
             ax.plot(sel["wall_time"], sel[column], marker=markers[k % len(markers)],
-                    ls="--" if kind == "fixed step" else "-", color=colours(k % 10), ms=6,
-                    label=f"{method} ({kind})")
+                    ls="-." if refined else "--" if kind == "fixed step" else "-",
+                    color=colours(k % 10), ms=6, mfc="none" if refined else None,
+                    label=f"{name} ({kind})")
         if not base.empty and float(base[column].iloc[0]) > 0:
             ax.plot(base["wall_time"], base[column], marker="*", ms=18, color="black",
                     ls="none", label=f"baseline: VODE rtol {BASELINE['rtol']:.0e}", zorder=5)

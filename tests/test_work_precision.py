@@ -74,6 +74,18 @@ def test_dt_in_seconds_gives_per_bead():
     assert row["rtol"] is None and row["energy_error"] < 1e-2
 
 
+def test_refined_steps_cost_more_and_err_less_at_the_struck_end():
+    # the Hertz striker's first touch and the struck end's fragmentation are the hard
+    # crossings: sub-steps there lower the energy error of the same step
+    plain = wp.run_point(scene="hertz", n_beads=N, method="blanes_moan", per_bead=10)
+    refined = wp.run_point(scene="hertz", n_beads=N, method="blanes_moan", per_bead=10,
+                           contact_substeps=4)
+    assert (plain["contact_substeps"], refined["contact_substeps"]) == (1, 4)
+    assert refined["steps"] == plain["steps"] and refined["fev"] > plain["fev"]
+    assert refined["energy_error"] < plain["energy_error"] / 10
+    assert "x4 at contacts" in wp.setting(refined) and "at contacts" not in wp.setting(plain)
+
+
 @pytest.mark.parametrize("point, match", [
     ({"scene": "hertz", "method": "DOP853", "dt": 1e-6}, "takes rtol"),
     ({"scene": "hertz", "method": "verlet", "rtol": 1e-8}, "exactly one of dt"),
@@ -81,6 +93,9 @@ def test_dt_in_seconds_gives_per_bead():
     ({"scene": "hertz", "method": "Euler", "rtol": 1e-8}, "method must be one of"),
     ({"scene": "granite", "method": "DOP853", "rtol": 1e-8}, "scene must be one of"),
     ({"scene": "hertz", "method": "DOP853", "rtol": 1e-8, "atol": 1.0}, "unknown grid keys"),
+    ({"scene": "hertz", "method": "DOP853", "rtol": 1e-8, "contact_substeps": 4}, "takes rtol"),
+    ({"scene": "hertz", "method": "pefrl", "per_bead": 10, "contact_substeps": 0},
+     "contact_substeps must be a positive integer"),
 ])
 def test_bad_points_are_rejected(point, match):
     with pytest.raises(ValueError, match=match):
@@ -120,6 +135,8 @@ def test_default_grid_covers_every_method_and_the_baseline():
         assert sum(p.get("rtol") == wp.BASELINE["rtol"] and p["method"] == "VODE"
                    for p in points) == 1
         assert {p["n_beads"] for p in points} == {wp.QUICK_N_BEADS[scene]}
+        refined = {p["method"] for p in points if p.get("contact_substeps", 1) > 1}
+        assert refined == set(sim.FIXED_STEP_METHODS)
     assert len(grid) < len(wp.default_grid())
 
 
