@@ -270,6 +270,8 @@ def build_parser():
     # listed for the help text; main() hands its arguments to studies.work_precision
     sub.add_parser("bench", help="speed against accuracy of every method (qp bench --help)")
     sub.add_parser("kernel", help="the compiled step against its floor (qp kernel --help)")
+    sub.add_parser("window", help="the active window's cost per bead against the chain's "
+                                  "length (qp window --help)")
     sub.add_parser("stability", help="where every method fails, as a map (qp stability --help)")
     sub.add_parser("convergence", help="observed orders of the fixed-step schemes "
                                        "(qp convergence --help)")
@@ -288,6 +290,7 @@ def build_parser():
 
 #: Commands that hand their arguments to a module's own ``main``.
 STUDY_COMMANDS = {"bench": "studies.work_precision", "kernel": "studies.kernel_floor",
+                  "window": "studies.window_cost",
                   "stability": "studies.stability", "convergence": "studies.convergence",
                   "study": "studies.programme", "figures": "paper_figures.build"}
 
