@@ -26,10 +26,14 @@ table (:data:`COLUMNS`):
   work: accepted ``steps`` and force evaluations ``fev`` (``Run.stats.n_fev``);
 - ``energy_error``: the largest relative deviation of the total energy over the run
   (``Run.energy_error_max``), the accuracy figure every run carries;
-- ``arrival_error``: ``|t_a - t_ref| / t_ref``, where ``t_ref`` is when the pulse reaches the
-  stop bead in the reference by the rule of :class:`sim.PulseReaches` (that bead reaches half
-  the chain's peak speed ``V``), and ``t_a`` when the stop bead's speed reaches ``V / 2`` in
-  the run (the same event, measured with a fixed level);
+- ``arrival_error``: ``|t_a - t_a,ref| / t_a,ref``, where ``t_a`` is when the stop bead's speed
+  first reaches the level ``ARRIVAL_FRACTION V`` in the run and ``t_a,ref`` when it does in the
+  reference, ``V`` being the chain's peak speed at ``t_ref``, when the reference's pulse reaches
+  the stop bead by the rule of :class:`sim.PulseReaches` (that bead reaches ``V / 2``). The
+  level is a quarter of ``V``, not the stop rule's half, so that it is crossed on the rising
+  front: a disordered chain's pulse has spread, by bead 990, into a plateau at about ``V / 2``
+  (``V`` is then the struck end's rebound), which a run with a slightly weaker pulse never
+  reaches at all;
 - ``velocity_error``: ``max_i |v_i(t_ref) - v_ref,i| / v0``, every bead's velocity at the
   reference's arrival time against the reference, in units of the striker speed ``v0``;
 - ``speedup``: the baseline's wall time over this run's, both measured in the same process.
@@ -112,6 +116,9 @@ REFERENCE = {"method": "DOP853", "rtol": 1e-12}
 BASELINE = {"method": "VODE", "rtol": 1e-10}
 #: The speedup the fastest run at the baseline's energy error must reach, per scene.
 TARGET_SPEEDUP = {"hertz": 300.0, "interface": 50.0, "disorder": 50.0}
+#: The arrival level, as a fraction of the chain's peak speed when the reference's pulse
+#: reaches the stop bead (module docstring).
+ARRIVAL_FRACTION = 0.25
 #: Every run integrates to ``(1 + MARGIN) t_ref``, so that a slightly late pulse still arrives.
 MARGIN = 0.02
 #: A run whose energy error exceeds this has status "inaccurate" (its row is kept).
@@ -230,9 +237,13 @@ class Context:
     scene : str
     n_beads : int
     t_ref : float
-        The reference's arrival time at ``stop_bead``, s.
+        The reference's arrival time at ``stop_bead`` by :class:`sim.PulseReaches`, s: the end
+        of the reference run and the time of ``v_ref``.
     level : float
-        Half the reference's peak speed at ``t_ref``, m/s: the arrival level of every run.
+        :data:`ARRIVAL_FRACTION` of the reference's peak speed at ``t_ref``, m/s: the arrival
+        level of every run.
+    t_arrival : float
+        When the reference's stop bead first reaches ``level``, s.
     v_ref : ndarray, shape (n_beads,)
         The reference's velocities at ``t_ref``, m/s.
     reference : dict
@@ -245,6 +256,7 @@ class Context:
     n_beads: int
     t_ref: float
     level: float
+    t_arrival: float
     v_ref: np.ndarray
     reference: dict
     baseline: dict
@@ -287,17 +299,23 @@ def scene_context(scene: str, n_beads: int | None = None, *, repeat: int = 1) ->
     key = (scene, setup.chain.n_beads, repeat)
     if key in _CONTEXTS:
         return _CONTEXTS[key]
+    probe = sim.Probe(beads=[setup.stop_bead])
     ref = _simulate(setup, None, REFERENCE["method"], REFERENCE["rtol"], None,
-                    stop=sim.PulseReaches(setup.stop_bead))
+                    stop=sim.PulseReaches(setup.stop_bead), observers=[probe])
     if ref.status.failed:
         raise RuntimeError(f"the reference run of scene {scene!r} failed: {ref.message}")
     v_ref = ref.final_state.v.copy()
+    level = ARRIVAL_FRACTION * float(np.max(np.abs(v_ref)))
+    t_arrival = probe.crossing(setup.stop_bead, level)
+    if not np.isfinite(t_arrival):
+        raise RuntimeError(f"the reference run of scene {scene!r} never saw bead "
+                           f"{setup.stop_bead} reach {level:.3g} m/s")
     v_ref.flags.writeable = False
     reference = {**REFERENCE, "status": ref.status.value, "wall_time": ref.stats.wall_time,
                  "steps": ref.stats.n_steps, "fev": ref.stats.n_fev,
                  "energy_error": ref.energy_error_max}
-    partial = Context(scene, setup.chain.n_beads, ref.t_end, 0.5 * float(np.max(np.abs(v_ref))),
-                      v_ref, reference, baseline={})
+    partial = Context(scene, setup.chain.n_beads, ref.t_end, level, t_arrival, v_ref, reference,
+                      baseline={})
     measured = _measure(partial, BASELINE["method"], BASELINE["rtol"], None, repeat)
     baseline = _row(partial, BASELINE["method"], BASELINE["rtol"], None, None, measured,
                     speedup=1.0, is_baseline=True)
@@ -326,7 +344,7 @@ def _measure(ctx: Context, method, rtol, dt, repeat, substeps=None):
     return {"status": result.status.value, "wall_time": statistics.median(times),
             "steps": result.stats.n_steps, "fev": result.stats.n_fev,
             "energy_error": float(abs(result.energy_error_max)),
-            "arrival_error": abs(t_arrival - ctx.t_ref) / ctx.t_ref,
+            "arrival_error": abs(t_arrival - ctx.t_arrival) / ctx.t_arrival,
             "velocity_error": velocity_error, "t_arrival": t_arrival, "repeats": repeat,
             "window": result.stats.window_mean}
 
@@ -505,6 +523,7 @@ def run(grid=None, *, quick=False, executor=None, cache_dir=None, repeat=1) -> p
     pandas.DataFrame
         One row per grid point, columns :data:`COLUMNS`; ``table.attrs["references"]`` maps each
         scene to its reference run (method, rtol, wall time, steps, energy error, ``t_ref``,
+        ``t_arrival`` and ``level``,
         ``tau``, ``stop_bead``, ``n_beads``) and ``table.attrs["baselines"]`` to its baseline row.
     """
     del cache_dir
@@ -529,7 +548,8 @@ def run(grid=None, *, quick=False, executor=None, cache_dir=None, repeat=1) -> p
         rows = [_run_params(p) for p in progress(params, len(params), "work-precision")]
     table = pd.DataFrame(rows, columns=list(COLUMNS))
     table.attrs["references"] = {
-        ctx.scene: {**ctx.reference, "t_ref": ctx.t_ref, "tau": ctx.tau,
+        ctx.scene: {**ctx.reference, "t_ref": ctx.t_ref, "t_arrival": ctx.t_arrival,
+                    "level": ctx.level, "tau": ctx.tau,
                     "stop_bead": ctx.setup.stop_bead, "n_beads": ctx.n_beads,
                     "description": ctx.setup.description}
         for ctx in contexts.values()}
@@ -623,7 +643,7 @@ def format_scene(table: pd.DataFrame, scene: str) -> str:
     lines.append(shown.to_string(index=False))
     lines.append(f"  * baseline (VODE rtol {BASELINE['rtol']:.0e}); wall time "
                  f"{'median of ' + str(repeats) + ' runs' if repeats > 1 else 'one run'} per point; "
-                 f"errors: energy = worst relative, arrival = |t_a - t_ref| / t_ref, velocity = "
+                 f"errors: energy = worst relative, arrival = |t_a - t_a,ref| / t_a,ref, velocity = "
                  f"max |v - v_ref| / v0 at t_ref")
     best = best_against_baseline(rows)
     if best is not None:
@@ -638,7 +658,7 @@ def format_scene(table: pd.DataFrame, scene: str) -> str:
 
 
 _PANELS = (("energy_error", "energy error (worst, relative)"),
-           ("arrival_error", "arrival-time error |t_a - t_ref| / t_ref"),
+           ("arrival_error", "arrival-time error |t_a - t_a,ref| / t_a,ref"),
            ("velocity_error", "velocity error max|v - v_ref| / v0 at t_ref"))
 
 

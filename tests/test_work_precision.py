@@ -51,14 +51,18 @@ def test_arrival_is_where_the_stop_bead_reaches_the_reference_level():
     setup = wp.build_scene("hertz", N)
     run = sim.simulate(setup.chain, setup.state, (1 + wp.MARGIN) * ctx.t_ref, method="pefrl",
                        dt=row["dt"], energy_tol=wp.ENERGY_TOL)
-    # the dense output of the same run puts the stop bead at the level at that time ...
+    # the dense output of the same run puts the stop bead at the level at that time (to the
+    # difference of the probe's cubic in v and a and the dense output's quintic, on the
+    # curved foot of the front, at ten steps per bead) ...
     speed = abs(run.velocities(row["t_arrival"])[setup.stop_bead])
-    assert speed == pytest.approx(ctx.level, rel=1e-7)
+    assert speed == pytest.approx(ctx.level, rel=1e-5)
     assert abs(run.velocities(row["t_arrival"] * (1 - 1e-4))[setup.stop_bead]) < ctx.level
-    # ... and the level is the stop rule's at the reference's arrival
-    assert ctx.level == pytest.approx(0.5 * np.max(np.abs(ctx.v_ref)), rel=1e-15)
-    assert row["arrival_error"] == pytest.approx(abs(row["t_arrival"] - ctx.t_ref) / ctx.t_ref,
-                                                 rel=1e-12)
+    # ... the level is a fixed fraction of the chain's peak speed at the stop rule's arrival,
+    # which the reference's stop bead reaches before it
+    assert ctx.level == pytest.approx(wp.ARRIVAL_FRACTION * np.max(np.abs(ctx.v_ref)), rel=1e-15)
+    assert 0.9 * ctx.t_ref < ctx.t_arrival < ctx.t_ref
+    assert row["arrival_error"] == pytest.approx(
+        abs(row["t_arrival"] - ctx.t_arrival) / ctx.t_arrival, rel=1e-12)
 
 
 def test_the_baseline_row_has_speedup_one():
