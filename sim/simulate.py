@@ -435,15 +435,19 @@ class _Driver:
 AUTO_FIRST_DT = 0.1
 AUTO_TRIALS = 4
 AUTO_FALLBACK_RTOL = 1e-2
+#: ``method="auto"``: sub-steps of a step in which a contact opens or closes fast. The energy
+#: error of a fixed step comes from those steps (the work-precision study: at the same error,
+#: refined Blanes-Moan runs take larger steps and less time on every standard scene).
+AUTO_SUBSTEPS = 4
 
 
 def _simulate_auto(chain, state, t_end, *, observers, stop, keep, max_steps, energy_tol,
                    raise_on_failure, scales, window) -> Run:
     """``method="auto"``: the fastest scheme meeting ``energy_tol`` on this scene.
 
-    The compiled Blanes-Moan scheme with the active window is the fastest where a fixed step
-    can meet the target (the work-precision study, :mod:`studies.work_precision`). Its step
-    is found by trial runs without observers: start at ``AUTO_FIRST_DT`` scaled time units
+    The compiled Blanes-Moan scheme with the active window, refined at contacts
+    (``contact_substeps = AUTO_SUBSTEPS``), is the fastest where a fixed step can meet the
+    target (the work-precision study, :mod:`studies.work_precision`). Its step is found by trial runs without observers: start at ``AUTO_FIRST_DT`` scaled time units
     and, while the energy error exceeds the target, shrink the step by the error ratio to the
     power 1/2 (the order the energy error shows on scenes where contacts open, the lowest
     measured) with a safety factor. If no trial meets it, DOP853 at ``rtol = energy_tol *
@@ -462,15 +466,18 @@ def _simulate_auto(chain, state, t_end, *, observers, stop, keep, max_steps, ene
         warnings.simplefilter("ignore", AccuracyWarning)
         for trials in range(1, AUTO_TRIALS + 1):  # noqa: B007 (quoted in picked)
             trial = simulate(chain, state, t_end, method="blanes_moan", dt=dt, keep="none",
-                             raise_on_failure=False, window=window, **common)
+                             raise_on_failure=False, window=window,
+                             contact_substeps=AUTO_SUBSTEPS, **common)
             error = abs(trial.energy_error_max)
             if trial.status is Status.SUCCESS:
                 break
             factor = (energy_tol / error) ** 0.5 if np.isfinite(error) and error > 0 else 0.1
             dt *= max(min(0.8 * factor, 0.5), 0.05)
     if trial.status is Status.SUCCESS:
-        method, options = "blanes_moan", {"dt": trial.dt, "window": window}
-        picked = (f"blanes_moan, dt = {trial.dt:.3g} ({trial.dt / scales.time:.3g} scaled): "
+        method, options = "blanes_moan", {"dt": trial.dt, "window": window,
+                                          "contact_substeps": AUTO_SUBSTEPS}
+        picked = (f"blanes_moan, dt = {trial.dt:.3g} ({trial.dt / scales.time:.3g} scaled), "
+                  f"{AUTO_SUBSTEPS} sub-steps where a contact opens or closes fast: "
                   f"energy error {abs(trial.energy_error_max):.1e} <= energy_tol "
                   f"{energy_tol:.0e} after {trials} trial run(s)")
     else:

@@ -139,6 +139,19 @@ def _schedule(z, since, p, t, threshold, delta, wall, n_beads, tree):
 
 
 @numba.njit(cache=True, _nrt=False)
+def _schedule_coasting(z, since, t, threshold, delta, wall, n_beads, tree, lo, hi):
+    """Schedule every coordinate outside the window ``[lo, hi]``: the leaves, then the tree
+    built bottom-up in O(N)."""
+    leaves = tree.shape[0] // 2
+    for p in range(n_beads + 1):
+        inside = lo <= p <= hi
+        tree[leaves + p] = np.inf if inside else _closing_time(z, since, p, t, threshold, delta,
+                                                               wall, n_beads)
+    for i in range(leaves - 1, 0, -1):
+        tree[i] = min(tree[2 * i], tree[2 * i + 1])
+
+
+@numba.njit(cache=True, _nrt=False)
 def _gentle(z, p, masses, exponents, prefactors, wall, n_beads):
     """Whether the collision at coordinate ``p`` is gentle: its peak overlap, from
     ``mu w**2 / 2 = a overlap**n`` at approach speed ``w``, stays below GENTLE_OVERLAP."""
@@ -199,8 +212,8 @@ def _update_window(z, since, t, h, threshold, delta, wall, masses, exponents, pr
     old_lo, old_hi = lo, hi
     grow, release = GROW_STEPS * h, RELEASE_STEPS * h
     # collisions between coasting beads due within the next steps
-    t_wake, p = _next_wake(tree)
-    while t + grow >= t_wake:
+    while t + grow >= tree[1]:   # the root is the earliest closing: descend only when due
+        t_wake, p = _next_wake(tree)
         if _gentle(z, p, masses, exponents, prefactors, wall, n_beads):
             _bounce(z, since, p, t_wake, lo, hi, masses, n_beads, fs)
             ist[_BOUNCES] += 1
@@ -222,7 +235,6 @@ def _update_window(z, since, t, h, threshold, delta, wall, masses, exponents, pr
             for j in range(hi, new_hi):
                 fs[_KE_OUT] -= _kinetic(z, masses, j)
             hi = new_hi
-        t_wake, p = _next_wake(tree)
     # edges: a contact between a window bead and a coasting one about to carry force
     while hi < n_beads and _predicted(delta[hi - 1] + z[2 * hi], _rate(z, hi, n_beads),
                                       grow) > threshold:
@@ -440,9 +452,8 @@ class WindowedStepper:
         outside = np.r_[0:lo, hi:n]
         self.fs[_KE_OUT] = float(np.sum(0.5 * kernel.masses[outside] * v[outside] ** 2))
         if window:
-            for p in np.r_[0:lo, hi + 1:n + 1]:
-                _schedule(z, self.since, p, float(t0), self.params[0], kernel.delta,
-                          kernel.chain[7], n, self.tree)
+            _schedule_coasting(z, self.since, float(t0), self.params[0], kernel.delta,
+                               kernel.chain[7], n, self.tree, lo, hi)
 
     def _initial_window(self):
         """The beads that move or carry force, with one neighbour on each side."""

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 import sim
+from sim.simulate import AUTO_SUBSTEPS
 
 
 def traversal(scene_name, per_bead=20, **options):
@@ -174,9 +175,10 @@ def test_auto_meets_the_energy_target_and_says_what_it_picked(energy_tol):
     assert run.status is sim.Status.SUCCESS and abs(run.energy_error_max) <= energy_tol
     assert run.method == "blanes_moan" and run.stats.picked.startswith("blanes_moan, dt = ")
     assert f"{run.dt:.3g}" in run.stats.picked and probe.t[-1] == pytest.approx(150.0)
+    assert f"{AUTO_SUBSTEPS} sub-steps where a contact opens or closes fast" in run.stats.picked
     # the run picked is the one the caller would get by asking for that scheme and step
     direct = sim.simulate(chain, state, 150.0, method="blanes_moan", dt=run.dt, keep="none",
-                          energy_tol=energy_tol)
+                          energy_tol=energy_tol, contact_substeps=AUTO_SUBSTEPS)
     np.testing.assert_array_equal(direct.final_state.v, run.final_state.v)
 
 
