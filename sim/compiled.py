@@ -9,8 +9,9 @@ but exert no force (the window keeps them force-free, :mod:`sim.window`).
 
 Common exponents take exact fast paths instead of ``pow`` (``overlap**(n-1)`` for n = 2, 5/2,
 3, 4, 5 by multiplications and one square root), which is where a generic power spends most
-of a contact's cost. A chain with one such exponent on every contact gets loops specialised
-for it, which have no branch and vectorise. A kick, the drift after it, the forces the next
+of a contact's cost. A Hertz chain (n = 5/2 on every contact) gets loops of its own, which have
+no branch and vectorise; every other chain takes each contact's path in turn (one loop more
+per exponent would double the kernels' compile time, now about 20 s once per machine). A kick, the drift after it, the forces the next
 kick needs and, at the end of a step, that kick too run in one pass over the beads, so a
 velocity Verlet step is a single pass. Measured (``qp kernel``, N = 1e5 Hertz, every contact
 closed): 3.0-3.4 ns per bead-step for velocity Verlet, 13-14 for PEFRL and 16-19 for
@@ -65,7 +66,7 @@ def _power(d, code, nm1):
 def _force_pass(z, lo, hi, delta, nm1, na, code, force, uniform):
     """``force[i]`` for ``lo <= i < hi - 1``; ``uniform`` is every contact's fast-path code or
     -1 (each its own, ``code[i]``). Inlined with ``uniform`` a constant, the loop has no branch
-    on the exponent and vectorises."""
+    on the exponent and, with a fast path, vectorises."""
     for i in range(np.uint64(lo), np.uint64(hi - 1)):
         d = max(delta[i] + z[_2 * i + _2], 0.0)
         force[i] = na[i] * _power(d, uniform if uniform >= 0 else code[i], nm1[i])
@@ -81,14 +82,6 @@ def contact_forces(z, lo, hi, delta, nm1, na, code, uniform, wall, force, wall_f
     """
     if uniform == 2:
         _force_pass(z, lo, hi, delta, nm1, na, code, force, 2)
-    elif uniform == 3:
-        _force_pass(z, lo, hi, delta, nm1, na, code, force, 3)
-    elif uniform == 1:
-        _force_pass(z, lo, hi, delta, nm1, na, code, force, 1)
-    elif uniform == 4:
-        _force_pass(z, lo, hi, delta, nm1, na, code, force, 4)
-    elif uniform == 5:
-        _force_pass(z, lo, hi, delta, nm1, na, code, force, 5)
     else:
         _force_pass(z, lo, hi, delta, nm1, na, code, force, -1)
     _wall_forces(z, lo, hi, wall, wall_force)
@@ -207,7 +200,7 @@ def _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, code, inv_m, w_ex
     z[2 * last + 1] = v + c_after * (w_ext[last] + left_force) * inv_m[last] if forces else v
 
 
-@numba.njit(cache=True, _nrt=False)
+@numba.njit(cache=True, _nrt=False, inline="always")
 def _kick_drift(z, lo, hi, c, d, c_after, delta, nm1, na, code, uniform, inv_m, w_ext, wall,
                 force, wall_force, with_forces):
     """A kick ``v += c a``, the drift ``q += d D v`` after it and, ``with_forces``, the forces
@@ -221,18 +214,6 @@ def _kick_drift(z, lo, hi, c, d, c_after, delta, nm1, na, code, uniform, inv_m, 
     if uniform == 2:
         _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, code, inv_m, w_ext, force,
                          wall_force, 2)
-    elif uniform == 3:
-        _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, code, inv_m, w_ext, force,
-                         wall_force, 3)
-    elif uniform == 1:
-        _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, code, inv_m, w_ext, force,
-                         wall_force, 1)
-    elif uniform == 4:
-        _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, code, inv_m, w_ext, force,
-                         wall_force, 4)
-    elif uniform == 5:
-        _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, code, inv_m, w_ext, force,
-                         wall_force, 5)
     else:
         _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, code, inv_m, w_ext, force,
                          wall_force, -1)
