@@ -152,7 +152,8 @@ REFINED_SUBSTEPS = 4
 #: Steps per bead transit of the refined runs (``contact_substeps = REFINED_SUBSTEPS``). The
 #: disordered chain is where they pay: its energy error comes from the contacts that close and
 #: open behind the pulse, not from the travelling pulse.
-REFINED_PER_BEAD = {"verlet": (20, 50, 100), "pefrl": (10, 20, 50), "blanes_moan": (10, 20, 30, 50)}
+REFINED_PER_BEAD = {"verlet": (20, 50, 100), "pefrl": (10, 20, 50),
+                    "blanes_moan": (10, 20, 25, 30, 40, 50)}
 QUICK_REFINED_PER_BEAD = {"verlet": (20,), "pefrl": (10,), "blanes_moan": (10, 30)}
 
 #: The columns of the study's table, one row per run.
