@@ -147,6 +147,17 @@ def _drift(z, lo, hi, c):
 
 
 @numba.njit(cache=True, _nrt=False, inline="always")
+def _force_and_kick(i, q, v, left_force, c_after, delta, nm1, na, code, inv_m, w_ext, force,
+                    uniform):
+    """Contact ``i``'s force at its drifted coordinate ``q`` (into ``force[i]``), and the
+    velocity ``v`` of bead ``i`` after the kick ``c_after`` with it; returns both."""
+    overlap = max(delta[i] + q, 0.0)
+    f = na[i] * _power(overlap, uniform if uniform >= 0 else code[i], nm1[i])
+    force[i] = f
+    return f, v + c_after * (w_ext[i] + left_force - f) * inv_m[i]
+
+
+@numba.njit(cache=True, _nrt=False, inline="always")
 def _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, code, inv_m, w_ext, force,
                      wall_force, uniform):
     """The pass of :func:`_kick_drift` with the force law's code ``uniform`` (as in
@@ -174,11 +185,8 @@ def _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, code, inv_m, w_ex
         q = z[_2 * j] + d * (previous - v)
         z[_2 * j] = q
         if forces:
-            overlap = max(delta[i] + q, 0.0)
-            f = na[i] * _power(overlap, uniform if uniform >= 0 else code[i], nm1[i])
-            force[i] = f
-            previous += c_after * (w_ext[i] + left_force - f) * inv_m[i]
-            left_force = f
+            left_force, previous = _force_and_kick(i, q, previous, left_force, c_after, delta,
+                                                   nm1, na, code, inv_m, w_ext, force, uniform)
         z[_2 * i + _1] = previous
         previous = v
     if last > lo:
@@ -187,11 +195,8 @@ def _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, code, inv_m, w_ex
         q = z[2 * last] + d * (previous - v)
         z[2 * last] = q
         if forces:
-            overlap = max(delta[i] + q, 0.0)
-            f = na[i] * _power(overlap, uniform if uniform >= 0 else code[i], nm1[i])
-            force[i] = f
-            previous += c_after * (w_ext[i] + left_force - f) * inv_m[i]
-            left_force = f
+            left_force, previous = _force_and_kick(i, q, previous, left_force, c_after, delta,
+                                                   nm1, na, code, inv_m, w_ext, force, uniform)
         z[2 * i + 1] = previous
     if hi == n_beads:
         z[2 * n_beads] += d * v
