@@ -92,8 +92,11 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
         ``sim.symplectic.HARD_CROSSING`` of the striker's speed in this many sub-steps (1:
         never). The force law is not smooth there. On a steel Hertz chain of 200 beads
         (Blanes-Moan, 20 steps per bead transit) 4 sub-steps cut the worst energy error from
-        3.7e-6 to 1.1e-7 for 3.5% more force evaluations; in a disordered chain, whose trail
-        opens and closes contacts nearly every step, they cost about as much as a smaller step.
+        3.7e-6 to 1.1e-7 for 3.5% more force evaluations. In the 1000-bead disordered chain
+        of the work-precision study, whose trail opens and closes contacts on most steps, they
+        more than double the force evaluations, yet meet the VODE baseline's energy error
+        (5.3e-7) at 25 steps per bead transit in 5.0 s, where the plain scheme needs 100
+        (7.2 s).
     window : "auto", True or False
         The event-driven active window of the fixed-step schemes (:mod:`sim.window`):
         integrate only the beads where something happens, let the others coast exactly.
