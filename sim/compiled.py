@@ -11,14 +11,14 @@ Common exponents take exact fast paths instead of ``pow`` (``overlap**(n-1)`` fo
 3, 4, 5 by multiplications and one square root), which is where a generic power spends most
 of a contact's cost. A Hertz chain (n = 5/2 on every contact) gets loops of its own, which have
 no branch and vectorise; every other chain takes each contact's path in turn (one loop more
-per exponent would double the kernels' compile time, now about 20 s once per machine). A kick, the drift after it, the forces the next
-kick needs and, at the end of a step, that kick too run in one pass over the beads, so a
-velocity Verlet step is a single pass. Measured (``qp kernel``, N = 1e5 Hertz, every contact
-closed): 3.0-3.4 ns per bead-step for velocity Verlet, 13-14 for PEFRL and 16-19 for
-Blanes-Moan, 0.9-1.1 times the floor of one contact evaluation per force evaluation (before
-the vectorised single pass: 10.9, 33 and 36-50). The kernels take no part in reference
-counting (``_nrt=False``): with it, every call of a small kernel cost ~40 ns of atomic
-operations, which dominated the steps of a small window.
+per exponent would double the kernels' compile time, now about 20 s once per machine). A
+kick, the drift after it, the forces the next kick needs and, at the end of a step, that kick
+too run in one pass over the beads, so a velocity Verlet step is a single pass. Measured
+(``qp kernel``, N = 1e5 Hertz, every contact closed): 3.0-3.4 ns per bead-step for velocity
+Verlet, 13-14 for PEFRL and 16-19 for Blanes-Moan, 0.9-1.1 times the floor of one contact
+evaluation per force evaluation (before the vectorised single pass: 10.9, 33 and 36-50). The
+kernels take no part in reference counting (``_nrt=False``): with it, every call of a small
+kernel cost ~40 ns of atomic operations, which dominated the steps of a small window.
 """
 
 from __future__ import annotations

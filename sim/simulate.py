@@ -450,10 +450,11 @@ def _simulate_auto(chain, state, t_end, *, observers, stop, keep, max_steps, ene
 
     The compiled Blanes-Moan scheme with the active window, refined at contacts
     (``contact_substeps = AUTO_SUBSTEPS``), is the fastest where a fixed step can meet the
-    target (the work-precision study, :mod:`studies.work_precision`). Its step is found by trial runs without observers: start at ``AUTO_FIRST_DT`` scaled time units
-    and, while the energy error exceeds the target, shrink the step by the error ratio to the
-    power 1/2 (the order the energy error shows on scenes where contacts open, the lowest
-    measured) with a safety factor. If no trial meets it, DOP853 at ``rtol = energy_tol *
+    target (the work-precision study, :mod:`studies.work_precision`). Its step is found by
+    trial runs without observers: start at ``AUTO_FIRST_DT`` scaled time units and, while the
+    energy error exceeds the target, shrink the step by the error ratio to the power 1/2 (the
+    order the energy error shows on scenes where contacts open, the lowest measured) with a
+    safety factor. If no trial meets it, DOP853 at ``rtol = energy_tol *
     AUTO_FALLBACK_RTOL`` runs instead. The trials' wall time is counted in the run's.
     """
     energy_tol = 1e-6 if energy_tol is None else as_float("energy_tol", energy_tol, positive=True)

@@ -353,9 +353,9 @@ def _measure(ctx: Context, method, rtol, dt, repeat, substeps=None):
 def _row(ctx: Context, method, rtol, dt, per_bead, measured, *, speedup, is_baseline=False,
          substeps=None):
     return {"scene": ctx.scene, "N": ctx.n_beads, "method": method, "rtol": rtol, "dt": dt,
-            "per_bead": per_bead, "contact_substeps": substeps, **{k: measured[k] for k in ("status", "wall_time", "steps", "fev",
-                                                              "energy_error", "arrival_error",
-                                                              "velocity_error")},
+            "per_bead": per_bead, "contact_substeps": substeps,
+            **{k: measured[k] for k in ("status", "wall_time", "steps", "fev", "energy_error",
+                                        "arrival_error", "velocity_error")},
             "speedup": speedup, "baseline": is_baseline, "t_arrival": measured["t_arrival"],
             "repeats": measured["repeats"], "window": measured["window"]}
 
