@@ -23,7 +23,7 @@ def draw(ctx) -> str:
     speedups = []
     for ax, scene in zip(axes, wp.SCENES, strict=True):
         rows = wp.ordered_rows(table[table["scene"] == scene])
-        for name, method, refined, sel in wp.series(rows):
+        for name, method, refined, sel in wp.series(rows[~rows["baseline"]]):
             sel = sel[(sel["energy_error"] > 0) & np.isfinite(sel["energy_error"])]
             if sel.empty:
                 continue

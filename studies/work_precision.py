@@ -689,7 +689,7 @@ def plot_scene(table: pd.DataFrame, scene: str, path) -> Path:
     markers = "osD^v<>ph"
     base = rows[rows["baseline"]]
     for ax, (column, label) in zip(axes, _PANELS, strict=True):
-        for name, method, refined, sel in series(rows):
+        for name, method, refined, sel in series(rows[~rows["baseline"]]):   # baseline: a star
             sel = sel[(sel[column] > 0) & np.isfinite(sel[column])]
             if sel.empty:
                 continue
@@ -705,8 +705,11 @@ def plot_scene(table: pd.DataFrame, scene: str, path) -> Path:
             ax.axhline(float(base[column].iloc[0]), color="black", ls=":", lw=1)
         ax.set_xscale("log")
         ax.set_yscale("log")
-        # wall times often span less than a decade: label 1, 2, 5 times powers of ten
-        ax.xaxis.set_major_locator(ticker.LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+        # wall times often span less than a decade: then label 1, 2, 5 times powers of ten
+        times = rows["wall_time"][rows["wall_time"] > 0]
+        narrow = len(times) > 0 and times.max() < 100 * times.min()
+        ax.xaxis.set_major_locator(ticker.LogLocator(base=10, subs=(1.0, 2.0, 5.0) if narrow
+                                                     else (1.0,)))
         ax.xaxis.set_major_formatter(ticker.FuncFormatter(lambda x, _: f"{x:g}"))
         ax.xaxis.set_minor_formatter(ticker.NullFormatter())
         ax.set_xlabel("wall time (s)")
