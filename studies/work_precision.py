@@ -154,7 +154,7 @@ REFINED_SUBSTEPS = 4
 #: open behind the pulse, not from the travelling pulse.
 REFINED_PER_BEAD = {"verlet": (20, 50, 100), "pefrl": (10, 20, 50),
                     "blanes_moan": (10, 20, 25, 30, 40, 50)}
-QUICK_REFINED_PER_BEAD = {"verlet": (20,), "pefrl": (10,), "blanes_moan": (10, 30)}
+QUICK_REFINED_PER_BEAD = {"verlet": (20,), "pefrl": (10,), "blanes_moan": (10, 30, 60)}
 
 #: The columns of the study's table, one row per run.
 COLUMNS = ("scene", "N", "method", "rtol", "dt", "per_bead", "contact_substeps", "status",
