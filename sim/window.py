@@ -323,12 +323,12 @@ def advance(z, since, tree, fs, ist, params, t_stop, max_steps, h, kinds, coefs,
             exponents, prefactors, force, wall_force, saved, substeps, probe_beads, probe_out):
     """Take up to ``max_steps`` steps of size ``h`` (the last one landing on ``t_stop``).
 
-    ``params = [threshold, e0, e_in, blow-up limit, has external forces, hard crossing]``. After every step
-    the window's energy (plus the coasting beads' constant kinetic energy) is compared with
-    ``e0``; a non-finite
-    energy or an error above the blow-up limit (relative to ``e_in``, or to the peak kinetic
-    energy when nothing was put in) stops the loop. ``probe_out`` (max_steps, 1 + 3 B) gets
-    ``t, v_b..., a_b..., jerk_b...`` at each step end for the beads ``probe_beads`` (B,).
+    ``params = [threshold, e0, e_in, blow-up limit, has external forces, hard crossing]``.
+    After every step the window's energy (plus the coasting beads' constant kinetic energy) is
+    compared with ``e0``; a non-finite energy or an error above the blow-up limit (relative to
+    ``e_in``, or to the peak kinetic energy when nothing was put in) stops the loop.
+    ``probe_out`` (max_steps, 1 + 3 B) gets ``t, v_b..., a_b..., jerk_b...`` at each step end
+    for the beads ``probe_beads`` (B,).
 
     Returns ``(steps taken, flag)``, flag one of REACHED, PAUSED (``max_steps`` taken),
     NON_FINITE, BLEW_UP.

@@ -18,8 +18,8 @@ medians of the ratios within a round. Run ``qp kernel`` (``python -m studies.ker
 from __future__ import annotations
 
 import argparse
-import statistics
 import time
+from statistics import median
 
 import numpy as np
 
@@ -43,6 +43,9 @@ def measure(n_beads=100_000, exponent=2.5, steps=20, repeat=7) -> list[dict]:
     round: a machine whose speed drifts (other processes, clock changes) then shifts the
     times of a round together and leaves their ratio alone.
     """
+    for name, value, least in (("n_beads", n_beads, 3), ("steps", steps, 1), ("repeat", repeat, 1)):
+        if isinstance(value, bool) or not isinstance(value, int) or value < least:
+            raise ValueError(f"{name} must be an integer >= {least}; got {value!r}")
     chain = sim.Chain.uniform(n_beads, exponent).precompressed(1.0)
     system = ChainODE(chain)
     kernel = Kernel(system)
@@ -79,10 +82,6 @@ def measure(n_beads=100_000, exponent=2.5, steps=20, repeat=7) -> list[dict]:
     accelerations()
     rounds = [{name: _timed(func) / steps for name, func in timed.items()}
               for _ in range(repeat)]
-
-    def median(values):
-        return statistics.median(values)
-
     per_contact = median([r["forces"] for r in rounds]) / (n_beads - 1)
     per_acceleration = median([r["accelerations"] for r in rounds]) / (n_beads - 1)
     rows = []
@@ -92,10 +91,9 @@ def measure(n_beads=100_000, exponent=2.5, steps=20, repeat=7) -> list[dict]:
         rows.append({"method": name, "force_evaluations_per_step": evaluations[name],
                      "ns_per_bead_step": 1e9 * step_time / n_beads,
                      "floor_ns_per_bead_step": 1e9 * contacts * per_acceleration / n_beads,
-                     "ratio_to_floor": median([r[name] / (contacts * r["accelerations"]
-                                                          / (n_beads - 1)) for r in rounds]),
-                     "ratio_to_force_pass_floor": median([r[name] / (contacts * r["forces"]
-                                                                     / (n_beads - 1))
+                     "ratio_to_floor": median([r[name] / (evaluations[name] * r["accelerations"])
+                                               for r in rounds]),
+                     "ratio_to_force_pass_floor": median([r[name] / (evaluations[name] * r["forces"])
                                                           for r in rounds]),
                      "ns_per_contact_evaluation": 1e9 * per_acceleration,
                      "ns_per_force_pass": 1e9 * per_contact})
@@ -108,7 +106,10 @@ def main(argv=None) -> int:
     parser.add_argument("--exponent", type=float, default=2.5)
     parser.add_argument("--repeat", type=int, default=7)
     args = parser.parse_args(argv)
-    rows = measure(args.beads, args.exponent, repeat=args.repeat)
+    try:
+        rows = measure(args.beads, args.exponent, repeat=args.repeat)
+    except ValueError as err:
+        parser.error(str(err))
     print(f"compiled full-chain step, N = {args.beads}, n = {args.exponent:g}, every contact "
           f"closed; per contact: force evaluation {rows[0]['ns_per_contact_evaluation']:.2f} ns, "
           f"force pass alone {rows[0]['ns_per_force_pass']:.2f} ns (medians of {args.repeat})")

@@ -81,7 +81,10 @@ def main(argv=None) -> int:
     parser.add_argument("--lengths", type=int, nargs="+", default=list(LENGTHS))
     parser.add_argument("--repeat", type=int, default=5)
     args = parser.parse_args(argv)
-    rows = measure(args.lengths, args.repeat)
+    try:
+        rows = measure(args.lengths, args.repeat)
+    except ValueError as err:
+        parser.error(str(err))
     print(f"steel Hertz chain, blanes_moan dt = tau/{PER_BEAD}, windowed, until the pulse has "
           f"crossed N - 10 beads (medians of {args.repeat} rounds)")
     print(f"  {'N':>8} {'us/bead':>8} {'ratio':>6} {'window':>7} {'steps':>9} {'energy err':>10}"

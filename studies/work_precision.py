@@ -574,15 +574,23 @@ def _substeps(row) -> int:
     return 1 if value is None or pd.isna(value) else int(value)
 
 
+def _substeps_column(rows: pd.DataFrame) -> pd.Series:
+    """:func:`_substeps` of every row."""
+    if "contact_substeps" not in rows:
+        return pd.Series(1, index=rows.index)
+    return pd.to_numeric(rows["contact_substeps"]).fillna(1).astype(int)
+
+
 def series(rows: pd.DataFrame):
     """The lines of a work-precision chart: ``(label, method, refined, rows)`` per method and
     contact sub-steps, in :data:`sim.METHODS` order, each ordered loosest setting first."""
     rows = ordered_rows(rows)
-    refined = np.array([_substeps(r) for _, r in rows.iterrows()], dtype=int)
+    refined = _substeps_column(rows)
     for method in sim.METHODS:
-        for k in sorted(set(refined[(rows["method"] == method).to_numpy()])):
-            sel = rows[(rows["method"] == method).to_numpy() & (refined == k)]
-            yield (method if k == 1 else f"{method} x{k} at contacts"), method, k > 1, sel
+        mine = rows["method"] == method
+        for k in sorted(set(refined[mine])):
+            yield (method if k == 1 else f"{method} x{k} at contacts"), method, k > 1, \
+                rows[mine & (refined == k)]
 
 
 def ordered_rows(rows: pd.DataFrame) -> pd.DataFrame:
@@ -590,8 +598,7 @@ def ordered_rows(rows: pd.DataFrame) -> pd.DataFrame:
     setting first."""
     order = {m: k for k, m in enumerate(sim.METHODS)}
     loose = np.where(rows["rtol"].notna(), -rows["rtol"].fillna(0.0), rows["per_bead"].fillna(0.0))
-    refined = [_substeps(r) for _, r in rows.iterrows()]
-    return rows.assign(_m=rows["method"].map(order), _s=refined, _l=loose).sort_values(
+    return rows.assign(_m=rows["method"].map(order), _s=_substeps_column(rows), _l=loose).sort_values(
         ["_m", "_s", "_l"], kind="stable").drop(columns=["_m", "_s", "_l"])
 
 

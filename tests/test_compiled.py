@@ -41,15 +41,31 @@ def uniform_chain(exponent, n_beads=12, seed=0):
 @pytest.mark.parametrize("method", sorted(sim.FIXED_STEP_METHODS))
 @pytest.mark.parametrize("exponent", [None, 3.7, *FAST_EXPONENTS])
 def test_compiled_and_numpy_steps_agree(method, exponent):
+    _assert_steps_agree(method, exponent, contact_substeps=1)
+
+
+@pytest.mark.parametrize("method", sorted(sim.FIXED_STEP_METHODS))
+def test_compiled_and_numpy_refine_the_same_steps(method):
+    # the refinement rule (sim.compiled.contact_crossed, Splitting._crossed) is written once
+    # per path: both must retake the same steps in sub-steps
+    _assert_steps_agree(method, None, contact_substeps=4)
+
+
+def _assert_steps_agree(method, exponent, contact_substeps):
     chain = mixed_chain(seed=3) if exponent is None else uniform_chain(exponent, seed=3)
     system = ChainODE(chain)
     z0 = np.random.default_rng(4).normal(scale=0.05, size=system.size)
     scheme = sim.FIXED_STEP_METHODS[method]
-    fast = scheme(ChainODE(chain), 0.0, z0, 1.0, dt=0.01, compiled=True)
-    slow = scheme(ChainODE(chain), 0.0, z0, 1.0, dt=0.01, compiled=False)
+    fast = scheme(ChainODE(chain), 0.0, z0, 1.0, dt=0.01, compiled=True,
+                  contact_substeps=contact_substeps)
+    slow = scheme(ChainODE(chain), 0.0, z0, 1.0, dt=0.01, compiled=False,
+                  contact_substeps=contact_substeps)
     while fast.status == "running":
         fast.step()
         slow.step()
         assert fast.t == slow.t
     np.testing.assert_allclose(fast.z, slow.z, rtol=1e-11, atol=1e-13)
     assert fast.system.n_fev == slow.system.n_fev
+    assert fast.n_refined == slow.n_refined
+    if contact_substeps > 1:
+        assert fast.n_refined > 0
