@@ -39,7 +39,9 @@ def draw(ctx) -> str:
     table = ctx.table("combined")
     ok = table[(table["status"] == "success") & np.isfinite(table["E_refl_frac"])]
     found = combined.balance(table)
-    grid = ok.pivot_table(index="dn", columns="mass_ratio", values="E_refl_frac")
+    # the map shows the coarse grid (a search's refined ratios differ per dn: holes in a map)
+    coarse = ok[ok["stage"] == "coarse"] if "stage" in ok else ok
+    grid = coarse.pivot_table(index="dn", columns="mass_ratio", values="E_refl_frac")
     dn = grid.index.to_numpy(float)
     x = np.log2(grid.columns.to_numpy(float))
     dn_step = float(np.min(np.diff(combined.GRID_DN)))

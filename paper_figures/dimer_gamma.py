@@ -3,7 +3,8 @@
 Top, from the dimer study's table (:mod:`studies.dimer`): gamma per bead against ``dn = n_b -
 n_a`` for each ``n_a`` with the fits' standard errors, and the local minima that
 :func:`studies.dimer.minima` finds (searched on each side of dn = 0, significant by two
-combined standard errors; vertex and spread marked). Bottom, a run at each minimum
+combined standard errors, refined by the study's search; the interval between the nearest
+refined points above it marked). Bottom, a run at each minimum
 (:func:`paper_figures.dimer_motion.run_dimer`): the velocities of four consecutive beads,
 on which a wave that travels without decaying changes its shape periodically. Where no
 significant minimum is found the run is at the grid's dn of the smallest gamma (dn = 0,
@@ -53,9 +54,9 @@ def draw(ctx) -> str:
         top.axvline(0.0, color="0.6", lw=0.8)
         here = found[found["n_a"] == n_a]
         for k, m in enumerate(here.itertuples()):
-            top.axvspan(m.dn_min - m.dn_err, m.dn_min + m.dn_err, color="C3", alpha=0.15, lw=0)
+            top.axvspan(m.dn_low, m.dn_high, color="C3", alpha=0.15, lw=0)
             top.plot(m.dn_min, m.gamma_min, "*", color="C3", ms=12,
-                     label=None if k else "minima (vertex ± spread)")
+                     label=None if k else "minima (and their intervals)")
         if here.empty:
             candidates = rows[rows["dn"] != 0]
             best = candidates.loc[candidates["gamma"].idxmin()]
@@ -67,7 +68,8 @@ def draw(ctx) -> str:
         else:
             runs = [(float(m.dn_min), "minimum") for m in here.itertuples()]
             keys.append(f"n_a = {n_a:g}: minima at dn = " + ", ".join(
-                f"{m.dn_min:+.3f} ± {m.dn_err:.3f} (gamma {m.gamma_min:.2g})" for m in here.itertuples()))
+                f"{m.dn_min:+.4f} in [{m.dn_low:+.4f}, {m.dn_high:+.4f}] (gamma {m.gamma_min:.2g})"
+                for m in here.itertuples()))
         top.set(xlabel="dn = n_b - n_a", ylabel=r"decay rate $\gamma$ (per bead)",
                 title=f"n_a = {n_a:g}: {len(rows)} dimers, N = {int(rows['n_beads'].iloc[0])}")
         top.legend(loc="best", fontsize=8)

@@ -69,9 +69,10 @@ def draw(ctx) -> str:
     values = np.array([collapse_misfit(q, n1, n2, y) for q in trial])
     flat = np.ptp(values) <= 1e-12 * max(values.max(), 1e-300)   # p is then not determined
     misfit.plot(trial, values, color="tab:blue", lw=1.1)
-    misfit.axvline(p, color="tab:red", lw=1, label=f"p = {p:.3f} ± {fit['p_err']:.3f}")
-    if np.isfinite(fit["p_err"]) and fit["p_err"] > 0:
-        misfit.axvspan(p - fit["p_err"], p + fit["p_err"], color="tab:red", alpha=0.15)
+    interval = f"[{fit['p_low']:.3f}, {fit['p_high']:.3f}]"
+    misfit.axvline(p, color="tab:red", lw=1, label=f"p = {p:.3f}, 95% {interval}")
+    if np.isfinite(fit["p_low"]) and fit["p_high"] > fit["p_low"]:
+        misfit.axvspan(fit["p_low"], fit["p_high"], color="tab:red", alpha=0.15)
     misfit.set(xlabel="pivot p", ylabel="residual of one smooth curve",
                title="collapse misfit (fit_pivot)")
     if flat:
@@ -79,7 +80,7 @@ def draw(ctx) -> str:
                     transform=misfit.transAxes, fontsize=9, color="0.3")
     misfit.legend(loc="best")
     ctx.save(fig, NAME)
-    return (f"pivot p = {p:.3f} ± {fit['p_err']:.3f} (bootstrap, {fit['points']} runs"
+    return (f"pivot p = {p:.3f}, 95% interval {interval} (bootstrap, {fit['points']} runs"
             + ("; misfit flat in p: undetermined on this grid" if flat else "") + "); "
             f"largest reflection {y.max():.3f} at n1 = {n1[np.argmax(y)]:g}, n2 = {n2[np.argmax(y)]:g}")
 

@@ -122,7 +122,9 @@ def draw(ctx) -> str:
     handles, labels = [handles[k] for k in order], [labels[k] for k in order]
     fig.legend(handles, labels, loc="outside lower center", ncol=2, frameon=False)
     for ax in (refl_ax, excess_ax):
-        ax.set_xlim(-0.02, max(0.1, ok["sigma"].max()) * 1.08)
+        # the study's sigmas are log-spaced from 0.0025; linear below 1e-3 keeps sigma = 0
+        ax.set_xscale("symlog", linthresh=1e-3, linscale=0.5)
+        ax.set_xlim(0.0, max(0.1, ok["sigma"].max()) * 1.3)
     ctx.save(fig, NAME)
     parts = [f"Δn = {r.dn:+.1f} {_survival(r)}" for r in found.itertuples()]
     return "the reflection stands out over noise alone: " + "; ".join(parts)

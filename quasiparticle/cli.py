@@ -277,6 +277,8 @@ def build_parser():
                                        "(qp convergence --help)")
     sub.add_parser("study", help="one study of the programme: table and summary "
                                  "(qp study --help)")
+    sub.add_parser("claims", help="every claim of the dissertation with its verdict, from the "
+                   "study tables (qp claims --help)")
     sub.add_parser("figures", help="regenerate every figure and its index (qp figures --help)")
 
     compare = sub.add_parser("compare", help="every method on the steel Hertz chain")
@@ -292,7 +294,8 @@ def build_parser():
 STUDY_COMMANDS = {"bench": "studies.work_precision", "kernel": "studies.kernel_floor",
                   "window": "studies.window_cost",
                   "stability": "studies.stability", "convergence": "studies.convergence",
-                  "study": "studies.programme", "figures": "paper_figures.build"}
+                  "study": "studies.programme", "claims": "studies.claims",
+                  "figures": "paper_figures.build"}
 
 
 def main(argv=None):

@@ -6,7 +6,7 @@ depends on how far it is compressed, so the amplitude is part of the physics: a 
 n = 3.0 then 2.5 reflects differently when struck harder. Each point runs
 :func:`studies.interface.run_point` (3.0 -> 2.5) or :func:`studies.impurity.run_point`
 (n = 4, n_imp = 2.5, s = 1) with the striker at ``v0``, in the dissertation's SI convention
-otherwise.
+otherwise. :func:`claims` answers claim A.1 (:mod:`studies.claims`) from the table.
 """
 
 from __future__ import annotations
@@ -16,6 +16,7 @@ import pandas as pd
 
 import sim
 from studies import impurity, interface
+from studies.claims import claim_row, claims_frame, not_measured, successful
 from studies.sweep import run_sweep
 
 #: Striker speeds, m/s: four decades around the dissertation's 0.11 m/s.
@@ -64,3 +65,67 @@ def summarize(table: pd.DataFrame) -> str:
             lines.append(f"  varies by {finite.max() - finite.min():.4f} over "
                          f"{rows['v0'].min():g} .. {rows['v0'].max():g} m/s")
     return "\n".join(lines)
+
+
+#: A.1 holds when a quantity's range over the striker speeds exceeds this share of its mean.
+DEPENDS = 0.10
+
+
+def claims(table: pd.DataFrame) -> pd.DataFrame:
+    """The answer to claim A.1 (:mod:`studies.claims`): one row for the interface reflection
+    and one for the impurity ratio, each against the striker speed.
+
+    The measured value is the quantity's range over ``v0`` relative to its mean; the interval
+    widens it by the runs' numerical error: each value (a ratio of energies or speeds, at most
+    about 1) is off by at most twice its run's relative energy error ``energy_error``, so the
+    range by at most twice the largest of those. The measurement itself (segmenting the
+    pulses, locating the peaks) adds an error the table does not hold; the criterion, a range
+    above :data:`DEPENDS` of the mean, is meant to be far above both. Only rows with
+    ``status == "success"`` count; fewer than two speeds give "not measured".
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The study's table (:func:`run`).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Two rows of claim A.1, columns :data:`studies.claims.COLUMNS`.
+    """
+    # a table of failed rows lacks the measured columns: they are NaN here
+    ok = successful(table, COLUMNS)
+    return claims_frame([_claim_speed_dependence(ok, kind, column)
+                         for kind, column in (("interface", "E_refl_frac"), ("impurity", "v_ratio"))])
+
+
+def _claim_speed_dependence(ok, kind, column) -> dict:
+    quantity = f"{kind} {column}: (max - min) / mean over the striker speeds"
+    rows = ok[(ok["kind"] == kind) & np.isfinite(ok[column]) & np.isfinite(ok["v0"])
+              & np.isfinite(ok["energy_error"])].sort_values("v0")
+    if rows["v0"].nunique() < 2:
+        return not_measured("A.1", quantity, f"{rows['v0'].nunique()} striker speed(s) with a "
+                            f"successful {kind} point; a dependence needs at least 2")
+    values = rows[column].to_numpy(float)
+    mean = float(np.mean(np.abs(values)))
+    if not mean > 0:
+        return not_measured("A.1", quantity, f"{column} is 0 at every speed: no relative range")
+    spread = float(np.ptp(values)) / mean
+    # each value's error bound, relative to the mean; the range's is twice the largest
+    error = 2 * float(np.max(rows["energy_error"] * np.maximum(np.abs(values), 1.0))) / mean
+    low, high = max(spread - 2 * error, 0.0), spread + 2 * error
+    v0 = rows["v0"].to_numpy(float)
+    trend = (f"{column} = {values[0]:.4g} at {v0[0]:g} m/s, {values[-1]:.4g} at {v0[-1]:g} m/s "
+             f"(from {values.min():.4g} to {values.max():.4g} over {len(v0)} speeds)")
+    method = (f"criterion: a range above {DEPENDS:.0%} of the mean; interval: the range widened by "
+              "twice the largest value error, each value off by at most twice its run's energy "
+              "error; the measurement's own (pulse segmentation, peak finding) is not in the table")
+    if low > DEPENDS:
+        verdict = "reproduced"
+    elif high < DEPENDS:
+        verdict = "refuted"
+    else:
+        verdict = "not measured"
+        method = f"the interval holds the criterion; {method}"
+    return claim_row("A.1", quantity, spread, low, high, f"> {DEPENDS:g}", verdict,
+                     f"{trend}; {method}")

@@ -12,11 +12,16 @@ reflected; a lighter right-hand side reflects nothing, so this reads the heavier
 The boundary between reflection and none is where the right-hand quasi-particle's mass
 equals m1: :func:`balance` finds, for each dn, the mass ratio at which the reflection sets
 in (rises through ``ONSET``, 1% of the incoming energy), and the quasi-particle's size in
-right-hand beads that this implies.
+right-hand beads that this implies. The onset is found by an adaptive search
+(:mod:`studies.search`, a :class:`~studies.search.Crossing` of ``ONSET``) along
+``log2(mass_ratio)``: the coarse ratios :data:`GRID_RATIO` (1/8 .. 8, one point per octave),
+refined until the onset is bracketed to :data:`RESOLUTION` = 0.05 in ``log2(mass_ratio)``
+(two ratios 3.5% apart).
 """
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -24,6 +29,8 @@ import pandas as pd
 
 import sim
 from studies import interface
+from studies.claims import claim_row, claims_frame, not_measured
+from studies.search import Crossing, Scan, search
 from studies.sweep import run_sweep
 
 N1 = 3.0
@@ -31,7 +38,19 @@ N1 = 3.0
 ONSET = 0.01
 GRID_DN = tuple(np.round(np.arange(-0.5, 0.51, 0.1), 2))
 GRID_RATIO = tuple(float(r) for r in 2.0 ** np.arange(-3, 4))
-QUICK = [{"dn": -0.5, "mass_ratio": r} for r in (0.5, 1.0, 2.0)]
+#: Resolution of the onset search, in log2(mass_ratio).
+RESOLUTION = 0.05
+#: Significant digits of a refined mass ratio (stable cache keys, readable tables).
+RATIO_DIGITS = 6
+#: The quick search: one dn whose onset lies inside the range, three ratios, two rounds.
+QUICK_DN = (-0.2,)
+QUICK_RATIO = (0.125, 0.5, 1.0)
+QUICK_ROUNDS = 2
+#: How far (in log2(mass_ratio), half an octave) the onset may lie from the balance
+#: ``m_qp m2 = m1`` predicted from the equal-mass interface for the claim to hold (C6.7).
+BALANCE_TOLERANCE = 0.5
+#: The dn of the dissertation's example (C6.7).
+CLAIMED_DN = -0.5
 COLUMNS = ("dn", "mass_ratio", "n1", "n2", "convention", "E_refl_frac", "E_trans_frac",
            "m_eff", "energy_error", "status", "wall_time")
 #: The unit convention of every row (PHYSICS.md §2).
@@ -48,70 +67,224 @@ def run_point(*, dn, mass_ratio) -> dict:
     return {"dn": float(dn), "mass_ratio": float(mass_ratio), **row, "m_eff": m_eff}
 
 
+# ------------------------------------------------------------------------ the search
+def ratio_of(x: float) -> float:
+    """The mass ratio m2/m1 at ``x = log2(m2/m1)``, to :data:`RATIO_DIGITS` digits."""
+    return float(f"{2.0 ** x:.{RATIO_DIGITS}g}")
+
+
+def _points(dn, x):
+    return [{"dn": dn, "mass_ratio": ratio_of(x)}]
+
+
+def reflection_of(rows: pd.DataFrame) -> tuple[float, float]:
+    """The searched quantity at one mass ratio: ``E_refl_frac`` (NaN for a failed point)."""
+    ok = _successful(rows)
+    if len(ok) != 1:
+        return math.nan, math.nan
+    return float(ok["E_refl_frac"].iloc[0]), 0.0
+
+
+def _successful(table: pd.DataFrame) -> pd.DataFrame:
+    """The rows that measured a reflection (a table of failed points has no such column)."""
+    if "E_refl_frac" not in table or "status" not in table:
+        return table.iloc[0:0]
+    return table[(table["status"] == "success") & np.isfinite(table["E_refl_frac"].astype(float))]
+
+
+def scans(*, quick=False) -> list[Scan]:
+    """One onset search along ``log2(mass_ratio)`` per dn (quick: dn = -0.2, three ratios)."""
+    dns, ratios = (QUICK_DN, QUICK_RATIO) if quick else (GRID_DN, GRID_RATIO)
+    return [Scan(fixed={"dn": float(dn)}, axis="log2_ratio", coarse=np.log2(ratios),
+                 goal=Crossing(ONSET, RESOLUTION), points=functools.partial(_points, float(dn)),
+                 value=reflection_of) for dn in dns]
+
+
 def default_grid(*, quick=False) -> list[dict]:
-    if quick:
-        return [dict(p) for p in QUICK]
-    return [{"dn": dn, "mass_ratio": r} for dn in GRID_DN for r in GRID_RATIO]
+    """The coarse points of :func:`scans` (the search adds its refined points to them)."""
+    return [p for scan in scans(quick=quick) for x in scan.coarse for p in scan.points_at(x)]
+
+
+#: The quick search's first points (:func:`default_grid` with ``quick=True``).
+QUICK = default_grid(quick=True)
 
 
 def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
         scheduler=None) -> pd.DataFrame:
-    """The combined-interface map: one row per (dn, mass_ratio), through a sweep."""
-    points = default_grid(quick=quick) if grid is None else list(grid)
-    return run_sweep("combined", run_point, points, columns=COLUMNS, executor=executor,
-                     cache_dir=cache_dir, workers=workers, scheduler=scheduler)
+    """The combined-interface map: one row per (dn, mass_ratio).
+
+    With ``grid``, exactly those points (a sweep). Without, the onset search of
+    :func:`scans` (:func:`studies.search.search`; quick: :data:`QUICK_ROUNDS` refinement
+    rounds), rows marked by ``stage`` ("coarse", "refined") and ``round``.
+    """
+    if grid is not None:
+        return run_sweep("combined", run_point, list(grid), columns=COLUMNS, executor=executor,
+                         cache_dir=cache_dir, workers=workers, scheduler=scheduler)
+    options = {"max_rounds": QUICK_ROUNDS} if quick else {}
+    return search("combined", run_point, scans(quick=quick), columns=COLUMNS, executor=executor,
+                  cache_dir=cache_dir, workers=workers, scheduler=scheduler, **options)
 
 
+# ------------------------------------------------------------------------ the readers
 def balance(table: pd.DataFrame, *, onset=ONSET) -> pd.DataFrame:
     """Per dn, the mass ratio where reflection sets in: the balance ``m_eff = m1``.
 
     Below it the right-hand side, a quasi-particle of ``m_qp`` right-hand beads, is lighter
     than a left bead and nothing comes back; above it the reflection grows. The onset is
-    where ``E_refl_frac`` rises through ``onset`` (1%), linearly interpolated in
-    ``log2(mass_ratio)`` between the grid points around it; its uncertainty is half that
-    grid step. There the quasi-particle balances a left bead, ``m_qp m2 = m1``, so
-    ``m_qp = 1 / mass_ratio``.
+    where ``E_refl_frac`` first rises through ``onset`` (1%): it lies between the two
+    measured ratios around it (the bracket, from the refined points of a search), linearly
+    interpolated in ``log2(mass_ratio)`` between them. There the quasi-particle balances a
+    left bead, ``m_qp m2 = m1``, so ``m_qp = 1 / mass_ratio``.
+
+    The picture's own prediction comes from the equal-mass interface: there the reflection
+    reads back the quasi-particle's size, ``m_qp_equal = m_eff`` at ``mass_ratio = 1`` (in
+    beads), and the balance falls at ``ratio_balance = 1 / m_qp_equal``, if the size does not
+    change with m2.
 
     Returns
     -------
     pandas.DataFrame
-        ``dn, mass_ratio, log2_err, m_qp``; ``below_grid`` is True where even the lightest
-        right-hand beads reflect more than ``onset`` (then ``mass_ratio`` is the grid's
-        lowest, an upper bound).
+        ``dn, mass_ratio, log2_ratio`` (the onset), ``log2_low, log2_high`` (its bracket),
+        ``log2_err`` (half the bracket), ``m_qp``, ``below_grid`` (True where even the
+        lightest right-hand beads measured reflect more than ``onset``: then ``mass_ratio``
+        is the lightest, an upper bound, ``log2_low`` -inf and ``log2_err`` NaN),
+        ``E_lightest`` (the reflection at the lightest ratio), ``m_qp_equal`` and
+        ``ratio_balance`` (NaN without an equal-mass point). A dn whose reflection stays
+        below ``onset`` at every ratio has no row.
     """
+    columns = ["dn", "mass_ratio", "log2_ratio", "log2_low", "log2_high", "log2_err", "m_qp",
+               "below_grid", "E_lightest", "m_qp_equal", "ratio_balance"]
     rows = []
-    ok = table[(table["status"] == "success") & np.isfinite(table["E_refl_frac"])]
-    for dn, group in ok.groupby("dn"):
-        group = group.sort_values("mass_ratio")
+    for dn, group in _successful(table).groupby("dn"):
+        group = group.sort_values("mass_ratio").drop_duplicates("mass_ratio")
         x = np.log2(group["mass_ratio"].to_numpy(float))
         y = group["E_refl_frac"].to_numpy(float)
         above = np.flatnonzero(y > onset)
         if above.size == 0:
             continue
+        equal = group.loc[group["mass_ratio"] == 1.0, "m_eff"] if "m_eff" in group else []
+        m_qp_equal = float(equal.iloc[0]) if len(equal) else math.nan
+        row = {"dn": float(dn), "E_lightest": float(y[0]), "m_qp_equal": m_qp_equal,
+               "ratio_balance": 1.0 / m_qp_equal if m_qp_equal > 0 else math.nan}
         k = int(above[0])
         if k == 0:
-            rows.append({"dn": dn, "mass_ratio": 2.0 ** x[0], "log2_err": math.nan,
+            rows.append({**row, "mass_ratio": 2.0 ** x[0], "log2_ratio": x[0],
+                         "log2_low": -math.inf, "log2_high": x[0], "log2_err": math.nan,
                          "m_qp": 2.0 ** -x[0], "below_grid": True})
             continue
         fraction = (onset - y[k - 1]) / (y[k] - y[k - 1])
         at = x[k - 1] + fraction * (x[k] - x[k - 1])
-        rows.append({"dn": dn, "mass_ratio": 2.0 ** at, "log2_err": 0.5 * (x[k] - x[k - 1]),
+        rows.append({**row, "mass_ratio": 2.0 ** at, "log2_ratio": at, "log2_low": x[k - 1],
+                     "log2_high": x[k], "log2_err": 0.5 * (x[k] - x[k - 1]),
                      "m_qp": 2.0 ** -at, "below_grid": False})
-    return pd.DataFrame(rows, columns=["dn", "mass_ratio", "log2_err", "m_qp", "below_grid"])
+    return pd.DataFrame(rows, columns=columns)
+
+
+def _ratio(value) -> str:
+    return f"{value:.3g}"
+
+
+def claims(table: pd.DataFrame) -> pd.DataFrame:
+    """C6.7 (:mod:`studies.claims`): for dn < 0 and m2 < m1 a transition between reflection
+    and none, where the right-hand quasi-particle's mass equals m1.
+
+    One row for the transition (is there an onset at m2 < m1 inside the range scanned, for
+    some dn < 0), and one per dn < 0 (and for dn = -0.5 in any case): its onset with the
+    bracket, against the balance ``1 / m_qp_equal`` that the equal-mass interface predicts
+    (:func:`balance`; reproduced within :data:`BALANCE_TOLERANCE` in ``log2``). At the onset
+    itself the reflection is ``ONSET`` by definition, so ``m_eff`` there (1.22 m1 by the
+    two-body reading) cannot test the claim; the quasi-particle's size read at m2 = m1 can.
+    """
+    ok = _successful(table)
+    negative = sorted(float(dn) for dn in ok["dn"].unique() if dn < 0) if not ok.empty else []
+    if not negative:
+        return claims_frame([
+            not_measured("C6.7", "onset of reflection at m2 < m1, dn < 0",
+                         "no successful dn < 0 interface in the table"),
+            not_measured("C6.7", f"onset m2/m1 of reflection, dn = {CLAIMED_DN:+.2f}",
+                         f"no successful dn = {CLAIMED_DN:+.2f} interface in the table")])
+    found = balance(table).set_index("dn")
+    ratios = ok["mass_ratio"].astype(float)
+    span = f"m2/m1 = {_ratio(ratios.min())} .. {_ratio(ratios.max())}"
+    states = {}
+    for dn in negative:
+        if dn not in found.index:
+            states[dn] = "no reflection above 1%"
+        elif found.loc[dn, "below_grid"]:
+            states[dn] = f"reflects at every ratio (onset below {_ratio(found.loc[dn, 'mass_ratio'])})"
+        else:
+            states[dn] = f"onset at {_ratio(found.loc[dn, 'mass_ratio'])}"
+    inside = [dn for dn in negative if dn in found.index and not found.loc[dn, "below_grid"]
+              and found.loc[dn, "mass_ratio"] < 1]
+    listing = "; ".join(f"dn = {dn:+.2f}: {state}" for dn, state in states.items())
+    if inside:
+        first = found.loc[min(inside)]
+        transition = claim_row(
+            "C6.7", f"onset m2/m1 of reflection at m2 < m1, the most negative dn with one "
+            f"(dn = {min(inside):+.2f})", first["mass_ratio"], 2.0 ** first["log2_low"],
+            2.0 ** first["log2_high"], "a transition for dn < 0 at m2 < m1", "reproduced",
+            f"{len(inside)} of {len(negative)} dn < 0 have an onset inside {span}; {listing}")
+    else:
+        below = all("every ratio" in state for state in states.values())
+        transition = claim_row(
+            "C6.7", "onset m2/m1 of reflection at m2 < m1, dn < 0", math.nan, math.nan, math.nan,
+            "a transition for dn < 0 at m2 < m1", "differs" if below else "refuted",
+            f"no dn < 0 has an onset at m2 < m1 inside {span}; {listing}")
+    rows = [transition]
+    for dn in sorted(set(negative) | {CLAIMED_DN}):
+        rows.append(_onset_claim(dn, found, states, span))
+    return claims_frame(rows)
+
+
+def _onset_claim(dn, found, states, span) -> dict:
+    """The claim row of one dn's onset against the balance the equal-mass interface predicts."""
+    quantity = f"onset m2/m1 of reflection, dn = {dn:+.2f}"
+    if dn not in states:
+        return not_measured("C6.7", quantity, f"no successful dn = {dn:+.2f} interface in the table")
+    if dn not in found.index or found.loc[dn, "below_grid"]:
+        r = found.loc[dn] if dn in found.index else None
+        predicted = "" if r is None or not np.isfinite(r["ratio_balance"]) else (
+            f"; the balance predicts m2/m1 = {_ratio(r['ratio_balance'])}")
+        lightest = "" if r is None else f" ({r['E_lightest']:.3f} of the energy at the lightest)"
+        return not_measured("C6.7", quantity, f"no onset inside {span}: {states[dn]}{lightest}"
+                            f"{predicted}")
+    r = found.loc[dn]
+    low, high = 2.0 ** r["log2_low"], 2.0 ** r["log2_high"]
+    if not np.isfinite(r["ratio_balance"]):
+        return claim_row("C6.7", quantity, r["mass_ratio"], low, high, "1 / m_qp at m2 = m1",
+                         "not measured", "no equal-mass point (m2 = m1) to read m_qp from")
+    off = math.log2(r["ratio_balance"]) - r["log2_ratio"]
+    agrees = r["log2_low"] - BALANCE_TOLERANCE <= math.log2(r["ratio_balance"]) <= \
+        r["log2_high"] + BALANCE_TOLERANCE
+    return claim_row(
+        "C6.7", quantity, r["mass_ratio"], low, high,
+        f"m2/m1 = 1/m_qp = {_ratio(r['ratio_balance'])} (m_qp = {r['m_qp_equal']:.2f} beads, "
+        "read back at m2 = m1)", "reproduced" if agrees else "differs",
+        f"E_refl rises through {ONSET:g} between m2/m1 = {_ratio(low)} and {_ratio(high)}: a "
+        f"quasi-particle of {r['m_qp']:.2f} right-hand beads balances m1 there; the balance "
+        f"predicted from m2 = m1 lies {2.0 ** abs(off):.2f}x {'above' if off > 0 else 'below'} "
+        f"(tolerance x{2.0 ** BALANCE_TOLERANCE:.2f} beyond the bracket)")
 
 
 def summarize(table: pd.DataFrame) -> str:
-    lines = ["reflected energy fraction (rows dn, columns m2/m1):"]
-    ok = table[table["status"] == "success"]
-    if not ok.empty:
-        lines.append(ok.pivot_table(index="dn", columns="mass_ratio", values="E_refl_frac")
+    lines = ["reflected energy fraction (rows dn, columns m2/m1; coarse points):"]
+    ok = _successful(table)
+    coarse = ok[ok["stage"] == "coarse"] if "stage" in ok else ok
+    if not coarse.empty:
+        lines.append(coarse.pivot_table(index="dn", columns="mass_ratio", values="E_refl_frac")
                      .to_string(float_format=lambda x: f"{x:.3f}"))
+    if "stage" in table:
+        lines.append(f"{int((table['stage'] == 'refined').sum())} refined points around the onsets")
     for r in balance(table).itertuples():
         if r.below_grid:
-            lines.append(f"dn = {r.dn:+.2f}: reflects at every mass ratio of the grid "
-                         f"(onset below m2/m1 = {r.mass_ratio:.3f})")
+            lines.append(f"dn = {r.dn:+.2f}: reflects at every mass ratio measured "
+                         f"(onset below m2/m1 = {r.mass_ratio:.3f}; {r.E_lightest:.3f} there)")
         else:
             lines.append(f"dn = {r.dn:+.2f}: reflection sets in at m2/m1 = {r.mass_ratio:.3f} "
-                         f"(x2 ** +-{r.log2_err:.2f}): the right-hand quasi-particle holds "
-                         f"{r.m_qp:.2f} beads")
+                         f"(between {2.0 ** r.log2_low:.3f} and {2.0 ** r.log2_high:.3f}): the "
+                         f"right-hand quasi-particle holds {r.m_qp:.2f} beads (at m2 = m1: "
+                         f"{r.m_qp_equal:.2f})")
+    failed = len(table) - len(ok)
+    if failed:
+        lines.append(f"{failed} point(s) did not succeed")
     return "\n".join(lines)

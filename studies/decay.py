@@ -10,9 +10,10 @@ MARGIN]`` up to where the trailing noise overtakes it (:func:`fit_decay`).
 from __future__ import annotations
 
 import numpy as np
+import scipy.stats
 
 import sim
-from quasiparticle.waves import energy_decay, leading_pulse
+from quasiparticle.waves import bead_energies, energy_decay, leading_pulse
 
 SNAPSHOTS = 400
 #: Run length, given a transit time per bead, in units of that transit over the chain.
@@ -25,6 +26,16 @@ CLIP = 3.0
 CLIP_FLOOR = 0.02
 #: Fewest points on each side of a split between the decaying pulse and the trail.
 MIN_SEGMENT = 6
+#: The trail can overtake only a pulse that has lost a real share of its energy: the fitted
+#: line before a split must fall by at least this much in log E (10%). A clean decay with a
+#: small gamma then never splits on the rounding-level kinks of its snapshots.
+OVERTAKE_DROP = 0.1
+#: A decay fit is trusted (``fit_ok``) with at least this many points over this many beads.
+MIN_FIT_POINTS = 30
+MIN_FIT_SPAN = 100.0
+#: The radiated tail: the beads just behind the leading pulse whose energy is compared with
+#: the pulse's (:func:`tail_energy`), from this many beads behind its first bead to 2 behind.
+TAIL_BEADS = 20
 
 
 def track_leading_pulse(chain, state, t_end, *, dt=None, rtol=1e-8, snapshots=SNAPSHOTS,
@@ -38,8 +49,9 @@ def track_leading_pulse(chain, state, t_end, *, dt=None, rtol=1e-8, snapshots=SN
     -------
     dict
         ``t`` (s), ``x`` (beads), ``e`` (J): the kept snapshot times, the leading pulse's
-        position and energy there; ``probe`` (the run's :class:`sim.Probe`, sampling ``beads``
-        at every step), ``run``.
+        position and energy there; ``tail`` (the energy of the ``TAIL_BEADS`` beads behind the
+        pulse over the pulse's, at each kept time); ``probe`` (the run's :class:`sim.Probe`,
+        sampling ``beads`` at every step), ``run``.
     """
     times = np.linspace(0.0, t_end, snapshots + 1)[1:]
     probe = sim.Probe(beads=beads, times=times)
@@ -51,11 +63,30 @@ def track_leading_pulse(chain, state, t_end, *, dt=None, rtol=1e-8, snapshots=SN
     kept = []
     for t in times:
         if t in probe.snapshots:
-            p = leading_pulse(chain, probe.snapshots[t])
+            state = probe.snapshots[t]
+            p = leading_pulse(chain, state)
             if p is not None and START <= p["position"] <= stop:
-                kept.append((t, p["position"], p["energy"]))
-    t, x, e = np.array(kept, dtype=float).reshape(-1, 3).T
-    return {"t": t, "x": x, "e": e, "probe": probe, "run": run}
+                behind = bead_energies(chain, state)[max(p["first"] - TAIL_BEADS, 0):
+                                                     max(p["first"] - 2, 0)].sum()
+                kept.append((t, p["position"], p["energy"], behind / p["energy"]))
+    t, x, e, tail = np.array(kept, dtype=float).reshape(-1, 4).T
+    return {"t": t, "x": x, "e": e, "tail": tail, "probe": probe, "run": run}
+
+
+def tail_energy(x, tail) -> tuple[float, float]:
+    """The radiated tail a travelling pulse leaves: the median, over the snapshots whose pulse
+    is in the second half of the tracked range, of the energy of the ``TAIL_BEADS`` beads just
+    behind it over its own (:func:`track_leading_pulse`), and the standard error of its
+    ``log10`` (from the snapshots' median absolute deviation). A pulse that radiates nothing
+    leaves a tail of rounding size; the formation's transient lags far behind by then.
+    """
+    x, tail = np.asarray(x, dtype=float), np.asarray(tail, dtype=float)
+    late = tail[(x >= 0.5 * (x.min() + x.max())) & (tail > 0)] if x.size else tail
+    if late.size < 3:
+        return np.nan, np.nan
+    logs = np.log10(late)
+    spread = 1.4826 * np.median(np.abs(logs - np.median(logs)))
+    return float(np.median(late)), float(1.2533 * spread / np.sqrt(late.size))
 
 
 def fit_decay(x, e) -> dict:
@@ -65,10 +96,11 @@ def fit_decay(x, e) -> dict:
     (PHYSICS.md §7.7): beyond it the "leading pulse" is trailing noise whose energy no longer
     falls. Two straight lines in ``log E``, split at each candidate position, are compared
     with one line by the Bayesian information criterion; when the split wins and the second
-    line falls slower than the first, only the points before it are fitted and the split is
-    reported as ``x_overtake``. Points more than ``CLIP`` robust standard deviations off the
-    line (a snapshot whose pulse was cut in two), and more than 2% in energy, are left out,
-twice.
+    line falls slower than the first, and the pulse has lost at least ``OVERTAKE_DROP`` in
+    log E before it (a trail cannot overtake a pulse that has barely decayed), only the points
+    before it are fitted and the split is reported as ``x_overtake``. Points more than
+    ``CLIP`` robust standard deviations off the line (a snapshot whose pulse was cut in two),
+    and more than 2% in energy, are left out, twice.
 
     Returns
     -------
@@ -87,14 +119,18 @@ twice.
     order = np.argsort(x)
     x, y = x[order], np.log(e[order])
     keep = np.ones(x.size, dtype=bool)
+    # the first line is Theil-Sen's (robust to a fifth of drop-outs, which would tilt a least
+    # squares line until the good points fell outside the clip), the second least squares
+    slope, intercept, *_ = scipy.stats.theilslopes(y, x)
+    coef = np.array([slope, intercept])
     for _ in range(2):
-        coef = np.polyfit(x[keep], y[keep], 1)
         r = y - np.polyval(coef, x)
         spread = 1.4826 * np.median(np.abs(r[keep] - np.median(r[keep])))
         clipped = np.abs(r) <= max(CLIP * spread, CLIP_FLOOR)
         if clipped.sum() < max(3, x.size // 2):   # not outliers: the data are not one line
             break
         keep = clipped
+        coef = np.polyfit(x[keep], y[keep], 1)
     x, y = x[keep], y[keep]
     x_overtake, gamma_late = np.nan, np.nan
     n = x.size
@@ -113,7 +149,8 @@ twice.
         tiny = 1e-300
         bic_single = n * np.log(max(single, tiny) / n) + 2 * np.log(n)
         bic_split = n * np.log(max(total, tiny) / n) + 5 * np.log(n)
-        if bic_split < bic_single and slope2 > slope1:
+        dropped = -slope1 * (x[k - 1] - x[0])
+        if bic_split < bic_single and slope2 > slope1 and dropped >= OVERTAKE_DROP:
             x_overtake = float(0.5 * (x[k - 1] + x[k]))
             gamma_late = float(-slope2)
             x, y = x[:k], y[:k]
@@ -135,8 +172,10 @@ def measure_decay(chain, state, *, rtol=1e-8, dt=None, transit=None) -> dict:
     -------
     dict
         ``gamma``, ``gamma_err`` (per bead), ``E0``, ``points``, ``x_overtake`` (beads),
-        ``gamma_late``, ``E_first``, ``E_last`` (J, the leading pulse's energy at the first and last fitted
-        positions), ``energy_error``, ``status``.
+        ``gamma_late``, ``fit_ok`` and ``fit_note`` (:func:`fit_quality`), ``tail`` and
+        ``tail_log_err`` (:func:`tail_energy`), ``E_first``,
+        ``E_last`` (J, the leading pulse's energy at the first and last tracked positions),
+        ``energy_error``, ``status``.
     """
     stop = chain.n_beads - MARGIN
     if transit is None:
@@ -151,45 +190,26 @@ def measure_decay(chain, state, *, rtol=1e-8, dt=None, transit=None) -> dict:
     fit = fit_decay(x, e) if x.size >= 3 else {"gamma": np.nan, "gamma_err": np.nan,
                                                 "E0": np.nan, "points": int(x.size),
                                                 "x_overtake": np.nan, "gamma_late": np.nan}
-    return {**fit, "E_first": float(e[0]) if len(e) else np.nan,
+    fitted = x[x < fit["x_overtake"]] if np.isfinite(fit["x_overtake"]) else x
+    ok, note = fit_quality(fit["points"], float(np.ptp(fitted)) if fitted.size else 0.0,
+                           fit["x_overtake"])
+    tail, tail_err = tail_energy(x, found["tail"])
+    return {**fit, "fit_ok": ok, "fit_note": note, "tail": tail, "tail_log_err": tail_err,
+            "E_first": float(e[0]) if len(e) else np.nan,
             "E_last": float(e[-1]) if len(e) else np.nan,
             "energy_error": float(abs(run.energy_error_max)), "status": run.status.value}
 
 
-def local_minima(x, y, y_err, *, significance=0.0, width=1, draws=400, seed=0) -> list[dict]:
-    """Local minima of ``y(x)`` on a grid: the vertex of the parabola through each minimum
-    and its neighbours, with the spread of that vertex when ``y`` is redrawn within its
-    errors (``draws`` normal redraws). A minimum counts only if it is the least of the
-    ``width`` points on each side and the points ``width`` away lie above it by more than
-    ``significance`` times their combined error (so noise on a flat stretch makes none; a
-    ``width`` above one finds broad minima whose nearest neighbours are level with them).
+def fit_quality(points, span, x_overtake) -> tuple[bool, str]:
+    """Whether a decay fit can be trusted, and why not: ``(fit_ok, reason)``.
 
-    Returns
-    -------
-    list of dict
-        ``x_min``, ``x_err``, ``y_min``, one per interior grid minimum.
+    A fit cut short — fewer than ``MIN_FIT_POINTS`` points, or spanning fewer than
+    ``MIN_FIT_SPAN`` beads (a trail that overtook the pulse early) — measures the pulse's
+    formation rather than its decay along the chain.
     """
-    x, y, y_err = (np.asarray(a, dtype=float) for a in (x, y, y_err))
-    order = np.argsort(x)
-    x, y, y_err = x[order], y[order], np.nan_to_num(y_err[order])
-    rng = np.random.default_rng(seed)
-    out = []
-    for k in range(width, len(x) - width):
-        near = y[k - width:k + width + 1]
-        if y[k] > near.min() or np.count_nonzero(near == y[k]) > 1:
-            continue
-        margin = [significance * np.hypot(y_err[k], y_err[j]) for j in (k - width, k + width)]
-        if not (y[k - width] - y[k] > margin[0] and y[k + width] - y[k] > margin[1]):
-            continue
-        xs = x[k - 1:k + 2]
-
-        def vertex(ys, xs=xs):
-            a, b, c = np.polyfit(xs, ys, 2)
-            return (-b / (2 * a), c - b * b / (4 * a)) if a > 0 else (xs[1], ys[1])
-
-        x_min, y_min = vertex(y[k - 1:k + 2])
-        redrawn = [vertex(y[k - 1:k + 2] + y_err[k - 1:k + 2] * rng.standard_normal(3))[0]
-                   for _ in range(draws)]
-        out.append({"x_min": float(x_min), "x_err": float(np.std(redrawn)),
-                    "y_min": float(y_min)})
-    return out
+    where = f" (the trail overtakes at bead {x_overtake:.0f})" if np.isfinite(x_overtake) else ""
+    if points < MIN_FIT_POINTS:
+        return False, f"only {points} positions fitted (fewer than {MIN_FIT_POINTS}){where}"
+    if span < MIN_FIT_SPAN:
+        return False, f"the fit spans only {span:.0f} beads (less than {MIN_FIT_SPAN:.0f}){where}"
+    return True, ""

@@ -4,36 +4,61 @@ Each point strikes a chain whose contact exponents alternate ``n_a, n_b`` (``dn 
 n_a``), in the dissertation's SI convention, and fits the exponential decay of the leading
 pulse's energy along it (:mod:`studies.decay`, on the windowed Blanes-Moan scheme at
 ``PER_BEAD`` steps per transit of the stiffer exponent): ``gamma`` per bead with its
-standard error, up to where the trail overtakes the pulse (``x_overtake``).
-:func:`minima` locates the local minima of gamma(dn) for each ``n_a`` (where stable,
-periodically changing waves travel) with an uncertainty from the errors of gamma.
+standard error, up to where the trail overtakes the pulse (``x_overtake``), flagged
+(``fit_ok``) when the fit is cut short.
+
+The minima of gamma(dn) — where a stable wave of periodically changing shape travels — are
+narrow: gamma may fall a hundredfold within 0.05 of dn. The study therefore scans each side
+of dn = 0 (the uniform chain, which does not decay) coarsely and refines around every
+minimum the points show (:mod:`studies.search`) until it is bracketed to ``RESOLUTION``.
+:func:`minima` reads each minimum with its interval from the refined points.
 """
 
 from __future__ import annotations
 
+import math
 import time
 
 import numpy as np
 import pandas as pd
 
 import sim
-from studies.decay import local_minima, measure_decay
+from studies.claims import claim_row, claims_frame, not_measured, successful
+from studies.decay import measure_decay
 from studies.interface import transit
+from studies.search import Extrema, Scan, local_extrema, search
 from studies.sweep import run_sweep
 
-GRID_NA = (2.5, 4.0)
-#: dn: fine where the decay changes fastest (|dn| <= 0.5 in the SI convention), coarse beyond
-GRID_DN = tuple(np.round(np.r_[-1.0, -0.75, np.arange(-0.5, 0.51, 0.05), 0.75, 1.0], 3))
-QUICK = [{"n_a": 2.5, "n_b": b} for b in (2.2, 2.5, 3.0)]
+#: The scans: n_a and the range of n_b on each side of n_a. Every minimum the dissertation
+#: names lies inside (n_b = 2.635 for n_a = 2.5, n_b = 5.0 for n_a = 4.0). Far from n_a the
+#: two contacts' time scales part (a fixed step follows the stiffer), and a point costs up to
+#: ten times more, so the ranges stop where the dimer moves in pairs.
+RANGES = {2.5: ((2.05, 2.5), (2.5, 3.0)), 4.0: ((3.0, 4.0), (4.0, 5.5))}
+#: Spacing of the coarse scan in dn, and the resolution every minimum is refined to.
+COARSE_STEP = 0.025
+RESOLUTION = 0.002
+#: The scanned dimers nearest the uniform chain, in |dn|: in the SI convention a contact of
+#: n_a + 0.01 is already 15% stiffer or softer than one of n_a at the pulse's overlaps.
+NEAR_UNIFORM = (0.001, 0.01)
+#: Standard errors by which a minimum's neighbours must rise above it.
+SIGNIFICANCE = 3.0
+#: The quick problem: n_a = 2.5 on a 120-bead chain, dn in [0.05, 0.35] (holds the first
+#: positive minimum), refined to QUICK_RESOLUTION.
+QUICK_RANGE = (2.55, 2.85)
+QUICK_BEADS = 120
+QUICK_RESOLUTION = 0.01
 N_BEADS = 200
 #: Blanes-Moan steps per bead transit of the uniform chain of the stiffer exponent.
 PER_BEAD = 40
-#: How many combined standard errors a minimum of gamma must lie below both neighbours.
-SIGNIFICANCE = 2.0
+#: A decay rate below this is "no measurable decay" (1% of the energy over 100 beads).
+QUIET_GAMMA = 1e-4
 COLUMNS = ("n_a", "n_b", "dn", "n_beads", "convention", "gamma", "gamma_err", "E0", "points",
-           "x_overtake", "E_first", "E_last", "energy_error", "status", "wall_time")
+           "x_overtake", "fit_ok", "fit_note", "E_first", "E_last", "energy_error", "status",
+           "wall_time", "stage", "round")
 #: The unit convention of every row (PHYSICS.md §2).
 CONVENTION = sim.DISSERTATION_SI.name
+#: The dissertation's minima: n_a -> the n_b it names.
+CLAIMED_MINIMA = {2.5: 2.635, 4.0: 5.0}
 
 
 def run_point(*, n_a, n_b, n_beads=N_BEADS) -> dict:
@@ -52,47 +77,167 @@ def run_point(*, n_a, n_b, n_beads=N_BEADS) -> dict:
             "wall_time": time.perf_counter() - started}
 
 
-def default_grid(*, quick=False) -> list[dict]:
+def gamma_of(rows: pd.DataFrame) -> tuple[float, float]:
+    """The searched quantity at one n_b: gamma and its error, NaN for an untrusted fit."""
+    row = rows.iloc[0]
+    if row.get("status") != "success" or not bool(row.get("fit_ok", False)):
+        return math.nan, math.nan
+    return float(row["gamma"]), float(row["gamma_err"])
+
+
+def scans(*, quick=False) -> list[Scan]:
+    """One scan per side of dn = 0 for each n_a (quick: one short scan)."""
     if quick:
-        return [dict(p) for p in QUICK]
-    return [{"n_a": a, "n_b": round(a + dn, 4)} for a in GRID_NA for dn in GRID_DN
-            if a + dn > 2.05]
+        lo, hi = QUICK_RANGE
+        return [Scan(fixed={"n_a": 2.5, "n_beads": QUICK_BEADS}, axis="n_b",
+                     coarse=np.round(np.arange(lo, hi + 1e-9, COARSE_STEP), 4),
+                     goal=Extrema("minimum", QUICK_RESOLUTION, SIGNIFICANCE), value=gamma_of)]
+    out = []
+    for n_a, sides in RANGES.items():
+        for lo, hi in sides:
+            coarse = np.round(np.arange(lo, hi + 1e-9, COARSE_STEP), 4)
+            # minima as narrow as 0.005 in dn hide between points where gamma is level: the
+            # coarse step is what finds them
+            # the uniform chain (n_b = n_a) is the branch's edge, not scanned; NEAR_UNIFORM
+            # from it the dimer should behave as the uniform chain (C7.5)
+            sign = 1.0 if math.isclose(lo, n_a) else -1.0
+            near = [round(n_a + sign * d, 4) for d in NEAR_UNIFORM]
+            coarse = np.r_[coarse[~np.isclose(coarse, n_a)], near]
+            out.append(Scan(fixed={"n_a": n_a}, axis="n_b", coarse=coarse,
+                            goal=Extrema("minimum", RESOLUTION, SIGNIFICANCE), value=gamma_of))
+    return out
+
+
+def default_grid(*, quick=False) -> list[dict]:
+    """The coarse points of :func:`scans` (the search adds its refined points to them)."""
+    return [p for scan in scans(quick=quick) for x in scan.coarse for p in scan.points_at(x)]
 
 
 def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
         scheduler=None) -> pd.DataFrame:
-    """The dimer scan: one row per (n_a, n_b) (:func:`run_point`), through a sweep."""
-    points = default_grid(quick=quick) if grid is None else list(grid)
-    return run_sweep("dimer", run_point, points, columns=COLUMNS, executor=executor,
-                     cache_dir=cache_dir, workers=workers, scheduler=scheduler)
+    """The dimer scan: the coarse points and the refinement around every minimum of gamma
+    (:func:`scans`, :func:`studies.search.search`), or exactly ``grid`` when given."""
+    if grid is not None:
+        return run_sweep("dimer", run_point, list(grid), columns=COLUMNS, executor=executor,
+                         cache_dir=cache_dir, workers=workers, scheduler=scheduler)
+    return search("dimer", run_point, scans(quick=quick), columns=COLUMNS, executor=executor,
+                  cache_dir=cache_dir, workers=workers, scheduler=scheduler)
 
 
-def minima(table: pd.DataFrame) -> pd.DataFrame:
-    """The local minima of gamma(dn) for each n_a: ``n_a, dn_min, dn_err, gamma_min``.
+def minima(table: pd.DataFrame, *, significance=SIGNIFICANCE) -> pd.DataFrame:
+    """Every local minimum of gamma(dn) the points show, per n_a, with its interval.
 
-    The uniform chain (dn = 0, no decay at all) separates the two branches dn < 0 and
-    dn > 0, searched apart; a minimum must stand out from both neighbours by two combined
-    standard errors (``SIGNIFICANCE``).
+    Each side of dn = 0 is read apart (:func:`studies.search.local_extrema`, on the trusted
+    fits): a minimum's neighbours must rise above it by ``significance`` combined standard
+    errors; it lies between the nearest refined points two errors above it, and where five
+    points or more lie there, at the vertex of a weighted quadratic through them, whose 95%
+    interval is ``[dn_low, dn_high]``. ``gamma_min`` is the lowest point's; a gamma that is
+    negative within its error is reported as 0 (no measurable decay), with ``gamma_upper``,
+    the measured value plus two errors.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``n_a, dn_min, dn_low, dn_high, gamma_min, gamma_err, gamma_upper, resolved`` (the
+        interval's half-width within ``RESOLUTION``), one row per minimum in order of dn.
     """
+    columns = ["n_a", "dn_min", "dn_low", "dn_high", "gamma_min", "gamma_err", "gamma_upper",
+               "resolved"]
+    ok = _trusted(table)
+    ok = ok[ok["dn"] != 0]
     rows = []
-    ok = table[(table["status"] == "success") & np.isfinite(table["gamma"])
-               & (table["dn"] != 0)]
     for (n_a, _), group in ok.groupby(["n_a", np.sign(ok["dn"])]):
-        for m in local_minima(group["dn"], group["gamma"], group["gamma_err"],
-                              significance=SIGNIFICANCE):
-            rows.append({"n_a": n_a, "dn_min": m["x_min"], "dn_err": m["x_err"],
-                         "gamma_min": m["y_min"]})
-    return pd.DataFrame(rows, columns=["n_a", "dn_min", "dn_err", "gamma_min"])
+        for m in local_extrema(group["dn"], group["gamma"], group["gamma_err"],
+                               significance=significance):
+            at = m["x_fit"] if math.isfinite(m["x_fit"]) else m["x"]
+            rows.append({"n_a": n_a, "dn_min": at, "dn_low": m["low"], "dn_high": m["high"],
+                         "gamma_min": max(m["y"], 0.0), "gamma_err": m["y_err"],
+                         "gamma_upper": max(m["y"], 0.0) + 2 * m["y_err"],
+                         "resolved": 0.5 * (m["high"] - m["low"]) <= RESOLUTION * (1 + 1e-6)})
+    return pd.DataFrame(rows, columns=columns).sort_values(["n_a", "dn_min"], ignore_index=True)
+
+
+def _trusted(table):
+    """The successful points with a trusted fit (a table written before the flags counts its
+    fits as kept)."""
+    ok = successful(table, COLUMNS)
+    ok = ok[np.isfinite(ok["gamma"].astype(float))]
+    return ok[ok["fit_ok"].astype(bool)]   # NaN (no flag column) counts as kept
+
+
+def claims(table: pd.DataFrame) -> pd.DataFrame:
+    """C7.5 and C7.6 (:mod:`studies.claims`)."""
+    rows = []
+    ok = _trusted(table)
+    ok = ok[ok["dn"] != 0]
+    # C7.5: near dn = 0 the dimer behaves as the uniform chain (no measurable decay)
+    if ok.empty:
+        rows.append(not_measured("C7.5", "gamma at the smallest |dn|", "no trusted decay fits"))
+    else:
+        near = ok.loc[ok["dn"].abs().idxmin()]
+        low, high = near["gamma"] - 2 * near["gamma_err"], near["gamma"] + 2 * near["gamma_err"]
+        quiet = high < QUIET_GAMMA
+        rows.append(claim_row(
+            "C7.5", f"gamma at the smallest |dn| scanned (n_a = {near['n_a']:g}, dn = "
+            f"{near['dn']:+.3f}), per bead", near["gamma"], low, high,
+            f"~0, as a uniform chain (below {QUIET_GAMMA:g})",
+            "reproduced" if quiet else "differs",
+            "interval: +- 2 fit standard errors; the pair motion at large |dn| is not measured "
+            "by this table"))
+    found = minima(table)
+    for n_a, claimed in CLAIMED_MINIMA.items():
+        here = found[found["n_a"] == n_a]
+        quantity = f"n_b of the minimum nearest the dissertation's, n_a = {n_a:g}"
+        if not (ok["n_a"] == n_a).any():
+            rows.append(not_measured("C7.6", quantity, f"no dimers with n_a = {n_a:g} scanned"))
+            continue
+        scanned = ok[ok["n_a"] == n_a]["n_b"]
+        if not scanned.min() <= claimed <= scanned.max():
+            rows.append(not_measured("C7.6", quantity, f"n_b = {claimed} is outside the scanned "
+                                     f"range {scanned.min():g} .. {scanned.max():g}"))
+            continue
+        if here.empty:
+            rows.append(claim_row("C7.6", quantity, math.nan, math.nan, math.nan, f"{claimed}",
+                                  "refuted", "no significant minimum of gamma(dn) found"))
+            continue
+        nearest = here.loc[(here["dn_min"] + n_a - claimed).abs().idxmin()]
+        low, high = n_a + nearest["dn_low"], n_a + nearest["dn_high"]
+        inside = low <= claimed <= high
+        listing = ", ".join(f"{n_a + m.dn_min:.3f} [{n_a + m.dn_low:.3f}, {n_a + m.dn_high:.3f}]"
+                            for m in here.itertuples())
+        negative = int((here["dn_min"] < 0).sum())
+        rows.append(claim_row(
+            "C7.6", quantity, n_a + nearest["dn_min"], low, high, f"{claimed}",
+            "reproduced" if inside else "differs",
+            f"{len(here)} minima ({negative} at dn < 0) at n_b = {listing}; interval: the nearest "
+            f"refined points significantly above each minimum"
+            + ("" if inside else f"; {abs(n_a + nearest['dn_min'] - claimed):.3f} from the claim")))
+    return claims_frame(rows)
 
 
 def summarize(table: pd.DataFrame) -> str:
-    lines = ["leading-pulse decay gamma per bead against dn = n_b - n_a:"]
-    shown = table[["n_a", "dn", "gamma", "gamma_err", "status"]]
+    lines = ["leading-pulse decay gamma per bead against dn = n_b - n_a (coarse points):"]
+    coarse = table[table["stage"] == "coarse"] if "stage" in table else table
+    shown = coarse[[c for c in ("n_a", "dn", "gamma", "gamma_err", "fit_ok", "status")
+                    if c in coarse]]
     lines.append(shown.to_string(index=False, float_format=lambda x: f"{x:.4g}"))
+    if "stage" in table:
+        lines.append(f"{int((table['stage'] == 'refined').sum())} refined points around the minima")
     found = minima(table)
     if found.empty:
-        lines.append("no local minimum of gamma(dn) on this grid")
+        lines.append("no local minimum of gamma(dn) stands out from the fits' errors")
     for r in found.itertuples():
-        lines.append(f"n_a = {r.n_a:g}: local minimum of gamma at dn = {r.dn_min:+.3f} +- "
-                     f"{r.dn_err:.3f} (gamma = {r.gamma_min:.3g} per bead)")
+        gamma = (f"gamma = {r.gamma_min:.3g} +- {r.gamma_err:.2g}" if r.gamma_min > 0 else
+                 f"gamma consistent with 0 (< {r.gamma_upper:.2g})")
+        lines.append(f"n_a = {r.n_a:g}: minimum at dn = {r.dn_min:+.4f} in [{r.dn_low:+.4f}, "
+                     f"{r.dn_high:+.4f}] (n_b = {r.n_a + r.dn_min:.4f}), {gamma} per bead"
+                     + ("" if r.resolved else f"; not resolved to +-{RESOLUTION:g}"))
+    ran = table[table["status"] == "success"]
+    bad = ran[~ran["fit_ok"].astype(bool)] if "fit_ok" in ran else ran.iloc[0:0]
+    if len(bad):
+        lines.append(f"{len(bad)} point(s) with a fit cut short, left out: "
+                     + ", ".join(f"dn = {r.dn:+.3f} (n_a {r.n_a:g})" for r in bad.itertuples()))
+    failed = table[table["status"] != "success"]
+    if not failed.empty:
+        lines.append(f"{len(failed)} point(s) did not succeed")
     return "\n".join(lines)

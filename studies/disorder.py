@@ -5,18 +5,29 @@ Each point strikes a chain with exponents ``n_i = n_mean + r_i eps`` (``r_i`` un
 SI convention, and fits the exponential decay of the leading pulse's energy along it
 (:mod:`studies.decay`, on the windowed Blanes-Moan scheme): ``gamma`` per bead with its
 standard error, fitted up to where the trailing noise overtakes the pulse (``x_overtake``,
-PHYSICS.md §7.7). :func:`fit_law` fits ``log gamma = alpha log eps + B n_mean + C`` to the
-table, with the coefficients' standard errors.
+PHYSICS.md §7.7), and flagged (``fit_ok``, ``fit_note``) when the fit is cut short.
+
+The grid is the dissertation's range, eps from 0.002 to 0.04 and n_mean from 2.4 to 3.5,
+with several seeds; :func:`fit_law` fits ``log gamma = alpha log eps + B n_mean + C`` there
+(natural logarithms, ordinary least squares with 95% confidence intervals), over the rows
+whose fit is trusted. Stronger disorder (:data:`BREAKDOWN_EPS`) destroys the pulse within a
+hundred beads or so; those rows are kept out of the law and shown by :func:`breakdown`, the
+measured gamma against the law's extrapolation. :func:`energy_transfer` measures how the
+energy passed from bead to bead depends on ``n_right - n_left`` (rows with
+``measure="transfer"``).
 """
 
 from __future__ import annotations
 
+import math
 import time
 
 import numpy as np
 import pandas as pd
+import scipy.stats
 
 import sim
+from studies.claims import claim_row, claims_frame, not_measured, successful
 from studies.decay import measure_decay
 from studies.interface import transit
 from studies.sweep import run_sweep
@@ -24,37 +35,110 @@ from studies.sweep import run_sweep
 N_BEADS = 1000
 #: Steps per bead transit of the windowed runs.
 PER_BEAD = 20
-GRID_N = (2.5, 3.0, 3.5)
-GRID_EPS = (0.02, 0.04, 0.08, 0.16)
-SEEDS = (1, 2, 3)
-QUICK = [{"n_mean": 2.5, "eps": e, "seed": 1, "n_beads": 300} for e in (0.04, 0.16)]
-COLUMNS = ("n_mean", "eps", "seed", "n_beads", "convention", "gamma", "gamma_err", "E0",
-           "points", "x_overtake", "E_first", "E_last", "energy_error", "status", "wall_time")
+#: The dissertation's range: the law is fitted here.
+GRID_N = (2.4, 2.6, 2.8, 3.0, 3.25, 3.5)
+GRID_EPS = (0.002, 0.014, 0.026, 0.04)
+SEEDS = (1, 2, 3, 4, 5)
+#: Stronger disorder, beyond the law's range (:func:`breakdown`).
+BREAKDOWN_EPS = (0.06, 0.08, 0.12, 0.16)
+BREAKDOWN_N = (2.4, 3.0, 3.5)
+BREAKDOWN_SEEDS = (1, 2, 3)
+#: The largest eps of the law's range.
+LAW_EPS = max(GRID_EPS)
+#: The energy-transfer runs: chain length, the beads whose peak energies are compared.
+TRANSFER_BEADS = 200
+TRANSFER_FIRST, TRANSFER_LAST = 25, 175
+TRANSFER_GRID = [{"n_mean": n, "eps": 0.04, "seed": s, "measure": "transfer"}
+                 for n in (2.5, 3.0) for s in (1, 2)]
+#: The quick grid: a reduced problem (300 beads) that still fits the law (2 n_mean x 3 eps).
+QUICK = [{"n_mean": n, "eps": e, "seed": 1, "n_beads": 300} for n in (2.5, 3.0)
+         for e in (0.014, 0.026, 0.04)] + [{"n_mean": 2.5, "eps": 0.04, "seed": 1,
+                                           "measure": "transfer"}]
+COLUMNS = ("n_mean", "eps", "seed", "n_beads", "measure", "convention", "gamma", "gamma_err",
+           "E0", "points", "x_overtake", "fit_ok", "fit_note", "E_first", "E_last",
+           "transfer_slope", "transfer_low", "transfer_high", "transfer_r", "transfer_points",
+           "energy_error", "status", "wall_time")
+#: The dissertation's law (its Table 7.1) and the decay rate it quotes at n_mean 2.4, eps 0.04.
+CLAIMED_LAW = {"alpha": 2.0845, "alpha_err": 0.0079, "B": -3.5108, "C": 10.9446}
+CLAIMED_MAX_GAMMA = 0.02
 #: The unit convention of every row (PHYSICS.md §2).
 CONVENTION = sim.DISSERTATION_SI.name
 
 
-def run_point(*, n_mean, eps, seed, n_beads=N_BEADS) -> dict:
-    """One disordered chain: the leading pulse's energy decay rate per bead; one row."""
+def run_point(*, n_mean, eps, seed, n_beads=None, measure="decay") -> dict:
+    """One disordered chain; one row.
+
+    Parameters
+    ----------
+    n_mean, eps : float
+        Mean exponent and disorder strength (every exponent above 2).
+    seed : int
+        Seed of the draws ``r_i``.
+    n_beads : int, optional
+        Chain length (default ``N_BEADS``, or ``TRANSFER_BEADS`` for a transfer run).
+    measure : {"decay", "transfer"}
+        The leading pulse's energy decay rate per bead (:func:`studies.decay.measure_decay`),
+        or the bead-to-bead energy transfer against ``n_right - n_left`` (the slope of
+        ``log(E_i / E_(i-1))`` against it, its 95% interval and the correlation, over the
+        beads ``TRANSFER_FIRST .. TRANSFER_LAST``; ``E_i`` the largest kinetic energy of bead i).
+    """
     if not n_mean - eps > 2:
         raise ValueError(f"n_mean - eps must be > 2 (every exponent above 2); got "
                          f"{n_mean} - {eps}")
+    if measure not in ("decay", "transfer"):
+        raise ValueError(f"measure must be 'decay' or 'transfer'; got {measure!r}")
+    default = N_BEADS if measure == "decay" else TRANSFER_BEADS
+    n_beads = default if n_beads is None else int(n_beads)
     conv = sim.DISSERTATION_SI
     chain = conv.chain("disordered", n_mean=float(n_mean), epsilon=float(eps), seed=int(seed),
-                       n_beads=int(n_beads))
+                       n_beads=n_beads)
     started = time.perf_counter()
     per_transit = transit(conv, n_mean)
-    decay = measure_decay(chain, conv.striker(chain), dt=per_transit / PER_BEAD,
-                          transit=per_transit)
+    if measure == "decay":
+        found = measure_decay(chain, conv.striker(chain), dt=per_transit / PER_BEAD,
+                              transit=per_transit)
+    else:
+        found = _transfer(chain, conv.striker(chain), per_transit)
     return {"n_mean": float(n_mean), "eps": float(eps), "seed": int(seed),
-            "n_beads": int(n_beads), "convention": conv.name, **decay,
+            "n_beads": n_beads, "measure": measure, "convention": conv.name, **found,
             "wall_time": time.perf_counter() - started}
 
 
+def _transfer(chain, state, per_transit) -> dict:
+    """The bead-to-bead energy transfer against the exponent step at each bead."""
+    if chain.n_beads < TRANSFER_LAST + 10:
+        raise ValueError(f"n_beads must be at least {TRANSFER_LAST + 10} for a transfer run; "
+                         f"got {chain.n_beads}")
+    beads = np.arange(TRANSFER_FIRST - 1, TRANSFER_LAST + 1)
+    probe = sim.Probe(beads=beads)
+    run = sim.simulate(chain, state, TRANSITS_TRANSFER * per_transit * TRANSFER_LAST,
+                       method="blanes_moan", dt=per_transit / PER_BEAD, observers=[probe],
+                       keep="none", energy_tol=1e-4, raise_on_failure=False,
+                       stop=sim.PulseReaches(TRANSFER_LAST + 5))
+    peak = 0.5 * chain.masses[beads] * np.max(probe.v**2, axis=0)
+    ratio = np.log(peak[1:] / peak[:-1])              # E_i / E_(i-1), i = FIRST .. LAST
+    i = beads[1:]
+    step = chain.exponents[i] - chain.exponents[i - 1]   # n_right - n_left of bead i
+    fit = scipy.stats.linregress(step, ratio)
+    half = scipy.stats.t.ppf(0.975, len(i) - 2) * fit.stderr
+    return {"transfer_slope": float(fit.slope), "transfer_low": float(fit.slope - half),
+            "transfer_high": float(fit.slope + half), "transfer_r": float(fit.rvalue),
+            "transfer_points": len(i), "energy_error": float(abs(run.energy_error_max)),
+            "status": run.status.value}
+
+
+#: Run length of a transfer run, in transits of the uniform chain over its last bead.
+TRANSITS_TRANSFER = 1.5
+
+
 def default_grid(*, quick=False) -> list[dict]:
+    """The law's range (every seed), the breakdown points and the transfer runs."""
     if quick:
         return [dict(p) for p in QUICK]
-    return [{"n_mean": n, "eps": e, "seed": s} for n in GRID_N for e in GRID_EPS for s in SEEDS]
+    law = [{"n_mean": n, "eps": e, "seed": s} for n in GRID_N for e in GRID_EPS for s in SEEDS]
+    beyond = [{"n_mean": n, "eps": e, "seed": s} for n in BREAKDOWN_N for e in BREAKDOWN_EPS
+              for s in BREAKDOWN_SEEDS]
+    return law + beyond + [dict(p) for p in TRANSFER_GRID]
 
 
 def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
@@ -65,44 +149,217 @@ def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
                      cache_dir=cache_dir, workers=workers, scheduler=scheduler)
 
 
-def fit_law(table: pd.DataFrame) -> dict:
-    """Least squares ``log gamma = alpha log eps + B n_mean + C`` over the successful rows with
-    ``gamma > 0``; the coefficients' standard errors from the residual variance.
+def law_rows(table: pd.DataFrame) -> pd.DataFrame:
+    """The rows the law is fitted to: decay runs in the law's range (eps <= ``LAW_EPS``) that
+    succeeded, with a trusted fit (``fit_ok``) and gamma > 0."""
+    decays = _decays(table)
+    return decays[(decays["eps"] <= LAW_EPS) & decays["fit_ok"] & (decays["gamma"] > 0)]
+
+
+def _decays(table):
+    """The successful decay runs (a table written before the flags counts its fits as kept)."""
+    ok = successful(table, COLUMNS)
+    ok = ok[ok["measure"].isna() | (ok["measure"] == "decay")]
+    return ok.assign(fit_ok=ok["fit_ok"].astype(bool))   # NaN (no flag column) counts as kept
+
+
+def fit_law(table: pd.DataFrame, *, level=0.95) -> dict:
+    """Ordinary least squares ``log gamma = alpha log eps + B n_mean + C`` (natural logs) over
+    :func:`law_rows`, each seed a point.
 
     Returns
     -------
     dict
-        ``alpha``, ``B``, ``C`` and ``alpha_err``, ``B_err``, ``C_err``, ``points``,
-        ``residual`` (RMS of log gamma).
+        ``alpha``, ``B``, ``C``; their standard errors ``*_err`` and ``level`` confidence
+        intervals ``*_low``, ``*_high`` (Student t with ``points - 3`` degrees of freedom);
+        ``points``, ``residual`` (RMS of log gamma), ``flagged`` (decay rows of the range left
+        out for an untrusted fit) and ``eps_range``.
     """
-    ok = table[(table["status"] == "success") & (table["gamma"] > 0)]
-    if len(ok) < 4 or ok["n_mean"].nunique() < 2 or ok["eps"].nunique() < 2:
-        raise ValueError(f"fit_law needs gamma > 0 at two n_mean and two eps at least (4 rows); "
-                         f"got {len(ok)} rows")
+    ok = law_rows(table)
+    if len(ok) < 5 or ok["n_mean"].nunique() < 2 or ok["eps"].nunique() < 2:
+        raise ValueError(f"fit_law needs gamma > 0 from trusted fits at two n_mean and two eps "
+                         f"at least (5 rows); got {len(ok)} rows")
     design = np.c_[np.log(ok["eps"]), ok["n_mean"], np.ones(len(ok))]
     y = np.log(ok["gamma"].to_numpy(float))
     coef, *_ = np.linalg.lstsq(design, y, rcond=None)
     residual = y - design @ coef
-    dof = max(len(y) - 3, 1)
+    dof = len(y) - 3
     cov = np.sum(residual**2) / dof * np.linalg.inv(design.T @ design)
     err = np.sqrt(np.diag(cov))
-    return {"alpha": float(coef[0]), "B": float(coef[1]), "C": float(coef[2]),
-            "alpha_err": float(err[0]), "B_err": float(err[1]), "C_err": float(err[2]),
-            "points": len(y), "residual": float(np.sqrt(np.mean(residual**2)))}
+    half = scipy.stats.t.ppf(0.5 + level / 2, dof) * err
+    decays = _decays(table)
+    in_range = decays[decays["eps"] <= LAW_EPS]
+    out = {"points": len(y), "residual": float(np.sqrt(np.mean(residual**2))),
+           "flagged": int((~in_range["fit_ok"].astype(bool)).sum()),
+           "eps_range": (float(ok["eps"].min()), float(ok["eps"].max()))}
+    for k, name in enumerate(("alpha", "B", "C")):
+        out.update({name: float(coef[k]), f"{name}_err": float(err[k]),
+                    f"{name}_low": float(coef[k] - half[k]), f"{name}_high": float(coef[k] + half[k])})
+    return out
+
+
+def flagged(table: pd.DataFrame) -> pd.DataFrame:
+    """The decay rows left out of the law for an untrusted fit, with the reason."""
+    decays = _decays(table)
+    return decays[~decays["fit_ok"].astype(bool)][["n_mean", "eps", "seed", "gamma", "points",
+                                                   "x_overtake", "fit_note"]]
+
+
+def breakdown(table: pd.DataFrame, law: dict | None = None) -> pd.DataFrame:
+    """Where the law stops holding: per (n_mean, eps) the seed-mean gamma against the law.
+
+    ``ratio`` is the measured mean over the law's value; ``holds`` is True where the
+    measured ``log gamma`` lies within twice the law's RMS residual of it. Rows of the law's
+    range are listed too (``in_law`` True) for comparison.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``n_mean, eps, in_law, seeds, gamma, gamma_law, ratio, holds``.
+    """
+    law = fit_law(table) if law is None else law
+    decays = _decays(table)
+    decays = decays[decays["gamma"] > 0]
+    rows = []
+    for (n_mean, eps), g in decays.groupby(["n_mean", "eps"]):
+        predicted = math.exp(law["alpha"] * math.log(eps) + law["B"] * n_mean + law["C"])
+        mean = float(np.exp(np.log(g["gamma"]).mean()))   # geometric: the law is in log gamma
+        rows.append({"n_mean": n_mean, "eps": eps, "in_law": eps <= LAW_EPS, "seeds": len(g),
+                     "gamma": mean, "gamma_law": predicted, "ratio": mean / predicted,
+                     "holds": abs(math.log(mean / predicted)) <= 2 * law["residual"]})
+    return pd.DataFrame(rows, columns=["n_mean", "eps", "in_law", "seeds", "gamma", "gamma_law",
+                                       "ratio", "holds"])
+
+
+def energy_transfer(table: pd.DataFrame) -> pd.DataFrame:
+    """The transfer runs' rows: slope of ``log(E_i / E_(i-1))`` against ``n_right - n_left``."""
+    ok = successful(table, COLUMNS)
+    return ok[ok["measure"] == "transfer"][["n_mean", "eps", "seed", "transfer_slope",
+                                             "transfer_low", "transfer_high", "transfer_r",
+                                             "transfer_points"]]
+
+
+def _at(table, n_mean, eps):
+    decays = _decays(table)
+    return decays[np.isclose(decays["n_mean"], n_mean) & np.isclose(decays["eps"], eps)
+                  & decays["fit_ok"].astype(bool)]
+
+
+def claims(table: pd.DataFrame) -> pd.DataFrame:
+    """C7.1 to C7.4 (:mod:`studies.claims`)."""
+    rows = []
+    decays = _decays(table)
+    in_range = decays[decays["eps"] <= LAW_EPS]
+    # C7.1: an exponential decay, i.e. a resolved gamma from a trusted fit in every run
+    if in_range.empty:
+        rows.append(not_measured("C7.1", "share of runs with a resolved exponential decay",
+                                 "no decay runs in the law's range"))
+    else:
+        resolved = in_range["fit_ok"].astype(bool) & (in_range["gamma"] > 3 * in_range["gamma_err"])
+        share = float(resolved.mean())
+        low, high = _binomial_interval(int(resolved.sum()), len(resolved))
+        rows.append(claim_row(
+            "C7.1", "share of runs with a resolved exponential decay (gamma > 3 errors, fit kept)",
+            share, low, high, "every run decays exponentially",
+            "reproduced" if share >= 0.9 else "differs",
+            f"{int(resolved.sum())} of {len(resolved)} runs; interval: Wilson 95%"))
+    try:
+        law = fit_law(table)
+    except ValueError as err:
+        law = None
+        for claim, quantity in (("C7.2", "alpha of the law"), ("C7.3", "gamma at n_mean 2.4, eps 0.04")):
+            rows.append(not_measured(claim, quantity, str(err)))
+    if law is not None:
+        claimed = CLAIMED_LAW["alpha"]
+        inside = law["alpha_low"] <= claimed <= law["alpha_high"]
+        rows.append(claim_row(
+            "C7.2", "alpha of log gamma = alpha log eps + B n_mean + C", law["alpha"],
+            law["alpha_low"], law["alpha_high"], f"{claimed} +- {CLAIMED_LAW['alpha_err']}",
+            "reproduced" if inside else "differs",
+            f"{law['points']} runs, RMS residual {law['residual']:.2f} in log gamma; 95% OLS "
+            f"interval; {law['flagged']} flagged fits left out"))
+        for name in ("B", "C"):
+            inside = law[f"{name}_low"] <= CLAIMED_LAW[name] <= law[f"{name}_high"]
+            rows.append(claim_row("C7.2", f"{name} of the law", law[name], law[f"{name}_low"],
+                                  law[f"{name}_high"], f"{CLAIMED_LAW[name]}",
+                                  "reproduced" if inside else "differs", "95% OLS interval"))
+    # C7.3: the largest decay, at n_mean 2.4 and eps 0.04
+    at = _at(table, 2.4, 0.04)
+    if len(at) < 2:
+        rows.append(not_measured("C7.3", "gamma at n_mean 2.4, eps 0.04",
+                                 "fewer than two trusted runs at n_mean 2.4, eps 0.04"))
+    else:
+        gamma = at["gamma"].to_numpy(float)
+        mean = float(gamma.mean())
+        half = scipy.stats.t.ppf(0.975, len(gamma) - 1) * gamma.std(ddof=1) / math.sqrt(len(gamma))
+        own = math.exp(CLAIMED_LAW["alpha"] * math.log(0.04) + CLAIMED_LAW["B"] * 2.4
+                       + CLAIMED_LAW["C"])
+        low, high = mean - half, mean + half
+        claimed_in = low <= CLAIMED_MAX_GAMMA <= high
+        own_in = low <= own <= high
+        largest = decays[decays["eps"] <= LAW_EPS].groupby(["n_mean", "eps"])["gamma"].mean().idxmax()
+        rows.append(claim_row(
+            "C7.3", "gamma at n_mean 2.4, eps 0.04 (seed mean)", mean, low, high,
+            f"{CLAIMED_MAX_GAMMA} (halving every 15 beads); the law's own {own:.4f}",
+            "reproduced" if claimed_in else "refuted",
+            f"energy halved every {math.log(2) / mean:.0f} beads; the law of C7.2 gives "
+            f"{own:.4f} ({'inside' if own_in else 'outside'} the interval); the largest mean "
+            f"gamma of the range is at n_mean {largest[0]:g}, eps {largest[1]:g}; interval: "
+            f"t 95% over {len(gamma)} seeds"))
+    transfer = energy_transfer(table)
+    if transfer.empty:
+        rows.append(not_measured("C7.4", "slope of log(E_i/E_(i-1)) against n_right - n_left",
+                                 "no transfer runs in the table"))
+    else:
+        slope = transfer["transfer_slope"].to_numpy(float)
+        low, high = float(transfer["transfer_low"].min()), float(transfer["transfer_high"].max())
+        depends = bool((transfer["transfer_high"] < 0).all() or (transfer["transfer_low"] > 0).all())
+        rows.append(claim_row(
+            "C7.4", "slope of log(E_i/E_(i-1)) against n_right - n_left (per unit exponent)",
+            float(np.median(slope)), low, high, "non-zero (a dependence)",
+            "reproduced" if depends else "refuted",
+            f"{len(transfer)} runs at eps 0.04, median slope, interval spanning every run's 95% "
+            f"interval; correlation r = {transfer['transfer_r'].median():.2f}"))
+    return claims_frame(rows)
+
+
+def _binomial_interval(successes, trials):
+    result = scipy.stats.binomtest(successes, trials).proportion_ci(method="wilson")
+    return float(result.low), float(result.high)
 
 
 def summarize(table: pd.DataFrame) -> str:
-    lines = ["leading-pulse decay gamma per bead (mean over seeds):"]
-    ok = table[table["status"] == "success"]
-    if not ok.empty:
-        lines.append(ok.pivot_table(index="n_mean", columns="eps", values="gamma").to_string(
+    lines = ["leading-pulse decay gamma per bead (mean over the trusted seeds):"]
+    decays = _decays(table)
+    trusted = decays[decays["fit_ok"].astype(bool)]
+    if not trusted.empty:
+        lines.append(trusted.pivot_table(index="n_mean", columns="eps", values="gamma").to_string(
             float_format=lambda x: f"{x:.3g}"))
     try:
         f = fit_law(table)
-        lines.append(f"log gamma = alpha log eps + B n_mean + C: alpha = {f['alpha']:.3f} +- "
-                     f"{f['alpha_err']:.3f}, B = {f['B']:.3f} +- {f['B_err']:.3f}, C = "
-                     f"{f['C']:.3f} +- {f['C_err']:.3f} ({f['points']} points, RMS residual "
-                     f"{f['residual']:.2f} in log gamma)")
     except ValueError as err:
-        lines.append(f"no fit: {err}")
+        lines.append(f"no law fit: {err}")
+    else:
+        lines.append(
+            f"law on eps {f['eps_range'][0]:g} .. {f['eps_range'][1]:g}: log gamma = alpha log eps "
+            f"+ B n_mean + C with alpha = {f['alpha']:.3f} [{f['alpha_low']:.3f}, "
+            f"{f['alpha_high']:.3f}], B = {f['B']:.3f} [{f['B_low']:.3f}, {f['B_high']:.3f}], "
+            f"C = {f['C']:.3f} [{f['C_low']:.3f}, {f['C_high']:.3f}] (95%; {f['points']} runs, "
+            f"RMS residual {f['residual']:.3f} in log gamma, {f['flagged']} flagged fits left out)")
+        beyond = breakdown(table, f)
+        beyond = beyond[~beyond["in_law"]]
+        if not beyond.empty:
+            lines.append("beyond the law's range (measured against the law's extrapolation):")
+            lines.append(beyond.to_string(index=False, float_format=lambda x: f"{x:.3g}"))
+    bad = flagged(table)
+    if not bad.empty:
+        lines.append(f"{len(bad)} flagged decay fit(s), left out of the law:")
+        lines.append(bad.to_string(index=False, float_format=lambda x: f"{x:.3g}"))
+    transfer = energy_transfer(table)
+    if not transfer.empty:
+        lines.append("energy transfer log(E_i/E_(i-1)) against n_right - n_left:")
+        lines.append(transfer.to_string(index=False, float_format=lambda x: f"{x:.3g}"))
+    failed = table[table["status"] != "success"]
+    if not failed.empty:
+        lines.append(f"{len(failed)} point(s) did not succeed")
     return "\n".join(lines)

@@ -15,11 +15,17 @@ convention, and measures:
   (:class:`quasiparticle.clusters.CollectiveClusters`) that holds an impurity bead.
 
 For large negative ``dn = n_imp - n`` the impurity beads move as one body and ``v_ratio``
-approaches ``two_body`` (PHYSICS.md §7.4).
+approaches ``two_body`` (PHYSICS.md §7.4). From which dn they do is found per (n, s) by an
+adaptive search (:mod:`studies.search`, a :class:`~studies.search.Crossing`) along dn
+(<= 0, the coarse :data:`GRID_DN`): the criterion is ``v_ratio / two_body >=``
+:data:`COLLECTIVE` (0.9: the reflection within 10% of a bead hitting s + 1 beads at once),
+bracketed to :data:`RESOLUTION` = 0.02 in dn. :func:`collectivity` reads the threshold.
+The dn > 0 points of the grid run with the coarse scan (both signs reflect).
 """
 
 from __future__ import annotations
 
+import functools
 import math
 import time
 
@@ -30,7 +36,9 @@ import sim
 from quasiparticle.clusters import CollectiveClusters
 from quasiparticle.mass import effective_mass
 from quasiparticle.waves import reflection_ratio
+from studies.claims import claim_row, claims_frame, not_measured
 from studies.interface import transit
+from studies.search import Crossing, Scan, search
 from studies.sweep import run_sweep
 
 #: Beads before the impurity where the incoming and reflected pulses are measured.
@@ -45,8 +53,29 @@ REFLECTED = 1e-3
 GRID_N = (3.0, 4.0)
 GRID_DN = tuple(np.round(np.arange(-1.5, 1.51, 0.25), 2))
 GRID_S = (1, 2, 3)
-QUICK = [{"n": 4.0, "n_imp": 2.5, "s": 1}, {"n": 4.0, "n_imp": 2.5, "s": 2},
-         {"n": 4.0, "n_imp": 5.0, "s": 1}]
+#: Impurity exponents are kept above this (a solitary wave needs n > 2).
+N_IMP_MIN = 2.05
+#: The collectivity criterion: v_ratio / two_body at or above this (:func:`collectivity`).
+COLLECTIVE = 0.9
+#: Resolution of the collectivity search, in dn.
+RESOLUTION = 0.02
+#: The quick search: n = 4 with s = 1 and 2, three dn <= 0 each, and one dn > 0.
+QUICK_N = (4.0,)
+QUICK_S = (1, 2)
+QUICK_DN = (-1.5, -0.5, 0.0)
+QUICK_POSITIVE = ({"n": 4.0, "n_imp": 5.0, "s": 1},)
+QUICK_ROUNDS = 6
+#: Below this |v_out/v_in| no reflected pulse counts as seen (the study writes 0 when none
+#: passed its probe).
+UNSEEN = 0.01
+#: How close to s/(s + 2) the ratio must come at the most negative dn (C6.5), and by how
+#: much a smaller n must fall short of a larger one's ratio to count.
+TWO_BODY_TOLERANCE = 0.1
+SHORTFALL = 0.01
+#: The dissertation's example (C6.5): n = 4, s = 1 is asymmetric at dn = -0.25 and
+#: synchronised at dn = -1.5.
+CLAIMED_CASE = (4.0, 1)
+CLAIMED_RANGE = (-1.5, -0.25)
 COLUMNS = ("n", "n_imp", "dn", "s", "at", "n_beads", "convention", "v_in", "v_out", "v_ratio",
            "two_body", "m_eff", "m_cluster", "energy_error", "status", "wall_time")
 #: The unit convention of every row (PHYSICS.md §2).
@@ -136,33 +165,244 @@ class PulsesMeasured(sim.StopRule):
         return step.t if self.reached and passed else None
 
 
-def default_grid(*, quick=False) -> list[dict]:
-    """:data:`QUICK`, or every (n, dn, s) of the full grid with ``n_imp > 2``."""
+# ------------------------------------------------------------------------ the search
+def n_imp_of(n: float, dn: float) -> float:
+    """The impurity exponent at ``dn`` (rounded: stable cache keys)."""
+    return round(float(n) + float(dn), 6)
+
+
+def _points(n, s, dn):
+    return [{"n": n, "n_imp": n_imp_of(n, dn), "s": s}]
+
+
+def _successful(table: pd.DataFrame) -> pd.DataFrame:
+    """The rows that measured a ratio (a table of failed points has no such column)."""
+    if "v_ratio" not in table or "status" not in table:
+        return table.iloc[0:0]
+    return table[(table["status"] == "success") & np.isfinite(table["v_ratio"].astype(float))]
+
+
+def collective_of(rows: pd.DataFrame) -> tuple[float, float]:
+    """The searched quantity at one dn: ``v_ratio / two_body`` (NaN for a failed point)."""
+    ok = _successful(rows)
+    if len(ok) != 1:
+        return math.nan, math.nan
+    return float(ok["v_ratio"].iloc[0] / ok["two_body"].iloc[0]), 0.0
+
+
+def scans(*, quick=False) -> list[Scan]:
+    """One collectivity search along dn <= 0 per (n, s) (quick: n = 4, s = 1 and 2)."""
+    exponents, sizes, dns = (QUICK_N, QUICK_S, QUICK_DN) if quick else (GRID_N, GRID_S, GRID_DN)
+    out = []
+    for n in exponents:
+        coarse = [dn for dn in dns if dn <= 0 and n + dn > N_IMP_MIN]
+        for s in sizes:
+            out.append(Scan(fixed={"n": n, "s": s}, axis="dn", coarse=coarse,
+                            goal=Crossing(COLLECTIVE, RESOLUTION),
+                            points=functools.partial(_points, n, s), value=collective_of))
+    return out
+
+
+def positive_points(*, quick=False) -> list[dict]:
+    """The grid's dn > 0 points, which run with the coarse scan."""
     if quick:
-        return [dict(p) for p in QUICK]
-    return [{"n": n, "n_imp": round(n + dn, 4), "s": s} for n in GRID_N for dn in GRID_DN
-            for s in GRID_S if n + dn > 2.05]
+        return [dict(p) for p in QUICK_POSITIVE]
+    return [{"n": n, "n_imp": n_imp_of(n, dn), "s": s} for n in GRID_N for dn in GRID_DN
+            for s in GRID_S if dn > 0]
+
+
+def default_grid(*, quick=False) -> list[dict]:
+    """The coarse points of :func:`scans` and the dn > 0 points: every (n, dn, s) of the
+    grid with ``n_imp > 2.05`` (the search adds its refined points to them)."""
+    return [p for scan in scans(quick=quick) for x in scan.coarse
+            for p in scan.points_at(x)] + positive_points(quick=quick)
+
+
+#: The quick search's first points (:func:`default_grid` with ``quick=True``).
+QUICK = default_grid(quick=True)
 
 
 def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
         scheduler=None) -> pd.DataFrame:
-    """The impurity study: one row per point (:func:`run_point`), through a sweep."""
-    points = default_grid(quick=quick) if grid is None else list(grid)
-    return run_sweep("impurity", run_point, points, columns=COLUMNS, executor=executor,
-                     cache_dir=cache_dir, workers=workers, scheduler=scheduler)
+    """The impurity study: one row per point (:func:`run_point`).
+
+    With ``grid``, exactly those points (a sweep). Without, the collectivity search of
+    :func:`scans` (:func:`studies.search.search`; quick: :data:`QUICK_ROUNDS` rounds) with
+    the dn > 0 points among its coarse points, rows marked by ``stage`` ("coarse",
+    "refined") and ``round``.
+    """
+    if grid is not None:
+        return run_sweep("impurity", run_point, list(grid), columns=COLUMNS, executor=executor,
+                         cache_dir=cache_dir, workers=workers, scheduler=scheduler)
+    options = {"max_rounds": QUICK_ROUNDS} if quick else {}
+    return search("impurity", run_point, scans(quick=quick), extra=positive_points(quick=quick),
+                  columns=COLUMNS, executor=executor, cache_dir=cache_dir, workers=workers,
+                  scheduler=scheduler, **options)
+
+
+# ------------------------------------------------------------------------ the readers
+def collectivity(table: pd.DataFrame, *, level=COLLECTIVE) -> pd.DataFrame:
+    """Per (n, s): from which dn (< 0) the s + 1 impurity beads move as one.
+
+    The criterion is ``v_ratio / two_body >= level`` (the reflection within 1 - level of a
+    bead hitting s + 1 beads at once). From the most negative dn measured upwards, the
+    collective stretch ends at the first dn where the ratio falls below ``level``: the
+    threshold ``dn_c`` lies between that point and the one before (the bracket), linearly
+    interpolated between them.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Per (n, s): ``dn_c``, ``dn_low``, ``dn_high`` (the bracket), ``dn_err`` (half of it),
+        ``n_imp_c``; ``state`` ("threshold"; "everywhere": collective at every dn <= 0
+        measured, ``dn_low`` the largest of them and ``dn_c``, ``dn_high`` NaN; "not
+        reached": not collective at the most negative dn, ``dn_high`` that dn and the rest
+        NaN); ``dn_most_negative``, ``ratio_most_negative`` (``v_ratio / two_body`` there),
+        ``m_cluster_most_negative`` (the detected cluster's mass there, in bead masses) and
+        ``two_body``.
+    """
+    columns = ["n", "s", "dn_c", "dn_low", "dn_high", "dn_err", "n_imp_c", "state",
+               "dn_most_negative", "ratio_most_negative", "m_cluster_most_negative", "two_body"]
+    rows = []
+    ok = _successful(table)
+    ok = ok[ok["dn"] <= 0] if not ok.empty else ok
+    for (n, s), group in ok.groupby(["n", "s"]):
+        group = group.sort_values("dn").drop_duplicates("dn")
+        dn = group["dn"].to_numpy(float)
+        q = (group["v_ratio"] / group["two_body"]).to_numpy(float)
+        first = group.iloc[0]
+        row = {"n": float(n), "s": int(s), "dn_most_negative": dn[0], "ratio_most_negative": q[0],
+               "m_cluster_most_negative": float(first.get("m_cluster", math.nan)),
+               "two_body": float(first["two_body"]), "dn_c": math.nan, "dn_low": math.nan,
+               "dn_high": math.nan, "dn_err": math.nan}
+        below = np.flatnonzero(q < level)
+        if below.size and below[0] == 0:
+            row.update(state="not reached", dn_high=dn[0])
+        elif not below.size:
+            row.update(state="everywhere", dn_low=dn[-1])
+        else:
+            k = int(below[0])
+            at = dn[k - 1] + (q[k - 1] - level) / (q[k - 1] - q[k]) * (dn[k] - dn[k - 1])
+            row.update(state="threshold", dn_c=at, dn_low=dn[k - 1], dn_high=dn[k],
+                       dn_err=0.5 * (dn[k] - dn[k - 1]))
+        row["n_imp_c"] = row["n"] + row["dn_c"]
+        rows.append(row)
+    return pd.DataFrame(rows, columns=columns)
+
+
+def claims(table: pd.DataFrame) -> pd.DataFrame:
+    """C6.5 (:mod:`studies.claims`): both signs of dn reflect; for large negative dn the
+    s + 1 impurity beads move as one and |v_out/v_in| approaches s/(s + 2), falling short
+    of it for small n.
+
+    Rows: both signs reflect (the weaker sign's largest ratio above :data:`UNSEEN`); per s,
+    the ratio over s/(s + 2) at the most negative dn of the largest n (within
+    :data:`TWO_BODY_TOLERANCE`); per s, the smallest n's against the largest n's (short by
+    more than :data:`SHORTFALL`); per (n, s), the collectivity threshold
+    (:func:`collectivity`).
+    """
+    ok = _successful(table)
+    if ok.empty:
+        why = "no successful impurity point in the table"
+        return claims_frame([not_measured("C6.5", q, why) for q in (
+            "largest |v_out/v_in| of the weaker sign of dn", "|v_out/v_in| / (s/(s+2)) at the "
+            "most negative dn", "collectivity threshold dn")])
+    rows = [_both_signs(ok)]
+    found = collectivity(table)
+    largest, smallest = max(found["n"], default=math.nan), min(found["n"], default=math.nan)
+    for s in sorted(found["s"].unique()):
+        here = found[found["s"] == s].set_index("n")
+        top = here.loc[largest]
+        q = top["ratio_most_negative"]
+        rows.append(claim_row(
+            "C6.5", f"|v_out/v_in| / (s/(s+2)) at the most negative dn (n = {largest:g}, s = {s}, "
+            f"dn = {top['dn_most_negative']:+.2f})", q, math.nan, math.nan,
+            f"1 within {TWO_BODY_TOLERANCE:.0%}",
+            "reproduced" if abs(q - 1) <= TWO_BODY_TOLERANCE else "differs",
+            f"|v_out/v_in| = {q * top['two_body']:.4f} against s/(s+2) = {top['two_body']:.4f}; "
+            f"the detected cluster there: {top['m_cluster_most_negative']:.3g} bead masses "
+            f"(s + 1 = {s + 1})"))
+        if smallest == largest:
+            rows.append(not_measured("C6.5", f"|v_out/v_in| / (s/(s+2)) at the most negative dn, "
+                                     f"a smaller n against a larger (s = {s})",
+                                     f"one chain exponent only (n = {largest:g})"))
+            continue
+        quantity = (f"|v_out/v_in| / (s/(s+2)) at the most negative dn, n = {smallest:g} against "
+                    f"n = {largest:g} (s = {s})")
+        low = here.loc[smallest]
+        short = low["ratio_most_negative"] < q - SHORTFALL
+        rows.append(claim_row(
+            "C6.5", quantity, low["ratio_most_negative"], math.nan, math.nan,
+            f"below n = {largest:g}'s {q:.3f}", "reproduced" if short else "refuted",
+            f"at dn = {low['dn_most_negative']:+.2f} (n = {smallest:g}) against "
+            f"{top['dn_most_negative']:+.2f} (n = {largest:g}): the most negative dn each scans "
+            f"(n_imp > {N_IMP_MIN:g})"))
+    for r in found.itertuples():
+        rows.append(_collectivity_claim(r))
+    return claims_frame(rows)
+
+
+def _both_signs(ok: pd.DataFrame) -> dict:
+    quantity = "largest |v_out/v_in| of the weaker sign of dn"
+    best = {sign: ok.loc[np.sign(ok["dn"]) == sign, "v_ratio"].max() for sign in (1, -1)}
+    missing = [label for sign, label in ((1, "dn > 0"), (-1, "dn < 0")) if not np.isfinite(best[sign])]
+    if missing:
+        return not_measured("C6.5", quantity, f"no {' or '.join(missing)} point in the table")
+    weaker = min(best.values())
+    return claim_row("C6.5", quantity, weaker, math.nan, math.nan, f"> {UNSEEN:g} (a reflected pulse)",
+                     "reproduced" if weaker > UNSEEN else "refuted",
+                     f"largest |v_out/v_in|: {best[1]:.4f} at dn > 0, {best[-1]:.4f} at dn < 0")
+
+
+def _collectivity_claim(r) -> dict:
+    quantity = (f"dn from which v_ratio / (s/(s+2)) >= {COLLECTIVE:g}: the s + 1 beads move as one "
+                f"(n = {r.n:g}, s = {r.s})")
+    example = (r.n, r.s) == CLAIMED_CASE
+    expected = (f"between {CLAIMED_RANGE[0]:g} and {CLAIMED_RANGE[1]:g}" if example
+                else "collective for large negative dn")
+    cluster = (f"; the detected cluster at dn = {r.dn_most_negative:+.2f}: "
+               f"{r.m_cluster_most_negative:.3g} bead masses (s + 1 = {r.s + 1})")
+    if r.state == "not reached":
+        return claim_row("C6.5", quantity, math.nan, math.nan, r.dn_high, expected, "refuted",
+                         f"not collective even at dn = {r.dn_most_negative:+.2f} (ratio "
+                         f"{r.ratio_most_negative:.3f})" + cluster)
+    if r.state == "everywhere":
+        return claim_row("C6.5", quantity, math.nan, r.dn_low, math.nan, expected, "not measured",
+                         f"collective at every dn <= 0 measured, up to {r.dn_low:+.3f}: no dn "
+                         f"short of it scanned" + cluster)
+    inside = CLAIMED_RANGE[0] <= r.dn_low and r.dn_high <= CLAIMED_RANGE[1]
+    return claim_row("C6.5", quantity, r.dn_c, r.dn_low, r.dn_high, expected,
+                     "reproduced" if inside or not example else "differs",
+                     f"collective for dn <= {r.dn_low:+.3f}, not at {r.dn_high:+.3f} (n_imp = "
+                     f"{r.n_imp_c:.3f}); ratio {r.ratio_most_negative:.3f} at the most negative dn"
+                     + cluster)
 
 
 def summarize(table: pd.DataFrame) -> str:
-    """|v_out / v_in| against s / (s + 2), per n and s, at the most negative dn."""
+    """|v_out / v_in| against s / (s + 2), per n and s, at the most negative dn, and the
+    collectivity thresholds."""
     lines = []
-    ok = table[table["status"] == "success"]
+    ok = _successful(table)
     for (n, s), rows in ok.groupby(["n", "s"]):
         low = rows.loc[rows["dn"].idxmin()]
         lines.append(f"n = {n:g}, s = {s}: at dn = {low['dn']:+.2f}, |v_out/v_in| = "
                      f"{low['v_ratio']:.4f} against s/(s+2) = {low['two_body']:.4f}; "
                      f"m_eff = {low['m_eff']:.3f} m, cluster {low['m_cluster']:.3g} m, "
                      f"(s+1) = {s + 1}")
-    failed = table[table["status"] != "success"]
-    if not failed.empty:
-        lines.append(f"{len(failed)} point(s) did not succeed")
+    if "stage" in table:
+        lines.append(f"{int((table['stage'] == 'refined').sum())} refined points around the "
+                     f"collectivity thresholds")
+    for r in collectivity(table).itertuples():
+        head = f"n = {r.n:g}, s = {r.s}: v_ratio/(s/(s+2)) >= {COLLECTIVE:g}"
+        if r.state == "threshold":
+            lines.append(f"{head} for dn <= {r.dn_c:+.3f} (between {r.dn_low:+.3f} and "
+                         f"{r.dn_high:+.3f})")
+        elif r.state == "everywhere":
+            lines.append(f"{head} at every dn <= 0 measured (up to {r.dn_low:+.3f})")
+        else:
+            lines.append(f"{head} nowhere: {r.ratio_most_negative:.3f} at dn = "
+                         f"{r.dn_most_negative:+.2f}")
+    failed = len(table) - len(ok)
+    if failed:
+        lines.append(f"{failed} point(s) did not succeed")
     return "\n".join(lines)

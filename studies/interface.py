@@ -25,7 +25,10 @@ The collapse (PHYSICS.md §7.3): the contours of ``E_refl_frac`` over the (n1, n
 like straight lines through one point (p, p), so ``E_refl_frac ~ f((n1 - p) / (n2 - p))``.
 :func:`fit_pivot` finds p as the value that makes the points fall on one curve (the least
 residual of one smooth curve through them against the logarithm of the collapse variable),
-with a bootstrap uncertainty.
+with a bootstrap interval.
+
+:func:`claims` answers the dissertation's claims C6.1 to C6.4 (:mod:`studies.claims`) from
+the table.
 """
 
 from __future__ import annotations
@@ -39,9 +42,11 @@ import warnings
 import numpy as np
 import pandas as pd
 import scipy.optimize
+import scipy.stats
 
 import sim
 from quasiparticle.pulses import segment_pulses
+from studies.claims import claim_row, claims_frame, not_measured, successful
 from studies.sweep import run_sweep
 
 #: Beads a measured pulse keeps from the struck end and from the interface.
@@ -56,6 +61,10 @@ MAX_STEPS = 20_000_000
 REACH_FRACTION = 0.2
 #: Degree of the polynomial the collapsed points are fitted with (:func:`collapse_misfit`).
 COLLAPSE_DEGREE = 7
+#: Bootstrap resamples of the pivot fit (each one a full minimisation, some 40 ms on the full
+#: grid) and the confidence level of its interval and of the claims' intervals.
+BOOTSTRAP = 199
+CONFIDENCE = 0.95
 #: Share of the incoming energy a transmitted pulse must carry to count in ``n_trans``.
 TRAIN_SHARE = 0.01
 #: Perturbed exponents stay above this (a solitary wave needs n > 2).
@@ -249,18 +258,37 @@ def collapse_misfit(p, n1, n2, y):
     return float(np.sum((y - curve(x)) ** 2))
 
 
-def fit_pivot(table: pd.DataFrame, *, bootstrap=200, seed=0) -> dict:
+def fit_pivot(table: pd.DataFrame, *, bootstrap=BOOTSTRAP, seed=0, confidence=CONFIDENCE) -> dict:
     """The pivot p that collapses ``E_refl_frac`` onto one curve of ``(n1 - p) / (n2 - p)``.
 
     p must lie below every exponent of the map (so the variable is positive). At the right p
     the points trace one curve, so one smooth curve through them leaves the least residual
-    (:func:`collapse_misfit`); it is minimised over p (on a grid, then refined). The
-    uncertainty is the standard deviation of p over ``bootstrap`` resamplings of the points.
+    (:func:`collapse_misfit`); it is minimised over p (on a grid, then refined).
+
+    The uncertainty comes from ``bootstrap`` resamplings of the points
+    (:func:`scipy.stats.bootstrap`, percentile method): ``p_low``, ``p_high`` is the central
+    ``confidence`` interval of the resampled p, ``p_err`` their standard deviation. A resample
+    with fewer than ``COLLAPSE_DEGREE + 3`` distinct points has no fit and is left out (on
+    the 16-point quick grid about half are).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The study's table; only rows with ``status == "success"`` and a finite
+        ``E_refl_frac`` count.
+    bootstrap : int
+        Resamples (0: no interval).
+    seed : int
+        Seed of the resampling.
+    confidence : float
+        Confidence level of ``p_low``, ``p_high``.
 
     Returns
     -------
     dict
-        ``p``, ``p_err``, ``misfit`` (residual sum of squares at p), ``points``.
+        ``p``, ``p_err``, ``p_low``, ``p_high``, ``confidence``, ``resamples`` (those with a
+        fit), ``p_max`` (the largest p searched), ``misfit`` (residual sum of squares at p)
+        and ``points``.
     """
     ok = table[(table["status"] == "success") & np.isfinite(table["E_refl_frac"])]
     n1, n2, y = (ok[c].to_numpy(float) for c in ("n1", "n2", "E_refl_frac"))
@@ -280,15 +308,35 @@ def fit_pivot(table: pd.DataFrame, *, bootstrap=200, seed=0) -> dict:
                                              options={"xatol": 1e-6})
         return float(res.x), float(res.fun)
 
+    def resampled(k):
+        k = k.astype(int)
+        if len(np.unique(np.c_[n1[k], n2[k]], axis=0)) < least:
+            return math.nan
+        return solve(n1[k], n2[k], y[k])[0]
+
     p, misfit = solve(n1, n2, y)
-    rng = np.random.default_rng(seed)
-    samples = []
-    for _ in range(bootstrap):
-        k = rng.integers(0, len(y), len(y))
-        if len(np.unique(np.c_[n1[k], n2[k]], axis=0)) >= least:
-            samples.append(solve(n1[k], n2[k], y[k])[0])
-    return {"p": p, "p_err": float(np.std(samples)) if samples else math.nan,
-            "misfit": misfit, "points": len(y)}
+    low = high = err = math.nan
+    samples = np.array([])
+    if bootstrap > 0:
+        # the rows' indices are resampled, so one statistic sees (n1, n2, y) together;
+        # random_state (not rng) is what scipy >= 1.11 accepts
+        with warnings.catch_warnings():   # NaN resamples make scipy's interval NaN: below
+            warnings.simplefilter("ignore", scipy.stats.DegenerateDataWarning)
+            res = scipy.stats.bootstrap((np.arange(len(y)),), resampled, n_resamples=bootstrap,
+                                        vectorized=False, method="percentile",
+                                        confidence_level=confidence,
+                                        random_state=np.random.default_rng(seed))
+        drawn = np.asarray(res.bootstrap_distribution, float)
+        samples = drawn[np.isfinite(drawn)]
+        low, high = (float(b) for b in (res.confidence_interval.low, res.confidence_interval.high))
+        if not (math.isfinite(low) and math.isfinite(high)) and samples.size >= 2:
+            # scipy's quantiles carry the NaN of the resamples without a fit: the same
+            # percentile interval over those with one
+            low, high = (float(b) for b in np.quantile(samples, [(1 - confidence) / 2,
+                                                                 (1 + confidence) / 2]))
+        err = float(np.std(samples)) if samples.size else math.nan
+    return {"p": p, "p_err": err, "p_low": low, "p_high": high, "confidence": confidence,
+            "resamples": int(samples.size), "p_max": upper, "misfit": misfit, "points": len(y)}
 
 
 #: The unit convention of every row (PHYSICS.md §2).
@@ -309,8 +357,163 @@ def summarize(table: pd.DataFrame) -> str:
             f"({r.n1}, {r.n2}) {r.status}" for r in failed.itertuples()))
     try:
         fit = fit_pivot(table)
-        lines.append(f"collapse E_refl ~ f((n1 - p) / (n2 - p)): p = {fit['p']:.3f} +- "
-                     f"{fit['p_err']:.3f} ({fit['points']} points, bootstrap)")
+        lines.append(f"collapse E_refl ~ f((n1 - p) / (n2 - p)): p = {fit['p']:.3f}, "
+                     f"{fit['confidence']:.0%} interval [{fit['p_low']:.3f}, {fit['p_high']:.3f}], "
+                     f"+- {fit['p_err']:.3f} ({fit['points']} points; bootstrap, "
+                     f"{fit['resamples']} resamples with a fit)")
     except ValueError as err:
         lines.append(f"no pivot fit: {err}")
     return "\n".join(lines)
+
+
+#: What the claims expect: the pivot (C6.3), the peak-velocity ratio "an order of magnitude
+#: weaker" read as 0.1 within a factor of 3 (C6.1), and a "significant" reflection (C6.2).
+PIVOT_CLAIMED = 1.65
+WEAKER = 0.1
+WEAKER_FACTOR = 3.0
+SIGNIFICANT = 0.01
+
+
+def claims(table: pd.DataFrame, *, bootstrap=BOOTSTRAP) -> pd.DataFrame:
+    """The answers to claims C6.1 to C6.4 (:mod:`studies.claims`) from the study's table.
+
+    Only rows with ``status == "success"`` count; a claim whose points are missing or failed
+    is "not measured", so a quick grid or a table of failed rows gives a table too.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The study's table (:func:`run`).
+    bootstrap : int
+        Resamples of the pivot fit (:func:`fit_pivot`).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per claim, columns :data:`studies.claims.COLUMNS`.
+    """
+    # a table of failed rows lacks the measured columns: they are NaN here
+    ok = successful(table, COLUMNS)
+    return claims_frame([_claim_increasing(ok), _claim_decreasing(ok),
+                         _claim_pivot(ok, bootstrap), _claim_raised(ok)])
+
+
+def _point(ok, n1, n2):
+    """The successful row at (n1, n2) with a measured incoming pulse, or None."""
+    found = ok[np.isclose(ok["n1"], n1) & np.isclose(ok["n2"], n2) & np.isfinite(ok["E_in"])
+               & np.isfinite(ok["E_refl_frac"])]
+    return None if found.empty else found.iloc[0]
+
+
+def _claim_increasing(ok) -> dict:
+    quantity = "|v_refl / v_in| at n1 = 3.0 -> n2 = 3.5"
+    row = _point(ok, 3.0, 3.5)
+    if row is None:
+        return not_measured("C6.1", quantity, "no successful point (3.0, 3.5) in the table")
+    band = (WEAKER / WEAKER_FACTOR, WEAKER * WEAKER_FACTOR)
+    expected = f"~{WEAKER:g} (an order of magnitude: {band[0]:.3g} .. {band[1]:.3g})"
+    parts = (f"E_refl_frac = {row['E_refl_frac']:.3g}, E_trans_frac = {row['E_trans_frac']:.3g}, "
+             f"n_trans = {row['n_trans']:g}")
+    caveat = ("no interval: one run, whose peak velocities have no resolution estimate; "
+              f"'an order of magnitude' read as {WEAKER:g} within a factor of {WEAKER_FACTOR:g}; "
+              "the delayed secondary pulse is not separated by the table")
+    if not row["E_refl"] > 0 or not np.isfinite(row["v_refl"]):
+        return claim_row("C6.1", quantity, 0.0, math.nan, math.nan, expected, "refuted",
+                         f"no reflected pulse formed before the run's end; {parts}")
+    ratio = abs(row["v_refl"] / row["v_in"])
+    # without a measured transmitted share, what the reflection leaves (energy is conserved)
+    transmitted = (row["E_trans_frac"] if np.isfinite(row["E_trans_frac"])
+                   else 1.0 - row["E_refl_frac"])
+    if not transmitted > 0.5:
+        verdict, why = "refuted", "most of the energy is not transmitted"
+    elif band[0] <= ratio <= band[1]:
+        verdict, why = "reproduced", "most energy transmitted, the reflection ~10x weaker"
+    else:
+        verdict = "differs"
+        why = (f"most energy transmitted, but the reflection is {1 / ratio:.3g}x weaker in peak "
+               "velocity, outside the band")
+    return claim_row("C6.1", quantity, ratio, math.nan, math.nan, expected, verdict,
+                     f"{why}; {parts}; {caveat}")
+
+
+def _claim_decreasing(ok) -> dict:
+    quantity = "E_refl_frac at n1 = 3.0 -> n2 = 2.5"
+    row = _point(ok, 3.0, 2.5)
+    if row is None:
+        return not_measured("C6.2", quantity, "no successful point (3.0, 2.5) in the table")
+    frac, n_trans = float(row["E_refl_frac"]), row["n_trans"]
+    expected = f"> {SIGNIFICANT:g}, with n_trans >= 2 (a multipulse)"
+    caveat = ("no interval: one run; criterion: E_refl_frac > 1% and at least two transmitted "
+              "pulses carrying 1% of E_in each when the reflection is measured; the reflection "
+              "being one solitary wave and the rectangular pulse are not measured by the table")
+    if not frac > SIGNIFICANT:
+        verdict, why = "refuted", f"no significant reflection (E_refl_frac <= {SIGNIFICANT:g})"
+    elif n_trans >= 2:
+        verdict, why = "reproduced", f"a significant reflection and a train of {n_trans:g} pulses"
+    else:
+        verdict = "differs"
+        why = (f"a significant reflection, but n_trans = {n_trans:g}: no multipulse by the time "
+               "the reflected pulse is measured (the train may split later)")
+    return claim_row("C6.2", quantity, frac, math.nan, math.nan, expected, verdict,
+                     f"{why}; {caveat}")
+
+
+def _claim_pivot(ok, bootstrap) -> dict:
+    quantity = "pivot p of the collapse E_refl ~ f((n1 - p) / (n2 - p))"
+    try:
+        fit = fit_pivot(ok, bootstrap=bootstrap)
+    except ValueError as err:
+        return not_measured("C6.3", quantity, f"no pivot fit: {err}")
+    p, low, high = fit["p"], fit["p_low"], fit["p_high"]
+    method = (f"{fit['confidence']:.0%} percentile bootstrap over the rows "
+              f"(scipy.stats.bootstrap, {fit['resamples']} of {bootstrap} resamples with a fit; "
+              f"{fit['points']} points)")
+    expected = f"~{PIVOT_CLAIMED:g}"
+    if not (math.isfinite(low) and math.isfinite(high)):
+        return claim_row("C6.3", quantity, p, low, high, expected, "not measured",
+                         f"too few resamples with a fit for an interval; {method}")
+    if high - low > fit["p_max"] / 2:
+        # an interval over half the searched range says the grid does not determine p
+        return claim_row("C6.3", quantity, p, low, high, expected, "not measured",
+                         f"p is not determined by this grid (the interval spans over half of "
+                         f"0 .. {fit['p_max']:.3g}, the range searched); {method}")
+    if low <= PIVOT_CLAIMED <= high:
+        return claim_row("C6.3", quantity, p, low, high, expected, "reproduced", method)
+    distance = PIVOT_CLAIMED - (high if PIVOT_CLAIMED > high else low)
+    return claim_row("C6.3", quantity, p, low, high, expected, "differs",
+                     f"{PIVOT_CLAIMED:g} lies {abs(distance):.3g} {'above' if distance > 0 else 'below'} "
+                     f"the interval (p - {PIVOT_CLAIMED:g} = {p - PIVOT_CLAIMED:+.3g}); {method}")
+
+
+def _claim_raised(ok) -> dict:
+    quantity = "slope of E_refl_frac against n1 at fixed n2 - n1 < 0"
+    rows = ok[np.isfinite(ok["E_refl_frac"]) & np.isfinite(ok["n1"]) & np.isfinite(ok["n2"])]
+    step = (rows["n2"] - rows["n1"]).round(6)
+    rows, step = rows[step < 0], step[step < 0]
+    # lines of fixed step with at least two points; each line keeps its own level (its
+    # mean is taken out), so the slope is the one common to the lines
+    sizes = step.map(step.value_counts())
+    rows, step = rows[sizes >= 2], step[sizes >= 2]
+    lines = step.nunique()
+    dof = len(rows) - lines - 1
+    x = rows["n1"] - rows.groupby(step)["n1"].transform("mean")
+    y = rows["E_refl_frac"] - rows.groupby(step)["E_refl_frac"].transform("mean")
+    if lines == 0 or dof < 1 or not np.ptp(x.to_numpy(float)) > 0:
+        return not_measured("C6.4", quantity, f"too few points on lines of fixed n2 - n1 < 0 "
+                            f"({len(rows)} points on {lines} lines; a slope with an interval "
+                            "needs one more point than lines and slope)")
+    fit = scipy.stats.linregress(x.to_numpy(float), y.to_numpy(float))
+    # linregress counts n - 2 degrees of freedom; the lines' means take lines - 1 more
+    half = (scipy.stats.t.ppf((1 + CONFIDENCE) / 2, dof) * fit.stderr
+            * math.sqrt((len(rows) - 2) / dof))
+    low, high = fit.slope - half, fit.slope + half
+    method = (f"a common slope over {lines} lines of fixed n2 - n1 < 0 ({len(rows)} points, one "
+              f"level per line), {CONFIDENCE:.0%} t-interval on {dof} degrees of freedom "
+              "(scipy.stats.linregress on the points less their line's means)")
+    if high < 0:
+        verdict, why = "reproduced", "the reflection falls as n rises on both sides"
+    elif low > 0:
+        verdict, why = "refuted", "the reflection rises as n rises on both sides"
+    else:
+        verdict, why = "not measured", "the interval holds 0: this grid does not resolve the sign"
+    return claim_row("C6.4", quantity, fit.slope, low, high, "< 0", verdict, f"{why}; {method}")

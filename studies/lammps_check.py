@@ -18,7 +18,8 @@ Peaks come from a parabola through the largest sample and its neighbours
 Verlet runs and every step for Blanes-Moan; the reference's peaks are found on its dense
 output (:func:`quasiparticle.waves.peak`).
 Without the package every LAMMPS row is ``status = "skipped"`` with the command that installs
-it; the toolkit's rows still run.
+it; the toolkit's rows still run. :func:`claims` answers claim V.1 (:mod:`studies.claims`)
+from the table.
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ import pandas as pd
 
 import sim
 from quasiparticle.waves import peak, sampled_peaks
+from studies.claims import claim_row, claims_frame, not_measured
 from studies.interface import transit
 from studies.sweep import run_sweep
 
@@ -226,3 +228,61 @@ def summarize(table: pd.DataFrame) -> str:
         ratio = rows[("lammps", "verlet")].ns_per_bead_step / rows[("toolkit", "verlet")].ns_per_bead_step
         lines.append(f"cost per bead-step, same scheme and step: LAMMPS / toolkit = {ratio:.1f}")
     return "\n".join(lines)
+
+
+def claims(table: pd.DataFrame) -> pd.DataFrame:
+    """The answer to claim V.1 (:mod:`studies.claims`): one row each for the peak velocity
+    ratio and the wave speed, LAMMPS against the toolkit's Verlet at the same step.
+
+    The value is LAMMPS's quantity over the toolkit's, less 1. Its interval is the value
+    widened by the resolution of "the same chain": the toolkit Verlet's own deviation from the
+    DOP853 reference (the scheme's error at this step), below which a difference is a detail
+    of the engines, not of the chain. Reproduced when 0 lies in it. Without LAMMPS (a skipped
+    row) or without a successful reference, "not measured" with the reason.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The comparison's table (:func:`run`).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Two rows of claim V.1, columns :data:`studies.claims.COLUMNS`.
+    """
+    # a table of failed rows lacks the measured columns: they are NaN here
+    table = table.reindex(columns=list(dict.fromkeys([*COLUMNS, "error", *table.columns])))
+    rows = {(r["engine"], r["method"]): r for r in table.to_dict("records")}
+    quantities = (("v_ratio", "peak velocity ratio"), ("speed", "wave speed"))
+
+    def missing(why):
+        return claims_frame(not_measured("V.1", f"LAMMPS / toolkit - 1, {label}", why)
+                            for _, label in quantities)
+
+    for key, role in ((("lammps", "verlet"), "LAMMPS"), (("toolkit", "verlet"), "the toolkit's "
+                      "Verlet"), (("toolkit", "DOP853"), "the DOP853 reference")):
+        row = rows.get(key)
+        if row is None:
+            return missing(f"no row of {role} in the table")
+        if row["status"] != "success":
+            why = next((str(row[c]) for c in ("message", "error")
+                        if isinstance(row[c], str) and row[c]), "")
+            return missing(f"{role} did not run (status {row['status']}){': ' + why if why else ''}")
+    theirs, ours, ref = rows[("lammps", "verlet")], rows[("toolkit", "verlet")], rows[("toolkit", "DOP853")]
+    answers = []
+    for column, label in quantities:
+        quantity = f"LAMMPS / toolkit - 1, {label}"
+        value = theirs[column] / ours[column] - 1
+        resolution = abs(ours[column] / ref[column] - 1)
+        if not (math.isfinite(value) and math.isfinite(resolution)):
+            answers.append(not_measured("V.1", quantity, f"{column} is not finite in every run"))
+            continue
+        note = (f"interval: the value +- {resolution:.2g}, the toolkit Verlet's deviation from the "
+                f"DOP853 reference at dt = {ours['dt']:.3g} s; {len(table)} rows, n_beads = "
+                f"{ours['n_beads']:g}")
+        verdict = "reproduced" if abs(value) <= resolution else "differs"
+        if verdict == "differs":
+            note = f"the codes differ by {abs(value):.2g}, beyond the resolution; {note}"
+        answers.append(claim_row("V.1", quantity, value, value - resolution, value + resolution,
+                                 "0 (the same chain)", verdict, note))
+    return claims_frame(answers)

@@ -23,11 +23,13 @@ mm, the steel Hertz prefactor on every contact, n = 2.5 unless given, a 0.11 m/s
   ``v_ratio``: the left-moving peak velocity at bead ``PROBE`` after the collision over the
   right-moving one before it; ``E_primary_frac``: the share of the energy in the two
   strongest pulses afterwards (the rest is the secondary waves the collision radiates);
-- ``mass_dimer``: masses alternating ``m, eps m`` with equal contacts. ``gamma`` as above;
-  its minima over ``eps`` are the anti-resonances (a solitary wave travels without
-  radiating) and its maxima the resonances (strongest attenuation), :func:`resonances`.
-  Where the pulse first sheds energy and then travels on steadily, the decay fit splits
-  there (``x_split``) and ``gamma_late`` is the decay beyond it.
+- ``mass_dimer``: masses alternating ``m, eps m`` with equal contacts. ``gamma`` as above,
+  and ``tail``: the energy of the beads just behind the travelling pulse over the pulse's
+  (:func:`studies.decay.tail_energy`). At an anti-resonance the wave radiates nothing, so
+  its tail falls by orders of magnitude in a narrow band of eps, even where gamma is below
+  what a decay fit resolves; at a resonance the tail is largest. The study scans eps
+  coarsely and refines around every minimum and maximum of ``log10(tail)``
+  (:mod:`studies.search`) to ``RESOLUTION``; :func:`resonances` reads them.
 
 Columns: :data:`COLUMNS` (a parameter that does not apply to a kind is NaN).
 """
@@ -43,8 +45,10 @@ import pandas as pd
 import sim
 from quasiparticle.waves import bead_energies
 from studies import interface
-from studies.decay import local_minima, measure_decay
+from studies.claims import claim_row, claims_frame, not_measured, successful
+from studies.decay import measure_decay
 from studies.interface import snapshot_pulses, transit
+from studies.search import Extrema, Scan, local_extrema, search
 from studies.sweep import run_sweep
 
 KINDS = ("interface", "container", "tapered", "mass_disorder", "colliding", "mass_dimer")
@@ -60,12 +64,12 @@ PROBE = 20
 STEPS_PER_TRANSIT = 40
 #: Steps per bead transit of the fixed-step runs (scaled to the lightest pair's contact time).
 PER_BEAD = 40
-#: Mass-dimer ratios: minima and maxima of gamma(eps) must stand out by this many errors.
-SIGNIFICANCE = 2.0
-#: Grid points on each side an extremum of gamma(eps) must stand out against (broad peaks).
-WIDTH = 2
-#: Decay per bead below which a mass dimer counts as not attenuating (1% over 100 beads).
-QUIET_GAMMA = 1e-4
+#: Mass dimers: extrema of log10(tail) must stand out by this many standard errors, and are
+#: located to RESOLUTION in eps.
+SIGNIFICANCE = 3.0
+RESOLUTION = 0.002
+#: A tail below this share of the pulse's energy counts as no radiated tail.
+QUIET_TAIL = 1e-4
 #: Disorder strengths below which gamma ~ sigma**k is fitted ("small sigma").
 SMALL_SIGMA = 0.31
 
@@ -74,12 +78,14 @@ QUICK = [
     {"kind": "container", "mass_ratio": 0.125}, {"kind": "tapered", "q": 0.02},
     {"kind": "mass_disorder", "sigma": 0.2, "seed": 0, "n_beads": 120},
     {"kind": "colliding", "n_beads": 80},
-    {"kind": "mass_dimer", "eps": 0.6, "n_beads": 120},
 ]
+#: The quick mass-dimer scan: 150 beads, eps across the anti-resonance near 0.34.
+QUICK_DIMER = {"range": (0.30, 0.40), "step": 0.025, "n_beads": 150}
 COLUMNS = ("kind", "mass_ratio", "q", "sigma", "seed", "eps", "n", "n_beads", "convention",
            "E_refl_frac", "E_trans_frac", "n_trans", "E_past_frac", "E_inside_frac",
            "E_before_frac", "v_ratio", "force_ratio", "E_primary_frac", "gamma", "gamma_err",
-           "x_split", "gamma_late", "energy_error", "status", "wall_time")
+           "x_split", "gamma_late", "fit_ok", "tail", "tail_log_err", "energy_error", "status",
+           "wall_time", "stage", "round")
 #: The unit convention of every row (PHYSICS.md §2).
 CONVENTION = sim.DISSERTATION_SI.name
 
@@ -220,7 +226,8 @@ def _step(conv, n, mu_ratio=1.0):
 def _decay(chain, state, conv, n, mu_ratio):
     fit = measure_decay(chain, state, dt=_step(conv, n, mu_ratio), transit=transit(conv, n))
     return {"gamma": fit["gamma"], "gamma_err": fit["gamma_err"], "x_split": fit["x_overtake"],
-            "gamma_late": fit["gamma_late"], "energy_error": fit["energy_error"],
+            "gamma_late": fit["gamma_late"], "fit_ok": fit["fit_ok"], "tail": fit["tail"],
+            "tail_log_err": fit["tail_log_err"], "energy_error": fit["energy_error"],
             "status": fit["status"]}
 
 
@@ -279,29 +286,60 @@ GRID_RATIOS = (1 / 8, 1 / 4, 1 / 2, 2.0, 4.0, 8.0)
 GRID_Q = (0.0, 0.01, 0.02, 0.03, 0.05)
 GRID_SIGMA = (0.05, 0.1, 0.15, 0.2, 0.3, 0.4)
 GRID_SEEDS = (0, 1, 2)
-GRID_EPS = tuple(np.round(np.arange(0.1, 1.0001, 0.025), 3))
+#: The mass dimers' coarse scan: it holds the first three anti-resonances (near 0.34, 0.155
+#: and 0.09) and the resonances between and above them.
+GRID_EPS = tuple(np.round(np.arange(0.05, 0.9501, 0.025), 3))
+
+
+def tail_of(rows: pd.DataFrame) -> tuple[float, float]:
+    """The searched quantity of a mass dimer: ``log10(tail)`` and its standard error."""
+    row = rows.iloc[0]
+    if row.get("status") != "success" or not row.get("tail", 0) > 0:
+        return math.nan, math.nan
+    return math.log10(row["tail"]), float(row["tail_log_err"])
+
+
+def dimer_scans(*, quick=False) -> list[Scan]:
+    """The mass dimers' scans: the minima (anti-resonances) and maxima (resonances) of the
+    tail over eps, on the same coarse points."""
+    if quick:
+        lo, hi = QUICK_DIMER["range"]
+        coarse = np.round(np.arange(lo, hi + 1e-9, QUICK_DIMER["step"]), 4)
+        fixed = {"kind": "mass_dimer", "n_beads": QUICK_DIMER["n_beads"]}
+        kinds = ("minimum",)
+    else:
+        coarse, fixed = GRID_EPS, {"kind": "mass_dimer"}
+        kinds = ("minimum", "maximum")
+    return [Scan(fixed=fixed, axis="eps", coarse=coarse, value=tail_of,
+                 goal=Extrema(kind, RESOLUTION, SIGNIFICANCE)) for kind in kinds]
 
 
 def default_grid(*, quick=False) -> list[dict]:
-    """:data:`QUICK`, or every kind over its range (module constants ``GRID_*``)."""
+    """:data:`QUICK`, or every kind over its range (module constants ``GRID_*``), with the
+    mass dimers' coarse scan (:func:`dimer_scans`; the search refines it)."""
     if quick:
-        return [dict(p) for p in QUICK]
-    points = [{"kind": "interface", "mass_ratio": r} for r in GRID_RATIOS]
-    points += [{"kind": "container", "mass_ratio": r} for r in GRID_RATIOS]
-    points += [{"kind": "tapered", "q": q} for q in GRID_Q]
-    points += [{"kind": "mass_disorder", "sigma": s, "seed": k} for s in GRID_SIGMA
-               for k in GRID_SEEDS]
-    points += [{"kind": "colliding"}]
-    points += [{"kind": "mass_dimer", "eps": float(e)} for e in GRID_EPS]
-    return points
+        points = [dict(p) for p in QUICK]
+    else:
+        points = [{"kind": "interface", "mass_ratio": r} for r in GRID_RATIOS]
+        points += [{"kind": "container", "mass_ratio": r} for r in GRID_RATIOS]
+        points += [{"kind": "tapered", "q": q} for q in GRID_Q]
+        points += [{"kind": "mass_disorder", "sigma": s, "seed": k} for s in GRID_SIGMA
+                   for k in GRID_SEEDS]
+        points += [{"kind": "colliding"}]
+    scan = dimer_scans(quick=quick)[0]
+    return points + [p for x in scan.coarse for p in scan.points_at(x)]
 
 
 def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
         scheduler=None) -> pd.DataFrame:
-    """The mass references: one row per point (:func:`run_point`), through a sweep."""
-    points = default_grid(quick=quick) if grid is None else list(grid)
-    return run_sweep("mass", run_point, points, columns=COLUMNS, executor=executor,
-                     cache_dir=cache_dir, workers=workers, scheduler=scheduler)
+    """The mass references: every kind's points, and the mass dimers' search around their
+    anti-resonances and resonances (:func:`dimer_scans`); or exactly ``grid`` when given."""
+    if grid is not None:
+        return run_sweep("mass", run_point, list(grid), columns=COLUMNS, executor=executor,
+                         cache_dir=cache_dir, workers=workers, scheduler=scheduler)
+    others = [p for p in default_grid(quick=quick) if p["kind"] != "mass_dimer"]
+    return search("mass", run_point, dimer_scans(quick=quick), extra=others, columns=COLUMNS,
+                  executor=executor, cache_dir=cache_dir, workers=workers, scheduler=scheduler)
 
 
 def fit_power(table: pd.DataFrame, *, small=SMALL_SIGMA) -> dict:
@@ -332,35 +370,119 @@ def fit_power(table: pd.DataFrame, *, small=SMALL_SIGMA) -> dict:
 
 
 def resonances(table: pd.DataFrame, *, significance=SIGNIFICANCE) -> dict:
-    """Anti-resonances (minima of gamma over eps) and resonances (maxima) of the mass dimers.
+    """The mass dimers' anti-resonances and resonances, each with its interval in eps.
+
+    The extrema of ``log10(tail)`` over eps (:func:`studies.search.local_extrema`, standing
+    out by ``significance`` standard errors): its minima where the tail vanishes (below
+    ``QUIET_TAIL`` of the pulse's energy) are the anti-resonances, listed from the largest
+    eps down (the first is the one nearest eps = 1, the uniform chain); its maxima are the
+    resonances, listed strongest first.
 
     Returns
     -------
     dict
-        ``anti_resonances`` and ``resonances``: lists of ``{"eps", "eps_err", "gamma"}``;
-        ``quiet_bands``: ``(first, last)`` eps of each run of grid points whose gamma is
-        within ``significance`` errors (plus ``QUIET_GAMMA``) of zero.
+        ``anti_resonances``, ``resonances`` and ``other_minima`` (minima whose tail does not
+        vanish): lists of dicts with ``eps``, ``eps_low``, ``eps_high`` (the interval),
+        ``tail`` (the tail's share of the pulse's energy there), ``gamma`` and ``resolved``
+        (the interval within ``RESOLUTION`` of eps on each side).
     """
-    rows = table[(table["kind"] == "mass_dimer") & (table["status"] == "success")
-                 & np.isfinite(table["gamma"])].sort_values("eps")
-    x, y, err = (rows[c].to_numpy(float) for c in ("eps", "gamma", "gamma_err"))
+    rows = successful(table, COLUMNS)
+    rows = rows[(rows["kind"] == "mass_dimer") & (rows["tail"] > 0)].sort_values("eps")
+    x = rows["eps"].to_numpy(float)
+    y = np.log10(rows["tail"].to_numpy(float)) if len(rows) else np.empty(0)
+    err = rows["tail_log_err"].to_numpy(float) if len(rows) else np.empty(0)
     found = {}
-    for name, sign in (("anti_resonances", 1.0), ("resonances", -1.0)):
-        extrema = local_minima(x, sign * y, err, significance=significance, width=WIDTH)
-        found[name] = [{"eps": e["x_min"], "eps_err": e["x_err"], "gamma": sign * e["y_min"]}
-                       for e in extrema]
-    # runs of grid points without measurable attenuation (gamma within `significance`
-    # errors of zero): a flat anti-resonance the extremum test cannot single out
-    quiet = np.abs(y) <= significance * err + QUIET_GAMMA
-    bands, start = [], None
-    for k in range(len(x) + 1):
-        if k < len(x) and quiet[k]:
-            start = k if start is None else start
-        elif start is not None:
-            bands.append((float(x[start]), float(x[k - 1])))
-            start = None
-    found["quiet_bands"] = bands
+    for name, kind in (("anti_resonances", "minimum"), ("resonances", "maximum")):
+        items = []
+        for e in local_extrema(x, y, err, kind=kind, significance=significance):
+            at = rows.iloc[int(np.argmin(np.abs(x - e["x"])))]
+            items.append({"eps": e["x_fit"] if math.isfinite(e["x_fit"]) else e["x"],
+                          "eps_low": e["low"], "eps_high": e["high"],
+                          "tail": 10 ** e["y"], "gamma": float(at["gamma"]),
+                          "resolved": 0.5 * (e["high"] - e["low"]) <= RESOLUTION * (1 + 1e-6)})
+        key = (lambda item: -item["eps"]) if kind == "minimum" else (lambda item: -item["tail"])
+        found[name] = sorted(items, key=key)
+    found["other_minima"] = [m for m in found["anti_resonances"] if not m["tail"] < QUIET_TAIL]
+    found["anti_resonances"] = [m for m in found["anti_resonances"] if m["tail"] < QUIET_TAIL]
     return found
+
+
+def claims(table: pd.DataFrame) -> pd.DataFrame:
+    """M.1 to M.5 (:mod:`studies.claims`)."""
+    ok = successful(table, COLUMNS)
+    rows = []
+
+    def kind(name, **where):
+        got = ok[ok["kind"] == name]
+        for column, value in where.items():
+            got = got[np.isclose(got[column].astype(float), value)]
+        return got
+
+    heavy, light = kind("interface", mass_ratio=8.0), kind("interface", mass_ratio=0.125)
+    if heavy.empty or light.empty:
+        rows.append(not_measured("M.1", "mass interfaces 8 and 1/8", "a ratio is missing"))
+    else:
+        h, lt = heavy.iloc[0], light.iloc[0]
+        holds = h["E_refl_frac"] > 0.01 and h["E_trans_frac"] > 0.01 and lt["n_trans"] >= 2
+        rows.append(claim_row(
+            "M.1", "reflected energy share, light -> heavy (ratio 8)", h["E_refl_frac"],
+            math.nan, math.nan, "reflects and transmits; heavy -> light: a multipulse train",
+            "reproduced" if holds else "refuted",
+            f"light -> heavy transmits {h['E_trans_frac']:.3f}; heavy -> light transmits "
+            f"{lt['n_trans']:.0f} pulses carrying {lt['E_trans_frac']:.3f} (criteria: shares above "
+            f"1%, at least two pulses); no interval (single deterministic runs)"))
+    tapered = ok[(ok["kind"] == "tapered") & (ok["q"] > 0)]
+    if tapered.empty:
+        rows.append(not_measured("M.2", "peak speed ratio of a tapered chain", "no q > 0 run"))
+    else:
+        holds = bool((tapered["v_ratio"] > 1).all() and (tapered["force_ratio"] < 1).all())
+        spread = (tapered["v_ratio"].min(), tapered["v_ratio"].max()) if len(tapered) > 1 \
+            else (math.nan, math.nan)
+        rows.append(claim_row(
+            "M.2", "peak speed ratio, far over near end, at the largest q", tapered["v_ratio"].iloc[-1],
+            *spread, "> 1 (and the force ratio < 1)",
+            "reproduced" if holds else "refuted",
+            f"q = {', '.join(f'{q:g}' for q in tapered['q'])}; force ratios "
+            f"{', '.join(f'{f:.3f}' for f in tapered['force_ratio'])}; interval: range over q"))
+    try:
+        power = fit_power(ok)
+    except ValueError as err:
+        rows.append(not_measured("M.3", "k of gamma ~ sigma^k", str(err)))
+    else:
+        low, high = power["k"] - 1.96 * power["k_err"], power["k"] + 1.96 * power["k_err"]
+        rows.append(claim_row("M.3", "k of gamma ~ sigma^k (small sigma)", power["k"], low, high, "2",
+                              "reproduced" if low <= 2 <= high else "differs",
+                              f"{power['points']} strengths below {SMALL_SIGMA}; 95% normal interval "
+                              "from the weighted fit"))
+    colliding = kind("colliding")
+    if colliding.empty:
+        rows.append(not_measured("M.4", "energy share of the two primary pulses", "no run"))
+    else:
+        c = colliding.iloc[0]
+        holds = c["E_primary_frac"] >= 0.9 and c["E_primary_frac"] < 1
+        rows.append(claim_row(
+            "M.4", "energy share of the two primary pulses after the collision", c["E_primary_frac"],
+            math.nan, math.nan, "close to 1, short of it by the secondary waves",
+            "reproduced" if holds else "differs",
+            f"|v_out / v_in| = {c['v_ratio']:.4f}; criterion: a share in [0.9, 1)"))
+    found = resonances(table)
+    anti, peaks = found["anti_resonances"], found["resonances"]
+    if not anti:
+        rows.append(not_measured("M.5", "anti-resonances of mass dimers", "no minimum of the tail "
+                                 f"below {QUIET_TAIL:g} of the pulse's energy on this scan"))
+    else:
+        holds = len(anti) >= 3 and len(peaks) >= 2
+        listing = "; ".join(f"eps {a['eps']:.4f} [{a['eps_low']:.4f}, {a['eps_high']:.4f}] tail "
+                            f"{a['tail']:.1e}" for a in anti[:3])
+        res = "; ".join(f"eps {r['eps']:.4f} [{r['eps_low']:.4f}, {r['eps_high']:.4f}] tail "
+                        f"{r['tail']:.2g}" for r in peaks[:2])
+        rows.append(claim_row(
+            "M.5", "eps of the first anti-resonance (largest eps)", anti[0]["eps"], anti[0]["eps_low"],
+            anti[0]["eps_high"], "anti-resonances without a tail, resonances between them",
+            "reproduced" if holds else "differs",
+            f"anti-resonances: {listing}; strongest resonances: {res or 'none'}; a tail below "
+            f"{QUIET_TAIL:g} of the pulse's energy counts as none"))
+    return claims_frame(rows)
 
 
 def summarize(table: pd.DataFrame) -> str:
@@ -384,19 +506,13 @@ def summarize(table: pd.DataFrame) -> str:
         lines.append(f"mass disorder: no power fit ({err})")
     if (ok["kind"] == "mass_dimer").sum() >= 3:
         found = resonances(table)
-        for name, label in (("anti_resonances", "anti-resonances (gamma minima)"),
-                            ("resonances", "resonances (gamma maxima)")):
-            items = ", ".join(f"eps = {e['eps']:.3f} +- {e['eps_err']:.3f} (gamma {e['gamma']:.2e})"
+        for name, label in (("anti_resonances", "anti-resonances (tail minima, largest eps first)"),
+                            ("resonances", "resonances (tail maxima, strongest first)")):
+            items = "; ".join(f"eps = {e['eps']:.4f} in [{e['eps_low']:.4f}, {e['eps_high']:.4f}] "
+                              f"(tail {e['tail']:.2g} of the pulse's energy, gamma {e['gamma']:.2g})"
+                              + ("" if e["resolved"] else ", not resolved")
                               for e in found[name]) or "none significant"
             lines.append(f"mass dimers, {label}: {items}")
-        bands = ", ".join(f"{a:.3f}-{b:.3f}" if b > a else f"{a:.3f}" for a, b in found["quiet_bands"])
-        lines.append(f"mass dimers without measurable attenuation at eps = {bands or 'none'}")
-        dimers = ok[ok["kind"] == "mass_dimer"]
-        steady = dimers[np.isfinite(dimers["x_split"])
-                        & (dimers["gamma_late"].abs() < QUIET_GAMMA)]
-        items = ", ".join(f"{r.eps:.3f} (from bead {r.x_split:.0f})" for r in steady.itertuples())
-        lines.append(f"mass dimers that shed a transient, then travel without measurable "
-                     f"attenuation: eps = {items or 'none'}")
     failed = table[table["status"] != "success"]
     if not failed.empty:
         lines.append(f"{len(failed)} point(s) did not succeed: "

@@ -18,19 +18,25 @@ measures on the beads ``[N/2, N - 20)``, sampled at every step end by a :class:`
   are the wave's wake).
 
 The continuum model holds for long waves (n near 2); the relative error grows with n.
+:func:`claims` answers the dissertation's claims C5.1 to C5.4 (:mod:`studies.claims`) from
+the table.
 """
 
 from __future__ import annotations
 
+import math
 import time
+import warnings
 
 import numpy as np
 import pandas as pd
+import scipy.stats
 
 import sim
 from quasiparticle.excitation import excited_beads
 from quasiparticle.theory import nesterenko_speed, nesterenko_wavelength
 from quasiparticle.waves import sampled_peaks, shape_collapse
+from studies.claims import claim_row, claims_frame, not_measured, successful
 from studies.sweep import run_sweep
 
 #: Steps per bead transit of the sampled run.
@@ -111,3 +117,164 @@ def summarize(table: pd.DataFrame) -> str:
     ok = table[[c for c in cols if c in table]]
     return ("speed (m/s) and wavelength (beads) of the formed wave against the continuum:\n"
             + ok.to_string(index=False, float_format=lambda x: f"{x:.4g}"))
+
+
+#: What the claims expect: the rebounding beads at n = 2.5 (C5.1, "~5"), the largest relative
+#: speed error that still "agrees well" (C5.4).
+REBOUND_N = 2.5
+REBOUND_RANGE = (3, 8)
+SPEED_AGREES = 0.05
+#: Rows at each end of n whose spread gives the wavelength ratios' intervals there (C5.3).
+END = 3
+#: Bootstrap resamples and the confidence level of the claims' intervals.
+BOOTSTRAP = 999
+CONFIDENCE = 0.95
+
+
+def claims(table: pd.DataFrame, *, bootstrap=BOOTSTRAP, seed=0) -> pd.DataFrame:
+    """The answers to claims C5.1 to C5.4 (:mod:`studies.claims`) from the study's table.
+
+    Only rows with ``status == "success"`` count; a claim the rows cannot decide (too few
+    exponents on a quick grid, failed points) is "not measured".
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The study's table (:func:`run`).
+    bootstrap, seed : int
+        Resamples of the misfit's rank correlation (C5.2) and their seed.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per claim (two for C5.3), columns :data:`studies.claims.COLUMNS`.
+    """
+    # a table of failed rows lacks the measured columns: they are NaN here
+    ok = successful(table, COLUMNS)
+    ok = ok[np.isfinite(ok["n"])].sort_values("n")
+    return claims_frame([_claim_rebound(ok), _claim_shape(ok, bootstrap, seed),
+                         *_claims_wavelength(ok), _claim_speed(ok)])
+
+
+def _claim_rebound(ok) -> dict:
+    quantity = f"rebounding beads at n = {REBOUND_N:g}"
+    rows = ok[np.isclose(ok["n"], REBOUND_N) & np.isfinite(ok["rebounding"])]
+    if rows.empty:
+        return not_measured("C5.1", quantity, f"no successful point n = {REBOUND_N:g} in the table")
+    count = int(rows["rebounding"].iloc[0])
+    lo, hi = REBOUND_RANGE
+    if lo <= count <= hi:
+        verdict = "reproduced"
+    else:
+        verdict = "refuted" if count == 0 else "differs"
+    return claim_row("C5.1", quantity, count, math.nan, math.nan, f"~5 ({lo} .. {hi})", verdict,
+                     f"criterion: {lo} to {hi} beads; no interval: a count from one run, set by "
+                     f"the threshold REBOUND = {REBOUND:g} of the striker speed; the wave forming "
+                     "within ~10 beads and the rebound speeds' exponential decay are not measured "
+                     "by the table")
+
+
+def _claim_shape(ok, bootstrap, seed) -> dict:
+    quantity = "Spearman correlation of the shape misfit with n"
+    rows = ok[np.isfinite(ok["misfit"])]
+    n, misfit = rows["n"].to_numpy(float), rows["misfit"].to_numpy(float)
+    if np.unique(n).size < 3:
+        return not_measured("C5.2", quantity, f"{np.unique(n).size} exponent(s) with a shape fit; "
+                            "a trend needs at least 3")
+
+    def rho(a, b):
+        # a resample of one n (or one misfit) shows no trend: 0, not NaN, which would
+        # void the interval and which leans towards "no trend"
+        if np.ptp(a) == 0 or np.ptp(b) == 0:
+            return 0.0
+        return scipy.stats.spearmanr(a, b).statistic
+
+    value = rho(n, misfit)
+    # random_state (not rng) is what scipy >= 1.11 accepts
+    with warnings.catch_warnings():   # a few points give a degenerate distribution: reported
+        warnings.simplefilter("ignore", scipy.stats.DegenerateDataWarning)
+        res = scipy.stats.bootstrap((n, misfit), rho, paired=True, vectorized=False,
+                                    n_resamples=bootstrap, method="percentile",
+                                    confidence_level=CONFIDENCE,
+                                    random_state=np.random.default_rng(seed))
+    low, high = float(res.confidence_interval.low), float(res.confidence_interval.high)
+    ends = (f"misfit {misfit[0]:.3g} at n = {n[0]:g}, {misfit[-1]:.3g} at n = {n[-1]:g}; L_fit "
+            f"{rows['L_fit'].iloc[-1]:.3g} beads at n = {n[-1]:g}")
+    method = (f"{CONFIDENCE:.0%} percentile bootstrap over the {len(n)} rows "
+              f"(scipy.stats.bootstrap, {bootstrap} resamples)")
+    if not (math.isfinite(low) and math.isfinite(high)):
+        verdict, why = "not measured", "no interval"
+    elif low > 0:
+        verdict, why = "reproduced", "the misfit to the continuum shape grows with n"
+    elif high < 0:
+        verdict, why = "refuted", "the misfit to the continuum shape falls with n"
+    else:
+        verdict, why = "not measured", "the interval holds 0: these rows do not resolve the trend"
+    return claim_row("C5.2", quantity, value, low, high, "> 0 (small at small n, large at large n)",
+                     verdict, f"{why}; {ends}; {method}")
+
+
+def _end_intervals(n, ratio):
+    """Mean and t-interval of ``ratio`` over the ``END`` rows at each end of ``n``."""
+    t = scipy.stats.t.ppf((1 + CONFIDENCE) / 2, END - 1)
+    out = []
+    for part in (slice(None, END), slice(-END, None)):
+        r = ratio[part]
+        half = t * np.std(r, ddof=1) / math.sqrt(END)
+        out.append((float(np.mean(r)), float(np.mean(r) - half), float(np.mean(r) + half),
+                    f"{n[part][0]:g} .. {n[part][-1]:g}"))
+    return out
+
+
+def _claims_wavelength(ok) -> list[dict]:
+    rows = ok[np.isfinite(ok["L_fit"]) & np.isfinite(ok["L_excited"]) & (ok["L_continuum"] > 0)]
+    n = rows["n"].to_numpy(float)
+    measures = (("L_fit", "~1 at the smallest n, < 1 at the largest"),
+                ("L_excited", "< 1 at the smallest n, > 1 at the largest"))
+    if len(n) < 2 * END:
+        return [not_measured("C5.3", f"{name} / L_continuum at the largest n",
+                             f"{len(n)} exponent(s) with both wavelengths; each end of n needs "
+                             f"{END} of its own for an interval") for name, _ in measures]
+    method = (f"{CONFIDENCE:.0%} t-interval from the spread over the {END} rows at each end of n")
+    answers = []
+    for name, expected in measures:
+        ratio = rows[name].to_numpy(float) / rows["L_continuum"].to_numpy(float)
+        (s_mean, s_low, s_high, s_span), (mean, low, high, span) = _end_intervals(n, ratio)
+        small = f"at n = {s_span}: {s_mean:.3g} [{s_low:.3g}, {s_high:.3g}]"
+        if name == "L_fit":
+            small_ok, large_ok, opposite = s_low <= 1 <= s_high, high < 1, low > 1
+            parts = ("agrees with L_n at small n" if small_ok else "not L_n at small n",
+                     "shorter at large n" if large_ok else "not shorter at large n")
+        else:
+            small_ok, large_ok, opposite = s_high < 1, low > 1, s_low > 1 and high < 1
+            parts = ("below L_n at small n" if small_ok else "not below L_n at small n",
+                     "above at large n" if large_ok else "not above at large n")
+        if small_ok and large_ok:
+            verdict = "reproduced"
+        else:
+            verdict = "refuted" if opposite else "differs"
+        answers.append(claim_row("C5.3", f"{name} / L_continuum at the largest n (n = {span})",
+                                 mean, low, high, expected, verdict,
+                                 f"{', '.join(parts)}; {small}; {method}"))
+    return answers
+
+
+def _claim_speed(ok) -> dict:
+    quantity = "V_fit / V_continuum - 1 of the largest size over n"
+    rows = ok[np.isfinite(ok["V_rel_error"])]
+    if len(rows) < 2:
+        return not_measured("C5.4", quantity, f"{len(rows)} exponent(s) with a speed fit; a range "
+                            "over n needs at least 2")
+    error = rows["V_rel_error"].to_numpy(float)
+    n = rows["n"].to_numpy(float)
+    worst = int(np.argmax(np.abs(error)))
+    peak = rows["V_peak"] / rows["V_continuum"] - 1
+    over = n[np.abs(error) >= SPEED_AGREES]
+    verdict = "reproduced" if abs(error[worst]) < SPEED_AGREES else "differs"
+    note = (f"criterion: |V_fit / V_continuum - 1| < {SPEED_AGREES:.0%} over n = {n[0]:g} .. "
+            f"{n[-1]:g}; the interval is its range over the rows; largest at n = {n[worst]:g}"
+            + (f", at least {SPEED_AGREES:.0%} from n = {over.min():g}" if over.size else "")
+            + f"; from the peak's travel: largest |V_peak / V_continuum - 1| = "
+            f"{np.nanmax(np.abs(peak)):.3g}")
+    return claim_row("C5.4", quantity, error[worst], error.min(), error.max(),
+                     f"|.| < {SPEED_AGREES:g}", verdict, note)

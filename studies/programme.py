@@ -1,9 +1,10 @@
 """``qp study NAME``: run one study of the programme, write its table, print its summary.
 
 Every study module has ``run(grid=None, *, quick, executor, cache_dir, workers, scheduler)``
-returning a tidy table, ``summarize(table) -> str`` and ``CONVENTION`` (its unit
-convention). The points are cached under ``--out``/cache, so an interrupted study started
-again resumes where it stopped.
+returning a tidy table, ``summarize(table) -> str``, ``claims(table)`` (the claims it
+answers, :mod:`studies.claims`) and ``CONVENTION`` (its unit convention). The table and its
+claims table (``NAME_claims``) are written side by side. The points are cached under
+``--out``/cache, so an interrupted study started again resumes where it stopped.
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ import importlib
 import time
 from pathlib import Path
 
+from studies.claims import summarize_claims
 from studies.tables import write_table
 
 #: Study name -> module.
@@ -44,10 +46,13 @@ def main(argv=None) -> int:
                         parameters={"quick": args.quick, "workers": args.workers,
                                     "scheduler": args.scheduler})
     print(module.summarize(table))
+    claims = module.claims(table)
+    claim_paths = write_table(claims, out, f"{name}_claims", convention=module.CONVENTION)
+    print(summarize_claims(claims))
     counts = table.attrs.get("counts", {})
     print(f"{len(table)} points ({counts.get('run', 0)} run, {counts.get('cached', 0)} cached, "
           f"{counts.get('failed', 0)} failed) in {elapsed:.1f} s; wrote {paths['parquet']}, "
-          f"{paths['csv']} and {paths['meta']}")
+          f"{paths['csv']} and {paths['meta']}, and the claims to {claim_paths['parquet']}")
     return 0
 
 

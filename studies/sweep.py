@@ -14,6 +14,7 @@ the same way again) without stopping the sweep.
 from __future__ import annotations
 
 import concurrent.futures
+import contextlib
 import hashlib
 import inspect
 import json
@@ -121,8 +122,43 @@ def _failed_row(params, error):
     return {**params, "status": EXCEPTION, "error": error}
 
 
+def _check_pool_options(executor, scheduler, workers):
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
+                                or workers < 1):
+        raise ValueError(f"workers must be a positive integer; got {workers!r}")
+    if executor is not None and scheduler is not None:
+        raise ValueError("give executor or scheduler, not both")
+
+
+@contextlib.contextmanager
+def open_executor(executor=None, scheduler=None, workers=None):
+    """The executor a sweep runs on, closed afterwards if this opened it.
+
+    ``executor`` itself when given; else a Dask cluster's executor for the ``scheduler``
+    address; else ``None`` (this process) for ``workers == 1``; else a process pool of
+    ``workers`` processes (all cores by default). Several sweeps in a row (the rounds of an
+    adaptive search, :mod:`studies.search`) share it.
+    """
+    _check_pool_options(executor, scheduler, workers)
+    if executor is not None:
+        yield executor
+    elif scheduler is not None:
+        from distributed import Client
+
+        with Client(scheduler) as client:
+            yield client.get_executor()
+    elif workers == 1:
+        yield None
+    else:
+        pool = concurrent.futures.ProcessPoolExecutor(max_workers=workers)
+        try:
+            yield pool
+        finally:
+            pool.shutdown(wait=True, cancel_futures=True)
+
+
 def run_sweep(study: str, run_point, points, *, executor=None, cache_dir=None, scheduler=None,
-              workers=None, columns=()) -> pd.DataFrame:
+              workers=None, columns=(), desc=None) -> pd.DataFrame:
     """Run ``run_point(**p)`` for every point ``p``; one row each, in the order of ``points``.
 
     Parameters
@@ -135,7 +171,7 @@ def run_sweep(study: str, run_point, points, *, executor=None, cache_dir=None, s
         The parameter sets.
     executor : concurrent.futures.Executor, optional
         Where to run the points. Default: a process pool of ``workers`` processes (all cores),
-        or this process when ``workers == 1``.
+        or this process when ``workers == 1`` (:func:`open_executor`).
     cache_dir : path, optional
         Folder of the point cache (``cache_dir/study/<key>.json``); without it nothing is
         cached.
@@ -145,6 +181,8 @@ def run_sweep(study: str, run_point, points, *, executor=None, cache_dir=None, s
         Processes of the default pool.
     columns : sequence of str
         The study's columns, which come first in this order (any others follow).
+    desc : str, optional
+        The progress bar's label (default ``study``).
 
     Returns
     -------
@@ -152,12 +190,8 @@ def run_sweep(study: str, run_point, points, *, executor=None, cache_dir=None, s
         One row per point. A point whose ``run_point`` raised has ``status == "exception"``
         and its ``error``; ``table.attrs["counts"]`` holds the points run, cached and failed.
     """
+    _check_pool_options(executor, scheduler, workers)
     points = [dict(p) for p in points]
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int)
-                                or workers < 1):
-        raise ValueError(f"workers must be a positive integer; got {workers!r}")
-    if executor is not None and scheduler is not None:
-        raise ValueError("give executor or scheduler, not both")
     folder = None if cache_dir is None else Path(cache_dir) / study
     revision = source_revision(run_point)
     paths = [None if folder is None else folder / f"{point_key(study, p, revision)}.json"
@@ -175,7 +209,7 @@ def run_sweep(study: str, run_point, points, *, executor=None, cache_dir=None, s
 
     from tqdm.auto import tqdm
 
-    bar = tqdm(total=len(points), initial=counts["cached"], desc=study, leave=False)
+    bar = tqdm(total=len(points), initial=counts["cached"], desc=desc or study, leave=False)
 
     def finish(k, row, error):
         rows[k] = row if error is None else _failed_row(points[k], error)
@@ -187,31 +221,17 @@ def run_sweep(study: str, run_point, points, *, executor=None, cache_dir=None, s
         bar.update(1)
         bar.set_postfix(done=counts["run"], failed=counts["failed"], cached=counts["cached"])
 
-    client = None
     try:
-        if todo and executor is None and scheduler is None and workers == 1:
-            for k in todo:
-                finish(k, *_call(run_point, points[k]))
-        elif todo:
-            owned = executor is None
-            if scheduler is not None:
-                from distributed import Client
-
-                client = Client(scheduler)
-                executor = client.get_executor()
-            elif executor is None:
-                executor = concurrent.futures.ProcessPoolExecutor(max_workers=workers)
-            try:
-                futures = {executor.submit(_call, run_point, points[k]): k for k in todo}
+        with open_executor(executor, scheduler, workers if todo else 1) as pool:
+            if pool is None:
+                for k in todo:
+                    finish(k, *_call(run_point, points[k]))
+            else:
+                futures = {pool.submit(_call, run_point, points[k]): k for k in todo}
                 for future in concurrent.futures.as_completed(futures):
                     finish(futures[future], *future.result())
-            finally:
-                if owned and scheduler is None:
-                    executor.shutdown(wait=True, cancel_futures=True)
     finally:
         bar.close()
-        if client is not None:
-            client.close()
     table = pd.DataFrame(rows)
     table = table.reindex(columns=[c for c in columns if c in table]
                           + [c for c in table if c not in columns])

@@ -14,3 +14,13 @@ def square(*, x, log=None, delay=0.0):
     if x == 3:
         raise ZeroDivisionError("three is not allowed")
     return {"x": x, "square": float(np.float64(x) ** 2)}
+
+
+#: Narrow dips (centre, depth, half width) of :func:`dips`, and where it has its maxima.
+DIPS = ((0.2137, 0.9, 0.004), (0.4821, 0.5, 0.01), (0.8113, 0.99, 0.006))
+
+
+def dips(*, x):
+    """A smooth profile with narrow Lorentzian dips at known places: one row."""
+    y = 1.0 + 0.1 * x - sum(d / (1 + ((x - c) / w) ** 2) for c, d, w in DIPS)
+    return {"x": x, "y": float(y), "y_err": 0.0, "above": float(np.tanh((x - 0.6180) / 0.003))}

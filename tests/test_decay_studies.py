@@ -5,7 +5,6 @@ import pytest
 
 from quasiparticle.waves import energy_decay
 from studies import dimer
-from studies.decay import local_minima
 
 
 def test_energy_decay_recovers_a_known_rate_with_its_error():
@@ -17,14 +16,6 @@ def test_energy_decay_recovers_a_known_rate_with_its_error():
     assert 0 < fit["gamma_err"] < 1e-3 and fit["E0"] == pytest.approx(2.0, rel=0.05)
     with pytest.raises(ValueError, match="positive"):
         energy_decay(x, -e)
-
-
-def test_local_minima_find_the_vertex_of_a_parabola():
-    x = np.linspace(-1, 1, 21)
-    y = (x - 0.13) ** 2 + 0.5
-    found = local_minima(x, y, np.full_like(y, 1e-4))
-    assert len(found) == 1 and found[0]["x_min"] == pytest.approx(0.13, abs=1e-9)
-    assert 0 < found[0]["x_err"] < 0.01 and found[0]["y_min"] == pytest.approx(0.5)
 
 
 def test_a_uniform_dimer_does_not_decay_and_a_near_uniform_one_does():
@@ -85,3 +76,24 @@ def test_fit_decay_refuses_what_it_cannot_fit(x, e, match):
 
     with pytest.raises(ValueError, match=match):
         fit_decay(x, e)
+
+
+def test_a_clean_slow_decay_is_not_split_and_a_fit_cut_short_is_flagged():
+    from studies import disorder
+    from studies.decay import fit_decay, fit_quality
+
+    # a decay of 6e-7 per bead with snapshot scatter and one drop-out early on: the trail
+    # cannot have overtaken a pulse that lost 0.05% of its energy
+    rng = np.random.default_rng(4)
+    x = np.linspace(31, 975, 300)
+    e = np.exp(-6e-7 * x + 1e-4 * rng.standard_normal(x.size))
+    e[8] *= 1 - 1.2e-3
+    fit = fit_decay(x, e)
+    assert np.isnan(fit["x_overtake"]) and fit["points"] > 250
+    assert fit_quality(fit["points"], 900.0, np.nan) == (True, "")
+    ok, why = fit_quality(9, 27.0, 58.3)
+    assert not ok and "only 9 positions" in why and "bead 58" in why
+    # the reproducer: a clean chain (eps 0.002) whose fit was cut at bead 58
+    row = disorder.run_point(n_mean=3.5, eps=0.002, seed=1)
+    assert row["fit_ok"] and np.isnan(row["x_overtake"]) and row["points"] > 200
+    assert 0 < row["gamma"] < 5e-6

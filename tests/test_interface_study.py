@@ -37,8 +37,21 @@ def test_the_pivot_fit_recovers_a_known_pivot():
                           "status": "success"})
     fit = interface.fit_pivot(table, bootstrap=20)
     assert fit["p"] == pytest.approx(1.7, abs=0.02) and fit["p_err"] < 0.05
+    # the percentile interval of scipy.stats.bootstrap, around the fitted p
+    assert fit["p_low"] <= fit["p"] <= fit["p_high"] and fit["p_high"] - fit["p_low"] < 0.1
+    assert fit["resamples"] == 20 and fit["confidence"] == interface.CONFIDENCE
     with pytest.raises(ValueError, match="at least 10"):
         interface.fit_pivot(table.head(3))
+
+
+def test_the_claims_of_the_two_interfaces_come_from_their_rows(rows):
+    claims = interface.claims(rows.reset_index()).set_index("claim")
+    up, down = rows.loc[(3.0, 3.5)], rows.loc[(3.0, 2.5)]
+    assert claims.loc["C6.1", "value"] == pytest.approx(abs(up["v_refl"] / up["v_in"]), rel=1e-12)
+    assert claims.loc["C6.2", "value"] == pytest.approx(down["E_refl_frac"], rel=1e-12)
+    assert "not measured" not in set(claims.loc[["C6.1", "C6.2"], "verdict"])
+    # three points: neither the pivot nor the slope along the diagonals
+    assert claims.loc["C6.3", "verdict"] == claims.loc["C6.4", "verdict"] == "not measured"
 
 
 @pytest.mark.parametrize("params, match", [({"n1": 2.0, "n2": 3.0}, "n1 must be > 2"),
@@ -66,6 +79,9 @@ def test_qp_study_writes_the_table_and_prints_the_summary(tmp_path, monkeypatch,
     assert programme.main(["interface", "--quick", "--out", str(tmp_path), "--workers", "1"]) == 0
     out = capsys.readouterr().out
     assert "reflected energy fraction" in out and "2 points (2 run, 0 cached" in out
+    assert "C6.3 not measured" in out   # two points: no pivot fit, said so
+    claims, _ = read_table(tmp_path, "interface_quick_claims")
+    assert set(claims["claim"]) == {"C6.1", "C6.2", "C6.3", "C6.4"}
     table, meta = read_table(tmp_path, "interface_quick")
     assert len(table) == 2 and meta["convention"] == interface.CONVENTION
     assert table.set_index(["n1", "n2"]).loc[(3.0, 2.5), "E_refl_frac"] == pytest.approx(

@@ -56,14 +56,29 @@ def test_fit_power_recovers_a_known_exponent():
         mass.fit_power(pd.DataFrame(rows[:3]))
 
 
-def test_resonances_find_the_minima_and_maxima_of_a_known_curve():
-    eps = np.round(np.arange(0.1, 1.0001, 0.05), 3)
-    gamma = 0.02 + 0.01 * np.cos(2 * np.pi * (eps - 0.115) / 0.45)   # minima 0.34, 0.79
-    table = pd.DataFrame({"kind": "mass_dimer", "status": "success", "eps": eps,
-                          "gamma": gamma, "gamma_err": 1e-5})
+def test_resonances_read_narrow_tail_minima_and_maxima_with_their_intervals():
+    # a tail of known narrow minima (0.155, 0.3428) and a broad maximum (0.24), sampled finely
+    # near the minima as the search leaves it
+    eps = np.unique(np.r_[np.arange(0.1, 0.45, 0.025), np.arange(0.149, 0.1611, 0.002),
+                          np.arange(0.3368, 0.3489, 0.002)])
+    tail = 0.1 * np.exp(-(((eps - 0.24) / 0.08) ** 2)) * (np.abs(eps - 0.155) + 1e-4) \
+        * (np.abs(eps - 0.3428) + 1e-4)
+    table = pd.DataFrame({"kind": "mass_dimer", "status": "success", "eps": eps, "tail": tail,
+                          "tail_log_err": 0.01, "gamma": 0.0})
     found = mass.resonances(table)
-    assert [e["eps"] for e in found["anti_resonances"]] == pytest.approx([0.34, 0.79], abs=0.005)
-    assert [e["eps"] for e in found["resonances"]] == pytest.approx([0.565], abs=0.005)
+    anti = found["anti_resonances"]
+    assert len(anti) == 2
+    assert all(a["eps_low"] < c < a["eps_high"] for a, c in zip(anti, (0.3428, 0.155), strict=True))
+    assert all(a["resolved"] for a in anti) and anti[0]["eps"] > anti[1]["eps"]
+    peak = found["resonances"][0]   # the strongest, between the two; coarse points only there
+    assert 0.155 < peak["eps_low"] < peak["eps"] < peak["eps_high"] < 0.3428
+    assert not peak["resolved"]
+
+
+def test_a_mass_dimer_at_its_anti_resonance_leaves_no_tail():
+    quiet = mass.run_point(kind="mass_dimer", eps=0.3428, n_beads=150)
+    off = mass.run_point(kind="mass_dimer", eps=0.30, n_beads=150)
+    assert quiet["tail"] < 1e-6 < 1e-3 < off["tail"]
 
 
 @pytest.mark.parametrize("params, match", [

@@ -33,6 +33,14 @@ def test_the_continuum_holds_better_for_longer_waves(rows):
     assert rows.loc[2.5, "L_fit"] > rows.loc[4.0, "L_fit"]   # waves shorten as n grows
 
 
+def test_the_claims_of_two_exponents_come_from_their_rows(rows):
+    claims = monodisperse.claims(rows.reset_index()).set_index("claim")
+    assert claims.loc["C5.1", "value"] == rows.loc[2.5, "rebounding"]
+    assert claims.loc["C5.4", "value"] == rows.loc[4.0, "V_rel_error"]   # the larger error
+    # two exponents: no trend of the misfit, no end intervals of the wavelengths
+    assert (claims.loc[["C5.2", "C5.3"], "verdict"] == "not measured").all()
+
+
 def test_shape_collapse_recovers_a_synthetic_wave():
     x = np.arange(20, 40, dtype=float)
     t = np.linspace(0, 40, 400)

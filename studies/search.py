@@ -1,0 +1,408 @@
+"""Adaptive search along one parameter: scan coarsely, then refine where the answer lies.
+
+A study that asks a 1-D question — where a measured quantity has its local minima or maxima,
+or where it crosses a threshold — describes it as a :class:`Scan`: the parameter scanned,
+the coarse values, how a value turns into sweep points, how the rows measured there give
+the quantity (with its standard error), and the :class:`Goal`. :func:`search` runs the
+coarse points, then lets an :class:`adaptive.Learner1D` place new points, round after round,
+with a loss that is non-zero only on the intervals that still hold an unresolved answer:
+
+- :class:`Extrema`: an interval is refined while it lies inside the bracket of a local
+  minimum (maximum) of its neighbourhood, read as :func:`local_extrema` reads the whole
+  scan, and that bracket is wider than twice the resolution (noise on a flat stretch makes
+  no extremum, so it is not refined);
+- :class:`Crossing`: an interval is refined while it is wider than the resolution and the
+  quantity crosses ``level`` across it.
+
+Every point, coarse or refined, is an ordinary row of the study's sweep
+(:func:`studies.sweep.run_sweep`): cached, resumable, and run on the same executor. The
+learner is deterministic given the rows it is told, so a search started again asks for
+the same points and finds them in the cache. What the refined points show is read by
+:func:`local_extrema` and :func:`crossings`, which also give each answer its interval.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable, Sequence
+
+import adaptive
+import numpy as np
+import pandas as pd
+
+from studies.sweep import open_executor, point_key, run_sweep
+
+#: Rounds of refinement at most (a bisection from a 0.05 grid to 0.002 takes 5).
+MAX_ROUNDS = 12
+#: Neighbours on each side that an extremum's loss looks at.
+WINDOW = 4
+
+
+@dataclasses.dataclass(frozen=True)
+class Extrema:
+    """Local minima (``kind="minimum"``) or maxima of the quantity, to ``resolution``."""
+
+    kind: str
+    resolution: float
+    significance: float = 3.0
+
+    def __post_init__(self):
+        if self.kind not in ("minimum", "maximum"):
+            raise ValueError(f"kind must be 'minimum' or 'maximum'; got {self.kind!r}")
+        _check_resolution(self.resolution)
+
+    def loss(self, x_scale: float):
+        """The :class:`adaptive.Learner1D` loss per interval (x scaled by ``x_scale``).
+
+        The extrema of the interval's neighbourhood (``WINDOW`` points on each side) are read
+        as :func:`local_extrema` reads them; an interval inside the bracket of one that is
+        wider than twice the resolution has its width as its loss, any other none. Intervals
+        narrower than a quarter of the resolution are not split again (a bracket that stays
+        wide then is the noise's: the minimum is level with its neighbours).
+        """
+        resolution = self.resolution / x_scale
+        kind, significance = self.kind, self.significance
+
+        @adaptive.learner.learner1D.uses_nth_neighbors(WINDOW)
+        def loss(xs, ys):
+            left, right = xs[WINDOW], xs[WINDOW + 1]
+            if right - left <= resolution / 4:
+                return 0.0
+            known = [(x, y) for x, y in zip(xs, ys, strict=True) if x is not None and y is not None]
+            x, y, err = (np.array([p[0] for p in known]), np.array([p[1][0] for p in known]),
+                         np.array([p[1][1] for p in known]))
+            for m in local_extrema(x, y, err, kind=kind, significance=significance):
+                if (m["low"] <= left and right <= m["high"]
+                        and m["high"] - m["low"] > 2 * resolution * (1 + 1e-9)):
+                    return right - left
+            return 0.0
+
+        return loss
+
+    def told(self, y, err):
+        """What the learner is told at a point: the quantity and its error."""
+        return np.array([y, err])
+
+
+@dataclasses.dataclass(frozen=True)
+class Crossing:
+    """Where the quantity crosses ``level``, to ``resolution``."""
+
+    level: float
+    resolution: float
+
+    def __post_init__(self):
+        if not math.isfinite(self.level):
+            raise ValueError(f"level must be a finite number; got {self.level!r}")
+        _check_resolution(self.resolution)
+
+    def loss(self, x_scale: float):
+        """The :class:`adaptive.Learner1D` loss per interval; the learner holds ``y - level``."""
+        resolution = self.resolution / x_scale
+
+        @adaptive.learner.learner1D.uses_nth_neighbors(0)
+        def loss(xs, ys):
+            width = xs[1] - xs[0]
+            if width <= resolution * (1 + 1e-9):
+                return 0.0
+            return width if ys[0][0] * ys[1][0] <= 0 else 0.0
+
+        return loss
+
+    def told(self, y, err):
+        return np.array([y - self.level, err])
+
+
+Goal = Extrema | Crossing
+
+
+def _check_resolution(resolution):
+    if not (isinstance(resolution, (int, float)) and math.isfinite(resolution) and resolution > 0):
+        raise ValueError(f"resolution must be a positive, finite number; got {resolution!r}")
+
+
+@dataclasses.dataclass
+class Scan:
+    """One 1-D question of a study.
+
+    Parameters
+    ----------
+    fixed : dict
+        Parameters shared by every point of the scan (e.g. ``{"n_a": 2.5}``).
+    axis : str
+        The parameter scanned.
+    coarse : sequence of float
+        The first values of ``axis`` (at least 3).
+    goal : Extrema or Crossing
+        What is looked for.
+    bounds : (float, float), optional
+        The range refined (default: the coarse values' range).
+    points : callable, optional
+        ``points(x) -> list of dict``: the sweep points measured at ``x`` (default: one,
+        ``{**fixed, axis: x}``).
+    value : callable, optional
+        ``value(rows) -> (y, y_err)``: the quantity at ``x`` from the rows of its points, a
+        DataFrame (default: the single row's ``column`` and ``column + "_err"``). NaN marks a
+        value that could not be measured: the search leaves it out.
+    column : str
+        The column the default ``value`` reads.
+    """
+
+    fixed: dict
+    axis: str
+    coarse: Sequence[float]
+    goal: Goal
+    bounds: tuple[float, float] | None = None
+    points: Callable[[float], list[dict]] | None = None
+    value: Callable[[pd.DataFrame], tuple[float, float]] | None = None
+    column: str = "y"
+
+    def __post_init__(self):
+        self.coarse = sorted({float(x) for x in self.coarse})
+        if len(self.coarse) < 3:
+            raise ValueError(f"coarse must hold at least 3 distinct values of {self.axis}; got "
+                             f"{self.coarse}")
+        if self.bounds is None:
+            self.bounds = (self.coarse[0], self.coarse[-1])
+        lo, hi = (float(b) for b in self.bounds)
+        if not lo < hi or self.coarse[0] < lo or self.coarse[-1] > hi:
+            raise ValueError(f"bounds must contain the coarse values; got {self.bounds}")
+        self.bounds = (lo, hi)
+
+    def points_at(self, x: float) -> list[dict]:
+        if self.points is not None:
+            return [dict(p) for p in self.points(x)]
+        return [{**self.fixed, self.axis: x}]
+
+    def value_of(self, rows: pd.DataFrame) -> tuple[float, float]:
+        if self.value is not None:
+            y, err = self.value(rows)
+        elif len(rows) != 1 or self.column not in rows:
+            y, err = math.nan, math.nan   # the point failed: its row holds only the error
+        else:
+            row = rows.iloc[0]
+            y, err = row[self.column], row.get(f"{self.column}_err", 0.0)
+        return float(y), float(err) if err is not None and np.isfinite(err) else 0.0
+
+    def digits(self) -> int:
+        """Decimals the refined values are rounded to (stable cache keys)."""
+        return max(0, math.ceil(-math.log10(self.goal.resolution))) + 3
+
+
+def search(study: str, run_point, scans: Sequence[Scan], *, extra=(), columns=(),
+           max_rounds=MAX_ROUNDS, executor=None, cache_dir=None, workers=None,
+           scheduler=None) -> pd.DataFrame:
+    """Run every scan's coarse points, then refine each until its goal is resolved.
+
+    Parameters
+    ----------
+    study, run_point, columns, executor, cache_dir, workers, scheduler
+        As for :func:`studies.sweep.run_sweep`, which runs every round's points.
+    scans : sequence of Scan
+        The questions; their points run together, round by round.
+    extra : sequence of dict
+        Points of the study that no scan asks about; they run with the coarse scan.
+    max_rounds : int
+        Refinement rounds at most.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Every point's row, once each (a point shared by two scans runs once), with
+        ``stage`` (``"coarse"`` or ``"refined"``) and ``round`` (0 for the coarse scan).
+        ``table.attrs["counts"]`` adds up the sweeps' counts; ``table.attrs["search"]``
+        lists per scan the points it asked for and whether it ended resolved.
+    """
+    if isinstance(max_rounds, bool) or not isinstance(max_rounds, int) or max_rounds < 0:
+        raise ValueError(f"max_rounds must be an integer >= 0; got {max_rounds!r}")
+    scans = list(scans)
+    learners = []
+    for scan in scans:
+        x_scale = scan.bounds[1] - scan.bounds[0]
+        learners.append(adaptive.Learner1D(None, bounds=scan.bounds,
+                                           loss_per_interval=scan.goal.loss(x_scale)))
+    rows: dict[str, dict] = {}           # point key -> row
+    meta: dict[str, tuple[str, int]] = {}  # point key -> (stage, round)
+    counts = {"run": 0, "cached": 0, "failed": 0}
+    asked = [list(scan.coarse) for scan in scans]
+    history = [{"fixed": scan.fixed, "axis": scan.axis, "asked": len(scan.coarse),
+                "resolved": False} for scan in scans]
+    with open_executor(executor, scheduler, workers) as pool:
+        for round_ in range(max_rounds + 1):
+            todo = {} if round_ else {point_key(study, p): dict(p) for p in extra}
+            for scan, xs in zip(scans, asked, strict=True):
+                for x in xs:
+                    for p in scan.points_at(x):
+                        key = point_key(study, p)
+                        if key not in rows and key not in todo:
+                            todo[key] = p
+            if todo:
+                table = run_sweep(study, run_point, list(todo.values()), executor=pool,
+                                  cache_dir=cache_dir, workers=workers, columns=columns,
+                                  desc=f"{study} round {round_}")
+                for key, row in zip(todo, table.to_dict("records"), strict=True):
+                    rows[key] = row
+                    meta[key] = ("coarse" if round_ == 0 else "refined", round_)
+                for name, value in table.attrs["counts"].items():
+                    counts[name] += value
+            for k, (scan, learner, xs) in enumerate(zip(scans, learners, asked, strict=True)):
+                for x in xs:
+                    y, err = scan.value_of(pd.DataFrame(
+                        [rows[point_key(study, p)] for p in scan.points_at(x)]))
+                    if math.isfinite(y):
+                        learner.tell(x, scan.goal.told(y, err))
+                    else:   # unmeasurable: never asked for again, never part of a loss
+                        learner.tell_pending(x)
+                asked[k] = _next_points(scan, learner) if round_ < max_rounds else []
+                history[k]["asked"] += len(asked[k])
+                history[k]["resolved"] = not asked[k] and not _open_intervals(learner)
+            if not any(asked):
+                break
+    order = list(rows)
+    table = pd.DataFrame([rows[k] for k in order])
+    table["stage"] = [meta[k][0] for k in order]
+    table["round"] = [meta[k][1] for k in order]
+    table = table.reindex(columns=[c for c in columns if c in table]
+                          + [c for c in table if c not in columns])
+    table.attrs["counts"] = counts
+    table.attrs["search"] = history
+    return table
+
+
+def _open_intervals(learner) -> int:
+    return sum(1 for loss in learner.losses.values() if loss > 0)
+
+
+def _next_points(scan: Scan, learner) -> list[float]:
+    """The learner's next points, one per interval that still holds an answer."""
+    wanted = _open_intervals(learner)
+    if wanted == 0:
+        return []
+    points, _ = learner.ask(wanted, tell_pending=False)
+    digits = scan.digits()
+    known = set(learner.data) | set(learner.pending_points)
+    return sorted({round(float(x), digits) for x in points} - known)
+
+
+# ------------------------------------------------------------------- reading the answers
+def local_extrema(x, y, y_err, *, kind="minimum", significance=3.0, level=2.0) -> list[dict]:
+    """The local minima (or maxima) that the sampled points show, each with its interval.
+
+    A point is a minimum when it is the lowest of its stretch and, on each side, the
+    quantity rises above it by more than ``significance`` combined standard errors before
+    any lower point comes (its prominence stands out from the noise on both sides). Its
+    bracket runs between the nearest points on each side that lie more than ``level``
+    combined errors above it: the points in between are level with it within the noise.
+    Where the bracket holds five points or more, a quadratic weighted by the errors is fitted
+    to them, and the interval is its vertex's 95% interval (delta method, the covariance
+    scaled up by the fit's reduced chi-square when that exceeds 1) within the bracket;
+    otherwise the interval is the bracket. The ends of the range are not minima.
+
+    Parameters
+    ----------
+    x, y, y_err : array_like, shape (K,)
+        The scanned values, the quantity and its standard error.
+    kind : {"minimum", "maximum"}
+    significance, level : float
+        Errors by which a minimum must stand out, and by which its bracket's ends must.
+
+    Returns
+    -------
+    list of dict
+        ``x`` (the extremal point), ``low``, ``high`` (the interval), ``bracket_low``,
+        ``bracket_high``, ``x_fit`` (the fitted vertex, NaN without a fit), ``y``, ``y_err``
+        (at the extremal point), ``prominence`` (the lesser rise to either side, in units of
+        y), ``points`` (in the bracket), in order of x.
+    """
+    if kind not in ("minimum", "maximum"):
+        raise ValueError(f"kind must be 'minimum' or 'maximum'; got {kind!r}")
+    x, y, err = (np.asarray(a, dtype=float) for a in (x, y, y_err))
+    if not x.shape == y.shape == err.shape or x.ndim != 1:
+        raise ValueError(f"x, y and y_err must be 1-D arrays of one length; got {x.shape}, "
+                         f"{y.shape}, {err.shape}")
+    finite = np.isfinite(x) & np.isfinite(y)
+    order = np.argsort(x[finite])
+    x, y, err = x[finite][order], y[finite][order], np.nan_to_num(err[finite][order])
+    s = 1.0 if kind == "minimum" else -1.0
+    z = s * y
+    out = []
+    for k in range(1, len(x) - 1):
+        if not (z[k - 1] > z[k] <= z[k + 1]):
+            continue
+        edges = [_first_above(z, err, k, step, significance) for step in (-1, 1)]
+        if None in edges:
+            continue
+        left, right = (_first_above(z, err, k, step, level) for step in (-1, 1))
+        # of points level with the minimum, the lowest is the minimum: one per stretch
+        if np.any(z[left + 1:right] < z[k]):
+            continue
+        vertex = _vertex(x[left:right + 1], z[left:right + 1], err[left:right + 1])
+        low, high = x[left], x[right]
+        if vertex is not None:
+            low, high = max(low, vertex[1]), min(high, vertex[2])
+        out.append({"x": float(x[k]), "low": float(low), "high": float(high),
+                    "bracket_low": float(x[left]), "bracket_high": float(x[right]),
+                    "x_fit": math.nan if vertex is None else float(vertex[0]),
+                    "y": float(y[k]), "y_err": float(err[k]),
+                    "prominence": float(min(z[edges[0]], z[edges[1]]) - z[k]),
+                    "points": int(right - left + 1)})
+    return out
+
+
+def _first_above(z, err, k, step, errors):
+    """The nearest point from ``k`` towards ``step`` more than ``errors`` combined errors
+    above it, or None if a lower point (or the end) comes first."""
+    j = k + step
+    while 0 <= j < len(z):
+        if z[j] < z[k]:
+            return None
+        if z[j] - z[k] > errors * math.hypot(err[k], err[j]):
+            return j
+        j += step
+    return None
+
+
+def _vertex(x, z, err):
+    """``(vertex, low, high)`` of a weighted quadratic through five points or more, its 95%
+    interval from the fit's covariance (delta method); None without an upward curvature."""
+    if len(x) < 5 or not np.all(err > 0):
+        return None
+    centre, scale = x.mean(), max(np.ptp(x), 1e-300)
+    u = (x - centre) / scale
+    coef, cov = np.polyfit(u, z, 2, w=1 / err, cov="unscaled")
+    a, b, _ = coef
+    if not a > 0:
+        return None
+    chi2 = float(np.sum(((z - np.polyval(coef, u)) / err) ** 2)) / (len(x) - 3)
+    cov = cov * max(chi2, 1.0)
+    vertex = -b / (2 * a)
+    gradient = np.array([b / (2 * a * a), -1 / (2 * a)])
+    spread = math.sqrt(float(gradient @ cov[:2, :2] @ gradient))
+    lo, hi = vertex - 1.96 * spread, vertex + 1.96 * spread
+    if not (u.min() <= vertex <= u.max()):
+        return None
+    return centre + scale * vertex, centre + scale * lo, centre + scale * hi
+
+
+def crossings(x, y, level) -> list[dict]:
+    """Where the sampled ``y(x)`` crosses ``level``: between each pair of neighbours on
+    opposite sides, with the linear interpolation between them.
+
+    Returns
+    -------
+    list of dict
+        ``x`` (interpolated), ``low``, ``high`` (the bracketing points), ``rising`` (True
+        where y increases through the level), in order of x.
+    """
+    x, y = (np.asarray(a, dtype=float) for a in (x, y))
+    finite = np.isfinite(x) & np.isfinite(y)
+    order = np.argsort(x[finite])
+    x, y = x[finite][order], y[finite][order] - level
+    out = []
+    for k in range(len(x) - 1):
+        if y[k] == 0 or y[k] * y[k + 1] < 0:
+            at = x[k] if y[k] == 0 else x[k] + (x[k + 1] - x[k]) * y[k] / (y[k] - y[k + 1])
+            out.append({"x": float(at), "low": float(x[k]), "high": float(x[k + 1]),
+                        "rising": bool(y[k + 1] > y[k])})
+    return out

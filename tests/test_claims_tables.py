@@ -1,0 +1,185 @@
+"""The claims tables of the interface, monodisperse, amplitude and LAMMPS studies.
+
+Synthetic tables with the studies' columns, built so that each claim's answer is known: the
+verdict must follow the data (and flip when they change), and failed rows or a small grid
+must give "not measured" rows, never an exception.
+"""
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from studies import amplitude, interface, lammps_check, monodisperse
+from studies.claims import CLAIMS, COLUMNS, VERDICTS
+
+#: Resamples of the pivot fit in these tests (the default takes seconds per table), and the
+#: exponents of a synthetic 6 x 6 map.
+FEW = 30
+MAP = (2.2, 2.56, 2.92, 3.28, 3.64, 4.0)
+
+
+def verdicts(claims):
+    """``{(claim, quantity): verdict}`` after checking the table's form."""
+    assert list(claims.columns) == list(COLUMNS)
+    assert claims["verdict"].isin(VERDICTS).all()
+    assert all(CLAIMS[c][0] == s for c, s in zip(claims["claim"], claims["study"], strict=True))
+    return claims.groupby("claim")["verdict"].agg(list).to_dict()
+
+
+# --- interface -----------------------------------------------------------------------------
+
+def collapse_table(pivot, exponents=MAP, noise=0.01):
+    """A map whose reflection is an exact function of (n1 - pivot)/(n2 - pivot), with 1%
+    multiplicative noise (a noiseless collapse gives an interval narrower than the fit's
+    own tolerance)."""
+    n1, n2 = (a.ravel() for a in np.meshgrid(np.asarray(exponents, float), exponents))
+    x = np.log((n1 - pivot) / (n2 - pivot))
+    y = np.where(x > 0, np.tanh(x) ** 2, 0.1 * np.tanh(x) ** 2)
+    y *= 1 + noise * np.random.default_rng(1).standard_normal(y.size)
+    return pd.DataFrame({"n1": n1, "n2": n2, "E_in": 1.0, "E_refl": y, "E_refl_frac": y,
+                         "status": "success"})
+
+
+def interface_point(n1, n2, *, refl, ratio, n_trans, status="success"):
+    return {"n1": n1, "n2": n2, "E_in": 1.0, "E_refl": refl, "E_refl_frac": refl,
+            "E_trans_frac": 1.0 - refl, "n_trans": n_trans, "v_in": 1.0,
+            "v_refl": -ratio if refl > 0 else np.nan, "status": status}
+
+
+def test_the_pivot_claim_follows_the_fitted_pivot():
+    right = verdicts(interface.claims(collapse_table(1.65), bootstrap=FEW))
+    wrong = interface.claims(collapse_table(1.2), bootstrap=FEW).set_index("claim")
+    assert right["C6.3"] == ["reproduced"] and wrong.loc["C6.3", "verdict"] == "differs"
+    assert wrong.loc["C6.3", "value"] == pytest.approx(1.2, abs=0.05)
+    assert wrong.loc["C6.3", "low"] <= wrong.loc["C6.3", "value"] <= wrong.loc["C6.3", "high"]
+    # the reflection of these maps falls along every line n2 - n1 = const < 0
+    assert right["C6.4"] == ["reproduced"]
+
+
+def test_a_reflection_rising_with_n_refutes_c6_4():
+    table = collapse_table(1.65)
+    table["E_refl_frac"] = np.clip(table["n1"] - table["n2"], 0, None) * table["n1"]
+    assert verdicts(interface.claims(table, bootstrap=0))["C6.4"] == ["refuted"]
+
+
+@pytest.mark.parametrize("up, down, expected", [
+    ({"refl": 0.01, "ratio": 0.1, "n_trans": 2}, {"refl": 0.3, "ratio": 0.5, "n_trans": 3},
+     ("reproduced", "reproduced")),
+    ({"refl": 0.001, "ratio": 0.01, "n_trans": 1}, {"refl": 0.3, "ratio": 0.5, "n_trans": 1},
+     ("differs", "differs")),
+    ({"refl": 0.0, "ratio": 0.0, "n_trans": 1}, {"refl": 0.001, "ratio": 0.05, "n_trans": 2},
+     ("refuted", "refuted")),
+])
+def test_the_two_interfaces_answer_by_their_rows(up, down, expected):
+    table = pd.DataFrame([interface_point(3.0, 3.5, **up), interface_point(3.0, 2.5, **down)])
+    found = verdicts(interface.claims(table))
+    assert (found["C6.1"][0], found["C6.2"][0]) == expected
+    # two points decide neither the pivot nor the slope
+    assert found["C6.3"] == found["C6.4"] == ["not measured"]
+
+
+def test_the_pivot_fit_gives_a_bootstrap_interval_on_a_quick_sized_grid():
+    fit = interface.fit_pivot(collapse_table(1.65, exponents=(2.5, 3.0, 3.5, 4.0)), bootstrap=FEW)
+    # about half the resamples of 16 points have too few distinct points: left out
+    assert 0 < fit["resamples"] < FEW
+    assert fit["p_low"] <= fit["p"] <= fit["p_high"] and np.isfinite(fit["p_err"])
+
+
+# --- monodisperse --------------------------------------------------------------------------
+
+def mono_table(*, misfit_slope=0.002, l_fit=(1.0, 0.7), l_excited=(0.8, 1.4), speed_error=0.01,
+               rebounding=5):
+    """Fifteen exponents whose wavelength ratios run linearly between the given ends."""
+    n = np.round(np.arange(2.1, 5.01, 0.2), 2)
+    s = (n - n[0]) / (n[-1] - n[0])
+    wobble = 0.01 * np.sin(7 * n)   # a spread for the end intervals
+    l_c = np.pi / (n - 2) * np.sqrt(n * (n - 1) / 6)
+    return pd.DataFrame({
+        "n": n, "V_peak": 100 * (1 + speed_error * s), "V_fit": 100 * (1 + speed_error * s),
+        "V_continuum": 100.0, "V_rel_error": speed_error * s,
+        "L_fit": l_c * (l_fit[0] + (l_fit[1] - l_fit[0]) * s + wobble),
+        "L_excited": l_c * (l_excited[0] + (l_excited[1] - l_excited[0]) * s + wobble),
+        "L_continuum": l_c, "misfit": 0.01 + misfit_slope * n + 1e-4 * wobble,
+        "rebounding": np.where(np.isclose(n, 2.5), rebounding, 2), "status": "success"})
+
+
+def test_monodisperse_claims_follow_the_data():
+    good = verdicts(monodisperse.claims(mono_table()))
+    assert good == {"C5.1": ["reproduced"], "C5.2": ["reproduced"],
+                    "C5.3": ["reproduced", "reproduced"], "C5.4": ["reproduced"]}
+    bad = verdicts(monodisperse.claims(mono_table(misfit_slope=-0.002, l_fit=(0.8, 1.2),
+                                                  l_excited=(1.3, 0.8), speed_error=0.1,
+                                                  rebounding=20)))
+    assert bad == {"C5.1": ["differs"], "C5.2": ["refuted"], "C5.3": ["refuted", "refuted"],
+                   "C5.4": ["differs"]}
+    assert verdicts(monodisperse.claims(mono_table(rebounding=0)))["C5.1"] == ["refuted"]
+
+
+def test_a_quick_sized_monodisperse_table_leaves_the_trends_undecided():
+    table = mono_table().iloc[[1, 4, 8]]   # three exponents, as the quick grid
+    found = verdicts(monodisperse.claims(table))
+    assert found["C5.2"] == ["not measured"] and found["C5.3"] == ["not measured"] * 2
+    assert found["C5.4"] == ["reproduced"]
+
+
+# --- amplitude and LAMMPS ------------------------------------------------------------------
+
+def amplitude_table(interface_values, impurity_values):
+    rows = [{"kind": kind, "v0": v0, column: value, "energy_error": 1e-6, "status": "success"}
+            for kind, column, values in (("interface", "E_refl_frac", interface_values),
+                                         ("impurity", "v_ratio", impurity_values))
+            for v0, value in zip((0.01, 0.11, 1.0), values, strict=True)]
+    return pd.DataFrame(rows)
+
+
+def test_the_amplitude_claim_asks_for_a_range_above_ten_percent():
+    claims = amplitude.claims(amplitude_table((0.2, 0.3, 0.4), (0.33, 0.331, 0.332)))
+    assert verdicts(claims) == {"A.1": ["reproduced", "refuted"]}
+    assert claims["value"].iloc[0] == pytest.approx(0.2 / 0.3)
+
+
+def lammps_rows(lammps_speed=456.0, lammps_status="success"):
+    rows = [("lammps", "verlet", 0.68160, lammps_speed, lammps_status),
+            ("toolkit", "verlet", 0.68160, 456.0, "success"),
+            ("toolkit", "DOP853", 0.68165, 456.01, "success")]
+    return pd.DataFrame([{"engine": e, "method": m, "n_beads": 100, "dt": 1e-7, "v_ratio": r,
+                          "speed": s, "status": st, "message": ""} for e, m, r, s, st in rows])
+
+
+def test_lammps_agrees_within_the_schemes_own_error_or_differs():
+    assert verdicts(lammps_check.claims(lammps_rows())) == {"V.1": ["reproduced", "reproduced"]}
+    assert verdicts(lammps_check.claims(lammps_rows(lammps_speed=457.0)))["V.1"] == [
+        "reproduced", "differs"]
+
+
+def test_without_lammps_its_claim_is_not_measured_and_says_why():
+    table = lammps_rows(lammps_status="skipped")
+    table.loc[0, "message"] = f"LAMMPS is not available; install it with {lammps_check.INSTALL}"
+    claims = lammps_check.claims(table)
+    assert verdicts(claims) == {"V.1": ["not measured", "not measured"]}
+    assert claims["note"].str.contains(lammps_check.INSTALL, regex=False).all()
+
+
+# --- failed rows ---------------------------------------------------------------------------
+
+@pytest.mark.parametrize("module, points, ids", [
+    (interface, [{"n1": 3.0, "n2": 2.5}, {"n1": 3.0, "n2": 3.5}], {"C6.1", "C6.2", "C6.3", "C6.4"}),
+    (monodisperse, [{"n": n} for n in (2.5, 3.0, 4.0)], {"C5.1", "C5.2", "C5.3", "C5.4"}),
+    (amplitude, [{"kind": k, "v0": v} for k in amplitude.KINDS for v in (0.01, 1.0)], {"A.1"}),
+    (lammps_check, [{"engine": e, "method": m, "n_beads": 100} for e, m in lammps_check.ENGINES],
+     {"V.1"}),
+])
+def test_a_table_of_failed_rows_gives_not_measured_rows(module, points, ids):
+    # the sweep's rows for points whose run raised: the parameters, the status, the error
+    table = pd.DataFrame([{**p, "status": "exception", "error": "RuntimeError: boom"}
+                          for p in points])
+    claims = module.claims(table)
+    assert set(verdicts(claims)) == ids and (claims["verdict"] == "not measured").all()
+    # and so does an empty one
+    assert (module.claims(table.iloc[:0])["verdict"] == "not measured").all()
+
+
+def test_failed_rows_do_not_count_even_with_values():
+    table = pd.DataFrame([interface_point(3.0, 3.5, refl=0.01, ratio=0.1, n_trans=2,
+                                          status="max_steps")])
+    assert verdicts(interface.claims(table))["C6.1"] == ["not measured"]

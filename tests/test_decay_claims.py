@@ -1,0 +1,143 @@
+"""The claims tables of the dimer, disorder and mass studies, and ``qp claims``.
+
+Synthetic tables with the studies' columns whose answers are known: each verdict must follow
+the data, and a table of failed points must answer "not measured" rather than raise.
+"""
+
+import importlib
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from studies import dimer, disorder, mass
+from studies.claims import CLAIMS, COLUMNS, VERDICTS, gather
+from studies.programme import STUDIES
+from studies.tables import write_table
+
+
+def by_claim(claims):
+    assert list(claims.columns) == list(COLUMNS) and claims["verdict"].isin(VERDICTS).all()
+    return claims.groupby("claim")["verdict"].agg(list).to_dict()
+
+
+def law_table(alpha, B, C, *, seeds=3, noise=0.02, gamma_at_max=None):
+    """Disorder rows following log gamma = alpha log eps + B n + C, with noise."""
+    rng = np.random.default_rng(5)
+    rows = []
+    for n in (2.4, 3.0, 3.5):
+        for eps in (0.002, 0.014, 0.026, 0.04):
+            for seed in range(seeds):
+                gamma = np.exp(alpha * np.log(eps) + B * n + C + noise * rng.standard_normal())
+                if gamma_at_max is not None and n == 2.4 and eps == 0.04:
+                    gamma = gamma_at_max * (1 + 0.01 * seed)
+                rows.append({"n_mean": n, "eps": eps, "seed": seed, "measure": "decay",
+                             "gamma": gamma, "gamma_err": gamma / 100, "fit_ok": True,
+                             "fit_note": "", "points": 300, "x_overtake": np.nan,
+                             "status": "success"})
+    return pd.DataFrame(rows)
+
+
+def test_the_disorder_law_with_intervals_answers_c7_2_and_c7_3():
+    claimed = disorder.CLAIMED_LAW
+    table = law_table(claimed["alpha"], claimed["B"], claimed["C"])
+    law = disorder.fit_law(table)
+    assert law["alpha_low"] < claimed["alpha"] < law["alpha_high"]
+    assert law["B_low"] < law["B"] < law["B_high"] and law["points"] == 36
+    verdicts = by_claim(disorder.claims(table))
+    assert verdicts["C7.2"] == ["reproduced"] * 3
+    # the law's own gamma at (2.4, 0.04) is 0.015, not the quoted 0.02
+    assert verdicts["C7.3"] == ["refuted"]
+    again = by_claim(disorder.claims(law_table(1.5, claimed["B"], claimed["C"], gamma_at_max=0.02)))
+    assert again["C7.2"][0] == "differs" and again["C7.3"] == ["reproduced"]
+
+
+def test_flagged_fits_and_stronger_disorder_stay_out_of_the_law():
+    table = law_table(2.0, -3.5, 10.9)
+    cut = table.index[:4]
+    table.loc[cut, ["fit_ok", "gamma"]] = [False, 1.0]   # fits cut short, absurd gamma
+    table.loc[cut, "fit_note"] = "only 9 positions fitted"
+    beyond = pd.DataFrame([{"n_mean": 2.4, "eps": 0.16, "seed": 1, "measure": "decay",
+                            "gamma": 0.01, "gamma_err": 1e-4, "fit_ok": True, "fit_note": "",
+                            "status": "success"}])
+    table = pd.concat([table, beyond], ignore_index=True)
+    law = disorder.fit_law(table)
+    assert law["points"] == 32 and law["flagged"] == 4
+    assert law["alpha"] == pytest.approx(2.0, abs=0.05)
+    assert len(disorder.flagged(table)) == 4
+    broken = disorder.breakdown(table, law)
+    row = broken[~broken["in_law"]].iloc[0]
+    assert row["eps"] == 0.16 and not row["holds"] and row["ratio"] < 0.5
+
+
+def dimer_table(centres, *, n_a=2.5):
+    """Dimer rows of a gamma with narrow dips at ``centres`` (n_b), sampled finely there."""
+    n_b = np.unique(np.r_[np.arange(2.51, 3.0, 0.025),
+                          *[np.arange(c - 0.006, c + 0.0061, 0.001) for c in centres]])
+    gamma = 1e-3 * np.prod([np.minimum(1.0, ((n_b - c) / 0.02) ** 2) for c in centres], axis=0)
+    return pd.DataFrame({"n_a": n_a, "n_b": n_b, "dn": n_b - n_a, "gamma": gamma + 1e-8,
+                         "gamma_err": 1e-8 + gamma / 1000, "fit_ok": True, "status": "success"})
+
+
+def test_dimer_minima_come_with_intervals_and_answer_c7_6():
+    table = dimer_table((2.635, 2.747))
+    found = dimer.minima(table)
+    assert len(found) == 2 and found["resolved"].all() and (found["gamma_min"] >= 0).all()
+    for (_, m), centre in zip(found.iterrows(), (2.635, 2.747), strict=True):
+        assert m["dn_low"] <= centre - 2.5 <= m["dn_high"]
+        assert m["dn_high"] - m["dn_low"] <= 2 * dimer.RESOLUTION
+    verdicts = dimer.claims(table).set_index("quantity")["verdict"]
+    assert verdicts.str.startswith("reproduced").any()
+    shifted = dimer.claims(dimer_table((2.70,))).query("claim == 'C7.6'")
+    assert "differs" in shifted["verdict"].tolist()
+
+
+def test_a_negative_decay_rate_is_never_a_minimum_below_zero():
+    table = dimer_table((2.7,))
+    table.loc[table["gamma"].idxmin(), "gamma"] = -3e-8
+    found = dimer.minima(table)
+    assert len(found) == 1 and found["gamma_min"].iloc[0] == 0.0
+    assert found["gamma_upper"].iloc[0] > 0
+
+
+def test_mass_dimer_claims_count_the_quiet_anti_resonances():
+    eps = np.unique(np.r_[np.arange(0.05, 0.95, 0.025),
+                          *[np.arange(c - 0.006, c + 0.0061, 0.001) for c in (0.09, 0.155, 0.343)]])
+    tail = 0.05 * np.prod([np.minimum(1.0, ((eps - c) / 0.01) ** 2) for c in (0.09, 0.155, 0.343)],
+                          axis=0) + 1e-9
+    # resonances between the dips, and a shallow minimum (0.6) that is no anti-resonance
+    tail *= (1 + 2 * np.exp(-(((eps - 0.25) / 0.04) ** 2)) + 2 * np.exp(-(((eps - 0.12) / 0.02) ** 2))
+             + 0.5 * np.exp(-(((eps - 0.7) / 0.05) ** 2)) + 0.5 * np.exp(-(((eps - 0.5) / 0.05) ** 2)))
+    table = pd.DataFrame({"kind": "mass_dimer", "eps": eps, "tail": tail, "tail_log_err": 0.01,
+                          "gamma": 0.0, "status": "success"})
+    found = mass.resonances(table)
+    assert [round(a["eps"], 2) for a in found["anti_resonances"][:3]] == [0.34, 0.15, 0.09]
+    assert len(found["resonances"]) >= 2 and [round(m["eps"], 1) for m in found["other_minima"]] == [0.6]
+    row = mass.claims(table).set_index("claim").loc["M.5"]
+    assert row["verdict"] == "reproduced" and row["low"] <= 0.343 <= row["high"]
+
+
+@pytest.mark.parametrize("name", sorted(STUDIES))
+def test_every_study_answers_its_claims_even_when_every_point_failed(name):
+    module = importlib.import_module(STUDIES[name])
+    failed = pd.DataFrame([{**p, "status": "exception", "error": "RuntimeError: boom"}
+                           for p in module.default_grid(quick=True)])
+    claims = module.claims(failed)
+    assert list(claims.columns) == list(COLUMNS) and len(claims) >= 1
+    assert set(claims["verdict"]) == {"not measured"}
+    assert {CLAIMS[c][0] for c in claims["claim"]} == {name}
+    # every claim of the catalogue is answered by the study it names
+    assert {c for c, (s, _) in CLAIMS.items() if s == name} <= set(claims["claim"])
+
+
+def test_qp_claims_gathers_every_claim_and_prefers_the_full_tables(tmp_path):
+    quick = pd.DataFrame([{c: None for c in COLUMNS} | {"claim": "C7.6", "study": "dimer",
+                                                        "verdict": "differs", "note": ""}])
+    full = quick.assign(verdict="reproduced")
+    write_table(quick, tmp_path, "dimer_quick_claims", convention="x")
+    gathered = gather(tmp_path).set_index("claim")
+    assert set(gathered.index) == set(CLAIMS)
+    assert gathered.loc["C7.6", "verdict"] == "differs" and "quick" in gathered.loc["C7.6", "note"]
+    assert gathered.loc["C7.1", "verdict"] == "not measured"
+    write_table(full, tmp_path, "dimer_claims", convention="x")
+    assert gather(tmp_path).set_index("claim").loc["C7.6", "verdict"] == "reproduced"

@@ -1,0 +1,249 @@
+"""The threshold studies (perturbation, combined, impurity): their searches and readers find a
+known crossing within its interval, and their claims say "not measured" when nothing was.
+
+The point functions here are cheap stand-ins with a crossing at a known place; the physics
+of the real points is tested in test_interface_study.py and test_impurity_study.py.
+"""
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from studies import combined, impurity, perturbation
+from studies.claims import CLAIMS, VERDICTS
+
+# ----------------------------------------------------------------- stand-in point functions
+#: The seeds' wobble: seeds 1, 2, 3 sit at -W, 0, +W (standard deviation W, error W/sqrt(3)).
+W = 1e-3
+#: The excess E(s) = A (1 - s/S0) of the interface over the noise's reflection: z = 2 where
+#: A (1 - s/S0) = 4 W / sqrt(3) (two errors of W/sqrt(3), added).
+A = 0.01
+S0 = {0.5: 0.012, -0.5: 0.2}
+E_CROSS = 4 * W / math.sqrt(3)
+SIGMA_CROSS = {dn: s0 * (1 - E_CROSS / A) for dn, s0 in S0.items()}
+
+
+def noisy_interface(*, dn, sigma, seed, background=False):
+    """The perturbation study's row: a background rising with sigma, the excess falling."""
+    back = 0.05 * sigma
+    excess = 0.0 if background else A * (1 - sigma / S0[dn])
+    return {"dn": float(dn), "sigma": float(sigma), "seed": int(seed),
+            "background": bool(background), "E_refl_frac": back + excess + W * (seed - 2),
+            "status": "success"}
+
+
+#: Where the reflection of the combined interface rises through ONSET, in log2(m2/m1).
+ONSET_AT = {-0.5: -4.0, -0.2: -1.33, 0.0: 0.41}
+
+
+def combined_interface(*, dn, mass_ratio):
+    """The combined study's row: E_refl = ONSET 4**(log2(m2/m1) - onset)."""
+    e = combined.ONSET * 4.0 ** (math.log2(mass_ratio) - ONSET_AT[dn])
+    r = math.sqrt(e)
+    return {"dn": float(dn), "mass_ratio": float(mass_ratio), "E_refl_frac": e,
+            "m_eff": (1 + r) / (1 - r), "status": "success"}
+
+
+#: The plateau of v_ratio / two_body at large negative dn: short of 1 for the smaller n.
+PLATEAU = {3.0: 0.93, 4.0: 0.99}
+WIDTH = 0.2
+DN_CROSS = {n: WIDTH * math.log(1 - impurity.COLLECTIVE / p) for n, p in PLATEAU.items()}
+
+
+def impurity_point(*, n, n_imp, s):
+    """The impurity study's row: v_ratio / two_body = plateau (1 - exp(dn / WIDTH)) for dn < 0."""
+    dn = n_imp - n
+    two_body = s / (s + 2)
+    q = PLATEAU[n] * (1 - math.exp(dn / WIDTH)) if dn <= 0 else 0.3 / two_body
+    return {"n": n, "n_imp": n_imp, "dn": dn, "s": s, "v_ratio": q * two_body,
+            "two_body": two_body, "m_eff": math.nan,
+            "m_cluster": float(s + 1) if dn < 0 and q >= impurity.COLLECTIVE else math.nan,
+            "status": "success"}
+
+
+def failing(**params):
+    raise RuntimeError("the integrator gave up")
+
+
+def _claims_are_valid(table, ids):
+    assert set(table["claim"]) <= set(ids) and set(ids) <= set(CLAIMS)
+    assert set(table["verdict"]) <= set(VERDICTS)
+
+
+# ----------------------------------------------------------------------------- perturbation
+def _perturbation_table(sigmas, seeds=(1, 2, 3)):
+    rows = [noisy_interface(dn=dn, sigma=0.0, seed=1) for dn in S0]
+    for s in sigmas:
+        for seed in seeds:
+            rows += [noisy_interface(dn=dn, sigma=s, seed=seed) for dn in S0]
+            rows.append(noisy_interface(dn=0.5, sigma=s, seed=seed, background=True))
+    return pd.DataFrame(rows)
+
+
+def test_the_z_score_weighs_the_excess_by_the_seeds_errors():
+    z = perturbation.excess_z([0.3, 0.31, 0.32], [0.1, 0.11, 0.12])
+    assert z == pytest.approx(0.2 / (2 * 0.01 / math.sqrt(3)))
+    # no error (one seed, the clean chain): the sign alone; no reflection cannot stand out
+    assert perturbation.excess_z([0.3], [0.0]) == perturbation.Z_CAP
+    assert perturbation.excess_z([0.0], [0.0]) == 0.0
+    assert perturbation.excess_z([0.0, 0.0], [0.1, 0.3]) < 0
+
+
+def test_the_thresholds_bracket_a_known_crossing_with_both_intervals():
+    table = _perturbation_table(np.geomspace(0.0025, 0.4, 40))
+    found = perturbation.thresholds(table, bootstrap=400).set_index("dn")
+    for dn, crossing in SIGMA_CROSS.items():
+        r = found.loc[dn]
+        assert r["survival"] == "threshold" and r["seeds"] == 3
+        assert r["sigma_low"] < crossing < r["sigma_high"]
+        assert r["sigma_max"] == pytest.approx(0.5 * (r["sigma_low"] + r["sigma_high"]))
+        assert r["sigma_boot_low"] <= crossing <= r["sigma_boot_high"]
+    # the claims: dn > 0 near 1% (the interval holds 0.01), dn < 0 beyond 5%
+    assert found.loc[0.5, "sigma_low"] < 0.01 < found.loc[0.5, "sigma_boot_high"]
+    claims = perturbation.claims(table)
+    _claims_are_valid(claims, {"C6.6"})
+    assert list(claims["verdict"]) == ["reproduced", "reproduced"]
+
+
+def test_the_thresholds_say_where_the_reflection_stands_out_everywhere_or_nowhere():
+    table = _perturbation_table([0.0025, 0.005])   # dn < 0 stands out at both
+    found = perturbation.thresholds(table, bootstrap=0).set_index("dn")
+    assert found.loc[-0.5, "survival"] == "everywhere" and found.loc[-0.5, "sigma_err"] == 0
+    assert found.loc[-0.5, "sigma_max"] == 0.005 and math.isinf(found.loc[-0.5, "sigma_high"])
+    verdicts = perturbation.claims(table).set_index("quantity")["verdict"]
+    assert verdicts.iloc[0] == "not measured"   # dn > 0: every sigma, but all below 1%
+    assert verdicts.iloc[1] == "not measured"   # dn < 0: a lower bound of 0.005 < 5%
+    # without the clean reference, a signal under its background stands out nowhere
+    noisy = table[table["sigma"] > 0]
+    nowhere = noisy.assign(E_refl_frac=np.where(noisy["background"], 1.0, noisy["E_refl_frac"]))
+    found = perturbation.thresholds(nowhere)
+    assert (found["survival"] == "nowhere").all() and found["sigma_max"].isna().all()
+    assert (perturbation.claims(nowhere)["verdict"] == "not measured").all()
+
+
+def test_the_perturbation_search_brackets_the_threshold_to_its_resolution(monkeypatch):
+    monkeypatch.setattr(perturbation, "run_point", noisy_interface)
+    monkeypatch.setattr(perturbation, "SEEDS", (1, 2, 3))
+    table = perturbation.run(workers=1)
+    assert {"coarse", "refined"} <= set(table["stage"])
+    assert (table["sigma"] == 0.0).sum() == 2   # the clean references run with the coarse scan
+    assert all(s["resolved"] for s in table.attrs["search"])
+    found = perturbation.thresholds(table, bootstrap=200).set_index("dn")
+    for dn, crossing in SIGMA_CROSS.items():
+        r = found.loc[dn]
+        assert r["sigma_low"] < crossing < r["sigma_high"]
+        assert math.log10(r["sigma_high"] / r["sigma_low"]) <= perturbation.RESOLUTION * 1.01
+    assert "stands out up to" in perturbation.summarize(table)
+
+
+def test_a_perturbation_study_whose_points_fail_answers_not_measured(monkeypatch):
+    monkeypatch.setattr(perturbation, "run_point", failing)
+    table = perturbation.run(quick=True, workers=1)
+    assert (table["status"] == "exception").all()
+    assert perturbation.thresholds(table).empty
+    claims = perturbation.claims(table)
+    _claims_are_valid(claims, {"C6.6"})
+    assert (claims["verdict"] == "not measured").all() and len(claims) == 2
+    assert "did not succeed" in perturbation.summarize(table)
+
+
+# --------------------------------------------------------------------------------- combined
+def test_the_balance_brackets_a_known_onset_and_reads_the_equal_mass_prediction():
+    x = np.linspace(-3, 3, 61)
+    table = pd.DataFrame([combined_interface(dn=dn, mass_ratio=2.0 ** v) for dn in ONSET_AT
+                          for v in np.round(x, 6)])
+    found = combined.balance(table).set_index("dn")
+    for dn in (-0.2, 0.0):
+        r = found.loc[dn]
+        assert not r["below_grid"] and r["log2_low"] < ONSET_AT[dn] < r["log2_high"]
+        assert r["log2_low"] <= r["log2_ratio"] <= r["log2_high"]
+        assert r["mass_ratio"] == pytest.approx(2.0 ** r["log2_ratio"])
+        assert r["log2_err"] == pytest.approx(0.05)
+        assert r["ratio_balance"] == pytest.approx(1 / combined_interface(dn=dn, mass_ratio=1.0)["m_eff"])
+    assert found.loc[-0.5, "below_grid"] and found.loc[-0.5, "mass_ratio"] == 0.125
+    claims = combined.claims(table)
+    _claims_are_valid(claims, {"C6.7"})
+    rows = claims.set_index("quantity")
+    assert claims["verdict"].iloc[0] == "reproduced"   # dn = -0.2 has an onset at m2 < m1
+    assert rows.loc["onset m2/m1 of reflection, dn = -0.50", "verdict"] == "not measured"
+    assert "no onset inside" in rows.loc["onset m2/m1 of reflection, dn = -0.50", "note"]
+    assert rows.loc["onset m2/m1 of reflection, dn = -0.20", "verdict"] in ("reproduced", "differs")
+
+
+def test_the_combined_search_brackets_the_onset_to_its_resolution(monkeypatch):
+    monkeypatch.setattr(combined, "run_point", combined_interface)
+    monkeypatch.setattr(combined, "GRID_DN", tuple(ONSET_AT))
+    table = combined.run(workers=1)
+    assert set(table["stage"]) == {"coarse", "refined"}
+    found = combined.balance(table).set_index("dn")
+    for dn in (-0.2, 0.0):
+        r = found.loc[dn]
+        assert r["log2_low"] < ONSET_AT[dn] < r["log2_high"]
+        assert r["log2_high"] - r["log2_low"] <= combined.RESOLUTION * 1.01
+    assert "reflection sets in at" in combined.summarize(table)
+
+
+def test_a_combined_study_whose_points_fail_answers_not_measured(monkeypatch):
+    monkeypatch.setattr(combined, "run_point", failing)
+    table = combined.run(quick=True, workers=1)
+    assert combined.balance(table).empty
+    claims = combined.claims(table)
+    _claims_are_valid(claims, {"C6.7"})
+    assert (claims["verdict"] == "not measured").all()
+    assert "did not succeed" in combined.summarize(table)
+
+
+# --------------------------------------------------------------------------------- impurity
+def _impurity_table(dns):
+    return pd.DataFrame([impurity_point(n=n, n_imp=round(n + dn, 6), s=s) for n in PLATEAU
+                         for s in (1, 2) for dn in dns if n + dn > impurity.N_IMP_MIN])
+
+
+def test_collectivity_brackets_a_known_threshold():
+    table = _impurity_table(np.round(np.arange(-1.5, 1.001, 0.05), 3))
+    found = impurity.collectivity(table)
+    assert len(found) == 4 and (found["state"] == "threshold").all()
+    for r in found.itertuples():
+        assert r.dn_low < DN_CROSS[r.n] < r.dn_high
+        assert r.dn_low <= r.dn_c <= r.dn_high and r.n_imp_c == pytest.approx(r.n + r.dn_c)
+        plateau = PLATEAU[r.n] * (1 - math.exp(r.dn_most_negative / WIDTH))
+        assert r.ratio_most_negative == pytest.approx(plateau)
+    claims = impurity.claims(table)
+    _claims_are_valid(claims, {"C6.5"})
+    verdicts = claims.set_index("quantity")["verdict"]
+    assert verdicts.iloc[0] == "reproduced"                 # both signs reflect
+    assert (claims["verdict"] == "reproduced").all()        # n = 3 falls short of n = 4, too
+
+
+def test_collectivity_says_when_the_beads_never_or_always_move_as_one():
+    table = _impurity_table([-0.25, -0.1, 0.0, 0.5])       # never within 10% of s/(s+2)
+    found = impurity.collectivity(table)
+    assert (found["state"] == "not reached").all() and found["dn_c"].isna().all()
+    assert (impurity.claims(table).tail(len(found))["verdict"] == "refuted").all()
+    table = _impurity_table([-1.5, -1.0])                   # collective at every dn measured
+    assert (impurity.collectivity(table)["state"] == "everywhere").all()
+
+
+def test_the_impurity_search_brackets_the_threshold_to_its_resolution(monkeypatch):
+    monkeypatch.setattr(impurity, "run_point", impurity_point)
+    monkeypatch.setattr(impurity, "GRID_S", (1,))
+    table = impurity.run(workers=1)
+    assert (table["dn"] > 0).sum() == 2 * sum(dn > 0 for dn in impurity.GRID_DN)
+    found = impurity.collectivity(table)
+    assert len(found) == 2
+    for r in found.itertuples():
+        assert r.dn_low < DN_CROSS[r.n] < r.dn_high
+        assert r.dn_high - r.dn_low <= impurity.RESOLUTION * 1.01
+    assert "for dn <=" in impurity.summarize(table)
+
+
+def test_an_impurity_study_whose_points_fail_answers_not_measured(monkeypatch):
+    monkeypatch.setattr(impurity, "run_point", failing)
+    table = impurity.run(quick=True, workers=1)
+    assert impurity.collectivity(table).empty
+    claims = impurity.claims(table)
+    _claims_are_valid(claims, {"C6.5"})
+    assert (claims["verdict"] == "not measured").all()
+    assert "did not succeed" in impurity.summarize(table)
