@@ -30,8 +30,7 @@ import pandas as pd
 import sim
 from studies import interface
 from studies.claims import claim_row, claims_frame, not_measured
-from studies.search import Crossing, Scan, search
-from studies.sweep import run_sweep
+from studies.search import Crossing, Scan, grid_or_search
 
 N1 = 3.0
 #: Reflected energy share at which reflection counts as set in (:func:`balance`).
@@ -117,12 +116,10 @@ def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
     :func:`scans` (:func:`studies.search.search`; quick: :data:`QUICK_ROUNDS` refinement
     rounds), rows marked by ``stage`` ("coarse", "refined") and ``round``.
     """
-    if grid is not None:
-        return run_sweep("combined", run_point, list(grid), columns=COLUMNS, executor=executor,
-                         cache_dir=cache_dir, workers=workers, scheduler=scheduler)
     options = {"max_rounds": QUICK_ROUNDS} if quick else {}
-    return search("combined", run_point, scans(quick=quick), columns=COLUMNS, executor=executor,
-                  cache_dir=cache_dir, workers=workers, scheduler=scheduler, **options)
+    return grid_or_search("combined", run_point, grid, scans(quick=quick), columns=COLUMNS,
+                          executor=executor, cache_dir=cache_dir, workers=workers,
+                          scheduler=scheduler, **options)
 
 
 # ------------------------------------------------------------------------ the readers

@@ -26,8 +26,7 @@ import sim
 from studies.claims import claim_row, claims_frame, not_measured, successful
 from studies.decay import measure_decay
 from studies.interface import transit
-from studies.search import Extrema, Scan, local_extrema, search
-from studies.sweep import run_sweep
+from studies.search import Extrema, Scan, grid_or_search, local_extrema
 
 #: The scans: n_a and the range of n_b on each side of n_a. Every minimum the dissertation
 #: names lies inside (n_b = 2.635 for n_a = 2.5, n_b = 5.0 for n_a = 4.0). Far from n_a the
@@ -42,11 +41,9 @@ RESOLUTION = 0.002
 NEAR_UNIFORM = (0.001, 0.01)
 #: Standard errors by which a minimum's neighbours must rise above it.
 SIGNIFICANCE = 3.0
-#: The quick problem: n_a = 2.5 on a 120-bead chain, dn in [0.05, 0.35] (holds the first
-#: positive minimum), refined to QUICK_RESOLUTION.
-QUICK_RANGE = (2.55, 2.85)
-QUICK_BEADS = 120
-QUICK_RESOLUTION = 0.01
+#: The quick problem: n_a = 2.5 with n_b in [2.575, 2.775], which holds the first two
+#: positive minima, refined as the full scan is.
+QUICK_RANGE = (2.575, 2.775)
 N_BEADS = 200
 #: Blanes-Moan steps per bead transit of the uniform chain of the stiffer exponent.
 PER_BEAD = 40
@@ -89,9 +86,9 @@ def scans(*, quick=False) -> list[Scan]:
     """One scan per side of dn = 0 for each n_a (quick: one short scan)."""
     if quick:
         lo, hi = QUICK_RANGE
-        return [Scan(fixed={"n_a": 2.5, "n_beads": QUICK_BEADS}, axis="n_b",
+        return [Scan(fixed={"n_a": 2.5}, axis="n_b",
                      coarse=np.round(np.arange(lo, hi + 1e-9, COARSE_STEP), 4),
-                     goal=Extrema("minimum", QUICK_RESOLUTION, SIGNIFICANCE), value=gamma_of)]
+                     goal=Extrema("minimum", RESOLUTION, SIGNIFICANCE), value=gamma_of)]
     out = []
     for n_a, sides in RANGES.items():
         for lo, hi in sides:
@@ -117,11 +114,9 @@ def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
         scheduler=None) -> pd.DataFrame:
     """The dimer scan: the coarse points and the refinement around every minimum of gamma
     (:func:`scans`, :func:`studies.search.search`), or exactly ``grid`` when given."""
-    if grid is not None:
-        return run_sweep("dimer", run_point, list(grid), columns=COLUMNS, executor=executor,
-                         cache_dir=cache_dir, workers=workers, scheduler=scheduler)
-    return search("dimer", run_point, scans(quick=quick), columns=COLUMNS, executor=executor,
-                  cache_dir=cache_dir, workers=workers, scheduler=scheduler)
+    return grid_or_search("dimer", run_point, grid, scans(quick=quick), columns=COLUMNS,
+                          executor=executor, cache_dir=cache_dir, workers=workers,
+                          scheduler=scheduler)
 
 
 def minima(table: pd.DataFrame, *, significance=SIGNIFICANCE) -> pd.DataFrame:
@@ -171,8 +166,9 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
     ok = _trusted(table)
     ok = ok[ok["dn"] != 0]
     # C7.5: near dn = 0 the dimer behaves as the uniform chain (no measurable decay)
-    if ok.empty:
-        rows.append(not_measured("C7.5", "gamma at the smallest |dn|", "no trusted decay fits"))
+    if ok.empty or ok["dn"].abs().min() > max(NEAR_UNIFORM):
+        rows.append(not_measured("C7.5", "gamma at the smallest |dn|", "no trusted decay fit "
+                                 f"within {max(NEAR_UNIFORM):g} of the uniform chain"))
     else:
         near = ok.loc[ok["dn"].abs().idxmin()]
         low, high = near["gamma"] - 2 * near["gamma_err"], near["gamma"] + 2 * near["gamma_err"]

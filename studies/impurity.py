@@ -38,8 +38,7 @@ from quasiparticle.mass import effective_mass
 from quasiparticle.waves import reflection_ratio
 from studies.claims import claim_row, claims_frame, not_measured
 from studies.interface import transit
-from studies.search import Crossing, Scan, search
-from studies.sweep import run_sweep
+from studies.search import Crossing, Scan, grid_or_search
 
 #: Beads before the impurity where the incoming and reflected pulses are measured.
 PROBE_BACK = 10
@@ -231,13 +230,10 @@ def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
     the dn > 0 points among its coarse points, rows marked by ``stage`` ("coarse",
     "refined") and ``round``.
     """
-    if grid is not None:
-        return run_sweep("impurity", run_point, list(grid), columns=COLUMNS, executor=executor,
-                         cache_dir=cache_dir, workers=workers, scheduler=scheduler)
     options = {"max_rounds": QUICK_ROUNDS} if quick else {}
-    return search("impurity", run_point, scans(quick=quick), extra=positive_points(quick=quick),
-                  columns=COLUMNS, executor=executor, cache_dir=cache_dir, workers=workers,
-                  scheduler=scheduler, **options)
+    return grid_or_search("impurity", run_point, grid, scans(quick=quick),
+                          extra=positive_points(quick=quick), columns=COLUMNS, executor=executor,
+                          cache_dir=cache_dir, workers=workers, scheduler=scheduler, **options)
 
 
 # ------------------------------------------------------------------------ the readers

@@ -27,9 +27,11 @@ mm, the steel Hertz prefactor on every contact, n = 2.5 unless given, a 0.11 m/s
   and ``tail``: the energy of the beads just behind the travelling pulse over the pulse's
   (:func:`studies.decay.tail_energy`). At an anti-resonance the wave radiates nothing, so
   its tail falls by orders of magnitude in a narrow band of eps, even where gamma is below
-  what a decay fit resolves; at a resonance the tail is largest. The study scans eps
-  coarsely and refines around every minimum and maximum of ``log10(tail)``
-  (:mod:`studies.search`) to ``RESOLUTION``; :func:`resonances` reads them.
+  what a decay fit resolves; at a resonance the pulse attenuates fastest, gamma is largest
+  (there the pulse may be gone within a hundred beads, so a fit cut short still counts).
+  The study scans eps coarsely and refines around every minimum of ``log10(tail)`` and
+  every maximum of gamma (:mod:`studies.search`) to ``RESOLUTION``; :func:`resonances`
+  reads them.
 
 Columns: :data:`COLUMNS` (a parameter that does not apply to a kind is NaN).
 """
@@ -48,8 +50,7 @@ from studies import interface
 from studies.claims import claim_row, claims_frame, not_measured, successful
 from studies.decay import measure_decay
 from studies.interface import snapshot_pulses, transit
-from studies.search import Extrema, Scan, local_extrema, search
-from studies.sweep import run_sweep
+from studies.search import Extrema, Scan, grid_or_search, local_extrema
 
 KINDS = ("interface", "container", "tapered", "mass_disorder", "colliding", "mass_dimer")
 #: Exponent of every contact (Hertz).
@@ -299,19 +300,30 @@ def tail_of(rows: pd.DataFrame) -> tuple[float, float]:
     return math.log10(row["tail"]), float(row["tail_log_err"])
 
 
+def attenuation_of(rows: pd.DataFrame) -> tuple[float, float]:
+    """The searched quantity of a mass dimer at a resonance: gamma and its error (a fit cut
+    short counts: at a resonance the pulse may be gone within a hundred beads)."""
+    row = rows.iloc[0]
+    if row.get("status") != "success" or not np.isfinite(row.get("gamma", np.nan)):
+        return math.nan, math.nan
+    return float(row["gamma"]), float(row["gamma_err"])
+
+
 def dimer_scans(*, quick=False) -> list[Scan]:
-    """The mass dimers' scans: the minima (anti-resonances) and maxima (resonances) of the
-    tail over eps, on the same coarse points."""
+    """The mass dimers' scans on the same coarse points: the minima of the tail
+    (anti-resonances) and the maxima of gamma (resonances; quick: the anti-resonance only)."""
     if quick:
         lo, hi = QUICK_DIMER["range"]
         coarse = np.round(np.arange(lo, hi + 1e-9, QUICK_DIMER["step"]), 4)
         fixed = {"kind": "mass_dimer", "n_beads": QUICK_DIMER["n_beads"]}
-        kinds = ("minimum",)
     else:
         coarse, fixed = GRID_EPS, {"kind": "mass_dimer"}
-        kinds = ("minimum", "maximum")
-    return [Scan(fixed=fixed, axis="eps", coarse=coarse, value=tail_of,
-                 goal=Extrema(kind, RESOLUTION, SIGNIFICANCE)) for kind in kinds]
+    scans = [Scan(fixed=fixed, axis="eps", coarse=coarse, value=tail_of,
+                  goal=Extrema("minimum", RESOLUTION, SIGNIFICANCE))]
+    if not quick:
+        scans.append(Scan(fixed=fixed, axis="eps", coarse=coarse, value=attenuation_of,
+                          goal=Extrema("maximum", RESOLUTION, SIGNIFICANCE)))
+    return scans
 
 
 def default_grid(*, quick=False) -> list[dict]:
@@ -334,12 +346,10 @@ def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
         scheduler=None) -> pd.DataFrame:
     """The mass references: every kind's points, and the mass dimers' search around their
     anti-resonances and resonances (:func:`dimer_scans`); or exactly ``grid`` when given."""
-    if grid is not None:
-        return run_sweep("mass", run_point, list(grid), columns=COLUMNS, executor=executor,
-                         cache_dir=cache_dir, workers=workers, scheduler=scheduler)
     others = [p for p in default_grid(quick=quick) if p["kind"] != "mass_dimer"]
-    return search("mass", run_point, dimer_scans(quick=quick), extra=others, columns=COLUMNS,
-                  executor=executor, cache_dir=cache_dir, workers=workers, scheduler=scheduler)
+    return grid_or_search("mass", run_point, grid, dimer_scans(quick=quick), extra=others,
+                          columns=COLUMNS, executor=executor, cache_dir=cache_dir,
+                          workers=workers, scheduler=scheduler)
 
 
 def fit_power(table: pd.DataFrame, *, small=SMALL_SIGMA) -> dict:
@@ -372,38 +382,43 @@ def fit_power(table: pd.DataFrame, *, small=SMALL_SIGMA) -> dict:
 def resonances(table: pd.DataFrame, *, significance=SIGNIFICANCE) -> dict:
     """The mass dimers' anti-resonances and resonances, each with its interval in eps.
 
-    The extrema of ``log10(tail)`` over eps (:func:`studies.search.local_extrema`, standing
-    out by ``significance`` standard errors): its minima where the tail vanishes (below
-    ``QUIET_TAIL`` of the pulse's energy) are the anti-resonances, listed from the largest
-    eps down (the first is the one nearest eps = 1, the uniform chain); its maxima are the
-    resonances, listed strongest first.
+    Read by :func:`studies.search.local_extrema` (standing out by ``significance`` standard
+    errors): the minima of ``log10(tail)`` where the tail vanishes (below ``QUIET_TAIL`` of
+    the pulse's energy) are the anti-resonances, listed from the largest eps down (the first
+    is the one nearest eps = 1, the uniform chain); the maxima of gamma are the resonances,
+    listed strongest first.
 
     Returns
     -------
     dict
-        ``anti_resonances``, ``resonances`` and ``other_minima`` (minima whose tail does not
-        vanish): lists of dicts with ``eps``, ``eps_low``, ``eps_high`` (the interval),
-        ``tail`` (the tail's share of the pulse's energy there), ``gamma`` and ``resolved``
-        (the interval within ``RESOLUTION`` of eps on each side).
+        ``anti_resonances``, ``resonances`` and ``other_minima`` (minima of the tail that
+        does not vanish there): lists of dicts with ``eps``, ``eps_low``, ``eps_high`` (the
+        interval), ``tail`` (the tail's share of the pulse's energy there), ``gamma`` and
+        ``resolved`` (the interval within ``RESOLUTION`` of eps on each side).
     """
     rows = successful(table, COLUMNS)
-    rows = rows[(rows["kind"] == "mass_dimer") & (rows["tail"] > 0)].sort_values("eps")
+    rows = rows[rows["kind"] == "mass_dimer"].sort_values("eps")
     x = rows["eps"].to_numpy(float)
-    y = np.log10(rows["tail"].to_numpy(float)) if len(rows) else np.empty(0)
-    err = rows["tail_log_err"].to_numpy(float) if len(rows) else np.empty(0)
+    tail = rows["tail"].to_numpy(float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        log_tail = np.where(tail > 0, np.log10(tail), np.nan)
     found = {}
-    for name, kind in (("anti_resonances", "minimum"), ("resonances", "maximum")):
+    for name, kind, y, err in (
+            ("anti_resonances", "minimum", log_tail, rows["tail_log_err"].to_numpy(float)),
+            ("resonances", "maximum", rows["gamma"].to_numpy(float),
+             rows["gamma_err"].to_numpy(float))):
         items = []
         for e in local_extrema(x, y, err, kind=kind, significance=significance):
             at = rows.iloc[int(np.argmin(np.abs(x - e["x"])))]
             items.append({"eps": e["x_fit"] if math.isfinite(e["x_fit"]) else e["x"],
-                          "eps_low": e["low"], "eps_high": e["high"],
-                          "tail": 10 ** e["y"], "gamma": float(at["gamma"]),
+                          "eps_low": e["low"], "eps_high": e["high"], "tail": float(at["tail"]),
+                          "gamma": float(at["gamma"]),
                           "resolved": 0.5 * (e["high"] - e["low"]) <= RESOLUTION * (1 + 1e-6)})
-        key = (lambda item: -item["eps"]) if kind == "minimum" else (lambda item: -item["tail"])
-        found[name] = sorted(items, key=key)
-    found["other_minima"] = [m for m in found["anti_resonances"] if not m["tail"] < QUIET_TAIL]
-    found["anti_resonances"] = [m for m in found["anti_resonances"] if m["tail"] < QUIET_TAIL]
+        found[name] = items
+    minima = sorted(found["anti_resonances"], key=lambda item: -item["eps"])
+    found["anti_resonances"] = [m for m in minima if m["tail"] < QUIET_TAIL]
+    found["other_minima"] = [m for m in minima if not m["tail"] < QUIET_TAIL]
+    found["resonances"] = sorted(found["resonances"], key=lambda item: -item["gamma"])
     return found
 
 
@@ -474,8 +489,8 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
         holds = len(anti) >= 3 and len(peaks) >= 2
         listing = "; ".join(f"eps {a['eps']:.4f} [{a['eps_low']:.4f}, {a['eps_high']:.4f}] tail "
                             f"{a['tail']:.1e}" for a in anti[:3])
-        res = "; ".join(f"eps {r['eps']:.4f} [{r['eps_low']:.4f}, {r['eps_high']:.4f}] tail "
-                        f"{r['tail']:.2g}" for r in peaks[:2])
+        res = "; ".join(f"eps {r['eps']:.4f} [{r['eps_low']:.4f}, {r['eps_high']:.4f}] gamma "
+                        f"{r['gamma']:.2g}" for r in peaks[:2])
         rows.append(claim_row(
             "M.5", "eps of the first anti-resonance (largest eps)", anti[0]["eps"], anti[0]["eps_low"],
             anti[0]["eps_high"], "anti-resonances without a tail, resonances between them",
@@ -507,7 +522,7 @@ def summarize(table: pd.DataFrame) -> str:
     if (ok["kind"] == "mass_dimer").sum() >= 3:
         found = resonances(table)
         for name, label in (("anti_resonances", "anti-resonances (tail minima, largest eps first)"),
-                            ("resonances", "resonances (tail maxima, strongest first)")):
+                            ("resonances", "resonances (gamma maxima, strongest first)")):
             items = "; ".join(f"eps = {e['eps']:.4f} in [{e['eps_low']:.4f}, {e['eps_high']:.4f}] "
                               f"(tail {e['tail']:.2g} of the pulse's energy, gamma {e['gamma']:.2g})"
                               + ("" if e["resolved"] else ", not resolved")

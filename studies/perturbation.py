@@ -35,8 +35,7 @@ import scipy.stats
 import sim
 from studies import interface
 from studies.claims import claim_row, claims_frame, not_measured
-from studies.search import Crossing, Scan, search
-from studies.sweep import run_sweep
+from studies.search import Crossing, Scan, grid_or_search
 
 N1 = 3.0
 DNS = (0.5, -0.5)
@@ -183,13 +182,10 @@ def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
     rounds) with the noise-free references among its coarse points, rows marked by
     ``stage`` ("coarse", "refined") and ``round``.
     """
-    if grid is not None:
-        return run_sweep("perturbation", run_point, list(grid), columns=COLUMNS, executor=executor,
-                         cache_dir=cache_dir, workers=workers, scheduler=scheduler)
     options = {"max_rounds": QUICK_ROUNDS} if quick else {}
-    return search("perturbation", run_point, scans(quick=quick), extra=reference_points(quick=quick),
-                  columns=COLUMNS, executor=executor, cache_dir=cache_dir, workers=workers,
-                  scheduler=scheduler, **options)
+    return grid_or_search("perturbation", run_point, grid, scans(quick=quick),
+                          extra=reference_points(quick=quick), columns=COLUMNS, executor=executor,
+                          cache_dir=cache_dir, workers=workers, scheduler=scheduler, **options)
 
 
 # ------------------------------------------------------------------------ the readers

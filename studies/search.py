@@ -8,17 +8,18 @@ coarse points, then lets an :class:`adaptive.Learner1D` place new points, round 
 with a loss that is non-zero only on the intervals that still hold an unresolved answer:
 
 - :class:`Extrema`: an interval is refined while it lies inside the bracket of a local
-  minimum (maximum) of its neighbourhood, read as :func:`local_extrema` reads the whole
-  scan, and that bracket is wider than twice the resolution (noise on a flat stretch makes
-  no extremum, so it is not refined);
+  minimum (maximum) that the scan's points show, read as :func:`local_extrema` reads them,
+  and that extremum's interval is wider than twice the resolution (noise on a flat stretch
+  makes no extremum, so it is not refined);
 - :class:`Crossing`: an interval is refined while it is wider than the resolution and the
   quantity crosses ``level`` across it.
 
 Every point, coarse or refined, is an ordinary row of the study's sweep
 (:func:`studies.sweep.run_sweep`): cached, resumable, and run on the same executor. The
-learner is deterministic given the rows it is told, so a search started again asks for
-the same points and finds them in the cache. What the refined points show is read by
-:func:`local_extrema` and :func:`crossings`, which also give each answer its interval.
+learner is rebuilt every round from all the rows so far, and deterministic given them, so a
+search started again asks for the same points and finds them in the cache. What the refined
+points show is read by :func:`local_extrema` and :func:`crossings`, which also give each
+answer its interval.
 """
 
 from __future__ import annotations
@@ -35,8 +36,6 @@ from studies.sweep import open_executor, point_key, run_sweep
 
 #: Rounds of refinement at most (a bisection from a 0.05 grid to 0.002 takes 5).
 MAX_ROUNDS = 12
-#: Neighbours on each side that an extremum's loss looks at.
-WINDOW = 4
 
 
 @dataclasses.dataclass(frozen=True)
@@ -52,31 +51,36 @@ class Extrema:
             raise ValueError(f"kind must be 'minimum' or 'maximum'; got {self.kind!r}")
         _check_resolution(self.resolution)
 
-    def loss(self, x_scale: float):
-        """The :class:`adaptive.Learner1D` loss per interval (x scaled by ``x_scale``).
+    def loss(self, x_scale: float, x, y, err):
+        """The :class:`adaptive.Learner1D` loss per interval, given the scan's points so far.
 
-        The extrema of the interval's neighbourhood (``WINDOW`` points on each side) are read
-        as :func:`local_extrema` reads them; an interval inside the bracket of one that is
-        wider than twice the resolution has its width as its loss, any other none. Intervals
-        narrower than a quarter of the resolution are not split again (a bracket that stays
-        wide then is the noise's: the minimum is level with its neighbours).
+        The extrema the points show are read as :func:`local_extrema` reads them; an
+        interval inside the bracket of one whose interval is still wider than twice the
+        resolution has its width as its loss, any other none. Intervals narrower than a
+        quarter of the resolution are not split again (a bracket that stays wide then is
+        the noise's: the extremum is level with its neighbours there).
+
+        Parameters
+        ----------
+        x_scale : float
+            The learner's scale of x (its bounds' width): it hands the loss ``x / x_scale``.
+        x, y, err : ndarray, shape (K,)
+            The points measured so far.
         """
         resolution = self.resolution / x_scale
-        kind, significance = self.kind, self.significance
+        open_brackets = [(m["bracket_low"] / x_scale, m["bracket_high"] / x_scale)
+                         for m in local_extrema(x, y, err, kind=self.kind,
+                                                significance=self.significance)
+                         if m["high"] - m["low"] > 2 * self.resolution * (1 + 1e-9)]
 
-        @adaptive.learner.learner1D.uses_nth_neighbors(WINDOW)
+        @adaptive.learner.learner1D.uses_nth_neighbors(0)
         def loss(xs, ys):
-            left, right = xs[WINDOW], xs[WINDOW + 1]
+            left, right = xs
             if right - left <= resolution / 4:
                 return 0.0
-            known = [(x, y) for x, y in zip(xs, ys, strict=True) if x is not None and y is not None]
-            x, y, err = (np.array([p[0] for p in known]), np.array([p[1][0] for p in known]),
-                         np.array([p[1][1] for p in known]))
-            for m in local_extrema(x, y, err, kind=kind, significance=significance):
-                if (m["low"] <= left and right <= m["high"]
-                        and m["high"] - m["low"] > 2 * resolution * (1 + 1e-9)):
-                    return right - left
-            return 0.0
+            slack = 1e-9 * resolution
+            inside = any(lo - slack <= left and right <= hi + slack for lo, hi in open_brackets)
+            return right - left if inside else 0.0
 
         return loss
 
@@ -97,8 +101,9 @@ class Crossing:
             raise ValueError(f"level must be a finite number; got {self.level!r}")
         _check_resolution(self.resolution)
 
-    def loss(self, x_scale: float):
-        """The :class:`adaptive.Learner1D` loss per interval; the learner holds ``y - level``."""
+    def loss(self, x_scale: float, x=None, y=None, err=None):
+        """The :class:`adaptive.Learner1D` loss per interval; the learner holds ``y - level``
+        (the crossing is read from the interval's own ends, not from the other points)."""
         resolution = self.resolution / x_scale
 
         @adaptive.learner.learner1D.uses_nth_neighbors(0)
@@ -217,11 +222,7 @@ def search(study: str, run_point, scans: Sequence[Scan], *, extra=(), columns=()
     if isinstance(max_rounds, bool) or not isinstance(max_rounds, int) or max_rounds < 0:
         raise ValueError(f"max_rounds must be an integer >= 0; got {max_rounds!r}")
     scans = list(scans)
-    learners = []
-    for scan in scans:
-        x_scale = scan.bounds[1] - scan.bounds[0]
-        learners.append(adaptive.Learner1D(None, bounds=scan.bounds,
-                                           loss_per_interval=scan.goal.loss(x_scale)))
+    measured = [{} for _ in scans]        # per scan: x -> (y, err), NaN where unmeasurable
     rows: dict[str, dict] = {}           # point key -> row
     meta: dict[str, tuple[str, int]] = {}  # point key -> (stage, round)
     counts = {"run": 0, "cached": 0, "failed": 0}
@@ -246,17 +247,14 @@ def search(study: str, run_point, scans: Sequence[Scan], *, extra=(), columns=()
                     meta[key] = ("coarse" if round_ == 0 else "refined", round_)
                 for name, value in table.attrs["counts"].items():
                     counts[name] += value
-            for k, (scan, learner, xs) in enumerate(zip(scans, learners, asked, strict=True)):
+            for k, (scan, xs) in enumerate(zip(scans, asked, strict=True)):
                 for x in xs:
-                    y, err = scan.value_of(pd.DataFrame(
+                    measured[k][x] = scan.value_of(pd.DataFrame(
                         [rows[point_key(study, p)] for p in scan.points_at(x)]))
-                    if math.isfinite(y):
-                        learner.tell(x, scan.goal.told(y, err))
-                    else:   # unmeasurable: never asked for again, never part of a loss
-                        learner.tell_pending(x)
+                learner = _learner(scan, measured[k])
                 asked[k] = _next_points(scan, learner) if round_ < max_rounds else []
                 history[k]["asked"] += len(asked[k])
-                history[k]["resolved"] = not asked[k] and not _open_intervals(learner)
+                history[k]["resolved"] = not _open_intervals(learner)
             if not any(asked):
                 break
     order = list(rows)
@@ -268,6 +266,35 @@ def search(study: str, run_point, scans: Sequence[Scan], *, extra=(), columns=()
     table.attrs["counts"] = counts
     table.attrs["search"] = history
     return table
+
+
+def grid_or_search(study: str, run_point, grid, scans: Sequence[Scan], *, extra=(), columns=(),
+                   max_rounds=MAX_ROUNDS, executor=None, cache_dir=None, workers=None,
+                   scheduler=None) -> pd.DataFrame:
+    """A study's ``run``: exactly ``grid`` when one is given (a plain sweep), else the
+    :func:`search` of ``scans`` with the ``extra`` points."""
+    options = {"columns": columns, "executor": executor, "cache_dir": cache_dir,
+               "workers": workers, "scheduler": scheduler}
+    if grid is not None:
+        return run_sweep(study, run_point, list(grid), **options)
+    return search(study, run_point, scans, extra=extra, max_rounds=max_rounds, **options)
+
+
+def _learner(scan: Scan, measured: dict):
+    """A learner told every point of the scan so far, its loss built from all of them (so a
+    rerun with the same rows asks for the same points)."""
+    good = sorted(x for x, (y, _) in measured.items() if math.isfinite(y))
+    x = np.array(good, dtype=float)
+    y = np.array([measured[v][0] for v in good], dtype=float)
+    err = np.array([measured[v][1] for v in good], dtype=float)
+    learner = adaptive.Learner1D(None, bounds=scan.bounds, loss_per_interval=scan.goal.loss(
+        scan.bounds[1] - scan.bounds[0], x, y, err))
+    for v in good:
+        learner.tell(v, scan.goal.told(*measured[v]))
+    for v in measured:
+        if v not in learner.data:   # unmeasurable: never asked for again, never in a loss
+            learner.tell_pending(v)
+    return learner
 
 
 def _open_intervals(learner) -> int:
@@ -292,8 +319,8 @@ def local_extrema(x, y, y_err, *, kind="minimum", significance=3.0, level=2.0) -
     A point is a minimum when it is the lowest of its stretch and, on each side, the
     quantity rises above it by more than ``significance`` combined standard errors before
     any lower point comes (its prominence stands out from the noise on both sides). Its
-    bracket runs between the nearest points on each side that lie more than ``level``
-    combined errors above it: the points in between are level with it within the noise.
+    bracket holds every point of that stretch that is level with it (within ``level``
+    combined errors), and one point more on each side: a noisy plateau is bracketed whole.
     Where the bracket holds five points or more, a quadratic weighted by the errors is fitted
     to them, and the interval is its vertex's 95% interval (delta method, the covariance
     scaled up by the fit's reduced chi-square when that exceeds 1) within the bracket;
@@ -331,13 +358,15 @@ def local_extrema(x, y, y_err, *, kind="minimum", significance=3.0, level=2.0) -
         if not (z[k - 1] > z[k] <= z[k + 1]):
             continue
         edges = [_first_above(z, err, k, step, significance) for step in (-1, 1)]
-        if None in edges:
+        if None in edges:   # a lower point first on one side: not this stretch's minimum
             continue
-        left, right = (_first_above(z, err, k, step, level) for step in (-1, 1))
-        # of points level with the minimum, the lowest is the minimum: one per stretch
-        if np.any(z[left + 1:right] < z[k]):
-            continue
-        vertex = _vertex(x[left:right + 1], z[left:right + 1], err[left:right + 1])
+        # the bracket: from the outermost points of the stretch still level with the minimum
+        # (within `level` errors) one point further out, so that a noisy plateau is
+        # bracketed whole, not between two of its dips
+        stretch = np.arange(edges[0], edges[1] + 1)
+        level_with = stretch[z[stretch] - z[k] <= level * np.hypot(err[k], err[stretch])]
+        left, right = max(level_with.min() - 1, edges[0]), min(level_with.max() + 1, edges[1])
+        _, vertex = _vertex(x[left:right + 1], z[left:right + 1], err[left:right + 1])
         low, high = x[left], x[right]
         if vertex is not None:
             low, high = max(low, vertex[1]), min(high, vertex[2])
@@ -364,25 +393,25 @@ def _first_above(z, err, k, step, errors):
 
 
 def _vertex(x, z, err):
-    """``(vertex, low, high)`` of a weighted quadratic through five points or more, its 95%
-    interval from the fit's covariance (delta method); None without an upward curvature."""
+    """A weighted quadratic through five points or more: ``(chi2, vertex)``, its reduced
+    chi-square (1 with fewer points) and ``(x0, low, high)``, the vertex and its 95%
+    interval from the fit's covariance (delta method, scaled up by ``chi2`` when that
+    exceeds 1), or None without an upward curvature with its vertex among the points."""
     if len(x) < 5 or not np.all(err > 0):
-        return None
+        return 1.0, None
     centre, scale = x.mean(), max(np.ptp(x), 1e-300)
     u = (x - centre) / scale
     coef, cov = np.polyfit(u, z, 2, w=1 / err, cov="unscaled")
-    a, b, _ = coef
-    if not a > 0:
-        return None
     chi2 = float(np.sum(((z - np.polyval(coef, u)) / err) ** 2)) / (len(x) - 3)
+    a, b, _ = coef
+    if not a > 0 or not u.min() <= -b / (2 * a) <= u.max():
+        return chi2, None
     cov = cov * max(chi2, 1.0)
     vertex = -b / (2 * a)
     gradient = np.array([b / (2 * a * a), -1 / (2 * a)])
-    spread = math.sqrt(float(gradient @ cov[:2, :2] @ gradient))
-    lo, hi = vertex - 1.96 * spread, vertex + 1.96 * spread
-    if not (u.min() <= vertex <= u.max()):
-        return None
-    return centre + scale * vertex, centre + scale * lo, centre + scale * hi
+    half = 1.96 * math.sqrt(float(gradient @ cov[:2, :2] @ gradient))
+    return chi2, (centre + scale * vertex, centre + scale * (vertex - half),
+                  centre + scale * (vertex + half))
 
 
 def crossings(x, y, level) -> list[dict]:

@@ -108,11 +108,20 @@ def test_mass_dimer_claims_count_the_quiet_anti_resonances():
     # resonances between the dips, and a shallow minimum (0.6) that is no anti-resonance
     tail *= (1 + 2 * np.exp(-(((eps - 0.25) / 0.04) ** 2)) + 2 * np.exp(-(((eps - 0.12) / 0.02) ** 2))
              + 0.5 * np.exp(-(((eps - 0.7) / 0.05) ** 2)) + 0.5 * np.exp(-(((eps - 0.5) / 0.05) ** 2)))
+    # the attenuation peaks between the anti-resonances, the strongest near 0.6
+    def attenuation(e):
+        return 0.02 * np.exp(-(((e - 0.6) / 0.08) ** 2)) + 3e-3 * np.exp(-(((e - 0.24) / 0.03) ** 2))
+
+    gamma = attenuation(eps)
     table = pd.DataFrame({"kind": "mass_dimer", "eps": eps, "tail": tail, "tail_log_err": 0.01,
-                          "gamma": 0.0, "status": "success"})
+                          "gamma": gamma, "gamma_err": 1e-6, "status": "success"})
     found = mass.resonances(table)
     assert [round(a["eps"], 2) for a in found["anti_resonances"][:3]] == [0.34, 0.15, 0.09]
-    assert len(found["resonances"]) >= 2 and [round(m["eps"], 1) for m in found["other_minima"]] == [0.6]
+    assert [round(m["eps"], 1) for m in found["other_minima"]] == [0.6]
+    fine = np.linspace(0.2, 0.3, 100001)
+    peaks = (0.6, fine[np.argmax(attenuation(fine))])
+    assert [r["eps_low"] <= p <= r["eps_high"] for r, p in zip(found["resonances"], peaks, strict=True)] \
+        == [True, True]   # strongest first
     row = mass.claims(table).set_index("claim").loc["M.5"]
     assert row["verdict"] == "reproduced" and row["low"] <= 0.343 <= row["high"]
 
