@@ -2,11 +2,11 @@
 
 Top, from the dimer study's table (:mod:`studies.dimer`): gamma per bead against ``dn = n_b -
 n_a`` for each ``n_a`` with the fits' standard errors, and the local minima that
-:func:`studies.dimer.minima` finds (searched on each side of dn = 0, significant by two
-combined standard errors, refined by the study's search; the interval between the nearest
-refined points above it marked). Bottom, a run at each minimum
-(:func:`paper_figures.dimer_motion.run_dimer`): the velocities of four consecutive beads,
-on which a wave that travels without decaying changes its shape periodically. Where no
+:func:`studies.dimer.minima` finds (searched on each side of dn = 0, standing out by three
+combined standard errors, refined by the study's search; each with its interval marked).
+Bottom, a run at each minimum (:func:`paper_figures.dimer_motion.run_dimer`): the
+velocities of four consecutive beads, on which a wave that travels without decaying changes
+its shape periodically. Where no
 significant minimum is found the run is at the grid's dn of the smallest gamma (dn = 0,
 the uniform chain, left out) and the key line says so.
 """

@@ -90,9 +90,13 @@ def claim_row(claim, quantity, value, low, high, expected, verdict, note="") -> 
         raise ValueError(f"claim must be one of {sorted(CLAIMS)}; got {claim!r}")
     if verdict not in VERDICTS:
         raise ValueError(f"verdict must be one of {VERDICTS}; got {verdict!r}")
+    value, low, high = (_number(v) for v in (value, low, high))
+    if all(math.isfinite(v) for v in (value, low, high)) and not low <= value <= high:
+        raise ValueError(f"{claim}: the value {value:g} lies outside its interval "
+                         f"[{low:g}, {high:g}]")
     study, statement = CLAIMS[claim]
     return {"claim": claim, "study": study, "statement": statement, "quantity": quantity,
-            "value": _number(value), "low": _number(low), "high": _number(high),
+            "value": value, "low": low, "high": high,
             "expected": str(expected), "verdict": verdict, "note": note}
 
 
@@ -143,11 +147,12 @@ def gather(folder) -> pd.DataFrame:
     from studies.tables import read_table
 
     folder = Path(folder)
-    found = {}
+    found, studied = {}, set()
     for study in sorted({s for s, _ in CLAIMS.values()}):
         for name, label in ((f"{study}_claims", ""), (f"{study}_quick_claims", "quick grid")):
             if (folder / f"{name}.parquet").exists():
                 table, _ = read_table(folder, name)
+                studied.add(study)
                 for row in table.to_dict("records"):
                     if label:
                         row["note"] = f"{label}; {row['note']}" if row["note"] else label
@@ -155,9 +160,9 @@ def gather(folder) -> pd.DataFrame:
                 break
     rows = []
     for claim, (study, _) in CLAIMS.items():
-        answers = found.get(claim) or [not_measured(
-            claim, "", f"no claims table of the {study} study in {folder} (run: qp study {study})")]
-        rows.extend(answers)
+        why = (f"the {study} study's claims table does not answer it" if study in studied else
+               f"no claims table of the {study} study in {folder} (run: qp study {study})")
+        rows.extend(found.get(claim) or [not_measured(claim, "", why)])
     return claims_frame(rows)
 
 

@@ -29,8 +29,8 @@ import pandas as pd
 
 import sim
 from studies import interface
-from studies.claims import claim_row, claims_frame, not_measured
-from studies.search import Crossing, Scan, grid_or_search
+from studies.claims import claim_row, claims_frame, not_measured, successful
+from studies.search import Crossing, Scan, coarse_points, grid_or_search
 
 N1 = 3.0
 #: Reflected energy share at which reflection counts as set in (:func:`balance`).
@@ -78,17 +78,17 @@ def _points(dn, x):
 
 def reflection_of(rows: pd.DataFrame) -> tuple[float, float]:
     """The searched quantity at one mass ratio: ``E_refl_frac`` (NaN for a failed point)."""
-    ok = _successful(rows)
+    ok = _measured(rows)
     if len(ok) != 1:
         return math.nan, math.nan
     return float(ok["E_refl_frac"].iloc[0]), 0.0
 
 
-def _successful(table: pd.DataFrame) -> pd.DataFrame:
-    """The rows that measured a reflection (a table of failed points has no such column)."""
-    if "E_refl_frac" not in table or "status" not in table:
-        return table.iloc[0:0]
-    return table[(table["status"] == "success") & np.isfinite(table["E_refl_frac"].astype(float))]
+def _measured(table: pd.DataFrame) -> pd.DataFrame:
+    """The successful rows with a finite ``E_refl_frac``, with every column of :data:`COLUMNS`
+    (:func:`studies.claims.successful`)."""
+    ok = successful(table, COLUMNS)
+    return ok[np.isfinite(ok["E_refl_frac"].astype(float))]
 
 
 def scans(*, quick=False) -> list[Scan]:
@@ -101,11 +101,7 @@ def scans(*, quick=False) -> list[Scan]:
 
 def default_grid(*, quick=False) -> list[dict]:
     """The coarse points of :func:`scans` (the search adds its refined points to them)."""
-    return [p for scan in scans(quick=quick) for x in scan.coarse for p in scan.points_at(x)]
-
-
-#: The quick search's first points (:func:`default_grid` with ``quick=True``).
-QUICK = default_grid(quick=True)
+    return coarse_points(scans(quick=quick))
 
 
 def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
@@ -152,7 +148,7 @@ def balance(table: pd.DataFrame, *, onset=ONSET) -> pd.DataFrame:
     columns = ["dn", "mass_ratio", "log2_ratio", "log2_low", "log2_high", "log2_err", "m_qp",
                "below_grid", "E_lightest", "m_qp_equal", "ratio_balance"]
     rows = []
-    for dn, group in _successful(table).groupby("dn"):
+    for dn, group in _measured(table).groupby("dn"):
         group = group.sort_values("mass_ratio").drop_duplicates("mass_ratio")
         x = np.log2(group["mass_ratio"].to_numpy(float))
         y = group["E_refl_frac"].to_numpy(float)
@@ -185,14 +181,17 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
     """C6.7 (:mod:`studies.claims`): for dn < 0 and m2 < m1 a transition between reflection
     and none, where the right-hand quasi-particle's mass equals m1.
 
-    One row for the transition (is there an onset at m2 < m1 inside the range scanned, for
-    some dn < 0), and one per dn < 0 (and for dn = -0.5 in any case): its onset with the
-    bracket, against the balance ``1 / m_qp_equal`` that the equal-mass interface predicts
-    (:func:`balance`; reproduced within :data:`BALANCE_TOLERANCE` in ``log2``). At the onset
-    itself the reflection is ``ONSET`` by definition, so ``m_eff`` there (1.22 m1 by the
-    two-body reading) cannot test the claim; the quasi-particle's size read at m2 = m1 can.
+    One row for the transition: is there an onset at m2 < m1 inside the range scanned, for
+    some dn < 0? Without one it is "not measured" if some dn < 0 reflects at every ratio
+    (:func:`balance`'s ``below_grid``: its onset lies below the range) or no m2 < m1 was
+    scanned, and "refuted" otherwise. Then one row per dn < 0 (and for dn = -0.5 in any
+    case): its onset with the bracket, against the balance ``1 / m_qp_equal`` that the
+    equal-mass interface predicts (:func:`balance`; reproduced within
+    :data:`BALANCE_TOLERANCE` in ``log2``). At the onset itself the reflection is ``ONSET``
+    by definition, so ``m_eff`` there (1.22 m1 by the two-body reading) cannot test the
+    claim; the quasi-particle's size read at m2 = m1 can.
     """
-    ok = _successful(table)
+    ok = _measured(table)
     negative = sorted(float(dn) for dn in ok["dn"].unique() if dn < 0) if not ok.empty else []
     if not negative:
         return claims_frame([
@@ -222,11 +221,21 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
             2.0 ** first["log2_high"], "a transition for dn < 0 at m2 < m1", "reproduced",
             f"{len(inside)} of {len(negative)} dn < 0 have an onset inside {span}; {listing}")
     else:
-        below = all("every ratio" in state for state in states.values())
+        # a dn that reflects even at the lightest ratio may have its onset below the range
+        below = [dn for dn in negative if dn in found.index and found.loc[dn, "below_grid"]]
+        if below:
+            verdict, why = "not measured", (
+                f"the range ends too soon: dn = {', '.join(f'{dn:+.2f}' for dn in below)} "
+                f"reflect(s) above {ONSET:g} at every ratio, the onset lies below it")
+        elif ratios.min() >= 1:
+            verdict, why = "not measured", "no m2 < m1 scanned"
+        else:
+            verdict, why = "refuted", (f"every dn < 0 reflects below {ONSET:g} at the lightest "
+                                       f"ratio, so no onset lies below the range")
         transition = claim_row(
             "C6.7", "onset m2/m1 of reflection at m2 < m1, dn < 0", math.nan, math.nan, math.nan,
-            "a transition for dn < 0 at m2 < m1", "differs" if below else "refuted",
-            f"no dn < 0 has an onset at m2 < m1 inside {span}; {listing}")
+            "a transition for dn < 0 at m2 < m1", verdict,
+            f"no dn < 0 has an onset at m2 < m1 inside {span}: {why}; {listing}")
     rows = [transition]
     for dn in sorted(set(negative) | {CLAIMED_DN}):
         rows.append(_onset_claim(dn, found, states, span))
@@ -265,7 +274,7 @@ def _onset_claim(dn, found, states, span) -> dict:
 
 def summarize(table: pd.DataFrame) -> str:
     lines = ["reflected energy fraction (rows dn, columns m2/m1; coarse points):"]
-    ok = _successful(table)
+    ok = _measured(table)
     coarse = ok[ok["stage"] == "coarse"] if "stage" in ok else ok
     if not coarse.empty:
         lines.append(coarse.pivot_table(index="dn", columns="mass_ratio", values="E_refl_frac")

@@ -26,7 +26,7 @@ import sim
 from studies.claims import claim_row, claims_frame, not_measured, successful
 from studies.decay import measure_decay
 from studies.interface import transit
-from studies.search import Extrema, Scan, grid_or_search, local_extrema
+from studies.search import Extrema, Scan, coarse_points, grid_or_search
 
 #: The scans: n_a and the range of n_b on each side of n_a. Every minimum the dissertation
 #: names lies inside (n_b = 2.635 for n_a = 2.5, n_b = 5.0 for n_a = 4.0). Far from n_a the
@@ -93,8 +93,8 @@ def scans(*, quick=False) -> list[Scan]:
     for n_a, sides in RANGES.items():
         for lo, hi in sides:
             coarse = np.round(np.arange(lo, hi + 1e-9, COARSE_STEP), 4)
-            # minima as narrow as 0.005 in dn hide between points where gamma is level: the
-            # coarse step is what finds them
+            # the search refines only minima the coarse points show: a minimum narrower
+            # than the step between two points of level gamma stays unseen
             # the uniform chain (n_b = n_a) is the branch's edge, not scanned; NEAR_UNIFORM
             # from it the dimer should behave as the uniform chain (C7.5)
             sign = 1.0 if math.isclose(lo, n_a) else -1.0
@@ -107,7 +107,7 @@ def scans(*, quick=False) -> list[Scan]:
 
 def default_grid(*, quick=False) -> list[dict]:
     """The coarse points of :func:`scans` (the search adds its refined points to them)."""
-    return [p for scan in scans(quick=quick) for x in scan.coarse for p in scan.points_at(x)]
+    return coarse_points(scans(quick=quick))
 
 
 def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
@@ -124,11 +124,11 @@ def minima(table: pd.DataFrame, *, significance=SIGNIFICANCE) -> pd.DataFrame:
 
     Each side of dn = 0 is read apart (:func:`studies.search.local_extrema`, on the trusted
     fits): a minimum's neighbours must rise above it by ``significance`` combined standard
-    errors; it lies between the nearest refined points two errors above it, and where five
-    points or more lie there, at the vertex of a weighted quadratic through them, whose 95%
-    interval is ``[dn_low, dn_high]``. ``gamma_min`` is the lowest point's; a gamma that is
-    negative within its error is reported as 0 (no measurable decay), with ``gamma_upper``,
-    the measured value plus two errors.
+    errors; its bracket holds the points level with it within two errors, and one more on
+    each side. Where a quadratic fits the bracket's points (five or more), the minimum is
+    its vertex and ``[dn_low, dn_high]`` the vertex's 95% interval; otherwise the lowest
+    point and the bracket. ``gamma_min`` is the lowest point's gamma, clipped at 0 (a decay
+    rate below zero is noise about no decay), and ``gamma_upper`` that plus two errors.
 
     Returns
     -------
@@ -140,15 +140,14 @@ def minima(table: pd.DataFrame, *, significance=SIGNIFICANCE) -> pd.DataFrame:
                "resolved"]
     ok = _trusted(table)
     ok = ok[ok["dn"] != 0]
+    goal = Extrema("minimum", RESOLUTION, significance)
     rows = []
     for (n_a, _), group in ok.groupby(["n_a", np.sign(ok["dn"])]):
-        for m in local_extrema(group["dn"], group["gamma"], group["gamma_err"],
-                               significance=significance):
-            at = m["x_fit"] if math.isfinite(m["x_fit"]) else m["x"]
-            rows.append({"n_a": n_a, "dn_min": at, "dn_low": m["low"], "dn_high": m["high"],
-                         "gamma_min": max(m["y"], 0.0), "gamma_err": m["y_err"],
-                         "gamma_upper": max(m["y"], 0.0) + 2 * m["y_err"],
-                         "resolved": 0.5 * (m["high"] - m["low"]) <= RESOLUTION * (1 + 1e-6)})
+        for m in goal.answers(*(group[c].to_numpy(float) for c in ("dn", "gamma", "gamma_err"))):
+            gamma = max(m["y"], 0.0)
+            rows.append({"n_a": n_a, "dn_min": m["x"], "dn_low": m["low"], "dn_high": m["high"],
+                         "gamma_min": gamma, "gamma_err": m["y_err"],
+                         "gamma_upper": gamma + 2 * m["y_err"], "resolved": m["resolved"]})
     return pd.DataFrame(rows, columns=columns).sort_values(["n_a", "dn_min"], ignore_index=True)
 
 
@@ -161,7 +160,13 @@ def _trusted(table):
 
 
 def claims(table: pd.DataFrame) -> pd.DataFrame:
-    """C7.5 and C7.6 (:mod:`studies.claims`)."""
+    """C7.5 and C7.6 (:mod:`studies.claims`).
+
+    C7.6 is answered by four rows: for n_a = 2.5 the first minimum at dn > 0 against
+    n_b = 2.635, and whether there is one at dn < 0; for n_a = 4.0 the second minimum at
+    dn > 0 against n_b = 5.0, and whether there are minima on both sides. A location is
+    judged only when its minimum is resolved to ``RESOLUTION``.
+    """
     rows = []
     ok = _trusted(table)
     ok = ok[ok["dn"] != 0]
@@ -172,43 +177,62 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
     else:
         near = ok.loc[ok["dn"].abs().idxmin()]
         low, high = near["gamma"] - 2 * near["gamma_err"], near["gamma"] + 2 * near["gamma_err"]
-        quiet = high < QUIET_GAMMA
+        verdict = ("reproduced" if high < QUIET_GAMMA else "differs" if low > QUIET_GAMMA
+                   else "not measured")
         rows.append(claim_row(
             "C7.5", f"gamma at the smallest |dn| scanned (n_a = {near['n_a']:g}, dn = "
             f"{near['dn']:+.3f}), per bead", near["gamma"], low, high,
-            f"~0, as a uniform chain (below {QUIET_GAMMA:g})",
-            "reproduced" if quiet else "differs",
+            f"~0, as a uniform chain (below {QUIET_GAMMA:g})", verdict,
             "interval: +- 2 fit standard errors; the pair motion at large |dn| is not measured "
             "by this table"))
     found = minima(table)
-    for n_a, claimed in CLAIMED_MINIMA.items():
-        here = found[found["n_a"] == n_a]
-        quantity = f"n_b of the minimum nearest the dissertation's, n_a = {n_a:g}"
-        if not (ok["n_a"] == n_a).any():
-            rows.append(not_measured("C7.6", quantity, f"no dimers with n_a = {n_a:g} scanned"))
-            continue
-        scanned = ok[ok["n_a"] == n_a]["n_b"]
-        if not scanned.min() <= claimed <= scanned.max():
-            rows.append(not_measured("C7.6", quantity, f"n_b = {claimed} is outside the scanned "
-                                     f"range {scanned.min():g} .. {scanned.max():g}"))
-            continue
-        if here.empty:
-            rows.append(claim_row("C7.6", quantity, math.nan, math.nan, math.nan, f"{claimed}",
-                                  "refuted", "no significant minimum of gamma(dn) found"))
-            continue
-        nearest = here.loc[(here["dn_min"] + n_a - claimed).abs().idxmin()]
-        low, high = n_a + nearest["dn_low"], n_a + nearest["dn_high"]
-        inside = low <= claimed <= high
-        listing = ", ".join(f"{n_a + m.dn_min:.3f} [{n_a + m.dn_low:.3f}, {n_a + m.dn_high:.3f}]"
-                            for m in here.itertuples())
-        negative = int((here["dn_min"] < 0).sum())
-        rows.append(claim_row(
-            "C7.6", quantity, n_a + nearest["dn_min"], low, high, f"{claimed}",
-            "reproduced" if inside else "differs",
-            f"{len(here)} minima ({negative} at dn < 0) at n_b = {listing}; interval: the nearest "
-            f"refined points significantly above each minimum"
-            + ("" if inside else f"; {abs(n_a + nearest['dn_min'] - claimed):.3f} from the claim")))
+    for n_a, claimed, order in ((2.5, CLAIMED_MINIMA[2.5], 0), (4.0, CLAIMED_MINIMA[4.0], 1)):
+        rows.extend(_claim_minima(ok, found, n_a, claimed, order))
     return claims_frame(rows)
+
+
+def _claim_minima(ok, found, n_a, claimed, order) -> list[dict]:
+    """The C7.6 rows of one n_a: the ``order``-th minimum at dn > 0 against ``claimed``
+    (n_b), and the minima on the negative side."""
+    rank = ("first", "second")[order]
+    where = f"the {rank} minimum at dn > 0, n_a = {n_a:g}"
+    sides = f"minima at dn < 0, n_a = {n_a:g}"
+    scanned = ok[ok["n_a"] == n_a]
+    if scanned.empty:
+        return [not_measured("C7.6", f"n_b of {where}", f"no dimers with n_a = {n_a:g} scanned"),
+                not_measured("C7.6", sides, f"no dimers with n_a = {n_a:g} scanned")]
+    here = found[found["n_a"] == n_a]
+    listing = ", ".join(f"{n_a + m.dn_min:.4f} [{n_a + m.dn_low:.4f}, {n_a + m.dn_high:.4f}]"
+                        + ("" if m.resolved else " unresolved") for m in here.itertuples())
+    note = (f"{len(here)} minima at n_b = {listing or 'none'}; interval: the vertex's 95% "
+            f"interval where a quadratic fits the refined points, else the bracket")
+    rows = []
+    positive = here[here["dn_min"] > 0].sort_values("dn_min")
+    if scanned["n_b"].max() < claimed:
+        rows.append(not_measured("C7.6", f"n_b of {where}", f"n_b = {claimed} lies beyond the "
+                                 f"scanned range (up to {scanned['n_b'].max():g})"))
+    elif len(positive) <= order:
+        rows.append(claim_row("C7.6", f"n_b of {where}", math.nan, math.nan, math.nan,
+                              f"{claimed}", "refuted", f"fewer than {order + 1} minima at dn > 0; "
+                              + note))
+    else:
+        m = positive.iloc[order]
+        low, high = n_a + m["dn_low"], n_a + m["dn_high"]
+        if not m["resolved"]:
+            verdict = "not measured"
+        else:
+            verdict = "reproduced" if low <= claimed <= high else "differs"
+        distance = "" if verdict != "differs" else \
+            f"; {abs(n_a + m['dn_min'] - claimed):.4f} from the claim"
+        rows.append(claim_row("C7.6", f"n_b of {where}", n_a + m["dn_min"], low, high,
+                              f"{claimed}", verdict, note + distance))
+    negative = here[here["dn_min"] < 0]
+    if scanned["dn"].min() >= 0:
+        rows.append(not_measured("C7.6", sides, "no dimers at dn < 0 scanned"))
+    else:
+        rows.append(claim_row("C7.6", sides, len(negative), math.nan, math.nan, ">= 1",
+                              "reproduced" if len(negative) else "refuted", note))
+    return rows
 
 
 def summarize(table: pd.DataFrame) -> str:

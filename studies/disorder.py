@@ -173,7 +173,8 @@ def fit_law(table: pd.DataFrame, *, level=0.95) -> dict:
         ``alpha``, ``B``, ``C``; their standard errors ``*_err`` and ``level`` confidence
         intervals ``*_low``, ``*_high`` (Student t with ``points - 3`` degrees of freedom);
         ``points``, ``residual`` (RMS of log gamma), ``flagged`` (decay rows of the range left
-        out for an untrusted fit) and ``eps_range``.
+        out for an untrusted fit), ``nonpositive`` (trusted rows left out for gamma <= 0,
+        which has no logarithm) and ``eps_range``.
     """
     ok = law_rows(table)
     if len(ok) < 5 or ok["n_mean"].nunique() < 2 or ok["eps"].nunique() < 2:
@@ -190,7 +191,8 @@ def fit_law(table: pd.DataFrame, *, level=0.95) -> dict:
     decays = _decays(table)
     in_range = decays[decays["eps"] <= LAW_EPS]
     out = {"points": len(y), "residual": float(np.sqrt(np.mean(residual**2))),
-           "flagged": int((~in_range["fit_ok"].astype(bool)).sum()),
+           "flagged": int((~in_range["fit_ok"]).sum()),
+           "nonpositive": int((in_range["fit_ok"] & ~(in_range["gamma"] > 0)).sum()),
            "eps_range": (float(ok["eps"].min()), float(ok["eps"].max()))}
     for k, name in enumerate(("alpha", "B", "C")):
         out.update({name: float(coef[k]), f"{name}_err": float(err[k]),
@@ -208,27 +210,31 @@ def flagged(table: pd.DataFrame) -> pd.DataFrame:
 def breakdown(table: pd.DataFrame, law: dict | None = None) -> pd.DataFrame:
     """Where the law stops holding: per (n_mean, eps) the seed-mean gamma against the law.
 
-    ``ratio`` is the measured mean over the law's value; ``holds`` is True where the
-    measured ``log gamma`` lies within twice the law's RMS residual of it. Rows of the law's
-    range are listed too (``in_law`` True) for comparison.
+    The trusted fits with gamma > 0 count. ``ratio`` is their geometric mean over the law's
+    value; ``holds`` is True where that mean's ``log gamma`` lies within twice the law's RMS
+    residual (one run's scatter about the law) of it. Rows of the law's range are listed too
+    (``in_law`` True) for comparison.
 
     Returns
     -------
     pandas.DataFrame
-        ``n_mean, eps, in_law, seeds, gamma, gamma_law, ratio, holds``.
+        ``n_mean, eps, in_law, seeds, flagged, gamma, gamma_law, ratio, holds``; ``seeds``
+        counts the runs used, ``flagged`` those left out for an untrusted fit.
     """
     law = fit_law(table) if law is None else law
     decays = _decays(table)
-    decays = decays[decays["gamma"] > 0]
+    left_out = decays[~decays["fit_ok"]].groupby(["n_mean", "eps"]).size()
+    decays = decays[decays["fit_ok"] & (decays["gamma"] > 0)]
     rows = []
     for (n_mean, eps), g in decays.groupby(["n_mean", "eps"]):
         predicted = math.exp(law["alpha"] * math.log(eps) + law["B"] * n_mean + law["C"])
         mean = float(np.exp(np.log(g["gamma"]).mean()))   # geometric: the law is in log gamma
         rows.append({"n_mean": n_mean, "eps": eps, "in_law": eps <= LAW_EPS, "seeds": len(g),
-                     "gamma": mean, "gamma_law": predicted, "ratio": mean / predicted,
+                     "flagged": int(left_out.get((n_mean, eps), 0)), "gamma": mean,
+                     "gamma_law": predicted, "ratio": mean / predicted,
                      "holds": abs(math.log(mean / predicted)) <= 2 * law["residual"]})
-    return pd.DataFrame(rows, columns=["n_mean", "eps", "in_law", "seeds", "gamma", "gamma_law",
-                                       "ratio", "holds"])
+    return pd.DataFrame(rows, columns=["n_mean", "eps", "in_law", "seeds", "flagged", "gamma",
+                                       "gamma_law", "ratio", "holds"])
 
 
 def energy_transfer(table: pd.DataFrame) -> pd.DataFrame:
@@ -277,7 +283,8 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
             law["alpha_low"], law["alpha_high"], f"{claimed} +- {CLAIMED_LAW['alpha_err']}",
             "reproduced" if inside else "differs",
             f"{law['points']} runs, RMS residual {law['residual']:.2f} in log gamma; 95% OLS "
-            f"interval; {law['flagged']} flagged fits left out"))
+            f"interval; {law['flagged']} flagged fits and {law['nonpositive']} with gamma <= 0 "
+            "left out"))
         for name in ("B", "C"):
             inside = law[f"{name}_low"] <= CLAIMED_LAW[name] <= law[f"{name}_high"]
             rows.append(claim_row("C7.2", f"{name} of the law", law[name], law[f"{name}_low"],
@@ -297,11 +304,15 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
         low, high = mean - half, mean + half
         claimed_in = low <= CLAIMED_MAX_GAMMA <= high
         own_in = low <= own <= high
-        largest = decays[decays["eps"] <= LAW_EPS].groupby(["n_mean", "eps"])["gamma"].mean().idxmax()
+        trusted = law_rows(table)
+        largest = trusted.groupby(["n_mean", "eps"])["gamma"].mean().idxmax()
+        at_largest = np.allclose(largest, (2.4, 0.04))
+        # the location is a claim too: where the range's largest decay is
+        verdict = "reproduced" if claimed_in and at_largest else "differs"
         rows.append(claim_row(
             "C7.3", "gamma at n_mean 2.4, eps 0.04 (seed mean)", mean, low, high,
-            f"{CLAIMED_MAX_GAMMA} (halving every 15 beads); the law's own {own:.4f}",
-            "reproduced" if claimed_in else "refuted",
+            f"{CLAIMED_MAX_GAMMA} (halving every 15 beads), the range's largest; the law's own "
+            f"{own:.4f}", verdict,
             f"energy halved every {math.log(2) / mean:.0f} beads; the law of C7.2 gives "
             f"{own:.4f} ({'inside' if own_in else 'outside'} the interval); the largest mean "
             f"gamma of the range is at n_mean {largest[0]:g}, eps {largest[1]:g}; interval: "
@@ -317,7 +328,8 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
         rows.append(claim_row(
             "C7.4", "slope of log(E_i/E_(i-1)) against n_right - n_left (per unit exponent)",
             float(np.median(slope)), low, high, "non-zero (a dependence)",
-            "reproduced" if depends else "refuted",
+            # a run whose interval holds 0 fails to see the effect, which refutes nothing
+            "reproduced" if depends else "not measured",
             f"{len(transfer)} runs at eps 0.04, median slope, interval spanning every run's 95% "
             f"interval; correlation r = {transfer['transfer_r'].median():.2f}"))
     return claims_frame(rows)
@@ -345,7 +357,8 @@ def summarize(table: pd.DataFrame) -> str:
             f"+ B n_mean + C with alpha = {f['alpha']:.3f} [{f['alpha_low']:.3f}, "
             f"{f['alpha_high']:.3f}], B = {f['B']:.3f} [{f['B_low']:.3f}, {f['B_high']:.3f}], "
             f"C = {f['C']:.3f} [{f['C_low']:.3f}, {f['C_high']:.3f}] (95%; {f['points']} runs, "
-            f"RMS residual {f['residual']:.3f} in log gamma, {f['flagged']} flagged fits left out)")
+            f"RMS residual {f['residual']:.3f} in log gamma, {f['flagged']} flagged fits and "
+            f"{f['nonpositive']} with gamma <= 0 left out)")
         beyond = breakdown(table, f)
         beyond = beyond[~beyond["in_law"]]
         if not beyond.empty:

@@ -36,9 +36,9 @@ import sim
 from quasiparticle.clusters import CollectiveClusters
 from quasiparticle.mass import effective_mass
 from quasiparticle.waves import reflection_ratio
-from studies.claims import claim_row, claims_frame, not_measured
+from studies.claims import claim_row, claims_frame, not_measured, successful
 from studies.interface import transit
-from studies.search import Crossing, Scan, grid_or_search
+from studies.search import Crossing, Scan, coarse_points, grid_or_search
 
 #: Beads before the impurity where the incoming and reflected pulses are measured.
 PROBE_BACK = 10
@@ -174,16 +174,16 @@ def _points(n, s, dn):
     return [{"n": n, "n_imp": n_imp_of(n, dn), "s": s}]
 
 
-def _successful(table: pd.DataFrame) -> pd.DataFrame:
-    """The rows that measured a ratio (a table of failed points has no such column)."""
-    if "v_ratio" not in table or "status" not in table:
-        return table.iloc[0:0]
-    return table[(table["status"] == "success") & np.isfinite(table["v_ratio"].astype(float))]
+def _measured(table: pd.DataFrame) -> pd.DataFrame:
+    """The successful rows with a finite ``v_ratio``, with every column of :data:`COLUMNS`
+    (:func:`studies.claims.successful`)."""
+    ok = successful(table, COLUMNS)
+    return ok[np.isfinite(ok["v_ratio"].astype(float))]
 
 
 def collective_of(rows: pd.DataFrame) -> tuple[float, float]:
     """The searched quantity at one dn: ``v_ratio / two_body`` (NaN for a failed point)."""
-    ok = _successful(rows)
+    ok = _measured(rows)
     if len(ok) != 1:
         return math.nan, math.nan
     return float(ok["v_ratio"].iloc[0] / ok["two_body"].iloc[0]), 0.0
@@ -213,12 +213,7 @@ def positive_points(*, quick=False) -> list[dict]:
 def default_grid(*, quick=False) -> list[dict]:
     """The coarse points of :func:`scans` and the dn > 0 points: every (n, dn, s) of the
     grid with ``n_imp > 2.05`` (the search adds its refined points to them)."""
-    return [p for scan in scans(quick=quick) for x in scan.coarse
-            for p in scan.points_at(x)] + positive_points(quick=quick)
-
-
-#: The quick search's first points (:func:`default_grid` with ``quick=True``).
-QUICK = default_grid(quick=True)
+    return coarse_points(scans(quick=quick)) + positive_points(quick=quick)
 
 
 def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
@@ -260,7 +255,7 @@ def collectivity(table: pd.DataFrame, *, level=COLLECTIVE) -> pd.DataFrame:
     columns = ["n", "s", "dn_c", "dn_low", "dn_high", "dn_err", "n_imp_c", "state",
                "dn_most_negative", "ratio_most_negative", "m_cluster_most_negative", "two_body"]
     rows = []
-    ok = _successful(table)
+    ok = _measured(table)
     ok = ok[ok["dn"] <= 0] if not ok.empty else ok
     for (n, s), group in ok.groupby(["n", "s"]):
         group = group.sort_values("dn").drop_duplicates("dn")
@@ -293,11 +288,12 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
 
     Rows: both signs reflect (the weaker sign's largest ratio above :data:`UNSEEN`); per s,
     the ratio over s/(s + 2) at the most negative dn of the largest n (within
-    :data:`TWO_BODY_TOLERANCE`); per s, the smallest n's against the largest n's (short by
-    more than :data:`SHORTFALL`); per (n, s), the collectivity threshold
-    (:func:`collectivity`).
+    :data:`TWO_BODY_TOLERANCE`); per s, the smallest n's ratio against the largest n's at
+    the most negative dn < 0 that both measured (short by more than :data:`SHORTFALL`); per
+    (n, s), the collectivity threshold (:func:`collectivity`). An (n, s) without the
+    successful points a row needs makes that row "not measured".
     """
-    ok = _successful(table)
+    ok = _measured(table)
     if ok.empty:
         why = "no successful impurity point in the table"
         return claims_frame([not_measured("C6.5", q, why) for q in (
@@ -307,35 +303,66 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
     found = collectivity(table)
     largest, smallest = max(found["n"], default=math.nan), min(found["n"], default=math.nan)
     for s in sorted(found["s"].unique()):
-        here = found[found["s"] == s].set_index("n")
-        top = here.loc[largest]
-        q = top["ratio_most_negative"]
-        rows.append(claim_row(
-            "C6.5", f"|v_out/v_in| / (s/(s+2)) at the most negative dn (n = {largest:g}, s = {s}, "
-            f"dn = {top['dn_most_negative']:+.2f})", q, math.nan, math.nan,
-            f"1 within {TWO_BODY_TOLERANCE:.0%}",
-            "reproduced" if abs(q - 1) <= TWO_BODY_TOLERANCE else "differs",
-            f"|v_out/v_in| = {q * top['two_body']:.4f} against s/(s+2) = {top['two_body']:.4f}; "
-            f"the detected cluster there: {top['m_cluster_most_negative']:.3g} bead masses "
-            f"(s + 1 = {s + 1})"))
-        if smallest == largest:
-            rows.append(not_measured("C6.5", f"|v_out/v_in| / (s/(s+2)) at the most negative dn, "
-                                     f"a smaller n against a larger (s = {s})",
-                                     f"one chain exponent only (n = {largest:g})"))
-            continue
-        quantity = (f"|v_out/v_in| / (s/(s+2)) at the most negative dn, n = {smallest:g} against "
-                    f"n = {largest:g} (s = {s})")
-        low = here.loc[smallest]
-        short = low["ratio_most_negative"] < q - SHORTFALL
-        rows.append(claim_row(
-            "C6.5", quantity, low["ratio_most_negative"], math.nan, math.nan,
-            f"below n = {largest:g}'s {q:.3f}", "reproduced" if short else "refuted",
-            f"at dn = {low['dn_most_negative']:+.2f} (n = {smallest:g}) against "
-            f"{top['dn_most_negative']:+.2f} (n = {largest:g}): the most negative dn each scans "
-            f"(n_imp > {N_IMP_MIN:g})"))
+        rows.append(_two_body_claim(found[found["s"] == s].set_index("n"), largest, s))
+        rows.append(_shortfall_claim(ok, smallest, largest, s))
     for r in found.itertuples():
-        rows.append(_collectivity_claim(r))
+        rows.append(_collectivity_claim(r, largest))
     return claims_frame(rows)
+
+
+def _two_body_claim(here: pd.DataFrame, n: float, s: int) -> dict:
+    """The ratio over s/(s + 2) at the most negative dn of exponent ``n`` (``here``: the
+    :func:`collectivity` rows of ``s``, indexed by n)."""
+    if n not in here.index:
+        return not_measured("C6.5", f"|v_out/v_in| / (s/(s+2)) at the most negative dn (n = {n:g}, "
+                            f"s = {s})", f"no successful dn <= 0 point of n = {n:g}, s = {s}")
+    top = here.loc[n]
+    q = top["ratio_most_negative"]
+    return claim_row(
+        "C6.5", f"|v_out/v_in| / (s/(s+2)) at the most negative dn (n = {n:g}, s = {s}, "
+        f"dn = {top['dn_most_negative']:+.2f})", q, math.nan, math.nan,
+        f"1 within {TWO_BODY_TOLERANCE:.0%}",
+        "reproduced" if abs(q - 1) <= TWO_BODY_TOLERANCE else "differs",
+        f"|v_out/v_in| = {q * top['two_body']:.4f} against s/(s+2) = {top['two_body']:.4f}; "
+        f"the detected cluster there: {top['m_cluster_most_negative']:.3g} bead masses "
+        f"(s + 1 = {s + 1})")
+
+
+def _shortfall_claim(ok: pd.DataFrame, small: float, large: float, s: int) -> dict:
+    """The smaller n's ratio over s/(s + 2) against the larger n's, at the most negative
+    dn < 0 that both measured.
+
+    Each n's own most negative dn would confound the comparison: the smaller n's range is
+    capped (``n_imp >`` :data:`N_IMP_MIN`: n = 3 stops short of dn = -0.95, n = 4 reaches
+    -1.5), and the ratio still rises as dn falls, so equal plateaus would look short.
+    """
+    quantity = (f"|v_out/v_in| / (s/(s+2)) at the most negative dn both n measured, n = {small:g} "
+                f"against n = {large:g} (s = {s})")
+    if small == large:
+        return not_measured("C6.5", quantity, f"one chain exponent only (n = {large:g})")
+    ratio = {n: _ratios(ok, n, s) for n in (small, large)}
+    reach = "; ".join(f"n = {n:g}: down to dn = {q.index.min():+.2f}" if len(q) else
+                      f"n = {n:g}: no dn < 0" for n, q in ratio.items())
+    common = ratio[small].index.intersection(ratio[large].index)
+    if common.empty:
+        return not_measured("C6.5", quantity, f"no dn < 0 measured at both exponents (s = {s}; "
+                            f"{reach})")
+    dn = float(common.min())
+    q_small, q_large = float(ratio[small][dn]), float(ratio[large][dn])
+    return claim_row(
+        "C6.5", quantity, q_small, math.nan, math.nan, f"below n = {large:g}'s {q_large:.3f}",
+        "reproduced" if q_small < q_large - SHORTFALL else "refuted",
+        f"at dn = {dn:+.2f}, the most negative dn both exponents measured ({reach}; the range is "
+        f"capped at n_imp > {N_IMP_MIN:g})")
+
+
+def _ratios(ok: pd.DataFrame, n: float, s: int) -> pd.Series:
+    """``v_ratio / two_body`` of exponent ``n`` with ``s`` contacts per dn < 0 (dn rounded to
+    6 decimals, so that two exponents' equal dn match), in order of dn."""
+    rows = ok[(ok["n"] == n) & (ok["s"] == s) & (ok["dn"] < 0)]
+    q = pd.Series((rows["v_ratio"] / rows["two_body"]).to_numpy(float),
+                  index=rows["dn"].astype(float).round(6).to_numpy())
+    return q[~q.index.duplicated()].sort_index()
 
 
 def _both_signs(ok: pd.DataFrame) -> dict:
@@ -350,7 +377,9 @@ def _both_signs(ok: pd.DataFrame) -> dict:
                      f"largest |v_out/v_in|: {best[1]:.4f} at dn > 0, {best[-1]:.4f} at dn < 0")
 
 
-def _collectivity_claim(r) -> dict:
+def _collectivity_claim(r, largest: float) -> dict:
+    """The collectivity threshold of one (n, s) (a :func:`collectivity` row); ``largest`` is
+    the largest n of the table."""
     quantity = (f"dn from which v_ratio / (s/(s+2)) >= {COLLECTIVE:g}: the s + 1 beads move as one "
                 f"(n = {r.n:g}, s = {r.s})")
     example = (r.n, r.s) == CLAIMED_CASE
@@ -359,9 +388,13 @@ def _collectivity_claim(r) -> dict:
     cluster = (f"; the detected cluster at dn = {r.dn_most_negative:+.2f}: "
                f"{r.m_cluster_most_negative:.3g} bead masses (s + 1 = {r.s + 1})")
     if r.state == "not reached":
-        return claim_row("C6.5", quantity, math.nan, math.nan, r.dn_high, expected, "refuted",
-                         f"not collective even at dn = {r.dn_most_negative:+.2f} (ratio "
-                         f"{r.ratio_most_negative:.3f})" + cluster)
+        note = (f"not collective even at dn = {r.dn_most_negative:+.2f} (ratio "
+                f"{r.ratio_most_negative:.3f})" + cluster)
+        if r.n < largest:
+            # a smaller n's scan stops early, and the claim itself has small n fall short
+            return claim_row("C6.5", quantity, math.nan, math.nan, r.dn_high, expected,
+                             "not measured", f"the range is capped at n_imp > {N_IMP_MIN:g}: {note}")
+        return claim_row("C6.5", quantity, math.nan, math.nan, r.dn_high, expected, "refuted", note)
     if r.state == "everywhere":
         return claim_row("C6.5", quantity, math.nan, r.dn_low, math.nan, expected, "not measured",
                          f"collective at every dn <= 0 measured, up to {r.dn_low:+.3f}: no dn "
@@ -378,7 +411,7 @@ def summarize(table: pd.DataFrame) -> str:
     """|v_out / v_in| against s / (s + 2), per n and s, at the most negative dn, and the
     collectivity thresholds."""
     lines = []
-    ok = _successful(table)
+    ok = _measured(table)
     for (n, s), rows in ok.groupby(["n", "s"]):
         low = rows.loc[rows["dn"].idxmin()]
         lines.append(f"n = {n:g}, s = {s}: at dn = {low['dn']:+.2f}, |v_out/v_in| = "

@@ -287,8 +287,10 @@ def fit_pivot(table: pd.DataFrame, *, bootstrap=BOOTSTRAP, seed=0, confidence=CO
     -------
     dict
         ``p``, ``p_err``, ``p_low``, ``p_high``, ``confidence``, ``resamples`` (those with a
-        fit), ``p_max`` (the largest p searched), ``misfit`` (residual sum of squares at p)
-        and ``points``.
+        fit), ``p_max`` (the largest p searched), ``misfit`` (residual sum of squares at p),
+        ``at_edge`` (True where the misfit is least at an end of the range searched, 0 or
+        ``p_max``, with nothing lower inside: p is then a bound of the search, not a
+        minimum) and ``points``.
     """
     ok = table[(table["status"] == "success") & np.isfinite(table["E_refl_frac"])]
     n1, n2, y = (ok[c].to_numpy(float) for c in ("n1", "n2", "E_refl_frac"))
@@ -301,12 +303,16 @@ def fit_pivot(table: pd.DataFrame, *, bootstrap=BOOTSTRAP, seed=0, confidence=CO
     def solve(a, b, c):
         # the misfit may have several local minima: a grid first, then refine
         grid = np.linspace(0.0, upper, 100)   # the misfit is smooth: refined below
-        k = int(np.argmin([collapse_misfit(p, a, b, c) for p in grid]))
+        misfits = [collapse_misfit(p, a, b, c) for p in grid]
+        k = int(np.argmin(misfits))
         lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
         res = scipy.optimize.minimize_scalar(lambda p: collapse_misfit(p, a, b, c),
                                              bounds=(lo, hi), method="bounded",
                                              options={"xatol": 1e-6})
-        return float(res.x), float(res.fun)
+        # least at an end of the grid and nothing lower next to it: the misfit falls towards
+        # (or beyond) the range's end, so p is no minimum
+        at_edge = bool(k in (0, len(grid) - 1) and misfits[k] <= res.fun)
+        return float(res.x), float(res.fun), at_edge
 
     def resampled(k):
         k = k.astype(int)
@@ -314,7 +320,7 @@ def fit_pivot(table: pd.DataFrame, *, bootstrap=BOOTSTRAP, seed=0, confidence=CO
             return math.nan
         return solve(n1[k], n2[k], y[k])[0]
 
-    p, misfit = solve(n1, n2, y)
+    p, misfit, at_edge = solve(n1, n2, y)
     low = high = err = math.nan
     samples = np.array([])
     if bootstrap > 0:
@@ -336,7 +342,8 @@ def fit_pivot(table: pd.DataFrame, *, bootstrap=BOOTSTRAP, seed=0, confidence=CO
                                                                  (1 + confidence) / 2]))
         err = float(np.std(samples)) if samples.size else math.nan
     return {"p": p, "p_err": err, "p_low": low, "p_high": high, "confidence": confidence,
-            "resamples": int(samples.size), "p_max": upper, "misfit": misfit, "points": len(y)}
+            "resamples": int(samples.size), "p_max": upper, "misfit": misfit, "at_edge": at_edge,
+            "points": len(y)}
 
 
 #: The unit convention of every row (PHYSICS.md §2).
@@ -360,7 +367,8 @@ def summarize(table: pd.DataFrame) -> str:
         lines.append(f"collapse E_refl ~ f((n1 - p) / (n2 - p)): p = {fit['p']:.3f}, "
                      f"{fit['confidence']:.0%} interval [{fit['p_low']:.3f}, {fit['p_high']:.3f}], "
                      f"+- {fit['p_err']:.3f} ({fit['points']} points; bootstrap, "
-                     f"{fit['resamples']} resamples with a fit)")
+                     f"{fit['resamples']} resamples with a fit)"
+                     + ("; at an end of the range searched: no minimum" if fit["at_edge"] else ""))
     except ValueError as err:
         lines.append(f"no pivot fit: {err}")
     return "\n".join(lines)
@@ -469,6 +477,10 @@ def _claim_pivot(ok, bootstrap) -> dict:
               f"(scipy.stats.bootstrap, {fit['resamples']} of {bootstrap} resamples with a fit; "
               f"{fit['points']} points)")
     expected = f"~{PIVOT_CLAIMED:g}"
+    if fit["at_edge"]:
+        return claim_row("C6.3", quantity, p, math.nan, math.nan, expected, "not measured",
+                         f"the misfit is least at an end of the range searched (p = {p:.3g} of "
+                         f"0 .. {fit['p_max']:.3g}): no minimum inside it; {method}")
     if not (math.isfinite(low) and math.isfinite(high)):
         return claim_row("C6.3", quantity, p, low, high, expected, "not measured",
                          f"too few resamples with a fit for an interval; {method}")

@@ -38,6 +38,7 @@ Columns: :data:`COLUMNS` (a parameter that does not apply to a kind is NaN).
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
 
@@ -50,7 +51,7 @@ from studies import interface
 from studies.claims import claim_row, claims_frame, not_measured, successful
 from studies.decay import measure_decay
 from studies.interface import snapshot_pulses, transit
-from studies.search import Extrema, Scan, grid_or_search, local_extrema
+from studies.search import Extrema, Scan, coarse_points, grid_or_search
 
 KINDS = ("interface", "container", "tapered", "mass_disorder", "colliding", "mass_dimer")
 #: Exponent of every contact (Hertz).
@@ -338,8 +339,7 @@ def default_grid(*, quick=False) -> list[dict]:
         points += [{"kind": "mass_disorder", "sigma": s, "seed": k} for s in GRID_SIGMA
                    for k in GRID_SEEDS]
         points += [{"kind": "colliding"}]
-    scan = dimer_scans(quick=quick)[0]
-    return points + [p for x in scan.coarse for p in scan.points_at(x)]
+    return points + coarse_points(dimer_scans(quick=quick)[:1])
 
 
 def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
@@ -370,11 +370,12 @@ def fit_power(table: pd.DataFrame, *, small=SMALL_SIGMA) -> dict:
     if len(mean) < 3:
         raise ValueError(f"fit_power needs at least 3 disorder strengths below {small} with "
                          f"gamma > 0; got {len(mean)}")
-    # relative error of each mean (a single seed: the largest relative spread seen)
+    # relative error of each mean (a single seed: the largest relative spread seen, and at
+    # least 10%)
     rel = (spread / mean / np.sqrt(count)).to_numpy(float)
     rel = np.where(np.isfinite(rel) & (rel > 0), rel, np.nanmax(np.r_[rel, 0.1]))
     x, y = np.log(mean.index.to_numpy(float)), np.log(mean.to_numpy(float))
-    coef, cov = np.polyfit(x, y, 1, w=1 / rel, cov="unscaled") if len(x) > 2 else (None, None)
+    coef, cov = np.polyfit(x, y, 1, w=1 / rel, cov="unscaled")
     return {"k": float(coef[0]), "k_err": float(np.sqrt(cov[0, 0])), "c": float(np.exp(coef[1])),
             "points": len(x)}
 
@@ -393,8 +394,9 @@ def resonances(table: pd.DataFrame, *, significance=SIGNIFICANCE) -> dict:
     dict
         ``anti_resonances``, ``resonances`` and ``other_minima`` (minima of the tail that
         does not vanish there): lists of dicts with ``eps``, ``eps_low``, ``eps_high`` (the
-        interval), ``tail`` (the tail's share of the pulse's energy there), ``gamma`` and
-        ``resolved`` (the interval within ``RESOLUTION`` of eps on each side).
+        interval), ``tail`` (the tail's share of the pulse's energy there), ``gamma``,
+        ``fit_ok`` (its decay fit's flag: a pulse gone within a hundred beads is cut short)
+        and ``resolved`` (the interval within ``RESOLUTION`` of eps on each side).
     """
     rows = successful(table, COLUMNS)
     rows = rows[rows["kind"] == "mass_dimer"].sort_values("eps")
@@ -408,12 +410,11 @@ def resonances(table: pd.DataFrame, *, significance=SIGNIFICANCE) -> dict:
             ("resonances", "maximum", rows["gamma"].to_numpy(float),
              rows["gamma_err"].to_numpy(float))):
         items = []
-        for e in local_extrema(x, y, err, kind=kind, significance=significance):
-            at = rows.iloc[int(np.argmin(np.abs(x - e["x"])))]
-            items.append({"eps": e["x_fit"] if math.isfinite(e["x_fit"]) else e["x"],
-                          "eps_low": e["low"], "eps_high": e["high"], "tail": float(at["tail"]),
-                          "gamma": float(at["gamma"]),
-                          "resolved": 0.5 * (e["high"] - e["low"]) <= RESOLUTION * (1 + 1e-6)})
+        for e in Extrema(kind, RESOLUTION, significance).answers(x, y, err):
+            at = rows.iloc[int(np.argmin(np.abs(x - e["lowest"])))]
+            items.append({"eps": e["x"], "eps_low": e["low"], "eps_high": e["high"],
+                          "tail": float(at["tail"]), "gamma": float(at["gamma"]),
+                          "fit_ok": bool(at["fit_ok"]), "resolved": e["resolved"]})
         found[name] = items
     minima = sorted(found["anti_resonances"], key=lambda item: -item["eps"])
     found["anti_resonances"] = [m for m in minima if m["tail"] < QUIET_TAIL]
@@ -480,24 +481,34 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
             math.nan, math.nan, "close to 1, short of it by the secondary waves",
             "reproduced" if holds else "differs",
             f"|v_out / v_in| = {c['v_ratio']:.4f}; criterion: a share in [0.9, 1)"))
-    found = resonances(table)
-    anti, peaks = found["anti_resonances"], found["resonances"]
-    if not anti:
-        rows.append(not_measured("M.5", "anti-resonances of mass dimers", "no minimum of the tail "
-                                 f"below {QUIET_TAIL:g} of the pulse's energy on this scan"))
-    else:
-        holds = len(anti) >= 3 and len(peaks) >= 2
-        listing = "; ".join(f"eps {a['eps']:.4f} [{a['eps_low']:.4f}, {a['eps_high']:.4f}] tail "
-                            f"{a['tail']:.1e}" for a in anti[:3])
-        res = "; ".join(f"eps {r['eps']:.4f} [{r['eps_low']:.4f}, {r['eps_high']:.4f}] gamma "
-                        f"{r['gamma']:.2g}" for r in peaks[:2])
-        rows.append(claim_row(
-            "M.5", "eps of the first anti-resonance (largest eps)", anti[0]["eps"], anti[0]["eps_low"],
-            anti[0]["eps_high"], "anti-resonances without a tail, resonances between them",
-            "reproduced" if holds else "differs",
-            f"anti-resonances: {listing}; strongest resonances: {res or 'none'}; a tail below "
-            f"{QUIET_TAIL:g} of the pulse's energy counts as none"))
+    rows.append(_claim_mass_dimers(resonances(ok)))
     return claims_frame(rows)
+
+
+def _claim_mass_dimers(found) -> dict:
+    """M.5: the first three anti-resonances, resolved, with a resonance between each two."""
+    anti, peaks = found["anti_resonances"], found["resonances"]
+    if len(anti) < 3 or not peaks:
+        return not_measured("M.5", "anti-resonances and resonances of mass dimers",
+                            f"{len(anti)} anti-resonance(s) (a tail below {QUIET_TAIL:g} of the "
+                            f"pulse's energy) and {len(peaks)} resonance(s) on this scan; the claim "
+                            "needs three and the resonances between them")
+    first = anti[:3]
+    between = all(any(b["eps"] < r["eps"] < a["eps"] for r in peaks)
+                  for a, b in itertools.pairwise(first))
+    resolved = all(a["resolved"] for a in first)
+    listing = "; ".join(f"eps {a['eps']:.4f} [{a['eps_low']:.4f}, {a['eps_high']:.4f}] tail "
+                        f"{a['tail']:.1e}" for a in first)
+    strongest = "; ".join(f"eps {r['eps']:.4f} [{r['eps_low']:.4f}, {r['eps_high']:.4f}] gamma "
+                          f"{r['gamma']:.2g}" + ("" if r["resolved"] else ", unresolved")
+                          + ("" if r["fit_ok"] else ", its fit cut short") for r in peaks[:2])
+    verdict = "not measured" if not resolved else "reproduced" if between else "differs"
+    return claim_row(
+        "M.5", "eps of the first anti-resonance (largest eps)", first[0]["eps"], first[0]["eps_low"],
+        first[0]["eps_high"], "anti-resonances without a tail, resonances between them", verdict,
+        f"anti-resonances: {listing}; a resonance between each two: {'yes' if between else 'no'}; "
+        f"strongest resonances: {strongest}; a tail below {QUIET_TAIL:g} of the pulse's energy "
+        "counts as none")
 
 
 def summarize(table: pd.DataFrame) -> str:

@@ -6,7 +6,8 @@ interfaces 3.0 -> 3.0 + dn (dn = +0.5 and -0.5; exponents kept above 2.05), seve
 each, and the reflected energy fraction is measured as :func:`studies.interface.run_point`
 does. Noise alone reflects too, so every noisy interface has a background: the uniform
 chain n = 3.0 with the same absolute noise and seeds, run once per ``|dn|``. The noise-free
-interface (sigma = 0, one seed: it is deterministic) runs beside them as the reference.
+interface (sigma = 0, one seed: it is deterministic) runs beside them as the reference (a
+reference, not a noise level: the survival threshold is read from the noisy sigmas).
 
 At each sigma the phenomenon stands out while the z-score of the interface's excess,
 
@@ -34,8 +35,8 @@ import scipy.stats
 
 import sim
 from studies import interface
-from studies.claims import claim_row, claims_frame, not_measured
-from studies.search import Crossing, Scan, grid_or_search
+from studies.claims import claim_row, claims_frame, not_measured, successful
+from studies.search import Crossing, Scan, coarse_points, grid_or_search
 
 N1 = 3.0
 DNS = (0.5, -0.5)
@@ -128,17 +129,17 @@ def _standard_error(values):
     return values.std(axis=-1, ddof=1) / math.sqrt(k)
 
 
-def _successful(table: pd.DataFrame) -> pd.DataFrame:
-    """The rows that measured a reflection (a table of failed points has no such column)."""
-    if "E_refl_frac" not in table or "status" not in table:
-        return table.iloc[0:0]
-    return table[(table["status"] == "success") & np.isfinite(table["E_refl_frac"].astype(float))]
+def _measured(table: pd.DataFrame) -> pd.DataFrame:
+    """The successful rows with a finite ``E_refl_frac``, with every column of :data:`COLUMNS`
+    (:func:`studies.claims.successful`)."""
+    ok = successful(table, COLUMNS)
+    return ok[np.isfinite(ok["E_refl_frac"].astype(float))]
 
 
 def z_of(rows: pd.DataFrame) -> tuple[float, float]:
     """The searched quantity at one sigma: the z-score of the excess (NaN when the signal or
     the background has no successful seed)."""
-    ok = _successful(rows)
+    ok = _measured(rows)
     if ok.empty:
         return math.nan, math.nan
     background = ok["background"].astype(bool)
@@ -165,12 +166,7 @@ def reference_points(*, quick=False) -> list[dict]:
 def default_grid(*, quick=False) -> list[dict]:
     """The noise-free references and the coarse points of :func:`scans` (the search adds
     its refined points to them)."""
-    return reference_points(quick=quick) + [p for scan in scans(quick=quick) for x in scan.coarse
-                                            for p in scan.points_at(x)]
-
-
-#: The quick search's first points (:func:`default_grid` with ``quick=True``).
-QUICK = default_grid(quick=True)
+    return reference_points(quick=quick) + coarse_points(scans(quick=quick))
 
 
 def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
@@ -190,12 +186,10 @@ def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
 
 # ------------------------------------------------------------------------ the readers
 def _by_sigma(signals: pd.DataFrame, backgrounds: pd.DataFrame):
-    """Per sigma with a background (none is needed at sigma = 0: the clean chain reflects
-    nothing): the sigma, the signal's and the background's seeds."""
+    """Per sigma with a background: the sigma, the signal's and the background's seeds."""
     out = []
     for sigma, group in signals.groupby("sigma"):
-        back = (backgrounds.loc[backgrounds["sigma"] == sigma, "E_refl_frac"].to_numpy(float)
-                if sigma > 0 else np.zeros(1))
+        back = backgrounds.loc[backgrounds["sigma"] == sigma, "E_refl_frac"].to_numpy(float)
         if back.size:
             out.append((float(sigma), group["E_refl_frac"].to_numpy(float), back))
     return out
@@ -256,9 +250,12 @@ def thresholds(table: pd.DataFrame, *, level=LEVEL, bootstrap=BOOTSTRAP, confide
                seed=0) -> pd.DataFrame:
     """Per dn: the noise sigma / |dn| up to which the reflection stands out, with intervals.
 
-    At every sigma measured (coarse or refined) the excess's z-score (:func:`excess_z`) is
-    compared with ``level``; the threshold lies between the largest sigma that stands out
-    and the next sigma measured. A background row serves every dn of its size ``|dn|``.
+    At every noisy sigma measured (coarse or refined) the excess's z-score
+    (:func:`excess_z`) is compared with ``level``; the threshold lies between the largest
+    sigma that stands out and the next sigma measured. A background row serves every dn of
+    its size ``|dn|``. The noise-free reference (sigma = 0) is no noise level and is left
+    out: with no background and no error it always stands out, so it would put a threshold
+    between 0 and the smallest sigma where the reflection stands out nowhere.
 
     Parameters
     ----------
@@ -281,16 +278,18 @@ def thresholds(table: pd.DataFrame, *, level=LEVEL, bootstrap=BOOTSTRAP, confide
         (the percentile interval of the threshold over the resampled seeds; a resample in
         which no sigma stands out counts as 0, one in which every sigma does as the largest),
         ``survival`` ("threshold"; "everywhere": it stands out at every sigma, ``sigma_max``
-        is the largest, a lower bound, ``sigma_err`` 0 and ``sigma_high`` inf; "nowhere":
-        all NaN), ``sigmas`` (measured) and ``seeds`` (the fewest at any noisy sigma).
+        is the largest, a lower bound, ``sigma_err`` 0 and ``sigma_high`` inf; "nowhere": it
+        stands out at no sigma measured, so the threshold lies below the scan: ``sigma_high``
+        is the smallest sigma, an upper bound, the rest NaN), ``sigmas``
+        (the noisy sigmas measured) and ``seeds`` (the fewest at any of them).
     """
     columns = ["dn", "sigma_max", "sigma_err", "sigma_low", "sigma_high", "sigma_boot_low",
                "sigma_boot_high", "survival", "sigmas", "seeds"]
-    ok = _successful(table)
+    ok = _measured(table)
     if ok.empty:
         return pd.DataFrame([], columns=columns)
     background = ok["background"].astype(bool)
-    signals, backgrounds = ok[~background], ok[background]
+    signals, backgrounds = ok[~background & (ok["sigma"] > 0)], ok[background]
     rows = []
     for dn, group in signals.groupby("dn"):
         own = backgrounds[backgrounds["dn"].abs() == abs(dn)]
@@ -300,11 +299,11 @@ def thresholds(table: pd.DataFrame, *, level=LEVEL, bootstrap=BOOTSTRAP, confide
         sigmas = np.array([m[0] for m in measured])
         z = np.array([float(excess_z(signal, back)) for _, signal, back in measured])
         last = int(_last_standing(z, level))
-        noisy = [min(signal.size, back.size) for sigma, signal, back in measured if sigma > 0]
-        row = {"dn": float(dn), "sigmas": len(sigmas), "seeds": min(noisy, default=0)}
+        row = {"dn": float(dn), "sigmas": len(sigmas),
+               "seeds": min(min(signal.size, back.size) for _, signal, back in measured)}
         if last < 0:
             row.update(sigma_max=math.nan, sigma_err=math.nan, sigma_low=math.nan,
-                       sigma_high=math.nan, survival="nowhere")
+                       sigma_high=sigmas[0], survival="nowhere")
         elif last == len(sigmas) - 1:
             row.update(sigma_max=sigmas[last], sigma_err=0.0, sigma_low=sigmas[last],
                        sigma_high=math.inf, survival="everywhere")
@@ -329,7 +328,9 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
     """C6.6 (:mod:`studies.claims`): the dn > 0 threshold ~1%, the dn < 0 one beyond 5%.
 
     The interval judged is the bracket of the crossing widened to the seeds' bootstrap
-    interval (:func:`thresholds`).
+    interval (:func:`thresholds`). A reflection that stands out at no sigma scanned has its
+    threshold below the smallest: "differs" (dn > 0) or "refuted" (dn < 0) when that lies at
+    or below the claimed value, else "not measured".
     """
     found = thresholds(table)
     rows = []
@@ -348,8 +349,7 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
                      f"bootstrap interval over {r.seeds} seeds ({r.sigma_boot_low:.4g}, "
                      f"{r.sigma_boot_high:.4g})")
             if r.survival == "nowhere":
-                rows.append(not_measured("C6.6", quantity, "the reflection stands out from the "
-                                         "noise's at no sigma measured"))
+                rows.append(_below_scan(quantity, r, claimed, expected, sign))
                 continue
             low, high = _interval(r)
             if r.survival == "everywhere":
@@ -368,9 +368,22 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
     return claims_frame(rows)
 
 
+def _below_scan(quantity, r, claimed, expected, sign) -> dict:
+    """The claim row of a dn whose reflection stands out at no sigma scanned: its threshold
+    lies below the smallest, ``r.sigma_high``."""
+    note = (f"stands out at no sigma scanned, not even the smallest ({r.sigma_high:.4g}): the "
+            f"threshold lies below the scan")
+    if r.sigma_high > claimed:
+        return claim_row("C6.6", quantity, math.nan, 0.0, r.sigma_high, expected, "not measured",
+                         f"{note}, which starts above the claimed {claimed:g}")
+    # below the claimed value: a dn > 0 threshold off the claimed ~1%, a dn < 0 one short of 5%
+    return claim_row("C6.6", quantity, math.nan, 0.0, r.sigma_high, expected,
+                     "differs" if sign > 0 else "refuted", note)
+
+
 def summarize(table: pd.DataFrame) -> str:
     lines = ["mean reflected energy fraction (interface | noise alone), rows sigma/|dn|:"]
-    ok = _successful(table)
+    ok = _measured(table)
     if not ok.empty:
         lines.append(ok.pivot_table(index="sigma", columns=["dn", "background"],
                                     values="E_refl_frac").to_string(
@@ -382,7 +395,8 @@ def summarize(table: pd.DataFrame) -> str:
     for r in found.itertuples():
         boot = f"; bootstrap {r.sigma_boot_low:.3g} .. {r.sigma_boot_high:.3g} ({r.seeds} seeds)"
         if r.survival == "nowhere":
-            lines.append(f"dn = {r.dn:+.2f}: the reflection stands out at no sigma measured")
+            lines.append(f"dn = {r.dn:+.2f}: the reflection stands out at no sigma/|dn| measured, "
+                         f"not even the smallest ({r.sigma_high:.3g}): its threshold lies below")
         elif r.survival == "everywhere":
             lines.append(f"dn = {r.dn:+.2f}: the reflection stands out at every sigma/|dn| "
                          f"measured (>= {r.sigma_max:.3g}){boot}")

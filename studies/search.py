@@ -9,8 +9,10 @@ with a loss that is non-zero only on the intervals that still hold an unresolved
 
 - :class:`Extrema`: an interval is refined while it lies inside the bracket of a local
   minimum (maximum) that the scan's points show, read as :func:`local_extrema` reads them,
-  and that extremum's interval is wider than twice the resolution (noise on a flat stretch
-  makes no extremum, so it is not refined);
+  and that extremum's interval is wider than twice the resolution. Noise on a flat stretch
+  seldom makes an extremum (about one in 80 stretches of 41 points of pure noise, at the
+  default three errors); a bracket that noise keeps wide stops being refined once it holds
+  ``BRACKET_POINTS`` points;
 - :class:`Crossing`: an interval is refined while it is wider than the resolution and the
   quantity crosses ``level`` across it.
 
@@ -36,6 +38,12 @@ from studies.sweep import open_executor, point_key, run_sweep
 
 #: Rounds of refinement at most (a bisection from a 0.05 grid to 0.002 takes 5).
 MAX_ROUNDS = 12
+#: Points a bracket may hold before it is refined no further: then the noise, not the
+#: spacing, sets its width.
+BRACKET_POINTS = 24
+#: Reduced chi-square above which a quadratic is the wrong model of an extremum's points (a
+#: plateau): its interval is then the bracket, not the vertex's.
+CHI2_MAX = 4.0
 
 
 @dataclasses.dataclass(frozen=True)
@@ -69,9 +77,8 @@ class Extrema:
         """
         resolution = self.resolution / x_scale
         open_brackets = [(m["bracket_low"] / x_scale, m["bracket_high"] / x_scale)
-                         for m in local_extrema(x, y, err, kind=self.kind,
-                                                significance=self.significance)
-                         if m["high"] - m["low"] > 2 * self.resolution * (1 + 1e-9)]
+                         for m in self.answers(x, y, err)
+                         if not m["resolved"] and m["points"] < BRACKET_POINTS]
 
         @adaptive.learner.learner1D.uses_nth_neighbors(0)
         def loss(xs, ys):
@@ -87,6 +94,14 @@ class Extrema:
     def told(self, y, err):
         """What the learner is told at a point: the quantity and its error."""
         return np.array([y, err])
+
+    def answers(self, x, y, err) -> list[dict]:
+        """The extrema the points show (:func:`local_extrema`), each with ``resolved``: its
+        interval within the resolution on each side."""
+        found = local_extrema(x, y, err, kind=self.kind, significance=self.significance)
+        for m in found:
+            m["resolved"] = m["high"] - m["low"] <= 2 * self.resolution * (1 + 1e-9)
+        return found
 
 
 @dataclasses.dataclass(frozen=True)
@@ -118,6 +133,14 @@ class Crossing:
     def told(self, y, err):
         return np.array([y - self.level, err])
 
+    def answers(self, x, y, err) -> list[dict]:
+        """The crossings the points show (:func:`crossings`), each with ``resolved``: its
+        bracket within the resolution."""
+        found = crossings(x, y, self.level)
+        for c in found:
+            c["resolved"] = c["high"] - c["low"] <= self.resolution * (1 + 1e-9)
+        return found
+
 
 Goal = Extrema | Crossing
 
@@ -140,16 +163,15 @@ class Scan:
     coarse : sequence of float
         The first values of ``axis`` (at least 3).
     goal : Extrema or Crossing
-        What is looked for.
-    bounds : (float, float), optional
-        The range refined (default: the coarse values' range).
+        What is looked for; the range refined is the coarse values' range (``bounds``).
     points : callable, optional
         ``points(x) -> list of dict``: the sweep points measured at ``x`` (default: one,
         ``{**fixed, axis: x}``).
     value : callable, optional
         ``value(rows) -> (y, y_err)``: the quantity at ``x`` from the rows of its points, a
         DataFrame (default: the single row's ``column`` and ``column + "_err"``). NaN marks a
-        value that could not be measured: the search leaves it out.
+        value that could not be measured: no answer is read from it, and it is not asked for
+        again (an interval split there stays as it is).
     column : str
         The column the default ``value`` reads.
     """
@@ -158,7 +180,6 @@ class Scan:
     axis: str
     coarse: Sequence[float]
     goal: Goal
-    bounds: tuple[float, float] | None = None
     points: Callable[[float], list[dict]] | None = None
     value: Callable[[pd.DataFrame], tuple[float, float]] | None = None
     column: str = "y"
@@ -168,12 +189,9 @@ class Scan:
         if len(self.coarse) < 3:
             raise ValueError(f"coarse must hold at least 3 distinct values of {self.axis}; got "
                              f"{self.coarse}")
-        if self.bounds is None:
-            self.bounds = (self.coarse[0], self.coarse[-1])
-        lo, hi = (float(b) for b in self.bounds)
-        if not lo < hi or self.coarse[0] < lo or self.coarse[-1] > hi:
-            raise ValueError(f"bounds must contain the coarse values; got {self.bounds}")
-        self.bounds = (lo, hi)
+        if not all(math.isfinite(x) for x in self.coarse):
+            raise ValueError(f"coarse must hold finite values of {self.axis}; got {self.coarse}")
+        self.bounds = (self.coarse[0], self.coarse[-1])
 
     def points_at(self, x: float) -> list[dict]:
         if self.points is not None:
@@ -217,7 +235,9 @@ def search(study: str, run_point, scans: Sequence[Scan], *, extra=(), columns=()
         Every point's row, once each (a point shared by two scans runs once), with
         ``stage`` (``"coarse"`` or ``"refined"``) and ``round`` (0 for the coarse scan).
         ``table.attrs["counts"]`` adds up the sweeps' counts; ``table.attrs["search"]``
-        lists per scan the points it asked for and whether it ended resolved.
+        lists per scan the points it asked for, the answers its points show and whether
+        every one ended resolved (an extremum within its resolution; one that noise keeps
+        wide does not).
     """
     if isinstance(max_rounds, bool) or not isinstance(max_rounds, int) or max_rounds < 0:
         raise ValueError(f"max_rounds must be an integer >= 0; got {max_rounds!r}")
@@ -252,9 +272,11 @@ def search(study: str, run_point, scans: Sequence[Scan], *, extra=(), columns=()
                     measured[k][x] = scan.value_of(pd.DataFrame(
                         [rows[point_key(study, p)] for p in scan.points_at(x)]))
                 learner = _learner(scan, measured[k])
-                asked[k] = _next_points(scan, learner) if round_ < max_rounds else []
+                asked[k] = _next_points(scan, learner, measured[k]) if round_ < max_rounds else []
                 history[k]["asked"] += len(asked[k])
-                history[k]["resolved"] = not _open_intervals(learner)
+                answers = scan.goal.answers(*_arrays(measured[k]))
+                history[k]["answers"] = len(answers)
+                history[k]["resolved"] = all(a["resolved"] for a in answers)
             if not any(asked):
                 break
     order = list(rows)
@@ -280,20 +302,27 @@ def grid_or_search(study: str, run_point, grid, scans: Sequence[Scan], *, extra=
     return search(study, run_point, scans, extra=extra, max_rounds=max_rounds, **options)
 
 
-def _learner(scan: Scan, measured: dict):
-    """A learner told every point of the scan so far, its loss built from all of them (so a
-    rerun with the same rows asks for the same points)."""
+def coarse_points(scans: Sequence[Scan]) -> list[dict]:
+    """Every sweep point of the scans' coarse values (a study's ``default_grid``; the search
+    adds its refined points to them)."""
+    return [p for scan in scans for x in scan.coarse for p in scan.points_at(x)]
+
+
+def _arrays(measured: dict):
+    """``x, y, err`` of the measured points of a scan, in order of x (NaN values left out)."""
     good = sorted(x for x, (y, _) in measured.items() if math.isfinite(y))
-    x = np.array(good, dtype=float)
-    y = np.array([measured[v][0] for v in good], dtype=float)
-    err = np.array([measured[v][1] for v in good], dtype=float)
+    return (np.array(good, dtype=float), np.array([measured[v][0] for v in good], dtype=float),
+            np.array([measured[v][1] for v in good], dtype=float))
+
+
+def _learner(scan: Scan, measured: dict):
+    """A learner told every measured point of the scan so far, its loss built from all of
+    them (so a rerun with the same rows asks for the same points)."""
+    x, y, err = _arrays(measured)
     learner = adaptive.Learner1D(None, bounds=scan.bounds, loss_per_interval=scan.goal.loss(
         scan.bounds[1] - scan.bounds[0], x, y, err))
-    for v in good:
-        learner.tell(v, scan.goal.told(*measured[v]))
-    for v in measured:
-        if v not in learner.data:   # unmeasurable: never asked for again, never in a loss
-            learner.tell_pending(v)
+    for v in x:
+        learner.tell(float(v), scan.goal.told(*measured[float(v)]))
     return learner
 
 
@@ -301,15 +330,15 @@ def _open_intervals(learner) -> int:
     return sum(1 for loss in learner.losses.values() if loss > 0)
 
 
-def _next_points(scan: Scan, learner) -> list[float]:
-    """The learner's next points, one per interval that still holds an answer."""
+def _next_points(scan: Scan, learner, measured: dict) -> list[float]:
+    """The learner's next points: as many as intervals still hold an answer (the learner
+    shares them out by loss), none that was measured or failed before."""
     wanted = _open_intervals(learner)
     if wanted == 0:
         return []
     points, _ = learner.ask(wanted, tell_pending=False)
     digits = scan.digits()
-    known = set(learner.data) | set(learner.pending_points)
-    return sorted({round(float(x), digits) for x in points} - known)
+    return sorted({round(float(x), digits) for x in points} - set(measured))
 
 
 # ------------------------------------------------------------------- reading the answers
@@ -317,14 +346,17 @@ def local_extrema(x, y, y_err, *, kind="minimum", significance=3.0, level=2.0) -
     """The local minima (or maxima) that the sampled points show, each with its interval.
 
     A point is a minimum when it is the lowest of its stretch and, on each side, the
-    quantity rises above it by more than ``significance`` combined standard errors before
-    any lower point comes (its prominence stands out from the noise on both sides). Its
+    quantity rises above it by more than ``significance`` combined standard errors, at two
+    points in a row (one outlier is no rise), before any lower point comes (its prominence
+    stands out from the noise on both sides). Its
     bracket holds every point of that stretch that is level with it (within ``level``
     combined errors), and one point more on each side: a noisy plateau is bracketed whole.
-    Where the bracket holds five points or more, a quadratic weighted by the errors is fitted
-    to them, and the interval is its vertex's 95% interval (delta method, the covariance
-    scaled up by the fit's reduced chi-square when that exceeds 1) within the bracket;
-    otherwise the interval is the bracket. The ends of the range are not minima.
+    Where the bracket holds five points or more and a quadratic weighted by the errors fits
+    them (a reduced chi-square up to ``CHI2_MAX``) with a curvature of three standard
+    errors (a flat bottom has none to speak of), the minimum is its vertex and the
+    interval the vertex's 95% interval (delta method, the covariance scaled up by the
+    chi-square when that exceeds 1) within the bracket; otherwise the minimum is the lowest
+    point and the interval the bracket. The ends of the range are not minima.
 
     Parameters
     ----------
@@ -337,10 +369,10 @@ def local_extrema(x, y, y_err, *, kind="minimum", significance=3.0, level=2.0) -
     Returns
     -------
     list of dict
-        ``x`` (the extremal point), ``low``, ``high`` (the interval), ``bracket_low``,
-        ``bracket_high``, ``x_fit`` (the fitted vertex, NaN without a fit), ``y``, ``y_err``
-        (at the extremal point), ``prominence`` (the lesser rise to either side, in units of
-        y), ``points`` (in the bracket), in order of x.
+        ``x`` (the fitted vertex, or the extremal point without a fit), ``low``, ``high``
+        (the interval), ``bracket_low``, ``bracket_high``, ``lowest`` (the extremal point),
+        ``y``, ``y_err`` (there), ``prominence`` (the lesser rise to either side, in units
+        of y), ``points`` (in the bracket), in order of x.
     """
     if kind not in ("minimum", "maximum"):
         raise ValueError(f"kind must be 'minimum' or 'maximum'; got {kind!r}")
@@ -366,13 +398,16 @@ def local_extrema(x, y, y_err, *, kind="minimum", significance=3.0, level=2.0) -
         stretch = np.arange(edges[0], edges[1] + 1)
         level_with = stretch[z[stretch] - z[k] <= level * np.hypot(err[k], err[stretch])]
         left, right = max(level_with.min() - 1, edges[0]), min(level_with.max() + 1, edges[1])
-        _, vertex = _vertex(x[left:right + 1], z[left:right + 1], err[left:right + 1])
+        chi2, vertex = _vertex(x[left:right + 1], z[left:right + 1], err[left:right + 1])
+        if chi2 > CHI2_MAX:   # not a parabola (a plateau): only the bracket says where
+            vertex = None
         low, high = x[left], x[right]
         if vertex is not None:
             low, high = max(low, vertex[1]), min(high, vertex[2])
-        out.append({"x": float(x[k]), "low": float(low), "high": float(high),
+        out.append({"x": float(x[k]) if vertex is None else float(vertex[0]),
+                    "low": float(low), "high": float(high),
                     "bracket_low": float(x[left]), "bracket_high": float(x[right]),
-                    "x_fit": math.nan if vertex is None else float(vertex[0]),
+                    "lowest": float(x[k]),
                     "y": float(y[k]), "y_err": float(err[k]),
                     "prominence": float(min(z[edges[0]], z[edges[1]]) - z[k]),
                     "points": int(right - left + 1)})
@@ -381,12 +416,16 @@ def local_extrema(x, y, y_err, *, kind="minimum", significance=3.0, level=2.0) -
 
 def _first_above(z, err, k, step, errors):
     """The nearest point from ``k`` towards ``step`` more than ``errors`` combined errors
-    above it, or None if a lower point (or the end) comes first."""
+    above it, with the point after it above that too (one outlier does not end a stretch),
+    or None if a lower point (or the end) comes first."""
     j = k + step
     while 0 <= j < len(z):
         if z[j] < z[k]:
             return None
-        if z[j] - z[k] > errors * math.hypot(err[k], err[j]):
+        above = z[j] - z[k] > errors * math.hypot(err[k], err[j])
+        after = j + step
+        confirmed = not 0 <= after < len(z) or z[after] - z[k] > errors * math.hypot(err[k], err[after])
+        if above and confirmed:
             return j
         j += step
     return None
@@ -396,17 +435,19 @@ def _vertex(x, z, err):
     """A weighted quadratic through five points or more: ``(chi2, vertex)``, its reduced
     chi-square (1 with fewer points) and ``(x0, low, high)``, the vertex and its 95%
     interval from the fit's covariance (delta method, scaled up by ``chi2`` when that
-    exceeds 1), or None without an upward curvature with its vertex among the points."""
+    exceeds 1), or None without an upward curvature of three standard errors with its
+    vertex among the points."""
     if len(x) < 5 or not np.all(err > 0):
         return 1.0, None
     centre, scale = x.mean(), max(np.ptp(x), 1e-300)
     u = (x - centre) / scale
     coef, cov = np.polyfit(u, z, 2, w=1 / err, cov="unscaled")
     chi2 = float(np.sum(((z - np.polyval(coef, u)) / err) ** 2)) / (len(x) - 3)
-    a, b, _ = coef
-    if not a > 0 or not u.min() <= -b / (2 * a) <= u.max():
-        return chi2, None
     cov = cov * max(chi2, 1.0)
+    a, b, _ = coef
+    # a curvature the errors cannot tell from none (a flat bottom) locates nothing
+    if not a > 3 * math.sqrt(cov[0, 0]) or not u.min() <= -b / (2 * a) <= u.max():
+        return chi2, None
     vertex = -b / (2 * a)
     gradient = np.array([b / (2 * a * a), -1 / (2 * a)])
     half = 1.96 * math.sqrt(float(gradient @ cov[:2, :2] @ gradient))
@@ -416,7 +457,8 @@ def _vertex(x, z, err):
 
 def crossings(x, y, level) -> list[dict]:
     """Where the sampled ``y(x)`` crosses ``level``: between each pair of neighbours on
-    opposite sides, with the linear interpolation between them.
+    opposite sides, with the linear interpolation between them. A point exactly on the
+    level is a crossing where its neighbours lie on opposite sides of it (a touch is none).
 
     Returns
     -------
@@ -430,8 +472,15 @@ def crossings(x, y, level) -> list[dict]:
     x, y = x[finite][order], y[finite][order] - level
     out = []
     for k in range(len(x) - 1):
-        if y[k] == 0 or y[k] * y[k + 1] < 0:
-            at = x[k] if y[k] == 0 else x[k] + (x[k + 1] - x[k]) * y[k] / (y[k] - y[k + 1])
+        if y[k] * y[k + 1] < 0:
+            at = x[k] + (x[k + 1] - x[k]) * y[k] / (y[k] - y[k + 1])
             out.append({"x": float(at), "low": float(x[k]), "high": float(x[k + 1]),
                         "rising": bool(y[k + 1] > y[k])})
+        elif y[k + 1] == 0 and y[k] != 0:
+            # on the level: a crossing if the next point off it lies on the other side
+            ahead = y[k + 2:][y[k + 2:] != 0]
+            if ahead.size and ahead[0] * y[k] < 0:
+                j = k + 2 + int(np.flatnonzero(y[k + 2:] != 0)[0])
+                out.append({"x": float(x[k + 1]), "low": float(x[k]), "high": float(x[j]),
+                            "rising": bool(y[k] < 0)})
     return out

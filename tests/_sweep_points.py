@@ -24,3 +24,21 @@ def dips(*, x):
     """A smooth profile with narrow Lorentzian dips at known places: one row."""
     y = 1.0 + 0.1 * x - sum(d / (1 + ((x - c) / w) ** 2) for c, d, w in DIPS)
     return {"x": x, "y": float(y), "y_err": 0.0, "above": float(np.tanh((x - 0.6180) / 0.003))}
+
+
+def noisy_dips(*, x):
+    """:func:`dips` measured with a known error (a deterministic draw per x), failing at
+    x = 0.3: one row."""
+    if x == 0.3:
+        raise RuntimeError("this point fails")
+    err = 2e-3
+    draw = np.random.default_rng(round(x * 1e6)).standard_normal()
+    return {"x": x, "y": dips(x=x)["y"] + err * draw, "y_err": err}
+
+
+def plateau(*, x):
+    """A minimum whose bottom is flat over [0.4, 0.6] within its errors: one row."""
+    err = 1e-3
+    draw = np.random.default_rng(round(x * 1e6)).standard_normal()
+    y = max(abs(x - 0.5) - 0.1, 0.0) + err * draw
+    return {"x": x, "y": y, "y_err": err}

@@ -56,6 +56,17 @@ def test_the_pivot_claim_follows_the_fitted_pivot():
     assert right["C6.4"] == ["reproduced"]
 
 
+def test_a_pivot_at_an_end_of_the_range_searched_is_not_measured():
+    # the best collapse lies at p < 0: the misfit is least at p = 0, the end of the search
+    table = collapse_table(-1.0)
+    fit = interface.fit_pivot(table, bootstrap=0)
+    assert fit["at_edge"] and fit["p"] == pytest.approx(0.0, abs=1e-3)
+    claims = interface.claims(table, bootstrap=FEW).set_index("claim")
+    assert claims.loc["C6.3", "verdict"] == "not measured"
+    assert "end of the range searched" in claims.loc["C6.3", "note"]
+    assert not interface.fit_pivot(collapse_table(1.65), bootstrap=0)["at_edge"]
+
+
 def test_a_reflection_rising_with_n_refutes_c6_4():
     table = collapse_table(1.65)
     table["E_refl_frac"] = np.clip(table["n1"] - table["n2"], 0, None) * table["n1"]

@@ -47,9 +47,15 @@ def test_the_disorder_law_with_intervals_answers_c7_2_and_c7_3():
     verdicts = by_claim(disorder.claims(table))
     assert verdicts["C7.2"] == ["reproduced"] * 3
     # the law's own gamma at (2.4, 0.04) is 0.015, not the quoted 0.02
-    assert verdicts["C7.3"] == ["refuted"]
-    again = by_claim(disorder.claims(law_table(1.5, claimed["B"], claimed["C"], gamma_at_max=0.02)))
-    assert again["C7.2"][0] == "differs" and again["C7.3"] == ["reproduced"]
+    assert verdicts["C7.3"] == ["differs"]
+    quoted = by_claim(disorder.claims(law_table(claimed["alpha"], claimed["B"], claimed["C"],
+                                                gamma_at_max=0.02)))
+    assert quoted["C7.3"] == ["reproduced"]
+    steeper = by_claim(disorder.claims(law_table(1.5, claimed["B"], claimed["C"])))
+    assert steeper["C7.2"][0] == "differs"
+    # at alpha 1.5 the largest decay moves away from eps 0.04 when gamma there is the quoted one
+    assert by_claim(disorder.claims(law_table(1.5, claimed["B"], claimed["C"],
+                                              gamma_at_max=0.02)))["C7.3"] == ["differs"]
 
 
 def test_flagged_fits_and_stronger_disorder_stay_out_of_the_law():
@@ -86,10 +92,13 @@ def test_dimer_minima_come_with_intervals_and_answer_c7_6():
     for (_, m), centre in zip(found.iterrows(), (2.635, 2.747), strict=True):
         assert m["dn_low"] <= centre - 2.5 <= m["dn_high"]
         assert m["dn_high"] - m["dn_low"] <= 2 * dimer.RESOLUTION
+    first = "n_b of the first minimum at dn > 0, n_a = 2.5"
     verdicts = dimer.claims(table).set_index("quantity")["verdict"]
-    assert verdicts.str.startswith("reproduced").any()
-    shifted = dimer.claims(dimer_table((2.70,))).query("claim == 'C7.6'")
-    assert "differs" in shifted["verdict"].tolist()
+    assert verdicts[first] == "reproduced"
+    assert dimer.claims(dimer_table((2.70,))).set_index("quantity").loc[first, "verdict"] == "differs"
+    # coarse points only: the dip at 2.64 is seen but not resolved, so not judged
+    coarse = table[np.isclose((table["n_b"] - 2.51) / 0.025, np.round((table["n_b"] - 2.51) / 0.025))]
+    assert dimer.claims(coarse).set_index("quantity").loc[first, "verdict"] == "not measured"
 
 
 def test_a_negative_decay_rate_is_never_a_minimum_below_zero():
@@ -109,21 +118,28 @@ def test_mass_dimer_claims_count_the_quiet_anti_resonances():
     tail *= (1 + 2 * np.exp(-(((eps - 0.25) / 0.04) ** 2)) + 2 * np.exp(-(((eps - 0.12) / 0.02) ** 2))
              + 0.5 * np.exp(-(((eps - 0.7) / 0.05) ** 2)) + 0.5 * np.exp(-(((eps - 0.5) / 0.05) ** 2)))
     # the attenuation peaks between the anti-resonances, the strongest near 0.6
-    def attenuation(e):
-        return 0.02 * np.exp(-(((e - 0.6) / 0.08) ** 2)) + 3e-3 * np.exp(-(((e - 0.24) / 0.03) ** 2))
+    def attenuation(e, between=True):
+        return (0.02 * np.exp(-(((e - 0.6) / 0.08) ** 2)) + 3e-3 * np.exp(-(((e - 0.24) / 0.03) ** 2))
+                + between * 3e-4 * np.exp(-(((e - 0.12) / 0.01) ** 2)))
 
     gamma = attenuation(eps)
     table = pd.DataFrame({"kind": "mass_dimer", "eps": eps, "tail": tail, "tail_log_err": 0.01,
                           "gamma": gamma, "gamma_err": 1e-6, "status": "success"})
     found = mass.resonances(table)
-    assert [round(a["eps"], 2) for a in found["anti_resonances"][:3]] == [0.34, 0.15, 0.09]
+    anti = found["anti_resonances"]
+    assert len(anti) == 3
+    assert all(a["eps_low"] <= c <= a["eps_high"] and a["resolved"]
+               for a, c in zip(anti, (0.343, 0.155, 0.09), strict=True))
     assert [round(m["eps"], 1) for m in found["other_minima"]] == [0.6]
     fine = np.linspace(0.2, 0.3, 100001)
     peaks = (0.6, fine[np.argmax(attenuation(fine))])
-    assert [r["eps_low"] <= p <= r["eps_high"] for r, p in zip(found["resonances"], peaks, strict=True)] \
-        == [True, True]   # strongest first
+    strongest = found["resonances"][:2]   # strongest first; the third is the one at 0.12
+    assert all(r["eps_low"] <= p <= r["eps_high"] for r, p in zip(strongest, peaks, strict=True))
     row = mass.claims(table).set_index("claim").loc["M.5"]
     assert row["verdict"] == "reproduced" and row["low"] <= 0.343 <= row["high"]
+    # without a resonance between the two smallest anti-resonances the claim does not hold
+    table["gamma"] = attenuation(eps, between=False)
+    assert mass.claims(table).set_index("claim").loc["M.5", "verdict"] == "differs"
 
 
 @pytest.mark.parametrize("name", sorted(STUDIES))

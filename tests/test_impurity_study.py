@@ -39,8 +39,11 @@ def test_bad_impurity_points_say_what_to_do(params, match):
 
 def test_the_grid_keeps_exponents_above_two():
     grid = impurity.default_grid()
-    assert all(p["n_imp"] > 2 for p in grid) and {p["s"] for p in grid} == {1, 2, 3}
-    assert len(impurity.default_grid(quick=True)) == len(impurity.QUICK)
+    assert {p["s"] for p in grid} == {1, 2, 3}
+    for points in (grid, impurity.default_grid(quick=True)):
+        assert all(p["n_imp"] > impurity.N_IMP_MIN for p in points)
+        # both signs of dn reflect (C6.5): both are measured, with the uniform chain between
+        assert {np.sign(round(p["n_imp"] - p["n"], 6)) for p in points} == {-1, 0, 1}
 
 
 def test_amplitude_runs_the_impurity_at_each_striker_speed():

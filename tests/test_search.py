@@ -4,7 +4,7 @@ resolution; every point an ordinary cached row."""
 import numpy as np
 import pandas as pd
 import pytest
-from _sweep_points import DIPS, dips
+from _sweep_points import DIPS, dips, noisy_dips, plateau
 
 from studies.search import Crossing, Extrema, Scan, crossings, local_extrema, search
 
@@ -30,6 +30,32 @@ def test_the_search_locates_minima_narrower_than_its_coarse_grid(tmp_path):
     pd.testing.assert_frame_equal(again, table)
 
 
+def test_with_noise_and_a_failing_point_the_minima_are_still_found_and_the_point_not_retried():
+    scan = Scan(fixed={}, axis="x", coarse=np.round(np.arange(0.0, 1.0001, 0.05), 3),
+                goal=Extrema("minimum", RESOLUTION))
+    table = search("noisy_dips", noisy_dips, [scan], workers=1)
+    assert (table["x"] == 0.3).sum() == 1 and table.loc[table["x"] == 0.3, "status"].iloc[0] \
+        == "exception"
+    ok = table[table["status"] != "exception"]
+    found = local_extrema(ok["x"], ok["y"], ok["y_err"])
+    for centre, _, _ in DIPS:
+        assert any(m["low"] <= centre <= m["high"] for m in found), centre
+    for m in found:   # each minimum has its interval; the narrow ones are resolved
+        assert m["low"] <= m["x"] <= m["high"]
+    assert sum(m["high"] - m["low"] <= 2 * RESOLUTION * (1 + 1e-9) for m in found) >= 2
+
+
+def test_a_minimum_whose_bottom_noise_keeps_wide_is_bracketed_whole_and_not_called_resolved():
+    scan = Scan(fixed={}, axis="x", coarse=np.round(np.arange(0.0, 1.0001, 0.05), 3),
+                goal=Extrema("minimum", RESOLUTION))
+    table = search("plateau", plateau, [scan], workers=1)
+    found = local_extrema(table["x"], table["y"], table["y_err"])
+    assert len(found) == 1
+    assert found[0]["low"] <= 0.42 and found[0]["high"] >= 0.58   # the flat bottom, whole
+    assert not table.attrs["search"][0]["resolved"]
+    assert len(table) < 80   # refinement stops once noise sets the bracket
+
+
 def test_the_search_brackets_a_crossing_to_its_resolution(tmp_path):
     scan = Scan(fixed={}, axis="x", coarse=np.linspace(0.0, 1.0, 6), column="above",
                 goal=Crossing(0.0, RESOLUTION))
@@ -51,13 +77,20 @@ def test_noise_on_a_flat_stretch_rarely_makes_a_minimum_and_a_deep_dip_always_do
         false += len(local_extrema(x, 1 + err * rng.standard_normal(x.size), err))
         minima = local_extrema(x, 1 + err * rng.standard_normal(x.size) - dip, err)
         found += any(m["low"] < 0.5 < m["high"] for m in minima)
-    assert false <= 25          # over 100 stretches of 41 noisy points
+    assert false <= 5           # over 100 stretches of 41 noisy points
     assert found >= 95
+
+
+def test_a_crossing_is_read_between_opposite_signs_and_a_touch_is_none():
+    assert crossings([0, 1, 2], [1.0, 0.0, 1.0], 0.0) == []
+    found = crossings([0, 1, 2], [-1.0, 0.0, 1.0], 0.0)
+    assert len(found) == 1 and found[0]["x"] == 1.0 and found[0]["rising"]
+    assert crossings([0, 1, 2, 3], [1.0, 0.5, -0.5, -1.0], 0.0)[0]["x"] == pytest.approx(1.5)
 
 
 @pytest.mark.parametrize("bad, message", [
     ({"coarse": [0.0, 1.0]}, "at least 3"),
-    ({"bounds": (0.2, 0.5)}, "bounds must contain"),
+    ({"coarse": [0.0, 0.5, float("nan")]}, "finite"),
 ])
 def test_a_scan_refuses_what_it_cannot_search(bad, message):
     options = {"fixed": {}, "axis": "x", "coarse": [0.0, 0.5, 1.0],

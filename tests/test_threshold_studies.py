@@ -38,9 +38,10 @@ def noisy_interface(*, dn, sigma, seed, background=False):
 ONSET_AT = {-0.5: -4.0, -0.2: -1.33, 0.0: 0.41}
 
 
-def combined_interface(*, dn, mass_ratio):
-    """The combined study's row: E_refl = ONSET 4**(log2(m2/m1) - onset)."""
-    e = combined.ONSET * 4.0 ** (math.log2(mass_ratio) - ONSET_AT[dn])
+def combined_interface(*, dn, mass_ratio, onset=None):
+    """The combined study's row: E_refl = ONSET 4**(log2(m2/m1) - onset), the onset
+    ``ONSET_AT[dn]`` unless given."""
+    e = combined.ONSET * 4.0 ** (math.log2(mass_ratio) - (ONSET_AT[dn] if onset is None else onset))
     r = math.sqrt(e)
     return {"dn": float(dn), "mass_ratio": float(mass_ratio), "E_refl_frac": e,
             "m_eff": (1 + r) / (1 - r), "status": "success"}
@@ -52,11 +53,12 @@ WIDTH = 0.2
 DN_CROSS = {n: WIDTH * math.log(1 - impurity.COLLECTIVE / p) for n, p in PLATEAU.items()}
 
 
-def impurity_point(*, n, n_imp, s):
-    """The impurity study's row: v_ratio / two_body = plateau (1 - exp(dn / WIDTH)) for dn < 0."""
+def impurity_point(*, n, n_imp, s, plateau=None):
+    """The impurity study's row: v_ratio / two_body = plateau (1 - exp(dn / WIDTH)) for dn < 0,
+    the plateau ``PLATEAU[n]`` unless given (a dict by n)."""
     dn = n_imp - n
     two_body = s / (s + 2)
-    q = PLATEAU[n] * (1 - math.exp(dn / WIDTH)) if dn <= 0 else 0.3 / two_body
+    q = (plateau or PLATEAU)[n] * (1 - math.exp(dn / WIDTH)) if dn <= 0 else 0.3 / two_body
     return {"n": n, "n_imp": n_imp, "dn": dn, "s": s, "v_ratio": q * two_body,
             "two_body": two_body, "m_eff": math.nan,
             "m_cluster": float(s + 1) if dn < 0 and q >= impurity.COLLECTIVE else math.nan,
@@ -115,12 +117,29 @@ def test_the_thresholds_say_where_the_reflection_stands_out_everywhere_or_nowher
     verdicts = perturbation.claims(table).set_index("quantity")["verdict"]
     assert verdicts.iloc[0] == "not measured"   # dn > 0: every sigma, but all below 1%
     assert verdicts.iloc[1] == "not measured"   # dn < 0: a lower bound of 0.005 < 5%
-    # without the clean reference, a signal under its background stands out nowhere
-    noisy = table[table["sigma"] > 0]
-    nowhere = noisy.assign(E_refl_frac=np.where(noisy["background"], 1.0, noisy["E_refl_frac"]))
-    found = perturbation.thresholds(nowhere)
+    # the clean reference alone is no noise level: no threshold
+    assert perturbation.thresholds(table[table["sigma"] == 0]).empty
+
+
+def test_a_reflection_under_the_noise_at_the_smallest_sigma_stands_out_nowhere():
+    def drowned(sigmas):
+        # the background above the signal at every noisy sigma; the clean reference stays
+        table = _perturbation_table(sigmas)
+        return table.assign(E_refl_frac=np.where(table["background"], 1.0, table["E_refl_frac"]))
+
+    table = drowned([0.0025, 0.005])
+    found = perturbation.thresholds(table).set_index("dn")
+    # no threshold between sigma = 0 (the reference, which always stands out) and 0.0025
     assert (found["survival"] == "nowhere").all() and found["sigma_max"].isna().all()
-    assert (perturbation.claims(nowhere)["verdict"] == "not measured").all()
+    assert (found["sigma_high"] == 0.0025).all() and (found["sigmas"] == 2).all()
+    assert found["sigma_boot_low"].isna().all()
+    # below 0.0025: short of both claims (~1% for dn > 0, beyond 5% for dn < 0)
+    claims = perturbation.claims(table)
+    _claims_are_valid(claims, {"C6.6"})
+    assert list(claims["verdict"]) == ["differs", "refuted"]
+    assert "stands out at no sigma" in perturbation.summarize(table)
+    # a scan that starts above the claimed ~1% cannot place a threshold below it
+    assert list(perturbation.claims(drowned([0.02, 0.05]))["verdict"]) == ["not measured", "refuted"]
 
 
 def test_the_perturbation_search_brackets_the_threshold_to_its_resolution(monkeypatch):
@@ -172,6 +191,24 @@ def test_the_balance_brackets_a_known_onset_and_reads_the_equal_mass_prediction(
     assert rows.loc["onset m2/m1 of reflection, dn = -0.20", "verdict"] in ("reproduced", "differs")
 
 
+def test_the_transition_claim_reads_below_grid_not_the_note():
+    x = np.round(np.linspace(-3, 3, 61), 6)
+
+    def table(onsets):
+        return pd.DataFrame([combined_interface(dn=dn, mass_ratio=2.0 ** v, onset=onset)
+                             for dn, onset in onsets.items() for v in x])
+
+    # every dn < 0 reflects at every ratio: its onset lies below the range, which ends too soon
+    below = combined.claims(table({-0.5: -4.0}))
+    _claims_are_valid(below, {"C6.7"})
+    assert below["verdict"].iloc[0] == "not measured"
+    assert "range ends too soon" in below["note"].iloc[0]
+    # one dn's onset below the range, another's above m2 = m1: still undecided
+    assert combined.claims(table({-0.5: -4.0, -0.2: 1.0}))["verdict"].iloc[0] == "not measured"
+    # every dn < 0 sets in above m2 = m1, inside the range: no transition at m2 < m1
+    assert combined.claims(table({-0.5: 1.0, -0.2: 0.5}))["verdict"].iloc[0] == "refuted"
+
+
 def test_the_combined_search_brackets_the_onset_to_its_resolution(monkeypatch):
     monkeypatch.setattr(combined, "run_point", combined_interface)
     monkeypatch.setattr(combined, "GRID_DN", tuple(ONSET_AT))
@@ -196,9 +233,14 @@ def test_a_combined_study_whose_points_fail_answers_not_measured(monkeypatch):
 
 
 # --------------------------------------------------------------------------------- impurity
-def _impurity_table(dns):
-    return pd.DataFrame([impurity_point(n=n, n_imp=round(n + dn, 6), s=s) for n in PLATEAU
-                         for s in (1, 2) for dn in dns if n + dn > impurity.N_IMP_MIN])
+def _impurity_table(dns, plateau=None):
+    return pd.DataFrame([impurity_point(n=n, n_imp=round(n + dn, 6), s=s, plateau=plateau)
+                         for n in PLATEAU for s in (1, 2) for dn in dns if n + dn > impurity.N_IMP_MIN])
+
+
+def _shortfall_rows(claims):
+    """The rows of the smaller n against the larger, per s."""
+    return claims[claims["quantity"].str.contains(" against n = ")]
 
 
 def test_collectivity_brackets_a_known_threshold():
@@ -215,13 +257,49 @@ def test_collectivity_brackets_a_known_threshold():
     verdicts = claims.set_index("quantity")["verdict"]
     assert verdicts.iloc[0] == "reproduced"                 # both signs reflect
     assert (claims["verdict"] == "reproduced").all()        # n = 3 falls short of n = 4, too
+    # compared where both reach: n = 3 stops at dn = -0.90 (n_imp > 2.05), n = 4 at -1.50
+    short = _shortfall_rows(claims)
+    assert len(short) == 2 and short["note"].str.startswith("at dn = -0.90,").all()
+    assert short["value"].to_numpy() == pytest.approx(PLATEAU[3.0] * (1 - math.exp(-0.9 / WIDTH)))
+
+
+def test_equal_plateaus_do_not_fall_short():
+    table = _impurity_table(np.round(np.arange(-1.5, 1.001, 0.05), 3), plateau={3.0: 0.99, 4.0: 0.99})
+    # at each n's own most negative dn, n = 3 would look short of n = 4 by more than SHORTFALL
+    found = impurity.collectivity(table).set_index(["n", "s"])
+    assert (found.loc[(3.0, 1), "ratio_most_negative"]
+            < found.loc[(4.0, 1), "ratio_most_negative"] - impurity.SHORTFALL)
+    # at the same dn they are equal
+    short = _shortfall_rows(impurity.claims(table))
+    assert len(short) == 2 and (short["verdict"] == "refuted").all()
+
+
+def test_an_exponent_and_size_without_successful_rows_answers_not_measured():
+    table = _impurity_table(np.round(np.arange(-1.5, 1.001, 0.25), 3))
+    gone = ((table["n"] == 4.0) & (table["s"] == 2)) | ((table["n"] == 3.0) & (table["s"] == 1))
+    # the rows dropped, or failed (their values do not count)
+    for partial in (table[~gone], table.assign(status=np.where(gone, "exception", "success"))):
+        claims = impurity.claims(partial)
+        _claims_are_valid(claims, {"C6.5"})
+        rows = claims.set_index("quantity")
+        assert rows.loc["|v_out/v_in| / (s/(s+2)) at the most negative dn (n = 4, s = 2)",
+                        "verdict"] == "not measured"
+        assert (_shortfall_rows(claims)["verdict"] == "not measured").all()   # each s lacks an n
+        assert rows.loc["|v_out/v_in| / (s/(s+2)) at the most negative dn (n = 4, s = 1, "
+                        "dn = -1.50)", "verdict"] == "reproduced"
+        assert claims["quantity"].str.contains(r"move as one \(n = 4, s = 2\)").sum() == 0
 
 
 def test_collectivity_says_when_the_beads_never_or_always_move_as_one():
     table = _impurity_table([-0.25, -0.1, 0.0, 0.5])       # never within 10% of s/(s+2)
     found = impurity.collectivity(table)
     assert (found["state"] == "not reached").all() and found["dn_c"].isna().all()
-    assert (impurity.claims(table).tail(len(found))["verdict"] == "refuted").all()
+    rows = impurity.claims(table).tail(len(found))
+    # n = 4 refutes; n = 3 is capped at n_imp > 2.05 (and the claim has small n fall short)
+    smaller = rows["quantity"].str.contains(r"n = 3, ")
+    assert (rows.loc[~smaller, "verdict"] == "refuted").all() and (~smaller).sum() == 2
+    assert (rows.loc[smaller, "verdict"] == "not measured").all() and smaller.sum() == 2
+    assert rows.loc[smaller, "note"].str.startswith("the range is capped at n_imp > 2.05").all()
     table = _impurity_table([-1.5, -1.0])                   # collective at every dn measured
     assert (impurity.collectivity(table)["state"] == "everywhere").all()
 
