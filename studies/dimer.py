@@ -163,9 +163,10 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
     """C7.5 and C7.6 (:mod:`studies.claims`).
 
     C7.6 is answered by four rows: for n_a = 2.5 the first minimum at dn > 0 against
-    n_b = 2.635, and whether there is one at dn < 0; for n_a = 4.0 the second minimum at
-    dn > 0 against n_b = 5.0, and whether there are minima on both sides. A location is
-    judged only when its minimum is resolved to ``RESOLUTION``.
+    n_b = 2.635, and whether there is one at dn < 0; for n_a = 4.0 the minimum at dn > 0
+    nearest n_b = 5.0 (the dissertation's second; the note gives its rank here, where a finer
+    scan finds more), and whether there are minima at dn < 0. A location is judged only when
+    its minimum is resolved to ``RESOLUTION``.
     """
     rows = []
     ok = _trusted(table)
@@ -186,16 +187,16 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
             "interval: +- 2 fit standard errors; the pair motion at large |dn| is not measured "
             "by this table"))
     found = minima(table)
-    for n_a, claimed, order in ((2.5, CLAIMED_MINIMA[2.5], 0), (4.0, CLAIMED_MINIMA[4.0], 1)):
-        rows.extend(_claim_minima(ok, found, n_a, claimed, order))
+    for n_a, claimed, first in ((2.5, CLAIMED_MINIMA[2.5], True), (4.0, CLAIMED_MINIMA[4.0], False)):
+        rows.extend(_claim_minima(ok, found, n_a, claimed, first))
     return claims_frame(rows)
 
 
-def _claim_minima(ok, found, n_a, claimed, order) -> list[dict]:
-    """The C7.6 rows of one n_a: the ``order``-th minimum at dn > 0 against ``claimed``
-    (n_b), and the minima on the negative side."""
-    rank = ("first", "second")[order]
-    where = f"the {rank} minimum at dn > 0, n_a = {n_a:g}"
+def _claim_minima(ok, found, n_a, claimed, first) -> list[dict]:
+    """The C7.6 rows of one n_a: the first minimum at dn > 0 (``first``) or the one nearest
+    ``claimed`` (n_b), against ``claimed``; and the minima on the negative side."""
+    which = "the first minimum at dn > 0" if first else f"the minimum at dn > 0 nearest {claimed}"
+    where = f"{which}, n_a = {n_a:g}"
     sides = f"minima at dn < 0, n_a = {n_a:g}"
     scanned = ok[ok["n_a"] == n_a]
     if scanned.empty:
@@ -207,16 +208,16 @@ def _claim_minima(ok, found, n_a, claimed, order) -> list[dict]:
     note = (f"{len(here)} minima at n_b = {listing or 'none'}; interval: the vertex's 95% "
             f"interval where a quadratic fits the refined points, else the bracket")
     rows = []
-    positive = here[here["dn_min"] > 0].sort_values("dn_min")
+    positive = here[here["dn_min"] > 0].sort_values("dn_min", ignore_index=True)
     if scanned["n_b"].max() < claimed:
         rows.append(not_measured("C7.6", f"n_b of {where}", f"n_b = {claimed} lies beyond the "
                                  f"scanned range (up to {scanned['n_b'].max():g})"))
-    elif len(positive) <= order:
+    elif positive.empty:
         rows.append(claim_row("C7.6", f"n_b of {where}", math.nan, math.nan, math.nan,
-                              f"{claimed}", "refuted", f"fewer than {order + 1} minima at dn > 0; "
-                              + note))
+                              f"{claimed}", "refuted", "no minimum at dn > 0; " + note))
     else:
-        m = positive.iloc[order]
+        rank = 0 if first else int((positive["dn_min"] + n_a - claimed).abs().idxmin())
+        m = positive.iloc[rank]
         low, high = n_a + m["dn_low"], n_a + m["dn_high"]
         if not m["resolved"]:
             verdict = "not measured"
@@ -225,7 +226,8 @@ def _claim_minima(ok, found, n_a, claimed, order) -> list[dict]:
         distance = "" if verdict != "differs" else \
             f"; {abs(n_a + m['dn_min'] - claimed):.4f} from the claim"
         rows.append(claim_row("C7.6", f"n_b of {where}", n_a + m["dn_min"], low, high,
-                              f"{claimed}", verdict, note + distance))
+                              f"{claimed}", verdict,
+                              f"minimum {rank + 1} of {len(positive)} at dn > 0; " + note + distance))
     negative = here[here["dn_min"] < 0]
     if scanned["dn"].min() >= 0:
         rows.append(not_measured("C7.6", sides, "no dimers at dn < 0 scanned"))

@@ -346,9 +346,9 @@ def local_extrema(x, y, y_err, *, kind="minimum", significance=3.0, level=2.0) -
     """The local minima (or maxima) that the sampled points show, each with its interval.
 
     A point is a minimum when it is the lowest of its stretch and, on each side, the
-    quantity rises above it by more than ``significance`` combined standard errors, at two
-    points in a row (one outlier is no rise), before any lower point comes (its prominence
-    stands out from the noise on both sides). Its
+    quantity rises above it by more than ``significance`` combined standard errors before
+    any lower point comes (its prominence stands out from the noise on both sides; a single
+    point above that falls back level at the next is an outlier, not the rise). Its
     bracket holds every point of that stretch that is level with it (within ``level``
     combined errors), and one point more on each side: a noisy plateau is bracketed whole.
     Where the bracket holds five points or more and a quadratic weighted by the errors fits
@@ -416,17 +416,18 @@ def local_extrema(x, y, y_err, *, kind="minimum", significance=3.0, level=2.0) -
 
 def _first_above(z, err, k, step, errors):
     """The nearest point from ``k`` towards ``step`` more than ``errors`` combined errors
-    above it, with the point after it above that too (one outlier does not end a stretch),
-    or None if a lower point (or the end) comes first."""
+    above it, or None if a lower point (or the end) comes first. A point above whose next
+    point falls back level with ``k`` is an outlier of a flat stretch, not its end; one
+    followed by a point above too, or by a lower one (the next dip), ends it."""
     j = k + step
     while 0 <= j < len(z):
         if z[j] < z[k]:
             return None
-        above = z[j] - z[k] > errors * math.hypot(err[k], err[j])
-        after = j + step
-        confirmed = not 0 <= after < len(z) or z[after] - z[k] > errors * math.hypot(err[k], err[after])
-        if above and confirmed:
-            return j
+        if z[j] - z[k] > errors * math.hypot(err[k], err[j]):
+            after = j + step
+            if (not 0 <= after < len(z) or z[after] < z[k]
+                    or z[after] - z[k] > errors * math.hypot(err[k], err[after])):
+                return j
         j += step
     return None
 
