@@ -27,11 +27,11 @@ mm, the steel Hertz prefactor on every contact, n = 2.5 unless given, a 0.11 m/s
   and ``tail``: the energy of the beads just behind the travelling pulse over the pulse's
   (:func:`studies.decay.tail_energy`). At an anti-resonance the wave radiates nothing, so
   its tail falls by orders of magnitude in a narrow band of eps, even where gamma is below
-  what a decay fit resolves; at a resonance the pulse attenuates fastest, gamma is largest
-  (there the pulse may be gone within a hundred beads, so a fit cut short still counts).
-  The study scans eps coarsely and refines around every minimum of ``log10(tail)`` and
-  every maximum of gamma (:mod:`studies.search`) to ``RESOLUTION``; :func:`resonances`
-  reads them.
+  what a decay fit resolves. At a resonance the pulse attenuates fastest: ``v_ratio``, its
+  peak velocity at heavy bead 60 over that at bead 20, is least (smooth in eps even where
+  the pulse is gone within a hundred beads and a decay fit scatters). The study scans eps
+  coarsely and refines around every minimum of ``log10(tail)`` and of ``v_ratio``
+  (:mod:`studies.search`) to ``RESOLUTION``; :func:`resonances` reads them.
 
 Columns: :data:`COLUMNS` (a parameter that does not apply to a kind is NaN).
 """
@@ -46,7 +46,7 @@ import numpy as np
 import pandas as pd
 
 import sim
-from quasiparticle.waves import bead_energies
+from quasiparticle.waves import bead_energies, sampled_peaks
 from studies import interface
 from studies.claims import claim_row, claims_frame, not_measured, successful
 from studies.decay import measure_decay
@@ -72,6 +72,12 @@ SIGNIFICANCE = 3.0
 RESOLUTION = 0.002
 #: A tail below this share of the pulse's energy counts as no radiated tail.
 QUIET_TAIL = 1e-4
+#: Mass dimers: the heavy beads whose peak velocities give the attenuation (``v_ratio``,
+#: far over near), and that ratio's relative error (the peak read off a parabola through the
+#: step-end samples). Over a shorter distance the pulse is still forming: the strongest
+#: resonance's minimum sits at eps 0.565 over 20 beads, 0.575 over 40, 0.578 over 60.
+ATTENUATION_BEADS = (20, 60)
+ATTENUATION_ERR = 1e-4
 #: Disorder strengths below which gamma ~ sigma**k is fitted ("small sigma").
 SMALL_SIGMA = 0.31
 
@@ -273,11 +279,24 @@ def _mass_dimer(*, eps, n, n_beads, **_):
         raise ValueError(f"eps must lie in (0, 1] (the light bead's mass over the heavy's); "
                          f"got {eps!r}")
     n_beads = 300 if n_beads is None else int(n_beads)
+    if n_beads < ATTENUATION_BEADS[1] + 20:
+        raise ValueError(f"n_beads must be at least {ATTENUATION_BEADS[1] + 20} for a mass dimer; "
+                         f"got {n_beads}")
     conv = sim.DISSERTATION_SI
     chain = conv.chain("periodic", n_beads=n_beads, exponents=(n,),
                        masses=(conv.mass, eps * conv.mass))
-    decay = _decay(chain, conv.striker(chain), conv, n, 2 * eps / (1 + eps))
-    return {"eps": float(eps), "n_beads": n_beads, **decay}
+    mu_ratio = 2 * eps / (1 + eps)
+    decay = _decay(chain, conv.striker(chain), conv, n, mu_ratio)
+    # the attenuation of the peak velocity between two heavy beads: smooth in eps even where
+    # the pulse is gone within a hundred beads and a decay fit scatters
+    probe = sim.Probe(beads=ATTENUATION_BEADS)
+    run = sim.simulate(chain, conv.striker(chain), 2.0 * transit(conv, n) * (ATTENUATION_BEADS[1] + 10),
+                       method="blanes_moan", dt=_step(conv, n, mu_ratio), observers=[probe],
+                       keep="none", energy_tol=1e-4, raise_on_failure=False)
+    _, peaks = sampled_peaks(probe.t, probe.v)
+    return {"eps": float(eps), "n_beads": n_beads, **decay, "v_ratio": float(peaks[1] / peaks[0]),
+            "energy_error": max(decay["energy_error"], float(abs(run.energy_error_max))),
+            "status": decay["status"] if decay["status"] != "success" else run.status.value}
 
 
 _MEASURE = {"interface": _interface, "container": _container, "tapered": _tapered,
@@ -302,17 +321,18 @@ def tail_of(rows: pd.DataFrame) -> tuple[float, float]:
 
 
 def attenuation_of(rows: pd.DataFrame) -> tuple[float, float]:
-    """The searched quantity of a mass dimer at a resonance: gamma and its error (a fit cut
-    short counts: at a resonance the pulse may be gone within a hundred beads)."""
+    """The searched quantity of a mass dimer at a resonance: ``v_ratio``, the peak velocity
+    let through from bead 20 to bead 60 (``ATTENUATION_BEADS``), and its error."""
     row = rows.iloc[0]
-    if row.get("status") != "success" or not np.isfinite(row.get("gamma", np.nan)):
+    if row.get("status") != "success" or not np.isfinite(row.get("v_ratio", np.nan)):
         return math.nan, math.nan
-    return float(row["gamma"]), float(row["gamma_err"])
+    return float(row["v_ratio"]), ATTENUATION_ERR * float(row["v_ratio"])
 
 
 def dimer_scans(*, quick=False) -> list[Scan]:
     """The mass dimers' scans on the same coarse points: the minima of the tail
-    (anti-resonances) and the maxima of gamma (resonances; quick: the anti-resonance only)."""
+    (anti-resonances) and of the peak velocity let through (resonances; quick: the
+    anti-resonance only)."""
     if quick:
         lo, hi = QUICK_DIMER["range"]
         coarse = np.round(np.arange(lo, hi + 1e-9, QUICK_DIMER["step"]), 4)
@@ -323,7 +343,7 @@ def dimer_scans(*, quick=False) -> list[Scan]:
                   goal=Extrema("minimum", RESOLUTION, SIGNIFICANCE))]
     if not quick:
         scans.append(Scan(fixed=fixed, axis="eps", coarse=coarse, value=attenuation_of,
-                          goal=Extrema("maximum", RESOLUTION, SIGNIFICANCE)))
+                          goal=Extrema("minimum", RESOLUTION, SIGNIFICANCE)))
     return scans
 
 
@@ -386,8 +406,8 @@ def resonances(table: pd.DataFrame, *, significance=SIGNIFICANCE) -> dict:
     Read by :func:`studies.search.local_extrema` (standing out by ``significance`` standard
     errors): the minima of ``log10(tail)`` where the tail vanishes (below ``QUIET_TAIL`` of
     the pulse's energy) are the anti-resonances, listed from the largest eps down (the first
-    is the one nearest eps = 1, the uniform chain); the maxima of gamma are the resonances,
-    listed strongest first.
+    is the one nearest eps = 1, the uniform chain); the minima of ``v_ratio`` (the peak
+    velocity let through from bead 20 to bead 60) are the resonances, listed strongest first.
 
     Returns
     -------
@@ -395,8 +415,7 @@ def resonances(table: pd.DataFrame, *, significance=SIGNIFICANCE) -> dict:
         ``anti_resonances``, ``resonances`` and ``other_minima`` (minima of the tail that
         does not vanish there): lists of dicts with ``eps``, ``eps_low``, ``eps_high`` (the
         interval), ``tail`` (the tail's share of the pulse's energy there), ``gamma``,
-        ``fit_ok`` (its decay fit's flag: a pulse gone within a hundred beads is cut short)
-        and ``resolved`` (the interval within ``RESOLUTION`` of eps on each side).
+        ``v_ratio`` and ``resolved`` (the interval within ``RESOLUTION`` of eps on each side).
     """
     rows = successful(table, COLUMNS)
     rows = rows[rows["kind"] == "mass_dimer"].sort_values("eps")
@@ -405,21 +424,20 @@ def resonances(table: pd.DataFrame, *, significance=SIGNIFICANCE) -> dict:
     with np.errstate(divide="ignore", invalid="ignore"):
         log_tail = np.where(tail > 0, np.log10(tail), np.nan)
     found = {}
-    for name, kind, y, err in (
-            ("anti_resonances", "minimum", log_tail, rows["tail_log_err"].to_numpy(float)),
-            ("resonances", "maximum", rows["gamma"].to_numpy(float),
-             rows["gamma_err"].to_numpy(float))):
+    ratio = rows["v_ratio"].to_numpy(float)
+    for name, y, err in (("anti_resonances", log_tail, rows["tail_log_err"].to_numpy(float)),
+                         ("resonances", ratio, ATTENUATION_ERR * ratio)):
         items = []
-        for e in Extrema(kind, RESOLUTION, significance).answers(x, y, err):
+        for e in Extrema("minimum", RESOLUTION, significance).answers(x, y, err):
             at = rows.iloc[int(np.argmin(np.abs(x - e["lowest"])))]
             items.append({"eps": e["x"], "eps_low": e["low"], "eps_high": e["high"],
                           "tail": float(at["tail"]), "gamma": float(at["gamma"]),
-                          "fit_ok": bool(at["fit_ok"]), "resolved": e["resolved"]})
+                          "v_ratio": float(at["v_ratio"]), "resolved": e["resolved"]})
         found[name] = items
     minima = sorted(found["anti_resonances"], key=lambda item: -item["eps"])
     found["anti_resonances"] = [m for m in minima if m["tail"] < QUIET_TAIL]
     found["other_minima"] = [m for m in minima if not m["tail"] < QUIET_TAIL]
-    found["resonances"] = sorted(found["resonances"], key=lambda item: -item["gamma"])
+    found["resonances"] = sorted(found["resonances"], key=lambda item: item["v_ratio"])
     return found
 
 
@@ -499,9 +517,9 @@ def _claim_mass_dimers(found) -> dict:
     resolved = all(a["resolved"] for a in first)
     listing = "; ".join(f"eps {a['eps']:.4f} [{a['eps_low']:.4f}, {a['eps_high']:.4f}] tail "
                         f"{a['tail']:.1e}" for a in first)
-    strongest = "; ".join(f"eps {r['eps']:.4f} [{r['eps_low']:.4f}, {r['eps_high']:.4f}] gamma "
-                          f"{r['gamma']:.2g}" + ("" if r["resolved"] else ", unresolved")
-                          + ("" if r["fit_ok"] else ", its fit cut short") for r in peaks[:2])
+    strongest = "; ".join(f"eps {r['eps']:.4f} [{r['eps_low']:.4f}, {r['eps_high']:.4f}] "
+                          f"v_ratio {r['v_ratio']:.3f}" + ("" if r["resolved"] else ", unresolved")
+                          for r in peaks[:2])
     verdict = "not measured" if not resolved else "reproduced" if between else "differs"
     return claim_row(
         "M.5", "eps of the first anti-resonance (largest eps)", first[0]["eps"], first[0]["eps_low"],
@@ -533,9 +551,10 @@ def summarize(table: pd.DataFrame) -> str:
     if (ok["kind"] == "mass_dimer").sum() >= 3:
         found = resonances(table)
         for name, label in (("anti_resonances", "anti-resonances (tail minima, largest eps first)"),
-                            ("resonances", "resonances (gamma maxima, strongest first)")):
+                            ("resonances", "resonances (v_ratio minima, strongest first)")):
             items = "; ".join(f"eps = {e['eps']:.4f} in [{e['eps_low']:.4f}, {e['eps_high']:.4f}] "
-                              f"(tail {e['tail']:.2g} of the pulse's energy, gamma {e['gamma']:.2g})"
+                              f"(tail {e['tail']:.2g} of the pulse's energy, gamma {e['gamma']:.2g}, "
+                              f"v_ratio {e['v_ratio']:.3f})"
                               + ("" if e["resolved"] else ", not resolved")
                               for e in found[name]) or "none significant"
             lines.append(f"mass dimers, {label}: {items}")

@@ -117,14 +117,14 @@ def test_mass_dimer_claims_count_the_quiet_anti_resonances():
     # resonances between the dips, and a shallow minimum (0.6) that is no anti-resonance
     tail *= (1 + 2 * np.exp(-(((eps - 0.25) / 0.04) ** 2)) + 2 * np.exp(-(((eps - 0.12) / 0.02) ** 2))
              + 0.5 * np.exp(-(((eps - 0.7) / 0.05) ** 2)) + 0.5 * np.exp(-(((eps - 0.5) / 0.05) ** 2)))
-    # the attenuation peaks between the anti-resonances, the strongest near 0.6
+    # the attenuation peaks between the anti-resonances, the strongest near 0.6: the peak
+    # velocity let through is least there
     def attenuation(e, between=True):
         return (0.02 * np.exp(-(((e - 0.6) / 0.08) ** 2)) + 3e-3 * np.exp(-(((e - 0.24) / 0.03) ** 2))
                 + between * 3e-4 * np.exp(-(((e - 0.12) / 0.01) ** 2)))
 
-    gamma = attenuation(eps)
     table = pd.DataFrame({"kind": "mass_dimer", "eps": eps, "tail": tail, "tail_log_err": 0.01,
-                          "gamma": gamma, "gamma_err": 1e-6, "status": "success"})
+                          "gamma": 0.0, "v_ratio": 1 - 20 * attenuation(eps), "status": "success"})
     found = mass.resonances(table)
     anti = found["anti_resonances"]
     assert len(anti) == 3
@@ -138,7 +138,7 @@ def test_mass_dimer_claims_count_the_quiet_anti_resonances():
     row = mass.claims(table).set_index("claim").loc["M.5"]
     assert row["verdict"] == "reproduced" and row["low"] <= 0.343 <= row["high"]
     # without a resonance between the two smallest anti-resonances the claim does not hold
-    table["gamma"] = attenuation(eps, between=False)
+    table["v_ratio"] = 1 - 20 * attenuation(eps, between=False)
     assert mass.claims(table).set_index("claim").loc["M.5", "verdict"] == "differs"
 
 

@@ -63,9 +63,9 @@ def test_resonances_read_narrow_tail_minima_and_maxima_with_their_intervals():
                           np.arange(0.3368, 0.3489, 0.002)])
     tail = 0.1 * np.exp(-(((eps - 0.24) / 0.08) ** 2)) * (np.abs(eps - 0.155) + 1e-4) \
         * (np.abs(eps - 0.3428) + 1e-4)
-    gamma = 1e-3 * np.exp(-(((eps - 0.24) / 0.08) ** 2))   # attenuation peaks between them
+    let_through = 1 - 0.3 * np.exp(-(((eps - 0.24) / 0.08) ** 2))   # least between them
     table = pd.DataFrame({"kind": "mass_dimer", "status": "success", "eps": eps, "tail": tail,
-                          "tail_log_err": 0.01, "gamma": gamma, "gamma_err": 1e-6})
+                          "tail_log_err": 0.01, "gamma": 0.0, "v_ratio": let_through})
     found = mass.resonances(table)
     anti = found["anti_resonances"]
     assert len(anti) == 2
