@@ -76,10 +76,15 @@ def test_resonances_read_narrow_tail_minima_and_maxima_with_their_intervals():
     assert not peak["resolved"]
 
 
-def test_a_mass_dimer_at_its_anti_resonance_leaves_no_tail():
+def test_a_mass_dimer_at_its_anti_resonance_leaves_no_tail_and_at_a_resonance_lets_least_through():
     quiet = mass.run_point(kind="mass_dimer", eps=0.3428, n_beads=150)
     off = mass.run_point(kind="mass_dimer", eps=0.30, n_beads=150)
     assert quiet["tail"] < 1e-6 < 1e-3 < off["tail"]
+    # the uniform chain lets the whole peak through; the strongest resonance about 57% of it
+    uniform = mass.run_point(kind="mass_dimer", eps=1.0, n_beads=100)
+    resonant = mass.run_point(kind="mass_dimer", eps=0.575, n_beads=100)
+    assert uniform["v_ratio"] == pytest.approx(1.0, abs=1e-3)
+    assert 0.5 < resonant["v_ratio"] < 0.65 and quiet["v_ratio"] > 0.99
 
 
 @pytest.mark.parametrize("params, match", [
