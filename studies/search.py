@@ -317,10 +317,22 @@ def _arrays(measured: dict):
 
 def _learner(scan: Scan, measured: dict):
     """A learner told every measured point of the scan so far, its loss built from all of
-    them (so a rerun with the same rows asks for the same points)."""
+    them (so a rerun with the same rows asks for the same points). An interval whose middle
+    is a point that failed is not split again: it would ask for that point once more, and
+    crowd out the intervals that can still be refined."""
     x, y, err = _arrays(measured)
-    learner = adaptive.Learner1D(None, bounds=scan.bounds, loss_per_interval=scan.goal.loss(
-        scan.bounds[1] - scan.bounds[0], x, y, err))
+    x_scale = scan.bounds[1] - scan.bounds[0]
+    goal_loss = scan.goal.loss(x_scale, x, y, err)
+    failed = np.array([v for v, (value, _) in measured.items() if not math.isfinite(value)])
+    blocked, slack = failed / x_scale, 10.0 ** -scan.digits() / x_scale
+
+    @adaptive.learner.learner1D.uses_nth_neighbors(0)
+    def loss(xs, ys):
+        if blocked.size and np.min(np.abs(blocked - 0.5 * (xs[0] + xs[1]))) <= slack:
+            return 0.0
+        return goal_loss(xs, ys)
+
+    learner = adaptive.Learner1D(None, bounds=scan.bounds, loss_per_interval=loss)
     for v in x:
         learner.tell(float(v), scan.goal.told(*measured[float(v)]))
     return learner

@@ -28,8 +28,8 @@ def dips(*, x):
 
 def noisy_dips(*, x):
     """:func:`dips` measured with a known error (a deterministic draw per x), failing at
-    x = 0.3: one row."""
-    if x == 0.3:
+    x = 0.3 and everywhere strictly between 0.2 and 0.25 (around the first dip): one row."""
+    if x == 0.3 or 0.2 < x < 0.25:
         raise RuntimeError("this point fails")
     err = 2e-3
     draw = np.random.default_rng(round(x * 1e6)).standard_normal()

@@ -30,19 +30,21 @@ def test_the_search_locates_minima_narrower_than_its_coarse_grid(tmp_path):
     pd.testing.assert_frame_equal(again, table)
 
 
-def test_with_noise_and_a_failing_point_the_minima_are_still_found_and_the_point_not_retried():
+def test_with_noise_and_failing_points_the_other_minima_are_still_resolved():
     scan = Scan(fixed={}, axis="x", coarse=np.round(np.arange(0.0, 1.0001, 0.05), 3),
                 goal=Extrema("minimum", RESOLUTION))
     table = search("noisy_dips", noisy_dips, [scan], workers=1)
     assert (table["x"] == 0.3).sum() == 1 and table.loc[table["x"] == 0.3, "status"].iloc[0] \
         == "exception"
+    failed = table[table["status"] == "exception"]
+    assert len(failed) == len(set(failed["x"]))   # no failed point is asked for twice
     ok = table[table["status"] != "exception"]
     found = local_extrema(ok["x"], ok["y"], ok["y_err"])
-    for centre, _, _ in DIPS:
-        assert any(m["low"] <= centre <= m["high"] for m in found), centre
-    for m in found:   # each minimum has its interval; the narrow ones are resolved
-        assert m["low"] <= m["x"] <= m["high"]
-    assert sum(m["high"] - m["low"] <= 2 * RESOLUTION * (1 + 1e-9) for m in found) >= 2
+    # the first dip lies where every point fails: it is not seen; the other two are found
+    # and resolved, the failures around the first do not hold them up
+    for centre, _, _ in DIPS[1:]:
+        m = next(m for m in found if m["low"] <= centre <= m["high"])
+        assert m["high"] - m["low"] <= 2 * RESOLUTION * (1 + 1e-9), centre
 
 
 def test_a_minimum_whose_bottom_noise_keeps_wide_is_bracketed_whole_and_not_called_resolved():
