@@ -12,7 +12,7 @@ import matplotlib.ticker
 import numpy as np
 
 from paper_figures.context import main_for
-from studies.disorder import fit_law
+from studies.disorder import fit_law, law_rows
 
 NAME = "disorder_law"
 CAPTION = ("Leading-pulse decay rate gamma (per bead) of exponent disorder against ε (left) and n̄ (right): "
@@ -34,8 +34,8 @@ def seed_means(ok):
 
 def draw(ctx) -> str:
     table = ctx.table("disorder")
-    ok = table[(table["status"] == "success") & (table["gamma"] > 0)]
-    dropped = len(table) - len(ok)
+    ok = law_rows(table)   # the law's range, trusted fits (the breakdown is the study's table)
+    dropped = int((table["status"] == "success").sum()) - len(ok)
     try:
         law, failure = fit_law(table), None
     except ValueError as error:
@@ -88,7 +88,8 @@ def draw(ctx) -> str:
     by_eps.legend(loc="lower right")
     by_n.legend(loc="center left", bbox_to_anchor=(1.0, 0.5))
     ctx.save(fig, NAME)
-    note = f" ({dropped} rows without gamma > 0 left out)" if dropped else ""
+    note = (f" ({dropped} successful rows outside the law's range, flagged, without gamma > 0 "
+            "or transfer runs left out)") if dropped else ""
     if law:
         return (f"log gamma = alpha log ε + B n̄ + C: alpha = {law['alpha']:.3f} ± {law['alpha_err']:.3f}, "
                 f"B = {law['B']:.3f} ± {law['B_err']:.3f}, C = {law['C']:.3f} ± {law['C_err']:.3f} "

@@ -25,6 +25,10 @@ def draw(ctx) -> str:
     fig.get_layout_engine().set(wspace=0.06)
     # the map: rows n2, columns n1
     grid = ok.pivot_table(index="n2", columns="n1", values="E_refl_frac")
+    # the map's rows and columns are the regular grid's: single extra points (the interfaces
+    # described in detail) would add rows of holes
+    full = grid.notna()
+    grid = grid.loc[full.mean(axis=1) >= 0.5, full.mean(axis=0) >= 0.5]
     x1, x2 = grid.columns.to_numpy(float), grid.index.to_numpy(float)
     image = mapping.pcolormesh(x1, x2, grid.to_numpy(), shading="nearest", cmap="viridis",
                                vmin=0.0, vmax=float(np.nanmax(grid.to_numpy())))

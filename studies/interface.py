@@ -72,6 +72,8 @@ NOISE_FLOOR = 2.05
 #: The full grid: n1 and n2 from 2.2 to 4.0 in steps of 0.2 (the dissertation's range).
 EXPONENTS = tuple(np.round(np.arange(2.2, 4.01, 0.2), 2))
 QUICK_EXPONENTS = (2.5, 3.0, 3.5, 4.0)   # 16 points: enough for the pivot fit
+#: The interfaces the dissertation describes in detail: 3.0 -> 3.5 and 3.0 -> 2.5.
+DESCRIBED = ((3.0, 3.5), (3.0, 2.5))
 COLUMNS = ("n1", "n2", "at", "n_beads", "noise", "seed", "convention", "E_in", "E_refl", "E_trans",
            "E_refl_frac", "E_trans_frac", "n_trans", "t_in", "t_refl", "v_in", "v_refl", "energy_error",
            "status", "wall_time")
@@ -234,9 +236,12 @@ def strongest_pulse(pulses, accept):
 
 
 def default_grid(*, quick=False) -> list[dict]:
-    """Every (n1, n2) pair of :data:`EXPONENTS` (or :data:`QUICK_EXPONENTS`)."""
+    """Every (n1, n2) pair of :data:`EXPONENTS` (or :data:`QUICK_EXPONENTS`), and the two
+    interfaces the dissertation describes (:data:`DESCRIBED`, claims C6.1 and C6.2)."""
     exponents = QUICK_EXPONENTS if quick else EXPONENTS
-    return [{"n1": float(a), "n2": float(b)} for a in exponents for b in exponents]
+    pairs = [(float(a), float(b)) for a in exponents for b in exponents]
+    pairs += [pair for pair in DESCRIBED if pair not in pairs]
+    return [{"n1": a, "n2": b} for a, b in pairs]
 
 
 def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
