@@ -271,8 +271,9 @@ def search(study: str, run_point, scans: Sequence[Scan], *, extra=(), columns=()
                 for x in xs:
                     measured[k][x] = scan.value_of(pd.DataFrame(
                         [rows[point_key(study, p)] for p in scan.points_at(x)]))
-                learner = _learner(scan, measured[k])
-                asked[k] = _next_points(scan, learner, measured[k]) if round_ < max_rounds else []
+                learner, detours = _learner(scan, measured[k])
+                asked[k] = (_next_points(scan, learner, detours, measured[k])
+                            if round_ < max_rounds else [])
                 history[k]["asked"] += len(asked[k])
                 answers = scan.goal.answers(*_arrays(measured[k]))
                 history[k]["answers"] = len(answers)
@@ -317,40 +318,59 @@ def _arrays(measured: dict):
 
 def _learner(scan: Scan, measured: dict):
     """A learner told every measured point of the scan so far, its loss built from all of
-    them (so a rerun with the same rows asks for the same points). An interval whose middle
-    is a point that failed is not split again: it would ask for that point once more, and
-    crowd out the intervals that can still be refined."""
+    them (so a rerun with the same rows asks for the same points), and the failed points
+    that sit in the middle of an interval it would refine: that interval's loss is 0 (it
+    would ask for the failed point again, and crowd out the others), and
+    :func:`_next_points` splits the halves beside the failed point instead.
+
+    Returns
+    -------
+    learner : adaptive.Learner1D
+    detours : list of float
+        The failed points to step round.
+    """
     x, y, err = _arrays(measured)
     x_scale = scan.bounds[1] - scan.bounds[0]
     goal_loss = scan.goal.loss(x_scale, x, y, err)
     failed = np.array([v for v, (value, _) in measured.items() if not math.isfinite(value)])
     blocked, slack = failed / x_scale, 10.0 ** -scan.digits() / x_scale
+    detours = set()
 
     @adaptive.learner.learner1D.uses_nth_neighbors(0)
     def loss(xs, ys):
-        if blocked.size and np.min(np.abs(blocked - 0.5 * (xs[0] + xs[1]))) <= slack:
-            return 0.0
+        if blocked.size:
+            k = int(np.argmin(np.abs(blocked - 0.5 * (xs[0] + xs[1]))))
+            if abs(blocked[k] - 0.5 * (xs[0] + xs[1])) <= slack:
+                if goal_loss(xs, ys) > 0:
+                    detours.add(float(failed[k]))
+                return 0.0
         return goal_loss(xs, ys)
 
     learner = adaptive.Learner1D(None, bounds=scan.bounds, loss_per_interval=loss)
     for v in x:
         learner.tell(float(v), scan.goal.told(*measured[float(v)]))
-    return learner
+    return learner, sorted(detours)
 
 
 def _open_intervals(learner) -> int:
     return sum(1 for loss in learner.losses.values() if loss > 0)
 
 
-def _next_points(scan: Scan, learner, measured: dict) -> list[float]:
-    """The learner's next points: as many as intervals still hold an answer (the learner
-    shares them out by loss), none that was measured or failed before."""
+def _next_points(scan: Scan, learner, detours, measured: dict) -> list[float]:
+    """The learner's next points, as many as intervals still hold an answer (the learner
+    shares them out by loss), and for each failed point in ``detours`` the middles of the
+    halves beside it (down to a quarter of the resolution); none asked before."""
+    digits, floor = scan.digits(), scan.goal.resolution / 4
     wanted = _open_intervals(learner)
-    if wanted == 0:
-        return []
-    points, _ = learner.ask(wanted, tell_pending=False)
-    digits = scan.digits()
-    return sorted({round(float(x), digits) for x in points} - set(measured))
+    out = {round(float(p), digits) for p in learner.ask(wanted, tell_pending=False)[0]} \
+        if wanted else set()
+    known = sorted(measured)
+    for x in detours:
+        i = known.index(x)
+        for j in (i - 1, i + 1):
+            if 0 <= j < len(known) and abs(known[j] - x) > 2 * floor:
+                out.add(round(0.5 * (known[j] + x), digits))
+    return sorted(out - set(measured))
 
 
 # ------------------------------------------------------------------- reading the answers
@@ -448,8 +468,8 @@ def _vertex(x, z, err):
     """A weighted quadratic through five points or more: ``(chi2, vertex)``, its reduced
     chi-square (1 with fewer points) and ``(x0, low, high)``, the vertex and its 95%
     interval from the fit's covariance (delta method, scaled up by ``chi2`` when that
-    exceeds 1), or None without an upward curvature of three standard errors with its
-    vertex among the points."""
+    exceeds 1), or None without an upward curvature of three standard errors, or with fewer
+    than two points on either side of the vertex."""
     if len(x) < 5 or not np.all(err > 0):
         return 1.0, None
     centre, scale = x.mean(), max(np.ptp(x), 1e-300)
@@ -458,8 +478,10 @@ def _vertex(x, z, err):
     chi2 = float(np.sum(((z - np.polyval(coef, u)) / err) ** 2)) / (len(x) - 3)
     cov = cov * max(chi2, 1.0)
     a, b, _ = coef
-    # a curvature the errors cannot tell from none (a flat bottom) locates nothing
-    if not a > 3 * math.sqrt(cov[0, 0]) or not u.min() <= -b / (2 * a) <= u.max():
+    # a curvature the errors cannot tell from none (a flat bottom) locates nothing, and a
+    # vertex is read between points, not extrapolated beside them: two on each side
+    if not a > 3 * math.sqrt(cov[0, 0]) or min(np.sum(u < -b / (2 * a)),
+                                                np.sum(u > -b / (2 * a))) < 2:
         return chi2, None
     vertex = -b / (2 * a)
     gradient = np.array([b / (2 * a * a), -1 / (2 * a)])
