@@ -271,9 +271,8 @@ def search(study: str, run_point, scans: Sequence[Scan], *, extra=(), columns=()
                 for x in xs:
                     measured[k][x] = scan.value_of(pd.DataFrame(
                         [rows[point_key(study, p)] for p in scan.points_at(x)]))
-                learner, detours = _learner(scan, measured[k])
-                asked[k] = (_next_points(scan, learner, detours, measured[k])
-                            if round_ < max_rounds else [])
+                learner = _learner(scan, measured[k])
+                asked[k] = _next_points(scan, learner, measured[k]) if round_ < max_rounds else []
                 history[k]["asked"] += len(asked[k])
                 answers = scan.goal.answers(*_arrays(measured[k]))
                 history[k]["answers"] = len(answers)
@@ -318,59 +317,37 @@ def _arrays(measured: dict):
 
 def _learner(scan: Scan, measured: dict):
     """A learner told every measured point of the scan so far, its loss built from all of
-    them (so a rerun with the same rows asks for the same points), and the failed points
-    that sit in the middle of an interval it would refine: that interval's loss is 0 (it
-    would ask for the failed point again, and crowd out the others), and
-    :func:`_next_points` splits the halves beside the failed point instead.
-
-    Returns
-    -------
-    learner : adaptive.Learner1D
-    detours : list of float
-        The failed points to step round.
-    """
+    them (so a rerun with the same rows asks for the same points). A point that failed is
+    told as pending: the learner splits the intervals around it and never asks for it
+    again. Its bounds are the outermost measured points (a failed end of the range would
+    otherwise draw points towards itself)."""
     x, y, err = _arrays(measured)
-    x_scale = scan.bounds[1] - scan.bounds[0]
-    goal_loss = scan.goal.loss(x_scale, x, y, err)
-    failed = np.array([v for v, (value, _) in measured.items() if not math.isfinite(value)])
-    blocked, slack = failed / x_scale, 10.0 ** -scan.digits() / x_scale
-    detours = set()
-
-    @adaptive.learner.learner1D.uses_nth_neighbors(0)
-    def loss(xs, ys):
-        if blocked.size:
-            k = int(np.argmin(np.abs(blocked - 0.5 * (xs[0] + xs[1]))))
-            if abs(blocked[k] - 0.5 * (xs[0] + xs[1])) <= slack:
-                if goal_loss(xs, ys) > 0:
-                    detours.add(float(failed[k]))
-                return 0.0
-        return goal_loss(xs, ys)
-
-    learner = adaptive.Learner1D(None, bounds=scan.bounds, loss_per_interval=loss)
+    if x.size < 2:
+        return None
+    bounds = (float(x[0]), float(x[-1]))
+    learner = adaptive.Learner1D(None, bounds=bounds, loss_per_interval=scan.goal.loss(
+        bounds[1] - bounds[0], x, y, err))
     for v in x:
         learner.tell(float(v), scan.goal.told(*measured[float(v)]))
-    return learner, sorted(detours)
+    for v, (value, _) in measured.items():
+        if not math.isfinite(value) and bounds[0] < v < bounds[1]:
+            learner.tell_pending(v)
+    return learner
 
 
-def _open_intervals(learner) -> int:
-    return sum(1 for loss in learner.losses.values() if loss > 0)
-
-
-def _next_points(scan: Scan, learner, detours, measured: dict) -> list[float]:
-    """The learner's next points, as many as intervals still hold an answer (the learner
-    shares them out by loss), and for each failed point in ``detours`` the middles of the
-    halves beside it (down to a quarter of the resolution); none asked before."""
-    digits, floor = scan.digits(), scan.goal.resolution / 4
-    wanted = _open_intervals(learner)
-    out = {round(float(p), digits) for p in learner.ask(wanted, tell_pending=False)[0]} \
-        if wanted else set()
-    known = sorted(measured)
-    for x in detours:
-        i = known.index(x)
-        for j in (i - 1, i + 1):
-            if 0 <= j < len(known) and abs(known[j] - x) > 2 * floor:
-                out.add(round(0.5 * (known[j] + x), digits))
-    return sorted(out - set(measured))
+def _next_points(scan: Scan, learner, measured: dict) -> list[float]:
+    """The learner's next points: as many as intervals still hold an answer, and one more
+    for each failed point inside them (the learner shares them out by loss), none asked
+    before."""
+    open_ = [] if learner is None else [ival for ival, loss in learner.losses.items() if loss > 0]
+    if not open_:
+        return []
+    # a failed point inside an open interval takes a share of the points the learner hands
+    # out (it splits that interval): one more point for each keeps the others' share
+    wanted = len(open_) + sum(any(a < p < b for a, b in open_) for p in learner.pending_points)
+    points, _ = learner.ask(wanted, tell_pending=False)
+    digits = scan.digits()
+    return sorted({round(float(x), digits) for x in points} - set(measured))
 
 
 # ------------------------------------------------------------------- reading the answers
