@@ -167,7 +167,7 @@ def gather(folder) -> pd.DataFrame:
 
 
 def main(argv=None) -> int:
-    """``qp claims``: every claim with its verdict, from the tables ``qp study`` wrote."""
+    """qp claims: every claim with its verdict, from the tables that qp study wrote."""
     import argparse
 
     from studies.tables import write_table
