@@ -8,7 +8,7 @@ runs them all and writes ``index.html`` beside the PNGs; ``python -m paper_figur
 runs one.
 """
 
-#: The figure modules in the order of the index (PHYSICS.md §7 order, then the comparisons).
+#: The figure modules in the order of the index (docs/model.md §7 order, then the comparisons).
 FIGURES = (
     "force_law",
     "monodisperse_emergence",

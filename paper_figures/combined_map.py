@@ -1,4 +1,4 @@
-"""Combined mass and exponent interface (PHYSICS.md §7.6): the reflection map and its balance line."""
+"""Combined mass and exponent interface (docs/model.md §7.6): the reflection map and its balance line."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The decay rate gamma(dn) of exponent dimers and the waves at its minima (PHYSICS.md §7.8).
+"""The decay rate gamma(dn) of exponent dimers and the waves at its minima (docs/model.md §7.8).
 
 Top, from the dimer study's table (:mod:`studies.dimer`): gamma per bead against ``dn = n_b -
 n_a`` for each ``n_a`` with the fits' standard errors, and the local minima that

@@ -1,4 +1,5 @@
-"""Exponent dimers (PHYSICS.md §7.8): pairs move as one for large |dn|; for intermediate dn the pulse decays.
+"""Exponent dimers (docs/model.md §7.8): pairs move as one for large |dn|; at intermediate dn
+the pulse decays.
 
 A dimer alternates the contact exponents ``n_a, n_b, n_a, ...`` (contact 0 has ``n_a``,
 :meth:`sim.Chain.dimer`), struck at bead 0 in the dissertation's SI convention. Overlaps are

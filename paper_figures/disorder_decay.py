@@ -1,4 +1,4 @@
-"""Exponent disorder (PHYSICS.md §7.7): the leading pulse decays exponentially; bead-to-bead transfer.
+"""Exponent disorder (docs/model.md §7.7): the leading pulse decays exponentially; bead-to-bead transfer.
 
 Each case is the disorder study's measurement (:mod:`studies.disorder`, :mod:`studies.decay`):
 a chain ``n_i = n_mean + r_i eps`` behind 20 monodisperse beads, struck at bead 0 in the
@@ -9,7 +9,7 @@ pulse (:func:`quasiparticle.waves.leading_pulse`) found on ``SNAPSHOTS`` snapsho
 (:func:`quasiparticle.waves.energy_decay`); a case of the study's grid gives the study's
 gamma exactly. The same runs give the transfer ``E_i / E_(i-1)`` of the largest kinetic
 energies of neighbouring beads against ``n_i - n_(i-1)``, the exponents right and left of
-bead ``i`` (PHYSICS.md §5).
+bead ``i`` (docs/model.md §5).
 
 :func:`track_leading_pulse` is shared with the dimer
 figures.

@@ -1,4 +1,5 @@
-"""The decay rate of exponent disorder and its law log gamma = alpha log eps + B n_mean + C (PHYSICS.md §7.7).
+"""The decay rate of exponent disorder and its law log gamma = alpha log eps + B n_mean + C
+(docs/model.md §7.7).
 
 From the disorder study's table (:mod:`studies.disorder`): gamma per bead against the disorder
 strength eps for each mean exponent, every seed and the seed mean, with the law fitted by

@@ -1,4 +1,4 @@
-"""Impurity examples (PHYSICS.md §7.4): an impurity of each sign of δn, and its beads' motion."""
+"""Impurity examples (docs/model.md §7.4): an impurity of each sign of δn, and its beads' motion."""
 
 from __future__ import annotations
 

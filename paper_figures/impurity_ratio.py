@@ -1,4 +1,4 @@
-"""Impurity reflection against the two-body picture (PHYSICS.md §7.4), from the impurity study."""
+"""Impurity reflection against the two-body picture (docs/model.md §7.4), from the impurity study."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""The decreasing exponent interface 3.0 -> 2.5 (PHYSICS.md §7.3): a collective cluster, then a multipulse."""
+"""The decreasing exponent interface 3.0 -> 2.5 (docs/model.md §7.3): a collective cluster, then
+a multipulse."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The reflected energy fraction over (n1, n2) and its collapse onto (n1 - p)/(n2 - p) (PHYSICS.md §7.3)."""
+"""The reflected energy fraction over (n1, n2) and its collapse onto (n1 - p)/(n2 - p), docs/model.md §7.3."""
 
 from __future__ import annotations
 

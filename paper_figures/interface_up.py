@@ -1,4 +1,4 @@
-"""The increasing exponent interface 3.0 -> 3.5 (PHYSICS.md §7.2): gaps open, beads fly, gaps close."""
+"""The increasing exponent interface 3.0 -> 3.5 (docs/model.md §7.2): gaps open, beads fly, gaps close."""
 
 from __future__ import annotations
 

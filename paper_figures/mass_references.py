@@ -1,4 +1,4 @@
-"""Mass-based reference scenes (PHYSICS.md §7.9): mass interfaces, a granular container, collisions."""
+"""Mass-based reference scenes (docs/model.md §7.9): mass interfaces, a granular container, collisions."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Interfaces under exponent noise (PHYSICS.md §7.5), from the perturbation study."""
+"""Interfaces under exponent noise (docs/model.md §7.5), from the perturbation study."""
 
 from __future__ import annotations
 

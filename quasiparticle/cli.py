@@ -14,7 +14,7 @@ from quasiparticle.waves import peak, wave_speed
 
 
 def hertz_scene(n_beads):
-    """The steel Hertz chain of PHYSICS.md §2 struck at 0.11 m/s (SI units)."""
+    """The steel Hertz chain of docs/model.md §2 struck at 0.11 m/s (SI units)."""
     return sim.DISSERTATION_SI.scene("uniform", n_beads=n_beads, exponent=2.5)
 
 

@@ -254,7 +254,7 @@ class CollectiveClusters(_ClusterDetector):
     At each step end, beads in contact whose velocities agree within ``velocity_tolerance``
     of their mean (and move faster than ``floor`` times the fastest bead) form a coherent
     group. A group's life counts as a collective cluster when it lasts at least ``window``
-    times its own time scale: the two-body contact time (STYLE.md) of two of its beads, with
+    times its own time scale: the two-body contact time (docs/model.md §5) of two of its beads, with
     its mean internal contact law, at its mean speed. That is the time a pulse needs to pass
     through those beads, so the two beads sharing the peak of a passing solitary wave are not
     mistaken for a quasi-particle, in any medium or unit system. Shorter lives, and their

@@ -1,4 +1,4 @@
-"""Excited beads (PHYSICS.md §5): beads pressed by a neighbour above a fraction of the wave.
+"""Excited beads (docs/model.md §5): beads pressed by a neighbour above a fraction of the wave.
 
 A bead is excited when its overlap with at least one neighbour exceeds ``threshold`` times
 the largest overlap in the chain at that moment. Evaluated at step ends: ``excite`` and
@@ -68,7 +68,7 @@ class ExcitedBeads(Detector):
     def wave_width(self, t_min=None, t_max=None) -> float:
         """Median number of excited beads over step ends in ``[t_min, t_max]``.
 
-        In a travelling solitary wave this is the wave's length in beads (PHYSICS.md §5).
+        In a travelling solitary wave this is the wave's length in beads (docs/model.md §5).
         """
         c = self.counts
         keep = np.ones(len(c), dtype=bool)

@@ -2,7 +2,7 @@
 
 A bead of mass m at velocity v hitting a mass M at rest leaves with ``r v``,
 ``r = (m - M) / (m + M)``; a measured ratio ``r = v_out / v_in`` therefore implies the
-effective mass ``M = m (1 - r) / (1 + r)`` (PHYSICS.md §5). Comparing that with the mass of
+effective mass ``M = m (1 - r) / (1 + r)`` (docs/model.md §5). Comparing that with the mass of
 the collectively moving cluster the detectors find tests whether the cluster acts as one
 body.
 """

@@ -1,4 +1,4 @@
-"""Pulses (PHYSICS.md §5): segmentation of a snapshot, and tracking over time.
+"""Pulses (docs/model.md §5): segmentation of a snapshot, and tracking over time.
 
 A pulse is a maximal run of consecutive beads moving the same way with ``|v|`` above
 ``threshold`` times the largest ``|v|`` in the chain. In dimers and disordered chains a pulse

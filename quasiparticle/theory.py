@@ -1,4 +1,4 @@
-"""Continuum (Nesterenko) predictions for a monodisperse chain (PHYSICS.md §6)."""
+"""Continuum (Nesterenko) predictions for a monodisperse chain (docs/model.md §6)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Wave measurements (PHYSICS.md §5): velocity peaks, wave speed, and the shape collapse."""
+"""Wave measurements (docs/model.md §5): velocity peaks, wave speed, and the shape collapse."""
 
 from __future__ import annotations
 
@@ -83,7 +83,7 @@ def wave_speed(run: Run, first: int, last: int) -> dict:
 
 def continuum_shape(tau, amplitude, b, center, n):
     """The continuum solitary-wave shape ``A |cos(B (tau - tau0))|^(2/(n-2))`` (0 outside
-    ``|tau - tau0| < pi / (2B)``), PHYSICS.md §5-§6."""
+    ``|tau - tau0| < pi / (2B)``), docs/model.md §5-§6."""
     phase = b * (np.asarray(tau, dtype=float) - center)
     inside = np.abs(phase) < 0.5 * np.pi
     return np.where(inside, amplitude * np.abs(np.cos(np.where(inside, phase, 0.0)))
@@ -109,7 +109,7 @@ def shape_collapse(t, v, x, n, speed_guess):
 
     Each sample ``v[k, i]`` (bead at position ``x[i]``, time ``t[k]``) is moved to the
     co-moving coordinate ``tau = x - V t``; the continuum shape is fitted to the samples
-    above half the maximum, and ``V`` is chosen to minimise that fit's misfit (PHYSICS.md §5).
+    above half the maximum, and ``V`` is chosen to minimise that fit's misfit (docs/model.md §5).
 
     Parameters
     ----------
@@ -174,7 +174,7 @@ def leading_pulse(chain, state, floor=0.3):
 
 
 def energy_decay(positions, energies) -> dict:
-    """Fit ``E(x) = E0 exp(-gamma x)`` by least squares on ``log E`` (PHYSICS.md §5).
+    """Fit ``E(x) = E0 exp(-gamma x)`` by least squares on ``log E`` (docs/model.md §5).
 
     Parameters
     ----------

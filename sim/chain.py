@@ -3,10 +3,10 @@
 Bead ``i`` (``0 <= i < N``) has a mass and an external force; contact ``i`` joins beads ``i``
 and ``i + 1`` and has an exponent ``n``, a prefactor ``a`` and a precompression ``Delta``, so
 that its overlap is ``(Delta_i + u_i - u_{i+1})_+`` and its potential ``a * overlap**n``
-(PHYSICS.md §1). A negative precompression is an initial gap. Either end may touch a fixed
+(docs/model.md §1). A negative precompression is an initial gap. Either end may touch a fixed
 wall (a contact with an immovable body, with its own exponent and prefactor).
 
-The builders (``Chain.uniform``, ``Chain.interface``, ...) cover every set-up of PHYSICS.md §7.
+The builders (``Chain.uniform``, ``Chain.interface``, ...) cover every set-up of docs/model.md §7.
 Units are whatever the caller uses (SI in the dissertation's convention, see
 :mod:`sim.materials`); the engine rescales internally (:mod:`sim.units`).
 """
@@ -221,7 +221,7 @@ class Chain:
 
         Contacts ``0 .. at-1`` have exponent ``n1`` and contacts ``at ..`` have ``n2``
         (contact ``i`` joins beads ``i`` and ``i+1``). With ``mass2`` it is also a mass
-        interface (the combined interface of PHYSICS.md §7.6): beads ``at+1 ..`` have
+        interface (the combined interface of docs/model.md §7.6): beads ``at+1 ..`` have
         mass ``mass2``, so the left medium is beads ``0 .. at`` with all their mutual
         contacts of exponent ``n1``.
 

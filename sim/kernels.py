@@ -1,4 +1,4 @@
-"""Physics kernels: contact forces, stiffnesses and energies (PHYSICS.md §1, §3).
+"""Physics kernels: contact forces, stiffnesses and energies (docs/model.md §1, §3).
 
 Plain vectorised NumPy, one implementation per kernel; they work in any consistent units.
 ``compression`` is the signed quantity ``Delta_i + u_i - u_{i+1}``; the overlap is its
@@ -24,7 +24,7 @@ def contact_stiffness(compression, force, n):
     """Contact stiffness ``dF/d(overlap) = (n-1) F / overlap``; 0 where there is no overlap.
 
     Taking ``force`` from :func:`contact_force` avoids a second power. For ``n < 2`` the
-    stiffness diverges as the overlap goes to 0 (PHYSICS.md §8); it stays finite here
+    stiffness diverges as the overlap goes to 0 (docs/model.md §8); it stays finite here
     because an overlap of exactly 0 has stiffness 0.
     """
     overlap = np.maximum(compression, 0.0)

@@ -1,4 +1,4 @@
-"""Materials and the dissertation's SI convention (PHYSICS.md §2).
+"""Materials and the dissertation's SI convention (docs/model.md §2).
 
 Hertz's law for two elastic spheres gives ``V = a delta**(5/2)`` with
 
@@ -71,7 +71,7 @@ class Material:
     density: float    #: kg/m^3
 
 
-#: Stainless steel of Coste, Falcon & Fauve (1997), PHYSICS.md §2.
+#: Stainless steel of Coste, Falcon & Fauve (1997), docs/model.md §2.
 STEEL = Material("stainless steel", young=2.26e11, poisson=0.3, density=7650.0)
 
 

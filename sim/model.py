@@ -1,6 +1,6 @@
 """The equations of motion as a first-order system in relative coordinates.
 
-Far behind a pulse the overlaps are tiny differences of large displacements (PHYSICS.md §8),
+Far behind a pulse the overlaps are tiny differences of large displacements (docs/model.md §8),
 so the state holds the relative displacements ``w_i = u_i - u_{i+1}`` directly instead of
 the ``u_i``. The state vector ``z`` (length ``2N + 1``) interleaves coordinates and
 velocities so that the Jacobian is tridiagonal:

@@ -17,7 +17,7 @@ from sim.stop import PulseReaches, StopRule
 
 @dataclasses.dataclass(frozen=True)
 class Scene:
-    """Everything needed to run one set-up of PHYSICS.md §7."""
+    """Everything needed to run one set-up of docs/model.md §7."""
 
     name: str
     description: str

@@ -1,4 +1,4 @@
-"""Initial states: displacements and velocities of every bead (PHYSICS.md §4)."""
+"""Initial states: displacements and velocities of every bead (docs/model.md §4)."""
 
 from __future__ import annotations
 

@@ -28,7 +28,7 @@ class StopRule:
 
 
 class SteadyState(StopRule):
-    """All beads drift apart and no contact is closed (PHYSICS.md §3).
+    """All beads drift apart and no contact is closed (docs/model.md §3).
 
     Checked at step ends: no overlap anywhere, no wall touched, and
     ``v_{i+1} - v_i > -tolerance * max_j |v_j|`` for every contact; with a wall the end

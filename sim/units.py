@@ -1,6 +1,6 @@
 """Unit systems: the caller's units, the engine's scaled units, the dissertation's.
 
-The engine integrates in scaled variables of order one (PHYSICS.md §2), so that a tolerance
+The engine integrates in scaled variables of order one (docs/model.md §2), so that a tolerance
 means the same thing whatever units the caller chose. With a reference mass ``M`` (bead 0),
 contact (``a0``, ``n0``: contact 0) and velocity ``V`` (the largest initial speed),
 

@@ -25,7 +25,7 @@ QUICK_SPEEDS = (0.01, 0.11, 1.0)
 KINDS = ("interface", "impurity")
 COLUMNS = ("kind", "v0", "convention", "E_refl_frac", "v_ratio", "two_body", "m_eff",
            "energy_error", "status", "wall_time")
-#: The unit convention of every row (PHYSICS.md §2), with the striker speed varied.
+#: The unit convention of every row (docs/model.md §2), with the striker speed varied.
 CONVENTION = sim.DISSERTATION_SI.name + ", striker speed varied"
 
 

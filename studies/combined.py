@@ -1,4 +1,4 @@
-"""Combined mass and exponent interface (PHYSICS.md §7.6): where the reflection vanishes.
+"""Combined mass and exponent interface (docs/model.md §7.6): where the reflection vanishes.
 
 Left of bead ``at`` the chain has exponent n1 = 3.0 and beads of mass m1; to its right
 exponent ``n1 + dn`` and beads of mass ``mass_ratio * m1``, in the dissertation's SI
@@ -52,7 +52,7 @@ BALANCE_TOLERANCE = 0.5
 CLAIMED_DN = -0.5
 COLUMNS = ("dn", "mass_ratio", "n1", "n2", "convention", "E_refl_frac", "E_trans_frac",
            "m_eff", "energy_error", "status", "wall_time")
-#: The unit convention of every row (PHYSICS.md §2).
+#: The unit convention of every row (docs/model.md §2).
 CONVENTION = sim.DISSERTATION_SI.name
 
 

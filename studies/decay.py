@@ -13,7 +13,7 @@ import numpy as np
 import scipy.stats
 
 import sim
-from quasiparticle.waves import bead_energies, energy_decay, leading_pulse
+from quasiparticle.waves import bead_energies, energy_decay, leading_pulse, sampled_peaks
 
 SNAPSHOTS = 400
 #: Run length, given a transit time per bead, in units of that transit over the chain.
@@ -93,7 +93,7 @@ def fit_decay(x, e) -> dict:
     """Fit ``E(x) = E0 exp(-gamma x)`` to the leading pulse, up to where the trail overtakes it.
 
     A decaying leading pulse sinks, at some position, into the noise it leaves behind
-    (PHYSICS.md §7.7): beyond it the "leading pulse" is trailing noise whose energy no longer
+    (docs/model.md §7.7): beyond it the "leading pulse" is trailing noise whose energy no longer
     falls. Two straight lines in ``log E``, split at each candidate position, are compared
     with one line by the Bayesian information criterion; when the split wins and the second
     line falls slower than the first, and the pulse has lost at least ``OVERTAKE_DROP`` in
@@ -158,7 +158,7 @@ def fit_decay(x, e) -> dict:
     return {**fit, "x_overtake": x_overtake, "gamma_late": gamma_late}
 
 
-def measure_decay(chain, state, *, rtol=1e-8, dt=None, transit=None) -> dict:
+def measure_decay(chain, state, *, rtol=1e-8, dt=None, transit=None, peaks_at=()) -> dict:
     """Run the chain and fit the leading pulse's energy decay (:func:`fit_decay`).
 
     DOP853 at ``rtol`` runs the snapshots, or with ``dt`` (s) the windowed Blanes-Moan
@@ -166,7 +166,7 @@ def measure_decay(chain, state, *, rtol=1e-8, dt=None, transit=None) -> dict:
     The run lasts until the pulse reaches bead ``N - MARGIN`` (a pilot run with the same
     scheme finds when), or, given ``transit`` (s per bead, e.g. of the uniform chain),
     ``TRANSITS`` times that over the chain: a pulse that decays slows down and may never get
-    there.
+    there. The beads ``peaks_at`` are sampled at every step of the same run.
 
     Returns
     -------
@@ -175,7 +175,8 @@ def measure_decay(chain, state, *, rtol=1e-8, dt=None, transit=None) -> dict:
         ``gamma_late``, ``fit_ok`` and ``fit_note`` (:func:`fit_quality`), ``tail`` and
         ``tail_log_err`` (:func:`tail_energy`), ``E_first``,
         ``E_last`` (J, the leading pulse's energy at the first and last tracked positions),
-        ``energy_error``, ``status``.
+        ``energy_error``, ``status``; with ``peaks_at``, ``peaks``: the peak velocity of each
+        of those beads (m/s, read off a parabola through the step-end samples).
     """
     stop = chain.n_beads - MARGIN
     if transit is None:
@@ -185,7 +186,7 @@ def measure_decay(chain, state, *, rtol=1e-8, dt=None, transit=None) -> dict:
                              stop=sim.PulseReaches(stop), **options).t_end
     else:
         t_end = TRANSITS * transit * stop
-    found = track_leading_pulse(chain, state, t_end, dt=dt, rtol=rtol)
+    found = track_leading_pulse(chain, state, t_end, dt=dt, rtol=rtol, beads=peaks_at)
     x, e, run = found["x"], found["e"], found["run"]
     fit = fit_decay(x, e) if x.size >= 3 else {"gamma": np.nan, "gamma_err": np.nan,
                                                 "E0": np.nan, "points": int(x.size),
@@ -194,10 +195,14 @@ def measure_decay(chain, state, *, rtol=1e-8, dt=None, transit=None) -> dict:
     ok, note = fit_quality(fit["points"], float(np.ptp(fitted)) if fitted.size else 0.0,
                            fit["x_overtake"])
     tail, tail_err = tail_energy(x, found["tail"])
-    return {**fit, "fit_ok": ok, "fit_note": note, "tail": tail, "tail_log_err": tail_err,
-            "E_first": float(e[0]) if len(e) else np.nan,
-            "E_last": float(e[-1]) if len(e) else np.nan,
-            "energy_error": float(abs(run.energy_error_max)), "status": run.status.value}
+    out = {**fit, "fit_ok": ok, "fit_note": note, "tail": tail, "tail_log_err": tail_err,
+           "E_first": float(e[0]) if len(e) else np.nan,
+           "E_last": float(e[-1]) if len(e) else np.nan,
+           "energy_error": float(abs(run.energy_error_max)), "status": run.status.value}
+    if len(peaks_at):
+        probe = found["probe"]
+        out["peaks"] = [float(v) for v in sampled_peaks(probe.t, probe.v)[1]]
+    return out
 
 
 def fit_quality(points, span, x_overtake) -> tuple[bool, str]:

@@ -1,4 +1,4 @@
-"""Exponent dimers (PHYSICS.md §7.8): the leading pulse's decay against dn, and its minima.
+"""Exponent dimers (docs/model.md §7.8): the leading pulse's decay against dn, and its minima.
 
 Each point strikes a chain whose contact exponents alternate ``n_a, n_b`` (``dn = n_b -
 n_a``), in the dissertation's SI convention, and fits the exponential decay of the leading
@@ -52,7 +52,7 @@ QUIET_GAMMA = 1e-4
 COLUMNS = ("n_a", "n_b", "dn", "n_beads", "convention", "gamma", "gamma_err", "E0", "points",
            "x_overtake", "fit_ok", "fit_note", "E_first", "E_last", "energy_error", "status",
            "wall_time", "stage", "round")
-#: The unit convention of every row (PHYSICS.md §2).
+#: The unit convention of every row (docs/model.md §2).
 CONVENTION = sim.DISSERTATION_SI.name
 #: The dissertation's minima: n_a -> the n_b it names.
 CLAIMED_MINIMA = {2.5: 2.635, 4.0: 5.0}

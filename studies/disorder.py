@@ -1,11 +1,11 @@
-"""Exponent disorder (PHYSICS.md §7.7): the leading pulse's decay rate and its law.
+"""Exponent disorder (docs/model.md §7.7): the leading pulse's decay rate and its law.
 
 Each point strikes a chain with exponents ``n_i = n_mean + r_i eps`` (``r_i`` uniform in
 [-1, 1], drawn from ``seed``) behind 20 monodisperse beads, N = 1000, in the dissertation's
 SI convention, and fits the exponential decay of the leading pulse's energy along it
 (:mod:`studies.decay`, on the windowed Blanes-Moan scheme): ``gamma`` per bead with its
 standard error, fitted up to where the trailing noise overtakes the pulse (``x_overtake``,
-PHYSICS.md §7.7), and flagged (``fit_ok``, ``fit_note``) when the fit is cut short.
+docs/model.md §7.7), and flagged (``fit_ok``, ``fit_note``) when the fit is cut short.
 
 The grid is the dissertation's range, eps from 0.002 to 0.04 and n_mean from 2.4 to 3.5,
 with several seeds; :func:`fit_law` fits ``log gamma = alpha log eps + B n_mean + C`` there
@@ -61,7 +61,7 @@ COLUMNS = ("n_mean", "eps", "seed", "n_beads", "measure", "convention", "gamma",
 #: The dissertation's law (its Table 7.1) and the decay rate it quotes at n_mean 2.4, eps 0.04.
 CLAIMED_LAW = {"alpha": 2.0845, "alpha_err": 0.0079, "B": -3.5108, "C": 10.9446}
 CLAIMED_MAX_GAMMA = 0.02
-#: The unit convention of every row (PHYSICS.md §2).
+#: The unit convention of every row (docs/model.md §2).
 CONVENTION = sim.DISSERTATION_SI.name
 
 

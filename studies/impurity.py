@@ -1,4 +1,4 @@
-"""Impurities (PHYSICS.md §7.4): the reflection of s impurity contacts against the two-body picture.
+"""Impurities (docs/model.md §7.4): the reflection of s impurity contacts against the two-body picture.
 
 Each point strikes a chain of exponent ``n`` whose ``s`` contacts from bead ``at`` on have
 exponent ``n_imp`` (the ``s + 1`` impurity beads ``at .. at+s``), in the dissertation's SI
@@ -15,7 +15,7 @@ convention, and measures:
   (:class:`quasiparticle.clusters.CollectiveClusters`) that holds an impurity bead.
 
 For large negative ``dn = n_imp - n`` the impurity beads move as one body and ``v_ratio``
-approaches ``two_body`` (PHYSICS.md §7.4). From which dn they do is found per (n, s) by an
+approaches ``two_body`` (docs/model.md §7.4). From which dn they do is found per (n, s) by an
 adaptive search (:mod:`studies.search`, a :class:`~studies.search.Crossing`) along dn
 (<= 0, the coarse :data:`GRID_DN`): the criterion is ``v_ratio / two_body >=``
 :data:`COLLECTIVE` (0.9: the reflection within 10% of a bead hitting s + 1 beads at once),
@@ -77,7 +77,7 @@ CLAIMED_CASE = (4.0, 1)
 CLAIMED_RANGE = (-1.5, -0.25)
 COLUMNS = ("n", "n_imp", "dn", "s", "at", "n_beads", "convention", "v_in", "v_out", "v_ratio",
            "two_body", "m_eff", "m_cluster", "energy_error", "status", "wall_time")
-#: The unit convention of every row (PHYSICS.md §2).
+#: The unit convention of every row (docs/model.md §2).
 CONVENTION = sim.DISSERTATION_SI.name
 
 

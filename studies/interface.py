@@ -1,4 +1,4 @@
-"""Exponent interfaces (PHYSICS.md §7.2-7.3): the reflected energy over (n1, n2), and its collapse.
+"""Exponent interfaces (docs/model.md §7.2-7.3): the reflected energy over (n1, n2), and its collapse.
 
 Each point strikes a chain whose contacts have exponent ``n1`` up to bead ``at`` and ``n2``
 from there on (the dissertation's SI convention: steel beads, the steel Hertz prefactor on
@@ -21,7 +21,7 @@ A pulse is a run of beads moving the same way faster than 0.1% of the fastest be
 energy the kinetic energy of its beads plus the potential energy of the contacts among them
 (:func:`quasiparticle.pulses.segment_pulses`).
 
-The collapse (PHYSICS.md §7.3): the contours of ``E_refl_frac`` over the (n1, n2) plane look
+The collapse (docs/model.md §7.3): the contours of ``E_refl_frac`` over the (n1, n2) plane look
 like straight lines through one point (p, p), so ``E_refl_frac ~ f((n1 - p) / (n2 - p))``.
 :func:`fit_pivot` finds p as the value that makes the points fall on one curve (the least
 residual of one smooth curve through them against the logarithm of the collapse variable),
@@ -95,10 +95,10 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853", v0=None, mass_rati
         Striker speed, m/s (default the convention's 0.11 m/s).
     mass_ratio : float
         Mass of the beads after bead ``at`` over the bead mass (a combined mass and exponent
-        interface, PHYSICS.md §7.6).
+        interface, docs/model.md §7.6).
     noise, seed : float, int
         Gaussian noise of standard deviation ``noise`` added to every exponent (drawn from
-        ``seed``; exponents kept above ``NOISE_FLOOR``), PHYSICS.md §7.5.
+        ``seed``; exponents kept above ``NOISE_FLOOR``), docs/model.md §7.5.
     method : str
         "DOP853" (rtol 1e-8) or "blanes_moan" (windowed, ``PER_BEAD`` steps per transit of
         the faster medium). In the SI convention the two media's time scales differ by up to
@@ -129,7 +129,7 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853", v0=None, mass_rati
     # faster, the run's length the slower
     transit_times = [transit(conv, n) for n in (n1, n2)]
     # the whole chain is kept at SNAPSHOTS times; an increasing exponent reflects late, when
-    # the gaps at the interface close (PHYSICS.md §7.2), hence the long run
+    # the gaps at the interface close (docs/model.md §7.2), hence the long run
     t_end = DURATION * max(transit_times) * at
     options = ({"dt": min(transit_times) / PER_BEAD} if method == "blanes_moan"
                else {"rtol": 1e-8})
@@ -167,7 +167,7 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853", v0=None, mass_rati
 def noisy_chain(chain, noise, seed):
     """``chain`` with Gaussian noise of standard deviation ``noise`` added to every contact
     exponent, drawn from ``numpy.random.default_rng(seed)`` and kept above ``NOISE_FLOOR``
-    (PHYSICS.md §7.5)."""
+    (docs/model.md §7.5)."""
     if not noise >= 0:
         raise ValueError(f"noise must be a standard deviation >= 0; got {noise}")
     drawn = np.random.default_rng(seed).normal(scale=noise, size=chain.n_contacts)
@@ -351,7 +351,7 @@ def fit_pivot(table: pd.DataFrame, *, bootstrap=BOOTSTRAP, seed=0, confidence=CO
             "points": len(y)}
 
 
-#: The unit convention of every row (PHYSICS.md §2).
+#: The unit convention of every row (docs/model.md §2).
 CONVENTION = sim.DISSERTATION_SI.name
 
 

@@ -54,7 +54,7 @@ ENGINES = (("lammps", "verlet"), ("toolkit", "verlet"), ("toolkit", "blanes_moan
            ("toolkit", "DOP853"))
 COLUMNS = ("engine", "method", "n_beads", "dt", "convention", "v_ratio", "speed", "t_first",
            "t_last", "wall_time", "ns_per_bead_step", "energy_error", "status", "message")
-#: The unit convention of every row (PHYSICS.md §2).
+#: The unit convention of every row (docs/model.md §2).
 CONVENTION = sim.DISSERTATION_SI.name
 
 

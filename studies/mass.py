@@ -1,4 +1,4 @@
-"""Mass-based references (PHYSICS.md §7.9): well-known mass effects, as validation.
+"""Mass-based references (docs/model.md §7.9): well-known mass effects, as validation.
 
 Every point is one scene of ``kind``, in the dissertation's SI convention (steel beads R = 4
 mm, the steel Hertz prefactor on every contact, n = 2.5 unless given, a 0.11 m/s striker):
@@ -46,7 +46,7 @@ import numpy as np
 import pandas as pd
 
 import sim
-from quasiparticle.waves import bead_energies, sampled_peaks
+from quasiparticle.waves import bead_energies
 from studies import interface
 from studies.claims import claim_row, claims_frame, not_measured, successful
 from studies.decay import measure_decay
@@ -94,7 +94,7 @@ COLUMNS = ("kind", "mass_ratio", "q", "sigma", "seed", "eps", "n", "n_beads", "c
            "E_before_frac", "v_ratio", "force_ratio", "E_primary_frac", "gamma", "gamma_err",
            "x_split", "gamma_late", "fit_ok", "tail", "tail_log_err", "energy_error", "status",
            "wall_time", "stage", "round")
-#: The unit convention of every row (PHYSICS.md §2).
+#: The unit convention of every row (docs/model.md §2).
 CONVENTION = sim.DISSERTATION_SI.name
 
 
@@ -231,12 +231,16 @@ def _step(conv, n, mu_ratio=1.0):
     return transit(conv, n) / PER_BEAD * mu_ratio ** 0.4
 
 
-def _decay(chain, state, conv, n, mu_ratio):
-    fit = measure_decay(chain, state, dt=_step(conv, n, mu_ratio), transit=transit(conv, n))
-    return {"gamma": fit["gamma"], "gamma_err": fit["gamma_err"], "x_split": fit["x_overtake"],
-            "gamma_late": fit["gamma_late"], "fit_ok": fit["fit_ok"], "tail": fit["tail"],
-            "tail_log_err": fit["tail_log_err"], "energy_error": fit["energy_error"],
-            "status": fit["status"]}
+def _decay(chain, state, conv, n, mu_ratio, peaks_at=()):
+    fit = measure_decay(chain, state, dt=_step(conv, n, mu_ratio), transit=transit(conv, n),
+                        peaks_at=peaks_at)
+    out = {"gamma": fit["gamma"], "gamma_err": fit["gamma_err"], "x_split": fit["x_overtake"],
+           "gamma_late": fit["gamma_late"], "fit_ok": fit["fit_ok"], "tail": fit["tail"],
+           "tail_log_err": fit["tail_log_err"], "energy_error": fit["energy_error"],
+           "status": fit["status"]}
+    if len(peaks_at):
+        out["peaks"] = fit["peaks"]
+    return out
 
 
 def _mass_disorder(*, sigma, seed, n, n_beads, **_):
@@ -285,18 +289,13 @@ def _mass_dimer(*, eps, n, n_beads, **_):
     conv = sim.DISSERTATION_SI
     chain = conv.chain("periodic", n_beads=n_beads, exponents=(n,),
                        masses=(conv.mass, eps * conv.mass))
-    mu_ratio = 2 * eps / (1 + eps)
-    decay = _decay(chain, conv.striker(chain), conv, n, mu_ratio)
-    # the attenuation of the peak velocity between two heavy beads: smooth in eps even where
-    # the pulse is gone within a hundred beads and a decay fit scatters
-    probe = sim.Probe(beads=ATTENUATION_BEADS)
-    run = sim.simulate(chain, conv.striker(chain), 2.0 * transit(conv, n) * (ATTENUATION_BEADS[1] + 10),
-                       method="blanes_moan", dt=_step(conv, n, mu_ratio), observers=[probe],
-                       keep="none", energy_tol=1e-4, raise_on_failure=False)
-    _, peaks = sampled_peaks(probe.t, probe.v)
-    return {"eps": float(eps), "n_beads": n_beads, **decay, "v_ratio": float(peaks[1] / peaks[0]),
-            "energy_error": max(decay["energy_error"], float(abs(run.energy_error_max))),
-            "status": decay["status"] if decay["status"] != "success" else run.status.value}
+    # the attenuation of the peak velocity between two heavy beads, sampled in the decay's
+    # run: smooth in eps even where the pulse is gone within a hundred beads and a decay fit
+    # scatters
+    decay = _decay(chain, conv.striker(chain), conv, n, 2 * eps / (1 + eps),
+                   peaks_at=ATTENUATION_BEADS)
+    near, far = decay.pop("peaks")
+    return {"eps": float(eps), "n_beads": n_beads, **decay, "v_ratio": far / near}
 
 
 _MEASURE = {"interface": _interface, "container": _container, "tapered": _tapered,

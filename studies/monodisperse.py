@@ -1,4 +1,4 @@
-"""Monodisperse chains (PHYSICS.md §7.1): the solitary wave against the continuum theory.
+"""Monodisperse chains (docs/model.md §7.1): the solitary wave against the continuum theory.
 
 Each point strikes a uniform chain of exponent ``n`` (the dissertation's SI convention:
 steel beads, the steel Hertz prefactor, a 0.11 m/s striker) and, once the wave has formed,
@@ -11,7 +11,7 @@ measures on the beads ``[N/2, N - 20)``, sampled at every step end by a :class:`
   (:func:`quasiparticle.waves.shape_collapse`), and its relative ``misfit``;
 - ``L_excited``: the number of excited beads at a snapshot with the peak mid-way (overlap
   above 0.1% of the largest), the other measure of the wavelength;
-- ``V_continuum``, ``L_continuum``: the continuum predictions at ``v_max`` (PHYSICS.md §6),
+- ``V_continuum``, ``L_continuum``: the continuum predictions at ``v_max`` (docs/model.md §6),
   and ``V_rel_error = V_fit / V_continuum - 1``;
 - ``rebounding``: the beads of the chain's first half moving backwards at the end faster
   than ``REBOUND`` (0.1%) of the striker speed (the struck end's fragmentation; slower ones
@@ -48,7 +48,7 @@ QUICK_EXPONENTS = (2.5, 3.0, 4.0)
 COLUMNS = ("n", "n_beads", "convention", "V_peak", "V_fit", "V_continuum", "V_rel_error",
            "v_max", "v_max_over_v0", "L_fit", "L_excited", "L_continuum", "misfit", "rebounding",
            "energy_error", "status", "wall_time")
-#: The unit convention of every row (PHYSICS.md §2).
+#: The unit convention of every row (docs/model.md §2).
 CONVENTION = sim.DISSERTATION_SI.name
 
 

@@ -1,4 +1,4 @@
-"""Stability under perturbation (PHYSICS.md §7.5): up to which noise an interface's reflection
+"""Stability under perturbation (docs/model.md §7.5): up to which noise an interface's reflection
 stands out.
 
 Gaussian noise of standard deviation ``sigma |dn|`` is added to every exponent of the
@@ -65,7 +65,7 @@ CLAIMED_UP = 0.01
 CLAIMED_DOWN = 0.05
 COLUMNS = ("dn", "sigma", "seed", "background", "noise", "E_refl_frac", "E_trans_frac",
            "energy_error", "status", "wall_time")
-#: The unit convention of every row (PHYSICS.md §2).
+#: The unit convention of every row (docs/model.md §2).
 CONVENTION = sim.DISSERTATION_SI.name
 
 

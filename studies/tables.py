@@ -24,7 +24,7 @@ def write_table(table: pd.DataFrame, folder, name: str, *, convention: str,
     name : str
         File stem.
     convention : str
-        The unit convention of the table (PHYSICS.md §2: part of the physics).
+        The unit convention of the table (docs/model.md §2: part of the physics).
     parameters : dict, optional
         What produced the table (grid, options).
 

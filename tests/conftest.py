@@ -8,7 +8,7 @@ import sim
 
 
 def contact_time(m1, m2, v, n, a):
-    """Analytic duration of a two-body collision, V = a delta**n (STYLE.md).
+    """Analytic duration of a two-body collision, V = a delta**n (docs/model.md §5).
 
     tau = (2 delta_max / v) sqrt(pi) Gamma(1 + 1/n) / Gamma(1/2 + 1/n),
     delta_max = (mu v**2 / (2 a))**(1/n), mu the reduced mass (m2 = inf: a wall).

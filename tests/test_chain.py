@@ -1,6 +1,6 @@
 """Tests of sim.Chain, its builders, the initial states and the argument checks of simulate.
 
-Expected layouts come from the builders' docstrings and PHYSICS.md §1, §4 and §7 (contact i
+Expected layouts come from the builders' docstrings and docs/model.md §1, §4 and §7 (contact i
 joins beads i and i+1); physical expectations (Hertz prefactors, sphere masses, static
 precompression) are recomputed here from the formulas, not read back from the code.
 """
@@ -19,7 +19,7 @@ STEEL_Y, STEEL_SIGMA, STEEL_RHO = 2.26e11, 0.3, 7650.0
 
 
 def hertz(r1, y1, s1, r2, y2, s2):
-    """PHYSICS.md §2, written out independently of sim.materials."""
+    """docs/model.md §2, written out independently of sim.materials."""
     d = 0.75 * ((1 - s1**2) / y1 + (1 - s2**2) / y2)
     return 2.0 / (5.0 * d) * math.sqrt(r1 * r2 / (r1 + r2))
 
@@ -191,7 +191,7 @@ def test_precompressed_static_equilibrium(first, last):
     n, a, delta = c.exponents, c.prefactors, c.precompression
     section = np.zeros(9, dtype=bool)
     section[first:last_] = True
-    # PHYSICS.md §1: Delta = (F0 / (n a))^(1/(n-1)) inside the section, untouched outside
+    # docs/model.md §1: Delta = (F0 / (n a))^(1/(n-1)) inside the section, untouched outside
     np.testing.assert_allclose(delta[section], (f0 / (n * a))[section] ** (1 / (n - 1))[section],
                                rtol=1e-14)
     np.testing.assert_array_equal(delta[~section], 0.0)

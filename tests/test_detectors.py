@@ -207,7 +207,7 @@ def test_results_before_a_run_raise_a_clear_error():
 
 
 def test_increasing_exponent_interface_gap_sequence():
-    """Interface 3.0 -> 3.5 (PHYSICS.md §7.2): gaps open at the interface as the pulse passes;
+    """Interface 3.0 -> 3.5 (docs/model.md §7.2): gaps open at the interface as the pulse passes;
     the beads fly freely; a gap closes and reopens on one contact with the same relative
     speed reversed (an elastic two-body exchange across the gap, all other contacts there
     open); more gaps close later."""
@@ -249,7 +249,7 @@ def test_pulse_segmentation_cuts_the_radiated_tail_at_the_velocity_minimum():
 
 
 def test_decreasing_exponent_interface_forms_a_collective_cluster_on_the_right():
-    """Interface 3.0 -> 2.5 (PHYSICS.md §7.3): several beads right of the interface move
+    """Interface 3.0 -> 2.5 (docs/model.md §7.3): several beads right of the interface move
     together for a while, a quasi-particle heavier than one bead."""
     scene = sim.scene("interface-down")
     collective = qp.CollectiveClusters()

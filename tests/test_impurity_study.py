@@ -1,4 +1,4 @@
-"""The impurity study against the two-body picture of PHYSICS.md §7.4."""
+"""The impurity study against the two-body picture of docs/model.md §7.4."""
 
 import math
 

@@ -19,7 +19,7 @@ def rows():
 def test_a_decreasing_exponent_reflects_and_an_increasing_one_hardly(rows):
     down, up, same = rows.loc[(3.0, 2.5)], rows.loc[(3.0, 3.5)], rows.loc[(3.0, 3.0)]
     assert (rows["status"] == "success").all() and (rows["energy_error"] < 1e-4).all()
-    assert down["E_refl_frac"] > 0.3                 # significant reflection (PHYSICS.md 7.3)
+    assert down["E_refl_frac"] > 0.3                 # significant reflection (docs/model.md 7.3)
     assert 0 < up["E_refl_frac"] < 0.01              # small, delayed reflection (7.2)
     assert same["E_refl_frac"] < 1e-6                # a uniform chain reflects nothing
     # reflected and transmitted pulses carry (almost) all the incoming energy, never more

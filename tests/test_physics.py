@@ -77,7 +77,7 @@ def test_energy_error_counts_only_the_energy_put_in():
 
 @pytest.mark.parametrize("n", [2.5, 4.0])
 def test_exact_amplitude_scaling_of_a_monodisperse_chain(n):
-    """v(t; v0) = v0 * v~(t / T(v0)), T = v0**(2/n - 1) for m = a = 1 (PHYSICS.md §2).
+    """v(t; v0) = v0 * v~(t / T(v0)), T = v0**(2/n - 1) for m = a = 1 (docs/model.md §2).
 
     Integrated in the caller's units (scales="none") so that the internal rescaling cannot
     make the two runs identical by construction.

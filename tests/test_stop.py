@@ -1,6 +1,6 @@
 """Tests of the stop rules (sim.stop): SteadyState and PulseReaches.
 
-The expectations are physical: a steady state (PHYSICS.md §3) exists only without external
+The expectations are physical: a steady state (docs/model.md §3) exists only without external
 forces, because a constant force re-closes every gap; a pulse "reaches" a bead when that
 bead's speed rises through the threshold, located on the dense output.
 """

@@ -104,7 +104,7 @@ def test_contact_substeps_refine_only_steps_where_a_contact_opens(hertz20):
 
 def test_refining_the_fast_openings_and_closings_cuts_the_energy_error_for_few_evaluations():
     """The striker's first touch (from zero overlap) and the struck end's fragmentation are
-    the steps that cost a fixed-step scheme its energy accuracy (PHYSICS.md §8)."""
+    the steps that cost a fixed-step scheme its energy accuracy (docs/model.md §8)."""
     chain = sim.Chain.uniform(60, 2.5)
     state = sim.striker(chain, 1.0)
     plain, refined = (sim.simulate(chain, state, t_end=40.0, method="blanes_moan", dt=0.04,

@@ -1,6 +1,6 @@
 """Tests of materials (Hertz law, sphere masses), the dissertation's SI convention and units.
 
-Expectations are the formulas of PHYSICS.md §2 written out here, and the physical fact that a
+Expectations are the formulas of docs/model.md §2 written out here, and the physical fact that a
 change of units cannot change the motion.
 """
 
@@ -16,7 +16,7 @@ R, Y, SIGMA, RHO = 4e-3, 2.26e11, 0.3, 7650.0
 
 
 def hertz(r1, y1, s1, r2, y2, s2):
-    """PHYSICS.md §2: a = 2/(5D) sqrt(R1 R2/(R1+R2)), D = 3/4 [(1-s1^2)/Y1 + (1-s2^2)/Y2]."""
+    """docs/model.md §2: a = 2/(5D) sqrt(R1 R2/(R1+R2)), D = 3/4 [(1-s1^2)/Y1 + (1-s2^2)/Y2]."""
     d = 0.75 * ((1 - s1**2) / y1 + (1 - s2**2) / y2)
     return 2.0 / (5.0 * d) * math.sqrt(r1 * r2 / (r1 + r2))
 
@@ -289,7 +289,7 @@ def convert(chain, v0, t_end, length, mass, time):
 def test_units_independence(builder, params, t_end, length, mass, time):
     """SI and rescaled units (mm, g, ms; mm, mg, us) give the same motion.
 
-    A Hertz chain, and an interface 3.0 -> 2.5 where a mixes scales (PHYSICS.md §2): the
+    A Hertz chain, and an interface 3.0 -> 2.5 where a mixes scales (docs/model.md §2): the
     rescaled chain is the same physical chain, so once converted back every number agrees.
     """
     c_si = sim.DISSERTATION_SI.chain(builder, **params)
