@@ -277,6 +277,8 @@ def build_parser():
                                        "(qp convergence --help)")
     sub.add_parser("study", help="one study of the programme: table and summary "
                                  "(qp study --help)")
+    sub.add_parser("cache", help="the point cache of qp study: info, or clear all, one study's "
+                                 "or the stale records (qp cache --help)")
     sub.add_parser("claims", help="every claim of the dissertation with its verdict, from the "
                    "study tables (qp claims --help)")
     sub.add_parser("figures", help="regenerate every figure and its index (qp figures --help)")
@@ -290,12 +292,12 @@ def build_parser():
     return parser
 
 
-#: Commands that hand their arguments to a module's own ``main``.
+#: Commands that hand their arguments to a module's own ``main`` (or ``module:function``).
 STUDY_COMMANDS = {"bench": "studies.work_precision", "kernel": "studies.kernel_floor",
                   "window": "studies.window_cost",
                   "stability": "studies.stability", "convergence": "studies.convergence",
-                  "study": "studies.programme", "claims": "studies.claims",
-                  "figures": "paper_figures.build"}
+                  "study": "studies.programme", "cache": "studies.programme:cache_main",
+                  "claims": "studies.claims", "figures": "paper_figures.build"}
 
 
 def main(argv=None):
@@ -306,7 +308,8 @@ def main(argv=None):
     if argv[:1] and argv[0] in STUDY_COMMANDS:
         import importlib
 
-        return importlib.import_module(STUDY_COMMANDS[argv[0]]).main(argv[1:])
+        module, _, function = STUDY_COMMANDS[argv[0]].partition(":")
+        return getattr(importlib.import_module(module), function or "main")(argv[1:])
     args = build_parser().parse_args(argv)
     np.set_printoptions(precision=4)
     return args.func(args)

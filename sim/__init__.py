@@ -16,7 +16,7 @@ from sim.dense import Step
 from sim.integrators import ADAPTIVE_METHODS
 from sim.materials import DISSERTATION_SI, STEEL, Convention, Material, hertz_prefactor, sphere_mass
 from sim.probe import Probe
-from sim.run import AccuracyWarning, Run, SimulationError, Stats, Status
+from sim.run import AccuracyWarning, BudgetWarning, Run, SimulationError, Stats, Status, StepSizeWarning
 from sim.scenes import SCENES, Scene, scene
 from sim.simulate import METHODS, simulate
 from sim.state import State, rectangular_pulse, striker, two_strikers
@@ -32,6 +32,7 @@ __all__ = [
     "SCENES",
     "STEEL",
     "AccuracyWarning",
+    "BudgetWarning",
     "Chain",
     "Convention",
     "Material",
@@ -47,6 +48,7 @@ __all__ = [
     "Status",
     "SteadyState",
     "Step",
+    "StepSizeWarning",
     "StopRule",
     "Wall",
     "hertz_prefactor",

@@ -6,9 +6,15 @@ message knows the fix without opening the source.
 
 from __future__ import annotations
 
+import functools
 import numbers
+import os
 
 import numpy as np
+
+#: Memory a run takes per bead at the least (bytes): measured peaks of keep="none" runs of 2e6
+#: beads were 230 (Blanes-Moan), 480 (DOP853) and 1470 (BDF).
+RUN_BYTES_PER_BEAD = 230
 
 
 def _show(value, limit=60) -> str:
@@ -104,3 +110,23 @@ def as_index(name, value, low, high):
     if not low <= i < high:
         raise ValueError(f"{name} must satisfy {low} <= {name} < {high}; got {i}")
     return i
+
+
+@functools.cache
+def physical_memory() -> float:
+    """This machine's physical memory in bytes (``inf`` where the system does not say)."""
+    try:
+        return float(os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE"))
+    except (ValueError, OSError, AttributeError):
+        return float("inf")
+
+
+def check_bead_count(n_beads: int) -> int:
+    """``n_beads``, or MemoryError when no run of that many beads fits in this machine."""
+    need = n_beads * RUN_BYTES_PER_BEAD
+    if need > physical_memory():
+        need = float(need) if need < 1e300 else float("inf")   # 10**400 beads: no float holds it
+        raise MemoryError(f"a chain of {_show(n_beads)} beads needs at least {need / 1e9:.3g} GB to "
+                          f"simulate ({RUN_BYTES_PER_BEAD} bytes a bead), more than this "
+                          f"machine's {physical_memory() / 1e9:.3g} GB: use fewer beads")
+    return n_beads

@@ -18,7 +18,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from sim._validate import as_array, as_float, as_index, as_real_array
+from sim._validate import as_array, as_float, as_index, as_real_array, check_bead_count
 
 
 @dataclasses.dataclass(frozen=True)
@@ -110,6 +110,7 @@ class Chain:
         n_beads = masses.shape[0]
         if n_beads < 2:
             raise ValueError(f"masses must list at least 2 beads: a chain needs N >= 2; got N = {n_beads}")
+        check_bead_count(n_beads)
         n_contacts = n_beads - 1
         fields = {
             "masses": as_array("masses", masses, n_beads, positive=True),
@@ -208,6 +209,8 @@ class Chain:
             if isinstance(seg.n_beads, bool) or not isinstance(seg.n_beads, int | np.integer) \
                     or seg.n_beads < 1:
                 raise ValueError(f"segments[{k}].n_beads must be an integer >= 1; got {seg.n_beads!r}")
+        check_bead_count(sum(int(seg.n_beads) for seg in segments))
+        for k, seg in enumerate(segments):
             masses += [seg.mass] * seg.n_beads
             n_new = seg.n_beads if k > 0 else seg.n_beads - 1
             exponents += [seg.exponent] * n_new
@@ -433,7 +436,7 @@ def _n_beads(n_beads) -> int:
         raise ValueError(f"n_beads must be an integer; got {n_beads!r}")
     if n_beads < 2:
         raise ValueError(f"a chain needs at least 2 beads (n_beads >= 2); got {n_beads}")
-    return int(n_beads)
+    return check_bead_count(int(n_beads))
 
 
 def _summary(values: np.ndarray) -> str:

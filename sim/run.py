@@ -22,6 +22,7 @@ class Status(enum.Enum):
     STEP_FAILED = "step_failed"
     NON_FINITE = "non_finite"
     MAX_STEPS = "max_steps"
+    MAX_MEMORY = "max_memory"
     INTERRUPTED = "interrupted"
     UNSTABLE = "unstable"
 
@@ -44,6 +45,8 @@ _REMEDIES = {
     Status.NON_FINITE: "tighten rtol/atol or pass a smaller max_step, or take a smaller dt "
                        "(fixed-step schemes); check the chain for extreme prefactors or masses",
     Status.MAX_STEPS: "raise max_steps, shorten t_end, or check that the stop rule can happen",
+    Status.MAX_MEMORY: "pass keep='none' with observers that keep only what they need "
+                       "(sim.Probe, the detectors), shorten t_end, or raise memory_limit",
     Status.INTERRUPTED: "run again; the steps computed before the interruption are kept",
     Status.UNSTABLE: "the energy error passed 100%, so the scheme blew up: take a smaller dt "
                      "(fixed-step schemes) or tighten rtol/atol",
@@ -60,6 +63,14 @@ class SimulationError(RuntimeError):
 
 class AccuracyWarning(UserWarning):
     """A run finished but its energy error exceeds the bound it was given."""
+
+
+class StepSizeWarning(UserWarning):
+    """A fixed step resolves the fastest contact with too few steps (:mod:`sim.guards`)."""
+
+
+class BudgetWarning(UserWarning):
+    """A run is predicted to reach ``max_steps`` or its memory limit before ``t_end``."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -107,9 +118,13 @@ class Run:
 
     Notes
     -----
-    The energy error is ``(E(t) - E(0)) / E_in`` with ``E_in`` the energy put in: the initial
-    total energy minus that of the chain at rest (``u = v = 0``), which differs from zero
-    only for a precompressed chain. The dissertation's figure, the relative change of the
+    The energy error is ``(E(t) - E(0)) / E_moving`` with ``E_moving`` the energy in motion:
+    the larger of the energy put in (the initial total energy minus that of the chain at rest,
+    ``u = v = 0``) and the largest kinetic energy the run reaches. A precompression that is
+    released (a compressed pair flying apart) counts through the kinetic energy; one held
+    statically does not dilute the error. A scene started at rest (driven by external forces,
+    or a precompressed chain left alone) is measured against the larger of its largest kinetic
+    energy and its initial total energy. The dissertation's figure, the relative change of the
     kinetic energy between the start and a steady state, is :meth:`kinetic_energy_change`.
     """
 
@@ -267,7 +282,7 @@ class Run:
         """Total energy (kinetic + contacts + walls - external work) at ``t``."""
         t_arr = np.atleast_1d(np.asarray(t, dtype=float))
         unit = self.scales.units(units)
-        energy_scale = self.scales.mass * self.scales.velocity**2
+        energy_scale = self.scales.units("scaled").energy
         out = np.array([self._system.total_energy(self._state_vector(tt * unit.time))
                         for tt in t_arr]) * energy_scale / unit.energy
         return out[0] if np.ndim(t) == 0 else out

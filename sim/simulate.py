@@ -9,6 +9,7 @@ import warnings
 
 import numpy as np
 
+from sim import guards
 from sim._validate import as_float
 from sim.chain import Chain
 from sim.dense import Step, StepRecord
@@ -38,7 +39,8 @@ METHODS = {**ADAPTIVE_METHODS, **FIXED_STEP_METHODS}
 def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e-9, atol=None,
              observers=(), stop=None, keep="dense", max_steps=1_000_000, energy_tol=None,
              raise_on_failure=True, scales="scene", first_step=None, max_step=None,
-             dt=None, contact_substeps=1, window="auto") -> Run:
+             dt=None, contact_substeps=1, window="auto",
+             memory_limit=guards.MEMORY_LIMIT) -> Run:
     """Integrate the chain's equations of motion and return a :class:`sim.run.Run`.
 
     Parameters
@@ -56,7 +58,7 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
         ``energy_tol`` on this scene (:func:`_simulate_auto`) and says so in
         ``run.stats.picked``.
     rtol : float
-        Relative tolerance (adaptive schemes).
+        Relative tolerance (adaptive schemes), at least ``sim.guards.RTOL_MIN`` (2.2e-14).
     atol : float, optional
         Absolute tolerance in scaled units, where the striker speed and the wave's overlaps
         are of order one; > 0, default ``rtol / 1000``.
@@ -72,7 +74,11 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
         "dense" keeps the dense output (four arrays of N numbers per step, O(steps * N));
         "none" keeps only the final state and the summaries (O(N) memory).
     max_steps : int
-        Accepted steps before the run stops with ``Status.MAX_STEPS``.
+        Accepted steps before the run stops with ``Status.MAX_STEPS``. A fixed step that
+        needs more to reach ``t_end`` is refused before the start; an adaptive run predicted
+        (every ``sim.guards.CHECK_EVERY`` steps) to need more issues a
+        :class:`sim.run.BudgetWarning`, and one predicted to need ten times more, once it
+        has taken 0.5% of them, stops early (``Status.MAX_STEPS``, with the predicted count).
     energy_tol : float, optional
         Largest acceptable relative energy error; beyond it the status is
         ``Status.INACCURATE`` and an :class:`AccuracyWarning` is issued. Default
@@ -96,12 +102,19 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
         of the work-precision study, whose trail opens and closes contacts on most steps, they
         more than double the force evaluations, yet meet the VODE baseline's energy error
         (5.3e-7) at 25 steps per bead transit in 5.0 s, where the plain scheme needs 100
-        (7.2 s).
+        (7.2 s). A ``dt`` longer than ``1 / sim.guards.STEPS_PER_PERIOD[method]`` of the fastest
+        contact's period (:func:`sim.guards.contact_periods`) issues a
+        :class:`sim.run.StepSizeWarning`.
     window : "auto", True or False
         The event-driven active window of the fixed-step schemes (:mod:`sim.window`):
         integrate only the beads where something happens, let the others coast exactly.
         "auto" (default) uses it wherever it applies: a fixed-step scheme on a chain without
         external forces (under which no bead coasts).
+    memory_limit : float
+        Bytes of dense output a ``keep="dense"`` run may hold (default 2 GiB,
+        ``sim.guards.MEMORY_LIMIT``). A fixed-step run estimated to need more is refused
+        before the start; any run that reaches it stops with ``Status.MAX_MEMORY``. A
+        ``MemoryError`` on the way carries the partial run as ``error.run``.
 
     Returns
     -------
@@ -127,7 +140,9 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
         raise ValueError(f"rtol must be < 1; got {rtol}")
     # atol > 0: beads ahead of a pulse sit at exactly zero, where a pure rtol asks the
     # impossible; rtol / 1000 keeps the energy error of a striker run within ~50 rtol
-    atol = rtol / 1000 if atol is None else as_float("atol", atol, positive=True)
+    rtol, atol = guards.check_tolerances(
+        rtol, None if atol is None else as_float("atol", atol, positive=True))
+    memory_limit = as_float("memory_limit", memory_limit, positive=True)
     if keep not in KEEP:
         raise ValueError(f"keep must be one of {KEEP}; got {keep!r}")
     if isinstance(max_steps, bool) or not isinstance(max_steps, numbers.Integral) or max_steps < 1:
@@ -147,6 +162,7 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
         raise ValueError(f"scales must be 'scene', 'none' or a sim.Scales; got {scales!r}")
     for name in ("mass", "length", "time"):
         as_float(f"scales.{name}", getattr(scales, name), positive=True)
+    guards.check_energy_scale(scales)
     if callable(observers) or hasattr(observers, "update"):
         raise ValueError("observers must be a sequence, e.g. observers=[detector]")
     observers = list(observers)
@@ -156,7 +172,9 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
 
     system = ChainODE(scales.scale_chain(chain))
     z0 = system.pack(state.u / scales.length, state.v / scales.velocity)
-    t_bound = np.inf if t_end is None else t_end / scales.time
+    t_bound = np.inf if t_end is None else guards.scaled_time("t_end", t_end, scales)
+    if t_end is not None:
+        guards.check_reach(t_end, scales)
     if window not in WINDOW:
         raise ValueError(f"window must be 'auto', True or False; got {window!r}")
     if method in FIXED_STEP_METHODS:
@@ -170,6 +188,12 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
             raise ValueError(f"first_step and max_step are for adaptive schemes; {method!r} "
                              f"takes dt")
         dt = as_float("dt", dt, positive=True)
+        guards.scaled_time("dt", dt, scales)
+        if t_end is not None:
+            steps = guards.check_step_count(t_end, dt, max_steps)
+            if keep == "dense":
+                guards.check_dense_memory(chain.n_beads, steps, memory_limit)
+        guards.warn_step_size(method, dt, chain, state)
         integrator = FIXED_STEP_METHODS[method](system, 0.0, z0, t_bound, dt=dt / scales.time,
                                                 contact_substeps=contact_substeps,
                                                 window=window)
@@ -184,9 +208,11 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
                              f"rtol and atol")
         options = {}
         if first_step is not None:
-            options["first_step"] = as_float("first_step", first_step, positive=True) / scales.time
+            options["first_step"] = guards.scaled_time(
+                "first_step", as_float("first_step", first_step, positive=True), scales)
         if max_step is not None:
-            options["max_step"] = as_float("max_step", max_step, positive=True) / scales.time
+            options["max_step"] = guards.scaled_time(
+                "max_step", as_float("max_step", max_step, positive=True), scales)
         elif t_end is None:
             # only a stop rule ends this run: once every bead coasts, an adaptive step would
             # grow without bound and overflow; bounded, a rule that never fires ends in
@@ -202,6 +228,8 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
             obs.prepare(chain, state)
 
     driver = _Driver(system, scales, integrator)
+    progress = guards.Progress(t_bound, max_steps, memory_limit if keep == "dense" else np.inf,
+                               scales.time)
     stepper = getattr(integrator, "stepper", None)
     fast = (stepper is not None and keep == "none" and stop_rule is None and t_end is not None
             and all(isinstance(obs, Probe) for obs in observers))
@@ -212,16 +240,23 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
             status, message, reason = driver.run_compiled(t_end, observers, max_steps)
         else:
             status, message, reason = driver.run(t_end, stop_rule, observers, max_steps,
-                                                 keep == "dense")
+                                                 keep == "dense", progress)
     except KeyboardInterrupt as err:
         interrupt = err
         status, message, reason = (Status.INTERRUPTED,
                                    f"interrupted: {Status.INTERRUPTED.remedy}", "interrupted")
+    except MemoryError as err:
+        interrupt = err
+        status, message, reason = (Status.MAX_MEMORY,
+                                   f"out of memory after {integrator.n_steps} steps at t = "
+                                   f"{driver.t_end:.6g}: {Status.MAX_MEMORY.remedy}", "failure")
     wall_time = time.perf_counter() - started
     if interrupt is None:
         for obs in observers:
             if hasattr(obs, "conclude"):
                 obs.conclude()
+    if not status.failed and not driver.worst <= BLOW_UP:   # the last step counts too
+        status, message, reason = driver.blew_up(driver.t_end)
 
     if status is Status.SUCCESS and abs(driver.worst) > energy_tol:
         status = Status.INACCURATE
@@ -241,7 +276,9 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
         rtol=None if dt is not None else rtol, atol=None if dt is not None else atol, dt=dt,
     )
     if interrupt is not None:
-        interrupt.run = run  # Ctrl-C still stops the caller; the steps so far stay reachable
+        # Ctrl-C (or running out of memory) still stops the caller; the steps so far stay
+        # reachable as error.run
+        interrupt.run = run
         raise interrupt
     if status.failed and raise_on_failure:
         raise SimulationError(message, run)
@@ -260,10 +297,11 @@ class _Driver:
         self.records = [first]
         self.final = first
         self.t_end = 0.0  # caller's time units
+        self.nbytes = first.nbytes   # the dense output kept
         rest = system.total_energy(system.pack(np.zeros(system.n_beads), np.zeros(system.n_beads)))
-        # the energy put in; a scene started at rest (driven by external forces, or a
-        # precompressed chain left alone) is measured against the largest kinetic energy it
-        # reaches, or its stored energy if larger
+        # the energy error is relative to the energy in motion: the larger of the energy put
+        # in (above the chain at rest) and the largest kinetic energy reached, so that a
+        # precompression released counts, and one held statically does not dilute the error
         self.e_in = abs(self.e0 - rest)
         self.kinetic_peak = 0.0
         self.deviation = 0.0
@@ -285,8 +323,7 @@ class _Driver:
 
     def _account(self, z, energy):
         """Track the energy deviation at ``z`` (whose total energy is ``energy``)."""
-        if self.e_in == 0.0:
-            self.kinetic_peak = max(self.kinetic_peak, float(np.sum(self.system.kinetic_energy(z))))
+        self.kinetic_peak = max(self.kinetic_peak, float(np.sum(self.system.kinetic_energy(z))))
         self.deviation = energy - self.e0
         # a NaN energy must not hide behind max(): it counts as an infinite deviation
         size = abs(self.deviation) if np.isfinite(self.deviation) else np.inf
@@ -294,7 +331,9 @@ class _Driver:
 
     @property
     def energy_scale(self):
-        return self.e_in or max(self.kinetic_peak, abs(self.e0)) or 1.0
+        if self.e_in > 0.0:
+            return max(self.e_in, self.kinetic_peak)
+        return max(self.kinetic_peak, abs(self.e0)) or 1.0   # a scene started at rest
 
     @property
     def error(self):
@@ -306,12 +345,20 @@ class _Driver:
         """Largest relative energy error over all recorded states."""
         return self.deviation_max / self.energy_scale
 
-    def run(self, t_end, stop_rule, observers, max_steps, dense):
+    def run(self, t_end, stop_rule, observers, max_steps, dense, progress):
         self.dense = dense
         integ = self.integrator
         previous = self.final
         while True:
-            integ.step()
+            try:
+                integ.step()
+            except (RuntimeError, ArithmeticError, np.linalg.LinAlgError) as err:
+                # a solver's own numerics gave up (an implicit scheme's singular matrix): a
+                # failed step, and the steps before it are kept
+                return (Status.STEP_FAILED,
+                        f"the solver's step raised {type(err).__name__} ({err}) after t = "
+                        f"{integ.t * self.scales.time:.6g}: {Status.STEP_FAILED.remedy}",
+                        "failure")
             if integ.status == "failed":
                 return (Status.STEP_FAILED,
                         f"{str(integ.message).rstrip('.')} at t = "
@@ -335,6 +382,7 @@ class _Driver:
                             t_end=t_stop)
             if dense:
                 self.records.append(record)
+                self.nbytes += record.nbytes
             for obs in observers:
                 (obs.update if hasattr(obs, "update") else obs)(step)
             previous = record
@@ -350,13 +398,16 @@ class _Driver:
                 return Status.SUCCESS, "success", reason
             self._account(integ.z, energy)
             if self.worst > BLOW_UP:
-                return self._blew_up(step.t)
+                return self.blew_up(step.t)
             if integ.n_steps >= max_steps:
                 return (Status.MAX_STEPS,
                         f"stopped after max_steps = {max_steps} steps at t = "
                         f"{step.t:.6g}: {Status.MAX_STEPS.remedy}", "failure")
+            outcome = progress.check(integ.n_steps, integ.t, self.nbytes)
+            if outcome is not None:
+                return outcome
 
-    def _blew_up(self, t):
+    def blew_up(self, t):
         return (Status.UNSTABLE, f"energy error {self.worst:.2e} at t = {t:.6g}: "
                                  f"{Status.UNSTABLE.remedy}", "failure")
 
@@ -406,7 +457,7 @@ class _Driver:
                                    "failure")
                     elif flag == BLEW_UP:
                         self._sync(stepper)
-                        outcome = self._blew_up(integ.t * scales.time)
+                        outcome = self.blew_up(integ.t * scales.time)
                     if flag in (NON_FINITE, BLEW_UP):
                         break
                 if outcome[0] is not Status.SUCCESS:

@@ -127,7 +127,18 @@ class _CallableRule(StopRule):
         self.func = func
 
     def check(self, step):
-        return step.t if self.func(step) else None
+        answer = self.func(step)
+        if not isinstance(answer, bool | np.bool_):
+            raise TypeError(f"stop must return a bool (True: stop here); {self.func!r} returned "
+                            f"{_describe(answer)}: return e.g. bool(...) of a scalar test, or "
+                            f"np.any(...) of an array one")
+        return step.t if answer else None
+
+
+def _describe(value) -> str:
+    if isinstance(value, np.ndarray):
+        return f"an array of shape {value.shape}"
+    return f"{value!r} ({type(value).__name__})"
 
 
 def as_stop_rule(stop) -> StopRule | None:

@@ -26,6 +26,9 @@ from sim.state import State
 DISSERTATION_MU = 1e9
 
 UNIT_SYSTEMS = ("user", "scaled", "computer")
+#: Scales and scaled values must be normal floats: magnitudes within e^±LOG_RANGE, >= TINY.
+LOG_RANGE = 700.0
+TINY = float(np.finfo(float).tiny)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -43,11 +46,11 @@ class Units:
 
     @property
     def energy(self) -> float:
-        return self.mass * self.velocity**2
+        return float(self.mass * np.float64(self.velocity) ** 2)   # inf, not OverflowError
 
     @property
     def force(self) -> float:
-        return self.mass * self.length / self.time**2
+        return float(self.mass * self.length / np.float64(self.time) ** 2)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -77,17 +80,31 @@ class Scales:
         """Scales from bead 0, contact 0 and the fastest bead of ``state``.
 
         Without initial velocities the speed comes from the initial energy
-        (``V = sqrt(2 E / M)``); a scene with neither uses ``V = 1``.
+        (``V = sqrt(2 E / M)``); a scene with neither uses ``V = 1``. The scales are computed
+        in logarithms, so a scene in extreme units (a striker at 1e-300 m/s) still scales to
+        numbers of order one; a scale beyond the float range is a ``ValueError`` naming the
+        parameters that set it.
         """
-        m0, a0, n0 = chain.masses[0], chain.prefactors[0], chain.exponents[0]
+        m0, a0, n0 = float(chain.masses[0]), float(chain.prefactors[0]), float(chain.exponents[0])
         v = float(np.max(np.abs(state.v)))
+        speed = "the fastest initial speed"
         if v == 0.0:
             compression = chain.precompression + state.u[:-1] - state.u[1:]
             energy = float(np.sum(kernels.contact_potential(compression, chain.exponents,
                                                             chain.prefactors)))
-            v = np.sqrt(2.0 * energy / m0) if energy > 0 else 1.0
-        length = (v * np.sqrt(m0 / a0)) ** (2.0 / n0)
-        return cls(float(m0), float(length), float(length / v), float(n0), float(m0))
+            v, speed = (np.sqrt(2.0 * energy / m0), "sqrt(2 E / M) of the initial energy E") \
+                if energy > 0 else (1.0, "1 (a scene at rest)")
+        log_length = (2.0 / n0) * (np.log(v) + 0.5 * (np.log(m0) - np.log(a0)))
+        log_time = log_length - np.log(v)
+        for name, value in (("length", log_length), ("time", log_time)):
+            if abs(value) > LOG_RANGE:
+                raise ValueError(
+                    f"the scene's {name} scale is 10^{value / np.log(10):.0f}, beyond the float "
+                    f"range: L = (V sqrt(M / a0))^(2 / n0) and T = L / V with V = {v:.3g} "
+                    f"({speed}), M = {m0:.3g} (masses[0]), a0 = {a0:.3g} (prefactors[0]) and "
+                    f"n0 = {n0:g}; give the velocities, masses and prefactors in units closer to "
+                    f"the scene (e.g. mm, g and ms)")
+        return cls(m0, float(np.exp(log_length)), float(np.exp(log_time)), n0, m0)
 
     def units(self, name: str) -> Units:
         """The :class:`Units` named ``"user"``, ``"scaled"`` or ``"computer"``."""
@@ -101,27 +118,51 @@ class Scales:
         raise ValueError(f"units must be one of {UNIT_SYSTEMS}; got {name!r}")
 
     def scale_chain(self, chain: Chain) -> Chain:
-        """The same chain in scaled units (masses / M, prefactors a L**n / (M V**2), ...)."""
-        energy = self.mass * self.velocity**2
+        """The same chain in scaled units (masses / M, prefactors a L**n / (M V**2), ...).
 
-        def prefactor(a, n):
-            return a * self.length**n / energy
+        Each quantity is divided by its unit in logarithms (no intermediate ``L**n`` or
+        ``V**2`` that could under- or overflow). A non-zero entry that still leaves the float
+        range is a ``ValueError`` naming the chain's parameter.
+        """
+        log_m, log_l, log_t = np.log(self.mass), np.log(self.length), np.log(self.time)
+        log_energy = log_m + 2.0 * (log_l - log_t)
 
-        def wall(w: Wall | None):
+        def scaled(name, values, log_unit):
+            values = np.asarray(values, dtype=float)
+            log_unit = np.broadcast_to(log_unit, values.shape)
+            with np.errstate(divide="ignore", over="ignore", under="ignore"):
+                log_out = np.log(np.abs(values)) - log_unit
+                out = np.sign(values) * np.exp(log_out)
+            bad = (values != 0) & ~((np.abs(out) >= TINY) & np.isfinite(out))
+            if bad.any():
+                i = int(np.argmax(bad.ravel()))
+                raise ValueError(
+                    f"{name} entry {i} = {values.ravel()[i]:.3g} is 10^"
+                    f"{log_out.ravel()[i] / np.log(10):.0f} in the engine's units (mass M = "
+                    f"{self.mass:.3g}, length L = {self.length:.3g}, time T = {self.time:.3g}, "
+                    f"set by bead 0, contact 0 and the striker): beyond the float range; bring "
+                    f"it closer to the rest of the chain or choose other units")
+            return out
+
+        def prefactor(name, a, n):
+            return scaled(name, a, log_energy - n * log_l)
+
+        def wall(side, w: Wall | None):
             if w is None:
                 return None
-            return Wall(w.exponent, prefactor(w.prefactor, w.exponent),
-                        w.precompression / self.length)
+            return Wall(w.exponent, float(prefactor(f"{side}.prefactor", w.prefactor, w.exponent)),
+                        float(scaled(f"{side}.precompression", w.precompression, log_l)))
 
         return Chain(
-            masses=chain.masses / self.mass,
+            masses=scaled("masses", chain.masses, log_m),
             exponents=chain.exponents,
-            prefactors=prefactor(chain.prefactors, chain.exponents),
-            precompression=chain.precompression / self.length,
-            external_force=chain.external_force * self.length / energy,
-            left_wall=wall(chain.left_wall),
-            right_wall=wall(chain.right_wall),
-            diameters=None if chain.diameters is None else chain.diameters / self.length,
+            prefactors=prefactor("prefactors", chain.prefactors, chain.exponents),
+            precompression=scaled("precompression", chain.precompression, log_l),
+            external_force=scaled("external_force", chain.external_force, log_energy - log_l),
+            left_wall=wall("left_wall", chain.left_wall),
+            right_wall=wall("right_wall", chain.right_wall),
+            diameters=None if chain.diameters is None else scaled("diameters", chain.diameters,
+                                                                  log_l),
             units="scaled",
         )
 

@@ -326,7 +326,7 @@ def advance(z, since, tree, fs, ist, params, t_stop, max_steps, h, kinds, coefs,
     ``params = [threshold, e0, e_in, blow-up limit, has external forces, hard crossing]``.
     After every step the window's energy (plus the coasting beads' constant kinetic energy) is
     compared with ``e0``; a non-finite energy or an error above the blow-up limit (relative to
-    ``e_in``, or to the peak kinetic energy when nothing was put in) stops the loop.
+    the energy ``e_in`` at the start, or to the peak kinetic energy when it e_in none) stops the loop.
     ``probe_out`` (max_steps, 1 + 3 B) gets ``t, v_b..., a_b..., jerk_b...`` at each step end
     for the beads ``probe_beads`` (B,).
 
@@ -393,7 +393,7 @@ def advance(z, since, tree, fs, ist, params, t_stop, max_steps, h, kinds, coefs,
         done += 1
         if size == np.inf:
             return done, NON_FINITE
-        scale = e_in if e_in > 0.0 else max(fs[_KE_PEAK], abs(e0))
+        scale = max(e_in, fs[_KE_PEAK]) if e_in > 0.0 else max(fs[_KE_PEAK], abs(e0))
         if scale > 0.0 and size > blow_up * scale:
             return done, BLEW_UP
         if last:

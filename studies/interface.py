@@ -61,6 +61,8 @@ MAX_STEPS = 20_000_000
 REACH_FRACTION = 0.2
 #: Degree of the polynomial the collapsed points are fitted with (:func:`collapse_misfit`).
 COLLAPSE_DEGREE = 7
+#: numpy's warning of a poorly conditioned fit (numpy.exceptions from 2.0, polyutils before)
+RANK_WARNING = getattr(np.exceptions, "RankWarning", None) or np.polynomial.polyutils.RankWarning
 #: Bootstrap resamples of the pivot fit (each one a full minimisation, some 40 ms on the full
 #: grid) and the confidence level of its interval and of the claims' intervals.
 BOOTSTRAP = 199
@@ -258,7 +260,7 @@ def collapse_misfit(p, n1, n2, y):
     (a smooth function of p, unlike a criterion that depends only on the points' order)."""
     x = np.log((n1 - p) / (n2 - p))
     with warnings.catch_warnings():   # bootstrap resamples repeat points: few distinct x
-        warnings.simplefilter("ignore", np.exceptions.RankWarning)
+        warnings.simplefilter("ignore", RANK_WARNING)
         curve = np.polynomial.Polynomial.fit(x, y, COLLAPSE_DEGREE)
     return float(np.sum((y - curve(x)) ** 2))
 

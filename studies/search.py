@@ -245,7 +245,7 @@ def search(study: str, run_point, scans: Sequence[Scan], *, extra=(), columns=()
     measured = [{} for _ in scans]        # per scan: x -> (y, err), NaN where unmeasurable
     rows: dict[str, dict] = {}           # point key -> row
     meta: dict[str, tuple[str, int]] = {}  # point key -> (stage, round)
-    counts = {"run": 0, "cached": 0, "failed": 0}
+    counts: dict[str, int] = {}          # the sweeps' counts, added up
     asked = [list(scan.coarse) for scan in scans]
     history = [{"fixed": scan.fixed, "axis": scan.axis, "asked": len(scan.coarse),
                 "resolved": False} for scan in scans]
@@ -266,7 +266,7 @@ def search(study: str, run_point, scans: Sequence[Scan], *, extra=(), columns=()
                     rows[key] = row
                     meta[key] = ("coarse" if round_ == 0 else "refined", round_)
                 for name, value in table.attrs["counts"].items():
-                    counts[name] += value
+                    counts[name] = counts.get(name, 0) + value
             for k, (scan, xs) in enumerate(zip(scans, asked, strict=True)):
                 for x in xs:
                     measured[k][x] = scan.value_of(pd.DataFrame(

@@ -236,8 +236,9 @@ def energy(chain: sim.Chain, state: sim.State) -> float:
 def _quiet_simulate(case: Case, method, rtol, dt, energy_bound, max_steps):
     options = {"dt": dt} if method in sim.FIXED_STEP_METHODS else {"rtol": rtol}
     with warnings.catch_warnings(), np.errstate(all="ignore"):
-        warnings.simplefilter("ignore", sim.AccuracyWarning)
-        warnings.simplefilter("ignore", RuntimeWarning)
+        # the map is of where methods fail: the warnings that foretell it are its subject
+        for quiet in (sim.AccuracyWarning, sim.StepSizeWarning, sim.BudgetWarning, RuntimeWarning):
+            warnings.simplefilter("ignore", quiet)
         return sim.simulate(case.chain, case.state, case.t_end, method=method, keep="none",
                             max_steps=max_steps, energy_tol=energy_bound,
                             raise_on_failure=False, **options)

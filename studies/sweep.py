@@ -1,33 +1,64 @@
 """What the study modules share: sweeps over many points, progress, figures.
 
-A sweep runs a study's ``run_point(**params)`` for every point of a grid through any
-:class:`concurrent.futures.Executor`: a local process pool by default, or a Dask cluster
-given its scheduler's address (``dask.distributed``). With a cache folder, every finished
-point is written at once, atomically (a temporary file renamed into place), under a hash of
-its full parameter set, the study's name, the package version and the source of the study's
-module (a changed study recomputes its points): a sweep killed at any
-moment and started again runs only the points it had not finished, and never writes a row
-twice. A point whose ``run_point`` raises is recorded with its error (and cached: it fails
-the same way again) without stopping the sweep.
+A sweep runs a study's ``run_point(**params)`` for every point of a grid: on a local pool of
+processes that survives its points (:class:`LocalPool`, the default), on a Dask cluster
+given its scheduler's address (``dask.distributed``), in this process (``workers == 1``) or
+on any :class:`concurrent.futures.Executor`. A point whose ``run_point`` raises, kills its
+worker (a segfault, the OOM killer) or overruns its time limit is recorded with its status
+and error without stopping the sweep.
+
+With a cache folder (:class:`Cache`), every finished point, failures included, is written
+at once, atomically (a temporary file renamed into place), under a hash of the study's name
+and its full parameter set: a sweep killed at any moment and started again runs only the
+points it had not finished, and never writes a row twice. Each record holds the revision of
+the code that measured it (:func:`code_revision`: the source of the packages, the versions
+of NumPy, SciPy and Numba); a record of another revision is stale and measured again, over
+the old one. A failed point is retried by the next sweep unless the cache keeps failures.
+:func:`cache_info` and :func:`clear_cache` (``qp cache``) inspect and prune the cache.
 """
 
 from __future__ import annotations
 
 import concurrent.futures
 import contextlib
+import dataclasses
+import functools
 import hashlib
-import inspect
+import importlib.util
 import json
 import os
+import signal
+import sys
 import tempfile
 from importlib import metadata
 from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import pebble
 
 #: The status of a point whose ``run_point`` raised (its ``error`` column says what).
 EXCEPTION = "exception"
+#: The status of a point whose worker died while running it (a segfault, the OOM killer).
+CRASHED = "crashed"
+#: The status of a point stopped at the local pool's per-point time limit.
+TIMEOUT = "timeout"
+#: The packages whose source is part of :func:`code_revision`.
+SOURCE_PACKAGES = ("sim", "quasiparticle", "studies")
+#: The libraries whose versions are part of :func:`code_revision`.
+LIBRARIES = ("numpy", "scipy", "numba")
+#: Seconds to wait for a Dask scheduler to answer.
+CONNECT_TIMEOUT = 10
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+#: The mode of the files written atomically: what ``open`` would give (temporary files are 0600).
+_FILE_MODE = 0o666 & ~_umask()
 
 
 def progress(iterable, total, desc):
@@ -49,7 +80,7 @@ def save_figure(fig, path):
 
 
 def package_version() -> str:
-    """The installed version of this package (part of every cache key)."""
+    """The installed version of this package (part of :func:`code_revision`)."""
     try:
         return metadata.version("granular-quasiparticles")
     except metadata.PackageNotFoundError:
@@ -69,57 +100,125 @@ def to_plain(value):
     return value
 
 
-def point_key(study: str, params: dict, revision: str = "") -> str:
-    """The cache key of one point: a hash of the study, its parameters, the package version
-    and ``revision`` (the hash of the point function's source, so that a changed study does
-    not reuse rows measured by its old code)."""
-    text = json.dumps({"study": study, "params": to_plain(params), "version": package_version(),
-                       "revision": revision}, sort_keys=True, default=repr)
+def point_key(study: str, params: dict) -> str:
+    """The name of one point's cache record: a hash of the study and its parameters.
+
+    The code's revision is not part of it: a record measured by other code is found under
+    the same name, recognised as stale and overwritten (no orphans pile up).
+    """
+    text = json.dumps({"study": study, "params": to_plain(params)}, sort_keys=True, default=repr)
     return hashlib.sha256(text.encode()).hexdigest()[:32]
 
 
-def source_revision(func) -> str:
-    """A hash of the source of the module that defines ``func`` ("" if it has none)."""
-    try:
-        text = inspect.getsource(inspect.getmodule(func))
-    except (OSError, TypeError):
-        return ""
-    return hashlib.sha256(text.encode()).hexdigest()[:16]
+def _package_folders() -> list[Path]:
+    """The folders of the installed :data:`SOURCE_PACKAGES`."""
+    return [Path(location) for name in SOURCE_PACKAGES
+            for location in importlib.util.find_spec(name).submodule_search_locations]
 
 
-def _write_atomically(path: Path, record: dict) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.stem}.", suffix=".tmp")
+@functools.lru_cache(maxsize=1)
+def versions() -> dict:
+    """The versions of this package and of :data:`LIBRARIES` (stored with every record)."""
+    found = {"granular-quasiparticles": package_version()}
+    for name in LIBRARIES:
+        try:
+            found[name] = metadata.version(name)
+        except metadata.PackageNotFoundError:
+            found[name] = "absent"
+    return found
+
+
+@functools.lru_cache(maxsize=1)
+def code_revision() -> str:
+    """A hash of the code that measures a point: every ``*.py`` file of the
+    :data:`SOURCE_PACKAGES` (its path and bytes, in order of path) and the :func:`versions`.
+
+    Computed once per process: a sweep's records all carry the revision it started with.
+    """
+    files = sorted((path.relative_to(folder.parent).as_posix(), path)
+                   for folder in _package_folders() for path in folder.rglob("*.py"))
+    digest = hashlib.sha256()
+    for name, path in files:
+        data = path.read_bytes()
+        digest.update(f"{name}\0{len(data)}\0".encode())   # lengths: no two file sets collide
+        digest.update(data)
+    digest.update(json.dumps(versions(), sort_keys=True).encode())
+    return digest.hexdigest()
+
+
+@dataclasses.dataclass(frozen=True)
+class Cache:
+    """The point cache of sweeps: ``folder/study/<point_key>.json``.
+
+    Parameters
+    ----------
+    folder : path
+        The cache's folder.
+    keep_failed : bool
+        Return a cached failure (exception, crash, timeout) as it was, instead of running the
+        point again (the default: its cause may be gone).
+    """
+
+    folder: Path
+    keep_failed: bool = False
+
+    def __post_init__(self):
+        object.__setattr__(self, "folder", Path(self.folder))
+
+
+@contextlib.contextmanager
+def atomic_files(*paths):
+    """Temporary files beside ``paths``, renamed onto them in order when the block ends.
+
+    The block writes the temporaries (yielded as Paths, in the order of ``paths``); on
+    success each is flushed to disk and renamed into place, so a reader sees the whole
+    new file or the old one. On any error the temporaries are removed and ``paths`` keep
+    what they held.
+    """
+    paths = [Path(p) for p in paths]
+    temporaries = []
     try:
-        with os.fdopen(handle, "w") as out:
-            json.dump(to_plain(record), out, allow_nan=True)
-            out.flush()
-            os.fsync(out.fileno())
-        os.replace(temporary, path)   # atomic: a reader sees the whole file or none
-    except BaseException:
-        if os.path.exists(temporary):
-            os.unlink(temporary)
-        raise
+        for path in paths:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            handle, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+            os.close(handle)
+            temporaries.append(Path(name))
+        yield temporaries
+        for temporary in temporaries:
+            os.chmod(temporary, _FILE_MODE)
+            with open(temporary, "rb") as f:
+                os.fsync(f.fileno())
+        for temporary, path in zip(temporaries, paths, strict=True):
+            os.replace(temporary, path)   # atomic: a reader sees the whole file or none
+    finally:
+        for temporary in temporaries:
+            temporary.unlink(missing_ok=True)
 
 
 def _read(path: Path):
     try:
         with open(path) as f:
-            return json.load(f)
+            record = json.load(f)
     except (OSError, ValueError):
         return None   # absent (or, after a crash of the machine, unreadable): run it again
+    return record if isinstance(record, dict) else None
+
+
+def _is_current(record) -> bool:
+    return record is not None and record.get("revision") == code_revision()
 
 
 def _call(run_point, params):
-    """``(row, None)`` or ``(None, error text)``: a failed point must not stop the sweep."""
+    """``(row, None, None)`` or ``(None, error text, EXCEPTION)``: a failed point must not
+    stop the sweep."""
     try:
-        return dict(run_point(**params)), None
+        return dict(run_point(**params)), None, None
     except Exception as err:   # any failure of a point is recorded, not raised
-        return None, f"{type(err).__name__}: {err}"
+        return None, f"{type(err).__name__}: {err}", EXCEPTION
 
 
-def _failed_row(params, error):
-    return {**params, "status": EXCEPTION, "error": error}
+def _failed_row(params, status, error):
+    return {**params, "status": status, "error": error}
 
 
 def _check_pool_options(executor, scheduler, workers):
@@ -130,14 +229,59 @@ def _check_pool_options(executor, scheduler, workers):
         raise ValueError("give executor or scheduler, not both")
 
 
+class LocalPool(concurrent.futures.Executor):
+    """A local pool of worker processes that survives its points (``pebble.ProcessPool``).
+
+    A point whose worker dies (a segfault, the OOM killer) is recorded as ``"crashed"`` and
+    one that runs longer than ``timeout`` seconds is stopped and recorded as ``"timeout"``;
+    either way the worker is replaced and the sweep goes on. Use it as a context manager;
+    several sweeps in a row (the rounds of :func:`studies.search.search`) may share it.
+
+    Parameters
+    ----------
+    workers : int, optional
+        Processes (default: all cores).
+    timeout : float, optional
+        Seconds a point may run (from its start in a worker); default: no limit.
+    """
+
+    def __init__(self, workers=None, timeout=None):
+        _check_pool_options(None, None, workers)
+        if timeout is not None and (isinstance(timeout, bool) or not isinstance(timeout, (int, float))
+                                    or not timeout > 0):
+            raise ValueError(f"timeout must be a positive number of seconds; got {timeout!r}")
+        self.workers = workers or os.cpu_count() or 1
+        self.timeout = timeout
+        self._pool = pebble.ProcessPool(max_workers=self.workers)
+
+    def submit(self, fn, /, *args, **kwargs):
+        """Run ``fn(*args, **kwargs)`` in a worker: a future (``pebble.ProcessFuture``)."""
+        return self._pool.schedule(fn, args=args, kwargs=kwargs, timeout=self.timeout)
+
+    def shutdown(self, wait=True, *, cancel_futures=False):
+        """Stop taking points; ``cancel_futures`` also stops the running ones."""
+        if cancel_futures:
+            self._pool.stop()
+        else:
+            self._pool.close()
+        if wait:
+            self._pool.join()
+
+    def __exit__(self, exc_type, exc, traceback):
+        self.shutdown(wait=True, cancel_futures=exc_type is not None)   # interrupted: stop now
+        return False
+
+
 @contextlib.contextmanager
 def open_executor(executor=None, scheduler=None, workers=None):
     """The executor a sweep runs on, closed afterwards if this opened it.
 
-    ``executor`` itself when given; else a Dask cluster's executor for the ``scheduler``
-    address; else ``None`` (this process) for ``workers == 1``; else a process pool of
-    ``workers`` processes (all cores by default). Several sweeps in a row (the rounds of an
-    adaptive search, :mod:`studies.search`) share it.
+    ``executor`` itself when given; else a Dask ``Client`` of the ``scheduler`` address
+    (raising :class:`ConnectionError` if none answers within :data:`CONNECT_TIMEOUT`
+    seconds); else ``None`` (this process, with no isolation: a point that crashes takes the
+    sweep with it) for ``workers == 1``; else a :class:`LocalPool` of ``workers`` processes
+    (all cores by default). Several sweeps in a row (the rounds of an adaptive search,
+    :mod:`studies.search`) share it.
     """
     _check_pool_options(executor, scheduler, workers)
     if executor is not None:
@@ -145,16 +289,93 @@ def open_executor(executor=None, scheduler=None, workers=None):
     elif scheduler is not None:
         from distributed import Client
 
-        with Client(scheduler) as client:
-            yield client.get_executor()
+        try:
+            client = Client(scheduler, timeout=CONNECT_TIMEOUT)
+        except OSError as err:   # refused or timed out
+            raise ConnectionError(
+                f"no Dask scheduler answered at {scheduler} within {CONNECT_TIMEOUT} s: start "
+                f"one there (`dask scheduler`, then `dask worker {scheduler}`) or drop "
+                f"--scheduler (scheduler=) to run on the local pool") from err
+        with client:
+            yield client
     elif workers == 1:
         yield None
     else:
-        pool = concurrent.futures.ProcessPoolExecutor(max_workers=workers)
-        try:
+        with LocalPool(workers) as pool:
             yield pool
-        finally:
-            pool.shutdown(wait=True, cancel_futures=True)
+
+
+def _died(exitcode) -> str:
+    if exitcode is not None and exitcode < 0:
+        with contextlib.suppress(ValueError):
+            return f"worker died with signal {signal.Signals(-exitcode).name} (exit code {exitcode})"
+    return f"worker died with exit code {exitcode}"
+
+
+def _local_outcome(future, timeout):
+    try:
+        return future.result()
+    except pebble.ProcessExpired as err:
+        return None, _died(err.exitcode), CRASHED
+    except TimeoutError:   # pebble's: the point's own TimeoutError comes back as an error text
+        return None, (f"stopped after {timeout:g} s, the per-point time limit (raise it with "
+                      f"--timeout SECONDS or LocalPool(timeout=...))"), TIMEOUT
+
+
+def _dask_outcome(future):
+    from distributed import KilledWorker
+
+    try:
+        return future.result()
+    except KilledWorker as err:
+        lost = err.allowed_failures + 1
+        return None, (f"lost its worker {lost} {'time' if lost == 1 else 'times'}: every worker "
+                      f"that ran it died (a segfault or the OOM killer?), and the scheduler gives "
+                      f"up after distributed.scheduler.allowed-failures = {err.allowed_failures} "
+                      f"retries"), CRASHED
+
+
+def _broken(err) -> str:
+    return (f"the executor broke before this point finished ({type(err).__name__}: {err}); "
+            f"run on the default pool (no executor=) to record a point that kills its worker "
+            f"alone")
+
+
+def _is_dask_client(pool) -> bool:
+    distributed = sys.modules.get("distributed")   # not imported: pool cannot be a Client
+    return distributed is not None and isinstance(pool, distributed.Client)
+
+
+def _outcomes(pool, run_point, points, todo):
+    """``(k, row, error, status)`` for every point ``k`` of ``todo``, as each finishes."""
+    if pool is None:
+        for k in todo:
+            yield k, *_call(run_point, points[k])
+    elif isinstance(pool, LocalPool):
+        futures = {pool.submit(_call, run_point, points[k]): k for k in todo}
+        for future in concurrent.futures.as_completed(futures):
+            yield futures[future], *_local_outcome(future, pool.timeout)
+    elif _is_dask_client(pool):
+        from distributed import as_completed
+
+        # submitted through the client: a task whose worker dies is rescheduled, a bounded
+        # number of times (allowed-failures), then fails with KilledWorker
+        futures = {pool.submit(_call, run_point, points[k], pure=False): k for k in todo}
+        for future in as_completed(futures):
+            yield futures[future], *_dask_outcome(future)
+    else:
+        futures = {}
+        for k in todo:
+            try:
+                futures[pool.submit(_call, run_point, points[k])] = k
+            except concurrent.futures.BrokenExecutor as err:
+                yield k, None, _broken(err), CRASHED
+        for future in concurrent.futures.as_completed(futures):
+            try:
+                outcome = future.result()
+            except concurrent.futures.BrokenExecutor as err:
+                outcome = None, _broken(err), CRASHED
+            yield futures[future], *outcome
 
 
 def run_sweep(study: str, run_point, points, *, executor=None, cache_dir=None, scheduler=None,
@@ -169,14 +390,19 @@ def run_sweep(study: str, run_point, points, *, executor=None, cache_dir=None, s
         A module-level function (process pools and Dask pickle it) returning one row (dict).
     points : sequence of dict
         The parameter sets.
-    executor : concurrent.futures.Executor, optional
-        Where to run the points. Default: a process pool of ``workers`` processes (all cores),
-        or this process when ``workers == 1`` (:func:`open_executor`).
-    cache_dir : path, optional
-        Folder of the point cache (``cache_dir/study/<key>.json``); without it nothing is
-        cached.
+    executor : LocalPool, distributed.Client or concurrent.futures.Executor, optional
+        Where to run the points (:func:`open_executor`). Default: a :class:`LocalPool` of
+        ``workers`` processes (all cores), or this process, without isolation, when
+        ``workers == 1``. On another executor a point that breaks it (a worker died) is
+        recorded as crashed, as are the points it had not finished.
+    cache_dir : path or Cache, optional
+        The point cache (``cache_dir/study/<key>.json``; a path is ``Cache(path)``): without
+        it nothing is cached.
     scheduler : str, optional
         Address of a Dask scheduler (``"tcp://host:8786"``): the points run on that cluster.
+        A point that kills its worker there is retried on another, up to the scheduler's
+        ``distributed.scheduler.allowed-failures`` times, then recorded as crashed. Dask
+        cannot stop a running task: the per-point time limit is the local pool's only.
     workers : int, optional
         Processes of the default pool.
     columns : sequence of str
@@ -187,53 +413,117 @@ def run_sweep(study: str, run_point, points, *, executor=None, cache_dir=None, s
     Returns
     -------
     pandas.DataFrame
-        One row per point. A point whose ``run_point`` raised has ``status == "exception"``
-        and its ``error``; ``table.attrs["counts"]`` holds the points run, cached and failed.
+        One row per point. A failed point has its parameters, ``status`` (``"exception"``:
+        ``run_point`` raised; ``"crashed"``: its worker died; ``"timeout"``: stopped at the
+        time limit) and ``error``. ``table.attrs["counts"]`` holds the points run and
+        cached, the stale records measured again, the failed rows and, among them, the
+        crashed and timed-out ones.
     """
     _check_pool_options(executor, scheduler, workers)
     points = [dict(p) for p in points]
-    folder = None if cache_dir is None else Path(cache_dir) / study
-    revision = source_revision(run_point)
-    paths = [None if folder is None else folder / f"{point_key(study, p, revision)}.json"
-             for p in points]
+    cache = cache_dir if cache_dir is None or isinstance(cache_dir, Cache) else Cache(cache_dir)
+    folder = None if cache is None else cache.folder / study
+    paths = [None if folder is None else folder / f"{point_key(study, p)}.json" for p in points]
     rows: list = [None] * len(points)
-    counts = {"run": 0, "cached": 0, "failed": 0}
+    failures: list = [None] * len(points)   # the status of each failed row
+    counts = {"run": 0, "cached": 0, "stale": 0}
     for k, path in enumerate(paths):
         record = None if path is None else _read(path)
-        if record is not None:
-            rows[k] = record["row"] if record.get("error") is None else _failed_row(
-                points[k], record["error"])
+        if record is None:
+            continue
+        if not _is_current(record):
+            counts["stale"] += 1
+        elif record.get("error") is None:
+            rows[k] = record["row"]
             counts["cached"] += 1
-            counts["failed"] += record.get("error") is not None
+        elif cache.keep_failed:
+            failures[k] = record.get("status") or EXCEPTION
+            rows[k] = _failed_row(points[k], failures[k], record["error"])
+            counts["cached"] += 1
     todo = [k for k in range(len(points)) if rows[k] is None]
 
     from tqdm.auto import tqdm
 
     bar = tqdm(total=len(points), initial=counts["cached"], desc=desc or study, leave=False)
 
-    def finish(k, row, error):
-        rows[k] = row if error is None else _failed_row(points[k], error)
+    def finish(k, row, error, status):
+        rows[k] = row if error is None else _failed_row(points[k], status, error)
+        failures[k] = status
         counts["run"] += 1
-        counts["failed"] += error is not None
         if paths[k] is not None:
-            _write_atomically(paths[k], {"study": study, "params": points[k], "row": row,
-                                         "error": error, "version": package_version()})
+            record = {"study": study, "params": points[k], "row": row, "error": error,
+                      "status": status, "revision": code_revision(), "versions": versions()}
+            with atomic_files(paths[k]) as (temporary,):
+                temporary.write_text(json.dumps(to_plain(record), allow_nan=True))
         bar.update(1)
-        bar.set_postfix(done=counts["run"], failed=counts["failed"], cached=counts["cached"])
+        bar.set_postfix(done=counts["run"], failed=sum(s is not None for s in failures),
+                        cached=counts["cached"])
 
     try:
         with open_executor(executor, scheduler, workers if todo else 1) as pool:
-            if pool is None:
-                for k in todo:
-                    finish(k, *_call(run_point, points[k]))
-            else:
-                futures = {pool.submit(_call, run_point, points[k]): k for k in todo}
-                for future in concurrent.futures.as_completed(futures):
-                    finish(futures[future], *future.result())
+            for outcome in _outcomes(pool, run_point, points, todo):
+                finish(*outcome)
     finally:
         bar.close()
+    counts["failed"] = sum(s is not None for s in failures)
+    for status in (CRASHED, TIMEOUT):
+        counts[status] = failures.count(status)
     table = pd.DataFrame(rows)
     table = table.reindex(columns=[c for c in columns if c in table]
                           + [c for c in table if c not in columns])
     table.attrs["counts"] = counts
     return table
+
+
+def _study_folders(folder, study=None) -> list[Path]:
+    folder = Path(folder)
+    if study is not None:
+        return [folder / study] if (folder / study).is_dir() else []
+    return sorted(p for p in folder.iterdir() if p.is_dir()) if folder.is_dir() else []
+
+
+def cache_info(folder) -> pd.DataFrame:
+    """What the point cache at ``folder`` holds: one row per study.
+
+    Returns
+    -------
+    pandas.DataFrame
+        ``study``, ``records``, ``current`` (of this code's revision), ``stale`` (of another
+        revision, or unreadable: a sweep measures them again), ``failed`` (current records
+        of a failed point, which a sweep retries unless its cache keeps failures) and
+        ``bytes``.
+    """
+    rows = []
+    for study in _study_folders(folder):
+        records = list(study.glob("*.json"))
+        read = [_read(path) for path in records]
+        current = [r for r in read if _is_current(r)]
+        rows.append({"study": study.name, "records": len(records), "current": len(current),
+                     "stale": len(records) - len(current),
+                     "failed": sum(r.get("error") is not None for r in current),
+                     "bytes": sum(path.stat().st_size for path in records)})
+    return pd.DataFrame(rows, columns=["study", "records", "current", "stale", "failed", "bytes"])
+
+
+def clear_cache(folder, study=None, stale_only=False) -> int:
+    """Remove point records from the cache at ``folder``: the number removed.
+
+    Parameters
+    ----------
+    folder : path
+        The cache's folder.
+    study : str, optional
+        Only this study's records (default: every study's).
+    stale_only : bool
+        Only the records that a sweep would measure again anyway (another code revision, or
+        unreadable).
+    """
+    removed = 0
+    for study_folder in _study_folders(folder, study):
+        for path in study_folder.glob("*.json"):
+            if not stale_only or not _is_current(_read(path)):
+                path.unlink(missing_ok=True)
+                removed += 1
+        with contextlib.suppress(OSError):   # not empty: it holds current records
+            study_folder.rmdir()
+    return removed

@@ -8,12 +8,12 @@ from pathlib import Path
 
 import pandas as pd
 
-from studies.sweep import package_version, to_plain
+from studies.sweep import atomic_files, package_version, to_plain
 
 
 def write_table(table: pd.DataFrame, folder, name: str, *, convention: str,
                 parameters: dict | None = None) -> dict:
-    """Write ``name.parquet``, ``name.csv`` and ``name.meta.json`` into ``folder``.
+    """Write ``name.parquet``, ``name.csv`` and ``name.meta.json`` into ``folder``, atomically.
 
     Parameters
     ----------
@@ -42,13 +42,16 @@ def write_table(table: pd.DataFrame, folder, name: str, *, convention: str,
         if flat[column].map(lambda x: isinstance(x, (list, tuple, dict))).any():
             flat[column] = flat[column].map(lambda x: json.dumps(to_plain(x)))
     flat.attrs = {}
-    flat.to_parquet(paths["parquet"], index=False)
-    flat.to_csv(paths["csv"], index=False)
     meta = {"name": name, "rows": len(table), "columns": list(table.columns),
             "convention": convention, "parameters": to_plain(parameters or {}),
             "attrs": to_plain(dict(table.attrs)), "version": package_version(),
             "date": datetime.datetime.now(datetime.UTC).isoformat(timespec="seconds")}
-    paths["meta"].write_text(json.dumps(meta, indent=2, default=repr))
+    # all three written first, then renamed into place, the meta last: a failed write leaves
+    # the previous table whole, and a reader never sees a half-written file
+    with atomic_files(paths["parquet"], paths["csv"], paths["meta"]) as (parquet, csv, meta_file):
+        flat.to_parquet(parquet, index=False)
+        flat.to_csv(csv, index=False)
+        meta_file.write_text(json.dumps(meta, indent=2, default=repr))
     return paths
 
 

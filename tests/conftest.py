@@ -1,10 +1,50 @@
 """Shared fixtures and physical oracles for the test suite."""
 
+import contextlib
+import os
+import signal
+
+import hypothesis
 import numpy as np
 import pytest
 from scipy.special import gamma
 
 import sim
+
+# Property-based tests: the same examples on every run (a CI failure can be replayed), no
+# example database written, no per-example deadline (a time budget per case instead).
+hypothesis.settings.register_profile("project", derandomize=True, database=None, deadline=None,
+                                     print_blob=True)
+# HYPOTHESIS_PROFILE=find: report the first failures found, without shrinking them
+hypothesis.settings.register_profile("find", parent=hypothesis.settings.get_profile("project"),
+                                     phases=[hypothesis.Phase.explicit, hypothesis.Phase.generate])
+# HYPOTHESIS_PROFILE=explore: a fresh random search each time, failures unshrunk
+hypothesis.settings.register_profile("explore", parent=hypothesis.settings.get_profile("find"),
+                                     derandomize=False)
+hypothesis.settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "project"))
+
+
+class OverBudget(Exception):
+    """A call ran past its time budget (:func:`time_budget`)."""
+
+
+@contextlib.contextmanager
+def time_budget(seconds):
+    """Raise :class:`OverBudget` in the block once ``seconds`` of wall time have passed.
+
+    A hang fails the test instead of stalling the suite. The alarm interrupts Python code;
+    the compiled step loops return to Python every few thousand steps, so they are reached.
+    """
+    def expire(signum, frame):
+        raise OverBudget(f"over the time budget of {seconds} s")
+
+    previous = signal.signal(signal.SIGALRM, expire)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
 
 
 def contact_time(m1, m2, v, n, a):

@@ -150,8 +150,9 @@ def test_an_exception_is_a_failed_cell(monkeypatch):
 def test_a_simulation_error_keeps_its_run(monkeypatch):
     case = st.build_case("n5", N)
     real = sim.simulate
-    failed = real(case.chain, case.state, case.t_end, method="verlet", dt=3 * case.t_c,
-                  keep="none", raise_on_failure=False)
+    with pytest.warns(sim.StepSizeWarning):
+        failed = real(case.chain, case.state, case.t_end, method="verlet", dt=3 * case.t_c,
+                      keep="none", raise_on_failure=False)
     assert failed.status in (sim.Status.NON_FINITE, sim.Status.UNSTABLE)
 
     def raising(*args, **kwargs):

@@ -19,7 +19,7 @@ def traversal(scene_name, per_bead=20, **options):
 
 
 @pytest.mark.parametrize("scene_name, per_bead", [("interface-down", 20), ("interface-up", 20),
-                                                  ("impurity", 60)])
+                                                  ("impurity", 90)])
 def test_window_agrees_with_the_full_chain_far_below_the_scheme_error(scene_name, per_bead):
     s, ref, runs = traversal(scene_name, per_bead)
     v0 = np.max(np.abs(s.state.v))
@@ -126,7 +126,8 @@ def test_probe_crossing_on_known_samples_converges_at_sixth_order():
 def test_a_blow_up_stops_the_run_as_unstable_and_keeps_it():
     chain = sim.Chain.uniform(20, 5.0)
     state = sim.striker(chain, 1.0)
-    with pytest.raises(sim.SimulationError, match="blew up") as err:
+    with pytest.raises(sim.SimulationError, match="blew up") as err, \
+            pytest.warns(sim.StepSizeWarning, match="fewer than 8"):
         sim.simulate(chain, state, 50.0, method="verlet", dt=3.0, keep="none")
     run = err.value.run
     assert run.status is sim.Status.UNSTABLE and run.energy_error_max > 1
