@@ -171,8 +171,28 @@ def warn_step_size(method, dt, chain, state):
             stacklevel=3)
 
 
+def dense_forecast(n_steps, t, t_bound, nbytes, last_bytes, n_beads):
+    """Bytes of dense output a run will hold at ``t_bound``, from what it holds at ``t``.
+
+    The traversal model: steps keep coming at the rate so far (``n_steps / t``), and the kept
+    span of a record grows at the rate so far (``last_bytes / t``) until it covers the chain
+    (``32 N`` bytes), as a pulse's does. Spans do not shrink: the beads behind a pulse keep
+    moving.
+    """
+    rate, full, growth = n_steps / t, 32.0 * n_beads, last_bytes / t
+    if growth == 0.0:
+        return nbytes + rate * last_bytes * (t_bound - t)
+    t_full = min(t_bound, max(t, full / growth))   # when the span covers the chain
+    return nbytes + rate * (0.5 * growth * (t_full**2 - t**2) + full * (t_bound - t_full))
+
+
 class Progress:
     """Predicts, every ``CHECK_EVERY`` steps, the steps and memory a run needs to ``t_end``.
+
+    A run predicted to need more than ``max_steps`` or ``memory_limit`` is warned about
+    (:class:`sim.run.BudgetWarning`) once; one predicted to need more than ``EARLY_FACTOR``
+    times either ends at once, once it has taken ``EARLY_SHARE`` of ``max_steps`` (steps) or
+    ``CHECK_EVERY`` steps (memory, forecast by :func:`dense_forecast`).
 
     Parameters
     ----------
@@ -183,15 +203,19 @@ class Progress:
         Bytes of dense output allowed (``inf`` when nothing is kept).
     time_unit : float
         The engine's time unit in the caller's units (for the messages).
+    n_beads : int
     """
 
-    def __init__(self, t_bound, max_steps, memory_limit, time_unit):
+    def __init__(self, t_bound, max_steps, memory_limit, time_unit, n_beads):
         self.t_bound, self.max_steps, self.memory_limit = t_bound, max_steps, memory_limit
-        self.time_unit = time_unit
+        self.time_unit, self.n_beads = time_unit, n_beads
         self.warned = False
 
-    def check(self, n_steps, t, nbytes):
-        """``None`` (go on) or the ``(status, message, reason)`` that ends the run now."""
+    def check(self, n_steps, t, nbytes, last_bytes):
+        """``None`` (go on) or the ``(status, message, reason)`` that ends the run now.
+
+        ``nbytes`` is the dense output kept so far, ``last_bytes`` its newest record.
+        """
         if nbytes > self.memory_limit:
             return (Status.MAX_MEMORY,
                     f"the dense output reached {nbytes / 1e9:.3g} GB after {n_steps} steps at "
@@ -200,7 +224,9 @@ class Progress:
         if n_steps % CHECK_EVERY or not np.isfinite(self.t_bound) or t <= 0:
             return None
         share = t / self.t_bound
-        steps, memory = n_steps / share, nbytes / share
+        steps = n_steps / share
+        memory = (dense_forecast(n_steps, t, self.t_bound, nbytes, last_bytes, self.n_beads)
+                  if np.isfinite(self.memory_limit) else 0.0)
         over_steps, over_memory = steps > self.max_steps, memory > self.memory_limit
         if not (over_steps or over_memory):
             return None
@@ -209,11 +235,14 @@ class Progress:
                 f"{self.memory_limit / 1e9:.3g} GB)")
         forecast = (f"after {n_steps} steps the run has covered {100 * share:.3g}% of t_end: at "
                     f"this rate it needs {what}")
-        early = (over_steps and n_steps >= EARLY_SHARE * self.max_steps
-                 and steps > EARLY_FACTOR * self.max_steps)
-        if early:
+        if (over_steps and n_steps >= EARLY_SHARE * self.max_steps
+                and steps > EARLY_FACTOR * self.max_steps):
             return (Status.MAX_STEPS, f"stopped early: {forecast}, more than {EARLY_FACTOR:g} "
                                       f"times the budget: {Status.MAX_STEPS.remedy}", "failure")
+        if not over_steps and memory > EARLY_FACTOR * self.memory_limit:
+            return (Status.MAX_MEMORY, f"stopped early: {forecast}, more than "
+                                       f"{EARLY_FACTOR:g} times the limit: "
+                                       f"{Status.MAX_MEMORY.remedy}", "failure")
         if not self.warned:
             self.warned = True
             warnings.warn(f"{forecast}; it will likely stop before t_end", BudgetWarning,

@@ -113,7 +113,9 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
     memory_limit : float
         Bytes of dense output a ``keep="dense"`` run may hold (default 2 GiB,
         ``sim.guards.MEMORY_LIMIT``). A fixed-step run estimated to need more is refused
-        before the start; any run that reaches it stops with ``Status.MAX_MEMORY``. A
+        before the start; an adaptive one forecast (:func:`sim.guards.dense_forecast`) to
+        need more is warned about, and one forecast to need ten times more stops early; any
+        run that reaches it stops with ``Status.MAX_MEMORY``. A
         ``MemoryError`` on the way carries the partial run as ``error.run``.
 
     Returns
@@ -229,7 +231,7 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
 
     driver = _Driver(system, scales, integrator)
     progress = guards.Progress(t_bound, max_steps, memory_limit if keep == "dense" else np.inf,
-                               scales.time)
+                               scales.time, chain.n_beads)
     stepper = getattr(integrator, "stepper", None)
     fast = (stepper is not None and keep == "none" and stop_rule is None and t_end is not None
             and all(isinstance(obs, Probe) for obs in observers))
@@ -403,7 +405,7 @@ class _Driver:
                 return (Status.MAX_STEPS,
                         f"stopped after max_steps = {max_steps} steps at t = "
                         f"{step.t:.6g}: {Status.MAX_STEPS.remedy}", "failure")
-            outcome = progress.check(integ.n_steps, integ.t, self.nbytes)
+            outcome = progress.check(integ.n_steps, integ.t, self.nbytes, record.nbytes)
             if outcome is not None:
                 return outcome
 

@@ -46,7 +46,8 @@ class Units:
 
     @property
     def energy(self) -> float:
-        return float(self.mass * np.float64(self.velocity) ** 2)   # inf, not OverflowError
+        with np.errstate(over="ignore", under="ignore"):   # inf or 0, not OverflowError
+            return float(self.mass * np.float64(self.velocity) ** 2)
 
     @property
     def force(self) -> float:

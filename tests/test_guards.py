@@ -57,14 +57,39 @@ def test_dense_output_beyond_the_memory_limit_is_refused_or_stopped_with_its_par
     chain, state = hertz(2000)
     with pytest.raises(ValueError, match="keep='dense' for 40000 steps of 2000 beads"):
         sim.simulate(chain, state, 2000.0, method="blanes_moan", dt=0.05, memory_limit=1e8)
-    with time_budget(BUDGET):
-        run = sim.simulate(chain, state, 2000.0, memory_limit=2e6, raise_on_failure=False)
+    with time_budget(BUDGET):   # only a stop rule ends it: no forecast, the limit itself
+        run = sim.simulate(chain, state, stop=sim.PulseReaches(1990), memory_limit=2e6,
+                           raise_on_failure=False)
     assert run.status is sim.Status.MAX_MEMORY and "memory_limit = 0.002 GB" in run.message
     assert 2e6 < run.nbytes < 2e6 + 2000 * 32 + 1000   # stopped at the first record past it
     steps = run.step_times
     assert steps[-1] == run.t_end and len(steps) > 100   # the steps so far are kept
     v = run.velocities(run.t_end / 2)
     assert np.all(np.isfinite(v)) and v.shape == (2000,)
+
+
+def test_a_dense_run_that_would_exhaust_the_machine_stops_early_with_its_forecast():
+    """10^4 beads to t = 3e4 would keep about 39 GB: stopped at the first forecast."""
+    chain, state = hertz(10**4)
+    with time_budget(BUDGET):
+        run = sim.simulate(chain, state, 3e4, raise_on_failure=False)
+    assert run.status is sim.Status.MAX_MEMORY
+    assert "stopped early" in run.message and "memory_limit = 2.15 GB" in run.message
+    forecast = float(run.message.split("needs about ")[1].split(" GB")[0])
+    assert forecast > 10 * 2.15
+    assert run.stats.n_steps == guards.CHECK_EVERY and run.nbytes < 1e8
+    assert np.all(np.isfinite(run.velocities(run.t_end / 2)))
+
+
+def test_the_dense_forecast_of_a_traversal_is_its_quadratic_growth():
+    """Spans growing from nothing at a constant rate, then covering the chain: the integral
+    of a ramp and a plateau."""
+    n_beads, rate, growth, t, t_bound = 1000, 5.0, 100.0, 10.0, 1000.0
+    kept = rate * growth * t**2 / 2
+    full_at = 32 * n_beads / growth
+    expected = rate * (growth * full_at**2 / 2 + 32 * n_beads * (t_bound - full_at))
+    forecast = guards.dense_forecast(rate * t, t, t_bound, kept, growth * t, n_beads)
+    assert forecast == pytest.approx(expected, rel=1e-12)
 
 
 def test_a_memory_error_carries_the_partial_run():
