@@ -8,7 +8,6 @@ the others are still drawn.
 
 from __future__ import annotations
 
-import argparse
 import html
 import importlib
 import time
@@ -19,6 +18,7 @@ from tqdm import tqdm
 
 from paper_figures import FIGURES
 from paper_figures.context import FigureContext
+from quasiparticle.cli import Parser, output_folder, positive_int
 from studies.sweep import package_version
 
 
@@ -69,13 +69,14 @@ def write_index(records: list[dict], ctx: FigureContext) -> Path:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="qp figures", description=__doc__.splitlines()[0])
+    parser = Parser(prog="qp figures", description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true",
                         help="quick study grids and short runs (minutes instead of an hour)")
-    parser.add_argument("--out", default="paper_figures/out", help="folder of the PNGs")
-    parser.add_argument("--tables", default="studies_out",
+    parser.add_argument("--out", type=output_folder, default="paper_figures/out",
+                        help="folder of the PNGs")
+    parser.add_argument("--tables", type=output_folder, default="studies_out",
                         help="folder of the study tables (read if present, else computed)")
-    parser.add_argument("--workers", type=int, default=None,
+    parser.add_argument("--workers", type=positive_int, default=None,
                         help="processes for the studies computed here (default: all cores)")
     parser.add_argument("--only", nargs="+", choices=FIGURES, metavar="NAME",
                         help=f"draw only these figures (of: {', '.join(FIGURES)})")

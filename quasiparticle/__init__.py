@@ -14,14 +14,16 @@ from quasiparticle.excitation import ExcitedBeads, excited_beads
 from quasiparticle.gaps import GapEvents
 from quasiparticle.mass import effective_mass, mass_comparison, two_body
 from quasiparticle.pulses import PulseTracker, segment_pulses
+from quasiparticle.storage import StoredAnalysis, load_analysis
 from quasiparticle.theory import nesterenko_speed, nesterenko_wavelength
 from quasiparticle.timeline import plot_timeline, select
 from quasiparticle.waves import peak, wave_speed
 
 __all__ = [
     "EVENT_COLUMNS", "EVENT_KINDS", "Analysis", "CollectiveClusters", "ContactClusters",
-    "Detector", "ExcitedBeads", "GapEvents", "PulseTracker", "analyze", "default_detectors",
-    "effective_mass", "excited_beads", "mass_comparison", "nesterenko_speed",
+    "Detector", "ExcitedBeads", "GapEvents", "PulseTracker", "StoredAnalysis", "analyze",
+    "default_detectors", "effective_mass", "excited_beads", "load_analysis", "mass_comparison",
+    "nesterenko_speed",
     "nesterenko_wavelength", "peak", "plot_timeline", "segment_pulses", "select", "two_body",
     "wave_speed",
 ]

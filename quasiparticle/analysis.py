@@ -18,6 +18,7 @@ from quasiparticle.detector import Detector, Observer
 from quasiparticle.excitation import ExcitedBeads
 from quasiparticle.gaps import GapEvents
 from quasiparticle.pulses import PulseTracker
+from quasiparticle.storage import save_analysis
 from quasiparticle.timeline import merge_events
 
 
@@ -85,6 +86,12 @@ class Analysis(Observer):
     def genealogy(self) -> nx.DiGraph:
         """The cluster lives of every cluster detector and their merge/split edges."""
         return nx.compose_all([d.genealogy for d in self._cluster_detectors()] or [nx.DiGraph()])
+
+    def save(self, folder):
+        """Keep the timeline, clusters, pulses and genealogy in ``folder``
+        (:func:`quasiparticle.storage.save_analysis`; read back with
+        :func:`quasiparticle.load_analysis`)."""
+        return save_analysis(self, folder)
 
     @property
     def pulses(self) -> pd.DataFrame:

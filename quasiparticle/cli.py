@@ -1,9 +1,19 @@
-"""The ``qp`` command line: the demo scene, the wave measurement, the method comparison."""
+"""The ``qp`` command line: the demo scene, the wave measurement, the method comparison.
+
+A bad argument ends the command with one line on stderr, ``qp COMMAND: error: MESSAGE``, and
+exit code 2: argparse's checks (:class:`Parser` and the ``type`` functions here, which the
+study modules' parsers share), the checks that need several arguments, and the
+``ValueError`` with which the library refuses an input. Output paths are checked before any
+computation.
+"""
 
 from __future__ import annotations
 
 import argparse
+import math
+import os
 import sys
+from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -11,6 +21,77 @@ import pandas as pd
 import sim
 from quasiparticle.theory import nesterenko_speed
 from quasiparticle.waves import peak, wave_speed
+
+
+class Parser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line, ``PROG: error: MESSAGE`` (exit code 2)."""
+
+    def error(self, message):
+        """Print ``message`` as one line on stderr and exit with code 2 (no usage text)."""
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _checked(kind, text, ok, what):
+    try:
+        value = kind(text)
+    except ValueError:
+        value = None
+    if value is None or not ok(value):
+        raise argparse.ArgumentTypeError(f"must be {what}; got {text!r}")
+    return value
+
+
+def positive_int(text) -> int:
+    """``text`` as an integer >= 1 (an argparse ``type``)."""
+    return _checked(int, text, lambda v: v >= 1, "a positive integer")
+
+
+def nonnegative_int(text) -> int:
+    """``text`` as an integer >= 0 (an argparse ``type``)."""
+    return _checked(int, text, lambda v: v >= 0, "an integer >= 0")
+
+
+def positive_float(text) -> float:
+    """``text`` as a finite number > 0 (an argparse ``type``)."""
+    return _checked(float, text, lambda v: 0 < v < math.inf, "a positive number")
+
+
+def tolerance(text) -> float:
+    """``text`` as a relative tolerance, a number strictly between 0 and 1 (an argparse ``type``)."""
+    return _checked(float, text, lambda v: 0 < v < 1, "a relative tolerance between 0 and 1, such as 1e-9")
+
+
+def _writable(folder: Path, text):
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise argparse.ArgumentTypeError(f"cannot write to {text}: the folder {folder} is not writable; "
+                                         f"give a path in a folder you may write to")
+
+
+def output_file(text) -> str:
+    """``text`` as the path of a file to write (an argparse ``type``): its folder must exist and
+    be writable."""
+    path = Path(text)
+    if path.is_dir():
+        raise argparse.ArgumentTypeError(f"{text} is a folder: give the path of a file")
+    folder = path.parent
+    if not folder.is_dir():
+        raise argparse.ArgumentTypeError(f"cannot write to {text}: the folder {folder} does not exist; "
+                                         f"create it or give a path in an existing folder")
+    _writable(folder, text)
+    return text
+
+
+def output_folder(text) -> str:
+    """``text`` as a folder to write into, created if need be (an argparse ``type``): the
+    nearest part of it that exists must be a writable folder."""
+    existing = Path(text).absolute()
+    while not existing.exists():
+        existing = existing.parent
+    if not existing.is_dir():
+        raise argparse.ArgumentTypeError(f"cannot write into {text}: {existing} is a file, not a "
+                                         f"folder; give another folder")
+    _writable(existing, text)
+    return text
 
 
 def hertz_scene(n_beads):
@@ -32,6 +113,10 @@ def cmd_demo(args):
     from quasiparticle.plots import plot_demo
     from quasiparticle.timeline import select
 
+    if args.beads <= args.at + 15:
+        raise ValueError(f"--beads must exceed --at + 15 = {args.at + 15} (the run stops when the "
+                         f"pulse reaches bead BEADS - 15, past the interface); got --beads "
+                         f"{args.beads}: give more beads or a smaller --at")
     conv = sim.DISSERTATION_SI
     chain, state = conv.scene("interface", n1=3.0, n2=2.5, at=args.at, n_beads=args.beads)
     analysis = Analysis()
@@ -78,6 +163,9 @@ def cmd_demo(args):
 
 def cmd_wave(args):
     """The formed wave of a steel Hertz chain: peak velocity ratio and wave speed."""
+    if not args.first < args.last < args.beads:
+        raise ValueError(f"the wave is timed from bead --first to bead --last of the --beads: need "
+                         f"--first < --last < --beads; got {args.first}, {args.last}, {args.beads}")
     chain, state = hertz_scene(args.beads)
     run = sim.simulate(chain, state, method=args.method, rtol=args.rtol,
                        stop=sim.PulseReaches(min(args.last + 20, args.beads - 1)))
@@ -136,8 +224,15 @@ def cmd_events(args):
     from quasiparticle.timeline import select
     from quasiparticle.waves import reflection_ratio
 
-    scene = sim.scene(args.scene, n_beads=args.beads)
+    try:
+        scene = sim.scene(args.scene, n_beads=args.beads)
+    except ValueError as err:   # the scene's own name for what --beads set
+        raise ValueError(f"--beads {args.beads} does not fit the scene {args.scene}: {err}") from err
     chain = scene.chain
+    if args.contacts is not None and not 0 <= args.contacts[0] <= args.contacts[1] < chain.n_contacts:
+        raise ValueError(f"--contacts FIRST LAST must satisfy 0 <= FIRST <= LAST < "
+                         f"{chain.n_contacts} (the chain's contacts); got {args.contacts[0]} "
+                         f"{args.contacts[1]}")
     analysis = Analysis()
     run = sim.simulate(chain, scene.state, method=args.method, rtol=args.rtol,
                        stop=scene.stop, observers=[analysis])
@@ -196,6 +291,12 @@ def cmd_events(args):
         else:
             timeline.to_csv(args.out, index=False)
         print(f"\nwrote the timeline ({len(timeline)} events) to {args.out}")
+    if args.save:
+        folder = Path(args.save)
+        folder.mkdir(parents=True, exist_ok=True)
+        run_path = run.save(folder / "run.npz")
+        analysis.save(folder / "analysis")
+        print(f"\nkept the run in {run_path} and its analysis in {folder / 'analysis'}")
     if args.plot:
         from quasiparticle.plots import plot_events
 
@@ -230,44 +331,53 @@ def cmd_cost(args):
 
 
 def build_parser():
-    parser = argparse.ArgumentParser(prog="qp", description="Granular chains, event by event.")
+    from studies.sweep import package_version
+
+    parser = Parser(prog="qp", description="Granular chains, event by event.")
+    parser.add_argument("--version", action="version", version=f"qp {package_version()}")
     sub = parser.add_subparsers(dest="command", required=True)
+    methods = sorted(sim.ADAPTIVE_METHODS)
 
     demo = sub.add_parser("demo", help="strike a chain with an exponent interface")
-    demo.add_argument("--beads", type=int, default=150)
-    demo.add_argument("--at", type=int, default=50, help="interface bead")
-    demo.add_argument("--method", default="DOP853", choices=sorted(sim.ADAPTIVE_METHODS))
-    demo.add_argument("--rtol", type=float, default=1e-9)
-    demo.add_argument("--out", default="demo.png", help="PNG to write")
+    demo.add_argument("--beads", type=positive_int, default=150, help="chain length (> AT + 15)")
+    demo.add_argument("--at", type=positive_int, default=50, help="interface bead")
+    demo.add_argument("--method", default="DOP853", choices=methods)
+    demo.add_argument("--rtol", type=tolerance, default=1e-9)
+    demo.add_argument("--out", type=output_file, default="demo.png", help="PNG to write")
     demo.set_defaults(func=cmd_demo)
 
     wave = sub.add_parser("wave", help="peak velocity and wave speed of a steel Hertz chain")
-    wave.add_argument("--beads", type=int, default=200)
-    wave.add_argument("--first", type=int, default=50)
-    wave.add_argument("--last", type=int, default=120)
-    wave.add_argument("--method", default="DOP853", choices=sorted(sim.ADAPTIVE_METHODS))
-    wave.add_argument("--rtol", type=float, default=1e-10)
+    wave.add_argument("--beads", type=positive_int, default=200)
+    wave.add_argument("--first", type=nonnegative_int, default=50)
+    wave.add_argument("--last", type=positive_int, default=120)
+    wave.add_argument("--method", default="DOP853", choices=methods)
+    wave.add_argument("--rtol", type=tolerance, default=1e-10)
     wave.set_defaults(func=cmd_wave)
 
     events = sub.add_parser("events", help="the event timeline of a named scene")
     events.add_argument("scene", choices=sorted(sim.SCENES))
-    events.add_argument("--beads", type=int, default=None, help="chain length (default: scene's)")
-    events.add_argument("--contacts", type=int, nargs=2, metavar=("FIRST", "LAST"),
+    events.add_argument("--beads", type=positive_int, default=None,
+                        help="chain length (default: scene's)")
+    events.add_argument("--contacts", type=nonnegative_int, nargs=2, metavar=("FIRST", "LAST"),
                         help="contacts whose gap events to print (default: the interface)")
-    events.add_argument("--method", default="DOP853", choices=sorted(sim.ADAPTIVE_METHODS))
-    events.add_argument("--rtol", type=float, default=1e-10)
+    events.add_argument("--method", default="DOP853", choices=methods)
+    events.add_argument("--rtol", type=tolerance, default=1e-10)
     events.add_argument("--all", action="store_true", help="also print the whole timeline")
-    events.add_argument("--out", help="write the whole timeline (.csv, or .parquet with pyarrow)")
-    events.add_argument("--plot", help="write a space-time PNG with the events")
+    events.add_argument("--out", type=output_file,
+                        help="write the whole timeline (.csv, or .parquet with pyarrow)")
+    events.add_argument("--plot", type=output_file, help="write a space-time PNG with the events")
+    events.add_argument("--save", type=output_folder, metavar="DIR",
+                        help="keep the run (DIR/run.npz, read with sim.load_run) and its analysis "
+                             "(DIR/analysis, read with quasiparticle.load_analysis)")
     events.set_defaults(func=cmd_events)
 
     cost = sub.add_parser("cost", help="the detectors' cost on a long chain (a benchmark)")
-    cost.add_argument("--beads", type=int, default=1000)
-    cost.add_argument("--rtol", type=float, default=1e-10)
-    cost.add_argument("--repeat", type=int, default=3)
+    cost.add_argument("--beads", type=positive_int, default=1000)
+    cost.add_argument("--rtol", type=tolerance, default=1e-10)
+    cost.add_argument("--repeat", type=positive_int, default=3)
     cost.set_defaults(func=cmd_cost)
 
-    # listed for the help text; main() hands its arguments to studies.work_precision
+    # listed for the help text; main() hands their arguments to the modules of STUDY_COMMANDS
     sub.add_parser("bench", help="speed against accuracy of every method (qp bench --help)")
     sub.add_parser("kernel", help="the compiled step against its floor (qp kernel --help)")
     sub.add_parser("window", help="the active window's cost per bead against the chain's "
@@ -284,10 +394,9 @@ def build_parser():
     sub.add_parser("figures", help="regenerate every figure and its index (qp figures --help)")
 
     compare = sub.add_parser("compare", help="every method on the steel Hertz chain")
-    compare.add_argument("--beads", type=int, default=200)
-    compare.add_argument("--rtol", type=float, default=1e-8)
-    compare.add_argument("--methods", nargs="+", default=list(sim.ADAPTIVE_METHODS),
-                         choices=sorted(sim.ADAPTIVE_METHODS))
+    compare.add_argument("--beads", type=positive_int, default=200)
+    compare.add_argument("--rtol", type=tolerance, default=1e-8)
+    compare.add_argument("--methods", nargs="+", default=list(sim.ADAPTIVE_METHODS), choices=methods)
     compare.set_defaults(func=cmd_compare)
     return parser
 
@@ -301,18 +410,31 @@ STUDY_COMMANDS = {"bench": "studies.work_precision", "kernel": "studies.kernel_f
 
 
 def main(argv=None):
+    """Run the ``qp`` command of ``argv`` (default: the process's arguments); its exit code.
+
+    2 for a bad argument (argparse exits with it; a ``ValueError`` of the library, whose
+    message names the input and the fix, is printed as one line), 1 for a command that ran
+    and found a failure; any other exception propagates with its traceback.
+    """
     import matplotlib
 
     matplotlib.use("Agg")  # the command line only writes files
     argv = sys.argv[1:] if argv is None else list(argv)
-    if argv[:1] and argv[0] in STUDY_COMMANDS:
-        import importlib
+    prog = "qp"
+    try:
+        if argv[:1] and argv[0] in STUDY_COMMANDS:
+            import importlib
 
-        module, _, function = STUDY_COMMANDS[argv[0]].partition(":")
-        return getattr(importlib.import_module(module), function or "main")(argv[1:])
-    args = build_parser().parse_args(argv)
-    np.set_printoptions(precision=4)
-    return args.func(args)
+            prog = f"qp {argv[0]}"
+            module, _, function = STUDY_COMMANDS[argv[0]].partition(":")
+            return getattr(importlib.import_module(module), function or "main")(argv[1:])
+        args = build_parser().parse_args(argv)
+        prog = f"qp {args.command}"
+        np.set_printoptions(precision=4)
+        return args.func(args)
+    except ValueError as err:   # a refused input: its message says which and how to fix it
+        print(f"{prog}: error: {' '.join(str(err).split())}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

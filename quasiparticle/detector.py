@@ -34,8 +34,10 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+#: The kinds of event a timeline holds (its ``kind`` column).
 EVENT_KINDS = ("gap_open", "gap_close", "excite", "relax", "cluster_birth", "cluster_merge",
                "cluster_split", "cluster_death")
+#: The columns of every event table, in the order of the schema.
 EVENT_COLUMNS = ("t", "kind", "contact", "bead", "cluster", "other", "first", "last", "mass",
                  "velocity", "source")
 _INT_COLUMNS = ("contact", "bead", "cluster", "other", "first", "last")

@@ -16,7 +16,16 @@ from sim.dense import Step
 from sim.integrators import ADAPTIVE_METHODS
 from sim.materials import DISSERTATION_SI, STEEL, Convention, Material, hertz_prefactor, sphere_mass
 from sim.probe import Probe
-from sim.run import AccuracyWarning, BudgetWarning, Run, SimulationError, Stats, Status, StepSizeWarning
+from sim.run import (
+    AccuracyWarning,
+    BudgetWarning,
+    Run,
+    SimulationError,
+    Stats,
+    Status,
+    StepSizeWarning,
+    load_run,
+)
 from sim.scenes import SCENES, Scene, scene
 from sim.simulate import METHODS, simulate
 from sim.state import State, rectangular_pulse, striker, two_strikers
@@ -52,6 +61,7 @@ __all__ = [
     "StopRule",
     "Wall",
     "hertz_prefactor",
+    "load_run",
     "rectangular_pulse",
     "scene",
     "simulate",

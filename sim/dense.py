@@ -52,6 +52,15 @@ class StepRecord:
         self._pending = None
 
     @classmethod
+    def from_spans(cls, t, spans) -> StepRecord:
+        """A record from the ``(length, first, values)`` of q, v, a and jerk (:meth:`spans`)."""
+        record = cls.__new__(cls)
+        record.t, record._pending = t, None
+        record._spans = tuple((int(length), int(first), _frozen(values))
+                              for length, first, values in spans)
+        return record
+
+    @classmethod
     def pending(cls, t, z, system) -> StepRecord:
         """A record of state ``z`` whose accelerations and jerk are computed when first read.
 
@@ -121,6 +130,12 @@ def _span(x):
     values = np.array(x[first:last])
     values.flags.writeable = False
     return x.shape[0], int(first), values
+
+
+def _frozen(values):
+    values = np.array(values, dtype=float)
+    values.flags.writeable = False
+    return values
 
 
 def _expand(length, first, values):

@@ -7,11 +7,18 @@ import enum
 
 import numpy as np
 
-from sim.chain import Chain
+from sim import export, storage
+from sim.chain import Chain, Wall
 from sim.dense import Step, StepRecord
 from sim.model import ChainODE, displacements_from_q
 from sim.state import State
 from sim.units import Scales
+
+#: The kind and format version of a kept run (:meth:`Run.save`); a file of a newer version
+#: is refused with a request to upgrade.
+RUN_KIND = "granular-quasiparticles run"
+RUN_FORMAT_VERSION = 1
+_FIELDS = ("q", "v", "a", "jerk")
 
 
 class Status(enum.Enum):
@@ -297,6 +304,59 @@ class Run:
         k1 = 0.5 * np.sum(m * self.final_state.v**2)
         return float((k1 - k0) / k0) if k0 > 0 else float("nan")
 
+    # ------------------------------------------------------------------ keeping
+    def save(self, path):
+        """Keep the run in one ``.npz`` file: the chain, the initial state, every stored
+        record of the dense output (losslessly, as kept), the status, statistics and energy
+        errors. :func:`load_run` reads it back; ``velocities(t)`` and any analysis are then
+        identical to this run's.
+
+        Returns
+        -------
+        pathlib.Path
+            The file written (``.npz`` appended when missing).
+        """
+        c = self.chain
+        arrays = {"masses": c.masses, "exponents": c.exponents, "prefactors": c.prefactors,
+                  "precompression": c.precompression, "external_force": c.external_force,
+                  "u0": self.initial_state.u, "v0": self.initial_state.v,
+                  **_pack_records(self._records, "records"),
+                  **_pack_records([self._final], "final")}
+        if c.diameters is not None:
+            arrays["diameters"] = c.diameters
+        meta = {
+            "units": c.units, "walls": [None if w is None else dataclasses.asdict(w)
+                                        for w in (c.left_wall, c.right_wall)],
+            "scales": dataclasses.asdict(self.scales), "dense": self.dense, "t_end": self.t_end,
+            "status": self.status.value, "message": self.message,
+            "stop_reason": self.stop_reason, "stats": dataclasses.asdict(self.stats),
+            "energy_error": self.energy_error, "energy_error_max": self.energy_error_max,
+            "method": self.method, "rtol": self.rtol, "atol": self.atol, "dt": self.dt,
+        }
+        return storage.write_archive(path, RUN_KIND, RUN_FORMAT_VERSION, meta, arrays)
+
+    @classmethod
+    def load(cls, path) -> Run:
+        """The run kept by :meth:`save` at ``path`` (also :func:`sim.load_run`)."""
+        meta, arrays = storage.read_archive(path, RUN_KIND, RUN_FORMAT_VERSION)
+        left, right = (None if w is None else Wall(**w) for w in meta["walls"])
+        chain = Chain(arrays["masses"], arrays["exponents"], arrays["prefactors"],
+                      arrays["precompression"], arrays["external_force"], left_wall=left,
+                      right_wall=right, diameters=arrays.get("diameters"), units=meta["units"])
+        scales = Scales(**meta["scales"])
+        return cls(chain=chain, initial_state=State(arrays["u0"], arrays["v0"]), scales=scales,
+                   system=ChainODE(scales.scale_chain(chain)),
+                   records=_unpack_records(arrays, "records"), dense=meta["dense"],
+                   t_end=meta["t_end"], final_record=_unpack_records(arrays, "final")[0],
+                   status=Status(meta["status"]), message=meta["message"],
+                   stop_reason=meta["stop_reason"], stats=Stats(**meta["stats"]),
+                   energy_error=meta["energy_error"], energy_error_max=meta["energy_error_max"],
+                   method=meta["method"], rtol=meta["rtol"], atol=meta["atol"], dt=meta["dt"])
+
+    def to_xarray(self, times=None, beads=None):
+        """The run as an ``xarray.Dataset`` (:func:`sim.export.to_xarray`)."""
+        return export.to_xarray(self, times, beads)
+
     def summary(self) -> dict:
         """One flat row describing the run (for tables)."""
         return {
@@ -308,3 +368,37 @@ class Run:
             "wall_time": self.stats.wall_time, "energy_error": self.energy_error,
             "energy_error_max": self.energy_error_max, "units": self.chain.units,
         }
+
+
+def load_run(path) -> Run:
+    """The run kept by :meth:`Run.save` at ``path``.
+
+    Raises ``ValueError`` for a missing, truncated or damaged file and for one written by a
+    newer format version.
+    """
+    return Run.load(path)
+
+
+def _pack_records(records, prefix) -> dict:
+    """The records as flat arrays: times, and per field the spans' lengths, starts, sizes
+    and concatenated values."""
+    arrays = {f"{prefix}_t": np.array([r.t for r in records], dtype=float)}
+    spans = [r.spans() for r in records]
+    for k, field in enumerate(_FIELDS):
+        arrays[f"{prefix}_{field}_length"] = np.array([s[k][0] for s in spans], dtype=np.int64)
+        arrays[f"{prefix}_{field}_first"] = np.array([s[k][1] for s in spans], dtype=np.int64)
+        arrays[f"{prefix}_{field}_size"] = np.array([s[k][2].size for s in spans], dtype=np.int64)
+        arrays[f"{prefix}_{field}_values"] = np.concatenate([s[k][2] for s in spans])
+    return arrays
+
+
+def _unpack_records(arrays, prefix) -> list[StepRecord]:
+    times = arrays[f"{prefix}_t"]
+    columns = []
+    for field in _FIELDS:
+        sizes = arrays[f"{prefix}_{field}_size"]
+        values = np.split(arrays[f"{prefix}_{field}_values"], np.cumsum(sizes)[:-1])
+        columns.append(zip(arrays[f"{prefix}_{field}_length"], arrays[f"{prefix}_{field}_first"],
+                           values, strict=True))
+    return [StepRecord.from_spans(float(t), spans)
+            for t, *spans in zip(times, *columns, strict=True)]

@@ -43,6 +43,7 @@ def scene(name: str, n_beads: int | None = None) -> Scene:
                  interface=at)
 
 
+#: The named scenes: ``name -> (description, builder)``; :func:`scene` builds one.
 SCENES = {
     "hertz": ("steel Hertz chain (n = 2.5), 100 beads",
               lambda n_beads=100: (*DISSERTATION_SI.scene("uniform", exponent=2.5,

@@ -1,4 +1,4 @@
-"""Fixed-step symplectic splitting schemes for ``m u'' = F(u)`` (issue: fast schemes).
+"""Fixed-step symplectic splitting schemes for ``m u'' = F(u)``.
 
 Each scheme alternates kicks ``v += c h a(q)`` and drifts ``q += d h D v`` (``D`` takes the
 velocity differences, so the drift moves the relative coordinates of :mod:`sim.model`
@@ -191,4 +191,5 @@ class BlanesMoan(Splitting):
     drifts = (_A1, _A2, 0.5 - (_A1 + _A2), 0.5 - (_A1 + _A2), _A2, _A1)
 
 
+#: The fixed-step schemes, by name (they take ``dt``, not tolerances).
 FIXED_STEP_METHODS = {cls.name: cls for cls in (Verlet, PEFRL, BlanesMoan)}

@@ -1,4 +1,4 @@
-"""Amplitude (issue: the study programme): the interface reflection and the impurity ratio
+"""Amplitude: the interface reflection and the impurity ratio
 against the striker speed, over several decades.
 
 With power laws of different exponents on one prefactor, which contact is the stiffer

@@ -168,12 +168,11 @@ def gather(folder) -> pd.DataFrame:
 
 def main(argv=None) -> int:
     """qp claims: every claim with its verdict, from the tables that qp study wrote."""
-    import argparse
-
+    from quasiparticle.cli import Parser, output_folder
     from studies.tables import write_table
 
-    parser = argparse.ArgumentParser(prog="qp claims", description=main.__doc__.split(":")[1].strip())
-    parser.add_argument("--tables", default="studies_out",
+    parser = Parser(prog="qp claims", description=main.__doc__.split(":")[1].strip())
+    parser.add_argument("--tables", type=output_folder, default="studies_out",
                         help="folder of the study tables (where qp study writes them)")
     args = parser.parse_args(argv)
     claims = gather(args.tables)

@@ -22,13 +22,13 @@ second order. Run ``python -m studies.convergence`` (``qp convergence``).
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 
 import numpy as np
 import pandas as pd
 
 import sim
+from quasiparticle.cli import Parser
 from studies.sweep import progress
 
 CASES = ("smooth", "two-body", "striker")
@@ -114,7 +114,7 @@ def format_table(table: pd.DataFrame) -> str:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="qp convergence", description=__doc__.splitlines()[0])
+    parser = Parser(prog="qp convergence", description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="cheaper steps (a few seconds)")
     args = parser.parse_args(argv)
     table = run(quick=args.quick)

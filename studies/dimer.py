@@ -36,7 +36,7 @@ RANGES = {2.5: ((2.05, 2.5), (2.5, 3.0)), 4.0: ((3.0, 4.0), (4.0, 5.5))}
 #: Spacing of the coarse scan in dn, and the resolution every minimum is refined to.
 COARSE_STEP = 0.025
 RESOLUTION = 0.002
-#: The scanned dimers nearest the uniform chain, in |dn|: in the SI convention a contact of
+#: The scanned dimers nearest the uniform chain, in ``|dn|``: in the SI convention a contact of
 #: n_a + 0.01 is already 15% stiffer or softer than one of n_a at the pulse's overlaps.
 NEAR_UNIFORM = (0.001, 0.01)
 #: Standard errors by which a minimum's neighbours must rise above it.

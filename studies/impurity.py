@@ -64,7 +64,7 @@ QUICK_S = (1, 2)
 QUICK_DN = (-1.5, -0.5, 0.0)
 QUICK_POSITIVE = ({"n": 4.0, "n_imp": 5.0, "s": 1},)
 QUICK_ROUNDS = 6
-#: Below this |v_out/v_in| no reflected pulse counts as seen (the study writes 0 when none
+#: Below this ``|v_out/v_in|`` no reflected pulse counts as seen (the study writes 0 when none
 #: passed its probe).
 UNSEEN = 0.01
 #: How close to s/(s + 2) the ratio must come at the most negative dn (C6.5), and by how
@@ -283,7 +283,7 @@ def collectivity(table: pd.DataFrame, *, level=COLLECTIVE) -> pd.DataFrame:
 
 def claims(table: pd.DataFrame) -> pd.DataFrame:
     """C6.5 (:mod:`studies.claims`): both signs of dn reflect; for large negative dn the
-    s + 1 impurity beads move as one and |v_out/v_in| approaches s/(s + 2), falling short
+    s + 1 impurity beads move as one and ``|v_out/v_in|`` approaches s/(s + 2), falling short
     of it for small n.
 
     Rows: both signs reflect (the weaker sign's largest ratio above :data:`UNSEEN`); per s,
@@ -408,7 +408,7 @@ def _collectivity_claim(r, largest: float) -> dict:
 
 
 def summarize(table: pd.DataFrame) -> str:
-    """|v_out / v_in| against s / (s + 2), per n and s, at the most negative dn, and the
+    """``|v_out / v_in|`` against s / (s + 2), per n and s, at the most negative dn, and the
     collectivity thresholds."""
     lines = []
     ok = _measured(table)

@@ -17,13 +17,13 @@ medians of the ratios within a round. Run ``qp kernel`` (``python -m studies.ker
 
 from __future__ import annotations
 
-import argparse
 import time
 from statistics import median
 
 import numpy as np
 
 import sim
+from quasiparticle.cli import Parser, positive_float, positive_int
 from sim.compiled import Kernel
 from sim.model import ChainODE
 
@@ -101,10 +101,10 @@ def measure(n_beads=100_000, exponent=2.5, steps=20, repeat=7) -> list[dict]:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="qp kernel", description=__doc__.splitlines()[0])
-    parser.add_argument("--beads", type=int, default=100_000)
-    parser.add_argument("--exponent", type=float, default=2.5)
-    parser.add_argument("--repeat", type=int, default=7)
+    parser = Parser(prog="qp kernel", description=__doc__.splitlines()[0])
+    parser.add_argument("--beads", type=positive_int, default=100_000)
+    parser.add_argument("--exponent", type=positive_float, default=2.5)
+    parser.add_argument("--repeat", type=positive_int, default=7)
     args = parser.parse_args(argv)
     try:
         rows = measure(args.beads, args.exponent, repeat=args.repeat)

@@ -40,7 +40,7 @@ from studies.search import Crossing, Scan, coarse_points, grid_or_search
 
 N1 = 3.0
 DNS = (0.5, -0.5)
-#: The coarse noise levels sigma / |dn| (log-spaced; the search refines between them).
+#: The coarse noise levels ``sigma / |dn|`` (log-spaced; the search refines between them).
 SIGMAS = (0.0025, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.4)
 SEEDS = (1, 2, 3, 4, 5)
 #: The z-score of the excess over the background above which the phenomenon stands out.
@@ -57,7 +57,7 @@ QUICK_ROUNDS = 1
 #: Bootstrap resamples of the seeds behind the threshold interval, and its confidence.
 BOOTSTRAP = 999
 CONFIDENCE = 0.95
-#: |z| where the combined error is zero (one seed, or the noise-free reference): the sign
+#: ``|z|`` where the combined error is zero (one seed, or the noise-free reference): the sign
 #: alone counts; finite, so that the readers keep the point.
 Z_CAP = 1e6
 #: What the dissertation claims (C6.6): the dn > 0 threshold ~1%, the dn < 0 one beyond 5%.
@@ -82,7 +82,7 @@ def run_point(*, dn, sigma, seed, background=False) -> dict:
 
 # ------------------------------------------------------------------------ the search
 def sigma_of(x: float) -> float:
-    """The noise sigma / |dn| at ``x = log10(sigma)``, to :data:`SIGMA_DIGITS` digits."""
+    """The noise ``sigma / |dn|`` at ``x = log10(sigma)``, to :data:`SIGMA_DIGITS` digits."""
     return float(f"{10.0 ** x:.{SIGMA_DIGITS}g}")
 
 
@@ -248,7 +248,7 @@ def _bootstrap(measured, level, n_resamples, confidence, seed):
 
 def thresholds(table: pd.DataFrame, *, level=LEVEL, bootstrap=BOOTSTRAP, confidence=CONFIDENCE,
                seed=0) -> pd.DataFrame:
-    """Per dn: the noise sigma / |dn| up to which the reflection stands out, with intervals.
+    """Per dn: the noise ``sigma / |dn|`` up to which the reflection stands out, with intervals.
 
     At every noisy sigma measured (coarse or refined) the excess's z-score
     (:func:`excess_z`) is compared with ``level``; the threshold lies between the largest

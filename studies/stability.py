@@ -79,6 +79,7 @@ import pandas as pd
 from scipy.special import gamma
 
 import sim
+from quasiparticle.cli import Parser, output_folder, positive_float, positive_int
 from studies.sweep import progress, save_figure
 
 #: The cases, in the order they are reported.
@@ -767,24 +768,24 @@ def plot_map(table: pd.DataFrame, path) -> Path:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
-        prog="python -m studies.stability",
+    parser = Parser(
+        prog="qp stability",
         description="Where each integrator fails: ok / inaccurate / failed over hard cases.")
     parser.add_argument("--quick", action="store_true",
                         help=f"chains of {QUICK_N_BEADS} beads and three settings per method")
-    parser.add_argument("--out", default="paper_figures/out",
+    parser.add_argument("--out", type=output_folder, default="paper_figures/out",
                         help="directory for the PNG and the CSV (default: %(default)s)")
     parser.add_argument("--cases", nargs="+", choices=CASES, default=list(CASES),
                         help="a subset of the cases")
     parser.add_argument("--methods", nargs="+", choices=list(sim.METHODS), default=None,
                         help="a subset of the methods")
-    parser.add_argument("--energy-bound", type=float, default=ENERGY_BOUND,
+    parser.add_argument("--energy-bound", type=positive_float, default=ENERGY_BOUND,
                         help="energy error above which a run is inaccurate (default: %(default)g)")
-    parser.add_argument("--max-steps", type=int, default=MAX_STEPS,
+    parser.add_argument("--max-steps", type=positive_int, default=MAX_STEPS,
                         help="step budget of each run (default: %(default)d)")
-    parser.add_argument("--jobs", type=int, default=1,
+    parser.add_argument("--jobs", type=positive_int, default=1,
                         help="worker processes (outcomes are unchanged; wall times are not)")
-    parser.add_argument("--beads", type=int, default=None,
+    parser.add_argument("--beads", type=positive_int, default=None,
                         help=f"chain length of every case (default {N_BEADS}, {QUICK_N_BEADS} "
                              f"with --quick)")
     return parser
@@ -796,12 +797,6 @@ def main(argv=None) -> int:
 
     matplotlib.use("Agg")
     args = build_parser().parse_args(argv)
-    if args.jobs < 1:
-        raise SystemExit(f"--jobs must be >= 1; got {args.jobs}")
-    if not args.energy_bound > 0:
-        raise SystemExit(f"--energy-bound must be > 0; got {args.energy_bound}")
-    if args.max_steps < 1:
-        raise SystemExit(f"--max-steps must be >= 1; got {args.max_steps}")
     started = time.perf_counter()
     grid = default_grid(quick=args.quick, cases=args.cases, methods=args.methods,
                         n_beads=args.beads)

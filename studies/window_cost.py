@@ -14,10 +14,10 @@ Run ``qp window`` (``python -m studies.window_cost``).
 
 from __future__ import annotations
 
-import argparse
 import statistics
 
 import sim
+from quasiparticle.cli import Parser, positive_int
 from studies.interface import transit
 
 #: Chain lengths timed, shortest first (the ratios are to the shortest).
@@ -77,9 +77,9 @@ def measure(lengths=LENGTHS, repeat=5) -> list[dict]:
 
 
 def main(argv=None) -> int:
-    parser = argparse.ArgumentParser(prog="qp window", description=__doc__.splitlines()[0])
-    parser.add_argument("--lengths", type=int, nargs="+", default=list(LENGTHS))
-    parser.add_argument("--repeat", type=int, default=5)
+    parser = Parser(prog="qp window", description=__doc__.splitlines()[0])
+    parser.add_argument("--lengths", type=positive_int, nargs="+", default=list(LENGTHS))
+    parser.add_argument("--repeat", type=positive_int, default=5)
     args = parser.parse_args(argv)
     try:
         rows = measure(args.lengths, args.repeat)

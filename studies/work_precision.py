@@ -92,6 +92,7 @@ import numpy as np
 import pandas as pd
 
 import sim
+from quasiparticle.cli import Parser, output_folder, positive_int
 from studies.sweep import progress, save_figure
 from studies.tables import write_table
 
@@ -734,24 +735,24 @@ def plot_scene(table: pd.DataFrame, scene: str, path) -> Path:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
-        prog="python -m studies.work_precision",
+    parser = Parser(
+        prog="qp bench",
         description="Speed against accuracy of every integrator on standard granular-chain scenes.")
     parser.add_argument("--quick", action="store_true",
                         help=f"short chains {QUICK_N_BEADS} and few tolerance points")
-    parser.add_argument("--out", default="paper_figures/out",
+    parser.add_argument("--out", type=output_folder, default="paper_figures/out",
                         help="directory for the PNGs and the CSV (default: %(default)s)")
     parser.add_argument("--scenes", nargs="+", choices=SCENES, default=list(SCENES),
                         help="a subset of the scenes")
     parser.add_argument("--methods", nargs="+", choices=sorted(sim.METHODS), default=None,
                         help="a subset of the methods (the baseline always runs)")
-    parser.add_argument("--tables", default="studies_out",
+    parser.add_argument("--tables", type=output_folder, default="studies_out",
                         help="folder where the table is written for `qp figures` (default: "
                              "%(default)s)")
-    parser.add_argument("--repeat", type=int, default=1,
+    parser.add_argument("--repeat", type=positive_int, default=1,
                         help="runs per point; wall times are their median")
     # a tiny configuration for smoke tests: one chain length for every scene
-    parser.add_argument("--beads", type=int, default=None, help=argparse.SUPPRESS)
+    parser.add_argument("--beads", type=positive_int, default=None, help=argparse.SUPPRESS)
     return parser
 
 
@@ -761,8 +762,6 @@ def main(argv=None) -> int:
 
     matplotlib.use("Agg")
     args = build_parser().parse_args(argv)
-    if args.repeat < 1:
-        raise SystemExit(f"--repeat must be >= 1; got {args.repeat}")
     started = time.perf_counter()
     grid = default_grid(quick=args.quick, scenes=args.scenes, methods=args.methods,
                         n_beads=args.beads)

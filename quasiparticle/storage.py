@@ -1,0 +1,143 @@
+"""Keeping an analysis: its tables as parquet, its genealogy as node-link JSON, in a folder.
+
+``analysis.save(folder)`` (:meth:`quasiparticle.Analysis.save`) writes ``timeline.parquet``,
+``clusters.parquet``, ``pulses.parquet``, ``genealogy.json`` (networkx's node-link form) and
+last ``meta.json`` (kind, format version, package version): a folder without a readable
+``meta.json`` was not written whole. :func:`load_analysis` reads it back into a
+:class:`StoredAnalysis` with the same tables and graph.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+from pathlib import Path
+
+import networkx as nx
+import numpy as np
+import pandas as pd
+
+from sim.storage import package_version
+
+#: The kind and format version of a kept analysis; a newer version is refused with a request
+#: to upgrade.
+ANALYSIS_KIND = "granular-quasiparticles analysis"
+ANALYSIS_FORMAT_VERSION = 1
+TABLES = ("timeline", "clusters", "pulses")
+
+
+@dataclasses.dataclass(frozen=True)
+class StoredAnalysis:
+    """The results of an analysis read back from disk (:func:`load_analysis`).
+
+    Attributes
+    ----------
+    timeline, clusters, pulses : pandas.DataFrame
+        As :class:`quasiparticle.Analysis` gave them.
+    genealogy : networkx.DiGraph
+        The cluster lives and their merge/split edges.
+    """
+
+    timeline: pd.DataFrame
+    clusters: pd.DataFrame
+    pulses: pd.DataFrame
+    genealogy: nx.DiGraph
+
+    def save(self, folder) -> Path:
+        """Write these results to ``folder`` again (:func:`save_analysis`)."""
+        return save_analysis(self, folder)
+
+
+def save_analysis(analysis, folder) -> Path:
+    """Write the timeline, clusters, pulses and genealogy of ``analysis`` into ``folder``.
+
+    Parameters
+    ----------
+    analysis : Analysis or StoredAnalysis
+    folder : path
+        Created if missing (its parent must exist).
+
+    Returns
+    -------
+    pathlib.Path
+        The folder.
+    """
+    folder = Path(folder)
+    if not folder.parent.is_dir():
+        raise ValueError(f"folder {folder}: {folder.parent} does not exist; create it first")
+    folder.mkdir(exist_ok=True)
+    (folder / "meta.json").unlink(missing_ok=True)   # incomplete until written again
+    for name in TABLES:
+        _replace(folder / f"{name}.parquet",
+                 lambda path, name=name: getattr(analysis, name).to_parquet(path, index=False))
+    graph = nx.node_link_data(analysis.genealogy, edges="edges")
+    _replace(folder / "genealogy.json",
+             lambda path: path.write_text(json.dumps(_plain(graph), allow_nan=True)))
+    meta = {"kind": ANALYSIS_KIND, "version": ANALYSIS_FORMAT_VERSION,
+            "package_version": package_version(),
+            "rows": {name: len(getattr(analysis, name)) for name in TABLES}}
+    _replace(folder / "meta.json", lambda path: path.write_text(json.dumps(meta, indent=2)))
+    return folder
+
+
+def load_analysis(folder) -> StoredAnalysis:
+    """The analysis kept by :func:`save_analysis` in ``folder``.
+
+    Raises
+    ------
+    ValueError
+        When ``folder`` holds no complete analysis (no or unreadable ``meta.json``, a table
+        missing, truncated or of the wrong length) or one of a newer format version.
+    """
+    folder = Path(folder)
+    try:
+        meta = json.loads((folder / "meta.json").read_text())
+    except (OSError, ValueError) as err:
+        raise ValueError(f"{folder} holds no complete analysis (meta.json missing or "
+                         f"unreadable: {err}); save it again") from err
+    if meta.get("kind") != ANALYSIS_KIND:
+        raise ValueError(f"{folder} holds a {meta.get('kind')!r}, not a {ANALYSIS_KIND!r}")
+    if not isinstance(meta.get("version"), int) or meta["version"] > ANALYSIS_FORMAT_VERSION:
+        raise ValueError(f"{folder} is an analysis of format version {meta.get('version')} "
+                         f"(written by granular-quasiparticles {meta.get('package_version')}); "
+                         f"this installation reads up to version {ANALYSIS_FORMAT_VERSION}: "
+                         f"upgrade it")
+    tables = {}
+    for name in TABLES:
+        try:
+            tables[name] = pd.read_parquet(folder / f"{name}.parquet")
+        except Exception as err:   # pyarrow raises its own types for a damaged file
+            raise ValueError(f"{folder / f'{name}.parquet'} is missing, truncated or damaged "
+                             f"({type(err).__name__}: {err}); save the analysis again") from err
+        if len(tables[name]) != meta["rows"][name]:
+            raise ValueError(f"{folder / f'{name}.parquet'} has {len(tables[name])} rows, "
+                             f"not the {meta['rows'][name]} saved; save the analysis again")
+    try:
+        graph = nx.node_link_graph(json.loads((folder / "genealogy.json").read_text()),
+                                   edges="edges")
+    except (OSError, ValueError, KeyError) as err:
+        raise ValueError(f"{folder / 'genealogy.json'} is missing, truncated or damaged "
+                         f"({err}); save the analysis again") from err
+    return StoredAnalysis(genealogy=graph, **tables)
+
+
+def _replace(path: Path, write) -> None:
+    """``write(temporary)``, then rename the temporary onto ``path`` (no partial files)."""
+    temporary = path.with_name(f".{path.name}.tmp")
+    try:
+        write(temporary)
+        os.replace(temporary, path)
+    finally:
+        temporary.unlink(missing_ok=True)
+
+
+def _plain(value):
+    """JSON-ready data: NumPy scalars as Python numbers (NaN kept)."""
+    if isinstance(value, dict):
+        return {key: _plain(v) for key, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_plain(v) for v in value]
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
