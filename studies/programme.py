@@ -96,7 +96,8 @@ def _given(value) -> bool:
 
 def main(argv=None) -> int:
     """Run one study; 0, or 1 when a point failed (they are listed on stderr)."""
-    parser = Parser(prog="qp study", description=__doc__.splitlines()[0], epilog=_study_list(),
+    parser = Parser(prog="qp study", description=__doc__.splitlines()[0].replace("``", ""),
+                    epilog=_study_list(),
                     formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("name", choices=sorted(STUDIES), metavar="NAME",
                         help="the study, one of those listed below")

@@ -12,8 +12,9 @@ at once, atomically (a temporary file renamed into place), under a hash of the s
 and its full parameter set: a sweep killed at any moment and started again runs only the
 points it had not finished, and never writes a row twice. Each record holds the revision of
 the code that measured it (:func:`code_revision`: the source of the packages, the versions
-of NumPy, SciPy and Numba); a record of another revision is stale and measured again, over
-the old one. A failed point is retried by the next sweep unless the cache keeps failures.
+of NumPy, SciPy and Numba, and for a point function defined outside the packages its
+module's source, :func:`point_source`); a record of another revision is stale and measured
+again, over the old one. A failed point is retried by the next sweep unless the cache keeps failures.
 :func:`cache_info` and :func:`clear_cache` (``qp cache``) inspect and prune the cache.
 """
 
@@ -25,6 +26,7 @@ import dataclasses
 import functools
 import hashlib
 import importlib.util
+import inspect
 import json
 import os
 import signal
@@ -48,7 +50,7 @@ SOURCE_PACKAGES = ("sim", "quasiparticle", "studies")
 #: The libraries whose versions are part of :func:`code_revision`.
 LIBRARIES = ("numpy", "scipy", "numba")
 #: Seconds to wait for a Dask scheduler to answer.
-CONNECT_TIMEOUT = 10
+CONNECT_TIMEOUT = 5
 
 
 def _umask() -> int:
@@ -204,8 +206,25 @@ def _read(path: Path):
     return record if isinstance(record, dict) else None
 
 
-def _is_current(record) -> bool:
-    return record is not None and record.get("revision") == code_revision()
+def point_source(run_point) -> str | None:
+    """A hash of the module defining ``run_point`` when it lies outside the
+    :data:`SOURCE_PACKAGES` (a test's or a script's), which :func:`code_revision` does not
+    cover; ``None`` for the packages' own."""
+    module = inspect.getmodule(run_point)
+    path = getattr(module, "__file__", None)
+    if path is None:
+        return None
+    path = Path(path).resolve()
+    if any(path.is_relative_to(folder.resolve()) for folder in _package_folders()):
+        return None
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def _is_current(record, source=None) -> bool:
+    """A record of this code (and, for a point function outside the packages, of its
+    module ``source``)."""
+    return (record is not None and record.get("revision") == code_revision()
+            and (source is None or record.get("point_source") == source))
 
 
 def _call(run_point, params):
@@ -424,6 +443,7 @@ def run_sweep(study: str, run_point, points, *, executor=None, cache_dir=None, s
     cache = cache_dir if cache_dir is None or isinstance(cache_dir, Cache) else Cache(cache_dir)
     folder = None if cache is None else cache.folder / study
     paths = [None if folder is None else folder / f"{point_key(study, p)}.json" for p in points]
+    source = point_source(run_point)
     rows: list = [None] * len(points)
     failures: list = [None] * len(points)   # the status of each failed row
     counts = {"run": 0, "cached": 0, "stale": 0}
@@ -431,7 +451,7 @@ def run_sweep(study: str, run_point, points, *, executor=None, cache_dir=None, s
         record = None if path is None else _read(path)
         if record is None:
             continue
-        if not _is_current(record):
+        if not _is_current(record, source):
             counts["stale"] += 1
         elif record.get("error") is None:
             rows[k] = record["row"]
@@ -452,7 +472,8 @@ def run_sweep(study: str, run_point, points, *, executor=None, cache_dir=None, s
         counts["run"] += 1
         if paths[k] is not None:
             record = {"study": study, "params": points[k], "row": row, "error": error,
-                      "status": status, "revision": code_revision(), "versions": versions()}
+                      "status": status, "revision": code_revision(), "versions": versions(),
+                      "point_source": source}
             with atomic_files(paths[k]) as (temporary,):
                 temporary.write_text(json.dumps(to_plain(record), allow_nan=True))
         bar.update(1)

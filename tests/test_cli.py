@@ -157,7 +157,7 @@ def test_an_unreachable_scheduler_is_one_line_within_seconds(tmp_path, capsys):
     started = time.perf_counter()
     line = refused(["study", "interface", "--quick", "--out", str(tmp_path), "--scheduler",
                     "tcp://127.0.0.1:1"], capsys)
-    assert time.perf_counter() - started < 15
+    assert time.perf_counter() - started < 10
     assert "tcp://127.0.0.1:1" in line and "dask scheduler" in line and "drop --scheduler" in line
 
 

@@ -85,6 +85,30 @@ def test_a_change_to_any_source_file_makes_every_cached_point_stale(tmp_path, so
     assert set(json.loads(records[0].read_text())["versions"]) >= {"numpy", "scipy", "numba"}
 
 
+def test_a_point_function_outside_the_packages_is_part_of_the_key(tmp_path, monkeypatch):
+    """A script's own point function: editing its module makes its cached points stale."""
+    import importlib
+    import sys
+
+    module = tmp_path / "my_points.py"
+    module.write_text("def cube(*, x):\n    return {'x': x, 'cube': x ** 3}\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    mine = importlib.import_module("my_points")
+    points = [{"x": x} for x in (1, 2, 3)]
+    assert run_sweep("cubes", mine.cube, points, workers=1,
+                     cache_dir=tmp_path / "cache").attrs["counts"] == counts(run=3)
+    assert run_sweep("cubes", mine.cube, points, workers=1,
+                     cache_dir=tmp_path / "cache").attrs["counts"] == counts(cached=3)
+    module.write_text("def cube(*, x):\n    return {'x': x, 'cube': x * x * x}\n")
+    mine = importlib.reload(mine)
+    again = run_sweep("cubes", mine.cube, points, workers=1, cache_dir=tmp_path / "cache")
+    assert again.attrs["counts"] == counts(run=3, stale=3)
+    assert sweep.point_source(square) is not None   # tests/ lies outside the packages too
+    from studies.monodisperse import run_point
+    assert sweep.point_source(run_point) is None
+    sys.modules.pop("my_points", None)
+
+
 def test_a_point_that_kills_its_worker_is_recorded_and_retried_by_the_next_sweep(tmp_path):
     points = [{"x": x, "marker": str(tmp_path / "crashed") if x == 2 else None} for x in range(6)]
     with LocalPool(workers=2) as pool:
@@ -261,7 +285,7 @@ def test_an_unreachable_scheduler_says_what_to_do_without_a_long_hang():
     started = time.perf_counter()
     with pytest.raises(ConnectionError, match=r"tcp://127\.0\.0\.1:1.*--scheduler"):
         run_sweep("squares", square, POINTS, scheduler="tcp://127.0.0.1:1")
-    assert time.perf_counter() - started < 30
+    assert time.perf_counter() - started < 10
 
 
 @pytest.mark.parametrize("options, match", [
