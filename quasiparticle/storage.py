@@ -18,7 +18,7 @@ import networkx as nx
 import numpy as np
 import pandas as pd
 
-from sim.storage import package_version
+from sim.storage import check_format, package_version
 
 #: The kind and format version of a kept analysis; a newer version is refused with a request
 #: to upgrade.
@@ -96,13 +96,7 @@ def load_analysis(folder) -> StoredAnalysis:
     except (OSError, ValueError) as err:
         raise ValueError(f"{folder} holds no complete analysis (meta.json missing or "
                          f"unreadable: {err}); save it again") from err
-    if meta.get("kind") != ANALYSIS_KIND:
-        raise ValueError(f"{folder} holds a {meta.get('kind')!r}, not a {ANALYSIS_KIND!r}")
-    if not isinstance(meta.get("version"), int) or meta["version"] > ANALYSIS_FORMAT_VERSION:
-        raise ValueError(f"{folder} is an analysis of format version {meta.get('version')} "
-                         f"(written by granular-quasiparticles {meta.get('package_version')}); "
-                         f"this installation reads up to version {ANALYSIS_FORMAT_VERSION}: "
-                         f"upgrade it")
+    check_format(meta, folder, ANALYSIS_KIND, ANALYSIS_FORMAT_VERSION)
     tables = {}
     for name in TABLES:
         try:

@@ -73,10 +73,16 @@ def read_archive(path, kind: str, version: int) -> tuple[dict, dict]:
     except (zipfile.BadZipFile, EOFError, OSError, KeyError, ValueError) as err:
         raise ValueError(f"{path} is not a complete {kind} file (truncated or damaged: "
                          f"{type(err).__name__}: {err}); write it again") from err
+    check_format(record, path, kind, version)
+    return record, arrays
+
+
+def check_format(record: dict, where, kind: str, version: int) -> None:
+    """ValueError unless the metadata ``record`` read from ``where`` is a ``kind`` of a format
+    version up to ``version`` (the newest this installation reads)."""
     if record.get("kind") != kind:
-        raise ValueError(f"{path} holds a {record.get('kind')!r}, not a {kind!r}")
+        raise ValueError(f"{where} holds a {record.get('kind')!r}, not a {kind!r}")
     if not isinstance(record.get("version"), int) or record["version"] > version:
-        raise ValueError(f"{path} is a {kind} of format version {record.get('version')} "
+        raise ValueError(f"{where} is a {kind} of format version {record.get('version')} "
                          f"(written by granular-quasiparticles {record.get('package_version')}); "
                          f"this installation reads up to version {version}: upgrade it")
-    return record, arrays
