@@ -19,7 +19,7 @@ from tqdm import tqdm
 from paper_figures import FIGURES
 from paper_figures.context import FigureContext
 from quasiparticle.cli import Parser, output_folder, positive_int
-from studies.sweep import package_version
+from sim.storage import package_version
 
 
 def build(ctx: FigureContext, names=FIGURES, progress=True) -> list[dict]:

@@ -331,7 +331,7 @@ def cmd_cost(args):
 
 
 def build_parser():
-    from studies.sweep import package_version
+    from sim.storage import package_version
 
     parser = Parser(prog="qp", description="Granular chains, event by event.")
     parser.add_argument("--version", action="version", version=f"qp {package_version()}")

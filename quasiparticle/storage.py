@@ -11,14 +11,12 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import os
 from pathlib import Path
 
 import networkx as nx
-import numpy as np
 import pandas as pd
 
-from sim.storage import check_format, package_version
+from sim.storage import atomic_files, check_format, package_version, to_plain
 
 #: The kind and format version of a kept analysis; a newer version is refused with a request
 #: to upgrade.
@@ -69,15 +67,15 @@ def save_analysis(analysis, folder) -> Path:
     folder.mkdir(exist_ok=True)
     (folder / "meta.json").unlink(missing_ok=True)   # incomplete until written again
     for name in TABLES:
-        _replace(folder / f"{name}.parquet",
-                 lambda path, name=name: getattr(analysis, name).to_parquet(path, index=False))
+        with atomic_files(folder / f"{name}.parquet") as (temporary,):
+            getattr(analysis, name).to_parquet(temporary, index=False)
     graph = nx.node_link_data(analysis.genealogy, edges="edges")
-    _replace(folder / "genealogy.json",
-             lambda path: path.write_text(json.dumps(_plain(graph), allow_nan=True)))
     meta = {"kind": ANALYSIS_KIND, "version": ANALYSIS_FORMAT_VERSION,
             "package_version": package_version(),
             "rows": {name: len(getattr(analysis, name)) for name in TABLES}}
-    _replace(folder / "meta.json", lambda path: path.write_text(json.dumps(meta, indent=2)))
+    with atomic_files(folder / "genealogy.json", folder / "meta.json") as (genealogy, record):
+        genealogy.write_text(json.dumps(to_plain(graph), allow_nan=True))
+        record.write_text(json.dumps(meta, indent=2))
     return folder
 
 
@@ -114,24 +112,3 @@ def load_analysis(folder) -> StoredAnalysis:
         raise ValueError(f"{folder / 'genealogy.json'} is missing, truncated or damaged "
                          f"({err}); save the analysis again") from err
     return StoredAnalysis(genealogy=graph, **tables)
-
-
-def _replace(path: Path, write) -> None:
-    """``write(temporary)``, then rename the temporary onto ``path`` (no partial files)."""
-    temporary = path.with_name(f".{path.name}.tmp")
-    try:
-        write(temporary)
-        os.replace(temporary, path)
-    finally:
-        temporary.unlink(missing_ok=True)
-
-
-def _plain(value):
-    """JSON-ready data: NumPy scalars as Python numbers (NaN kept)."""
-    if isinstance(value, dict):
-        return {key: _plain(v) for key, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_plain(v) for v in value]
-    if isinstance(value, np.generic):
-        return value.item()
-    return value

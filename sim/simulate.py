@@ -16,7 +16,7 @@ from sim.dense import Step, StepRecord
 from sim.integrators import ADAPTIVE_METHODS
 from sim.model import ChainODE
 from sim.probe import Probe
-from sim.run import AccuracyWarning, Run, SimulationError, Stats, Status
+from sim.run import AccuracyWarning, BudgetWarning, Run, SimulationError, Stats, Status, StepSizeWarning
 from sim.state import State
 from sim.stop import as_stop_rule
 from sim.symplectic import FIXED_STEP_METHODS
@@ -305,6 +305,10 @@ class _Driver:
         # in (above the chain at rest) and the largest kinetic energy reached, so that a
         # precompression released counts, and one held statically does not dilute the error
         self.e_in = abs(self.e0 - rest)
+        # the kinetic energy can exceed the energy put in only where energy is stored at rest
+        # (a precompression), external forces work, or none was put in: only there is its
+        # peak worth a sum a step
+        self.track_kinetic = self.e_in == 0.0 or rest != 0.0 or system.has_external
         self.kinetic_peak = 0.0
         self.deviation = 0.0
         self.deviation_max = 0.0
@@ -325,7 +329,9 @@ class _Driver:
 
     def _account(self, z, energy):
         """Track the energy deviation at ``z`` (whose total energy is ``energy``)."""
-        self.kinetic_peak = max(self.kinetic_peak, float(np.sum(self.system.kinetic_energy(z))))
+        if self.track_kinetic:
+            self.kinetic_peak = max(self.kinetic_peak,
+                                    float(np.sum(self.system.kinetic_energy(z))))
         self.deviation = energy - self.e0
         # a NaN energy must not hide behind max(): it counts as an infinite deviation
         size = abs(self.deviation) if np.isfinite(self.deviation) else np.inf
@@ -520,7 +526,9 @@ def _simulate_auto(chain, state, t_end, *, observers, stop, keep, max_steps, ene
     dt = AUTO_FIRST_DT * scales.time
     trial = None
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore", AccuracyWarning)
+        # the trials are the search for a step: their warnings are not the user's run's
+        for quiet in (AccuracyWarning, StepSizeWarning, BudgetWarning):
+            warnings.simplefilter("ignore", quiet)
         for trials in range(1, AUTO_TRIALS + 1):  # noqa: B007 (quoted in picked)
             trial = simulate(chain, state, t_end, method="blanes_moan", dt=dt, keep="none",
                              raise_on_failure=False, window=window,

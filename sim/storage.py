@@ -1,4 +1,5 @@
-"""Versioned archives: named arrays and a metadata record in one ``.npz`` file.
+"""Versioned archives: named arrays and a metadata record in one ``.npz`` file; and what every
+file this package writes shares (atomic writes, JSON-ready data, the package version).
 
 A kept run (:meth:`sim.Run.save`) is such an archive. Every archive states its kind and its
 format version; reading one of another kind, of a newer version, or one that is truncated or
@@ -8,8 +9,10 @@ damaged is a ``ValueError`` that says which and what to do, never a bare ``zipfi
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
+import tempfile
 import zipfile
 from importlib import metadata
 from pathlib import Path
@@ -19,19 +22,71 @@ import numpy as np
 _META = "__meta__"
 
 
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+#: The mode of the files written atomically: what ``open`` would give (temporary files are 0600).
+_FILE_MODE = 0o666 & ~_umask()
+
+
 def package_version() -> str:
-    """The installed version of this package (written into every archive)."""
+    """The installed version of this package (written into every archive and record)."""
     try:
         return metadata.version("granular-quasiparticles")
     except metadata.PackageNotFoundError:
         return "unknown"
 
 
+def to_plain(value):
+    """``value`` as JSON-ready Python data (NumPy scalars and arrays included)."""
+    if isinstance(value, dict):
+        return {str(k): to_plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [to_plain(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return to_plain(value.tolist())
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+@contextlib.contextmanager
+def atomic_files(*paths):
+    """Temporary files beside ``paths``, renamed onto them in order when the block ends.
+
+    The block writes the temporaries (yielded as Paths, in the order of ``paths``); on
+    success each is flushed to disk and renamed into place, so a reader sees the whole
+    new file or the old one. On any error the temporaries are removed and ``paths`` keep
+    what they held.
+    """
+    paths = [Path(p) for p in paths]
+    temporaries = []
+    try:
+        for path in paths:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            handle, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+            os.close(handle)
+            temporaries.append(Path(name))
+        yield temporaries
+        for temporary in temporaries:
+            os.chmod(temporary, _FILE_MODE)
+            with open(temporary, "rb") as f:
+                os.fsync(f.fileno())
+        for temporary, path in zip(temporaries, paths, strict=True):
+            os.replace(temporary, path)   # atomic: a reader sees the whole file or none
+    finally:
+        for temporary in temporaries:
+            temporary.unlink(missing_ok=True)
+
+
 def write_archive(path, kind: str, version: int, meta: dict, arrays: dict) -> Path:
     """Write ``arrays`` and ``meta`` (JSON-ready) to ``path`` as a ``kind`` archive.
 
-    The file is written beside its target and renamed into place, so an interrupted write
-    leaves no partial archive under ``path``.
+    The file is written beside its target and renamed into place (:func:`atomic_files`), so
+    an interrupted write leaves no partial archive under ``path``.
 
     Returns
     -------
@@ -44,13 +99,8 @@ def write_archive(path, kind: str, version: int, meta: dict, arrays: dict) -> Pa
     if not path.parent.is_dir():
         raise ValueError(f"path {path}: folder {path.parent} does not exist; create it first")
     record = {"kind": kind, "version": version, "package_version": package_version(), **meta}
-    temporary = path.with_name(f".{path.name}.tmp")
-    try:
-        with open(temporary, "wb") as out:
-            np.savez(out, **{_META: np.array(json.dumps(record))}, **arrays)
-        os.replace(temporary, path)
-    finally:
-        temporary.unlink(missing_ok=True)
+    with atomic_files(path) as (temporary,), open(temporary, "wb") as out:
+        np.savez(out, **{_META: np.array(json.dumps(record))}, **arrays)
     return path
 
 

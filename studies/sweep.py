@@ -31,13 +31,13 @@ import json
 import os
 import signal
 import sys
-import tempfile
 from importlib import metadata
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 import pebble
+
+from sim.storage import atomic_files, package_version, to_plain
 
 #: The status of a point whose ``run_point`` raised (its ``error`` column says what).
 EXCEPTION = "exception"
@@ -51,16 +51,6 @@ SOURCE_PACKAGES = ("sim", "quasiparticle", "studies")
 LIBRARIES = ("numpy", "scipy", "numba")
 #: Seconds to wait for a Dask scheduler to answer.
 CONNECT_TIMEOUT = 5
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
-
-
-#: The mode of the files written atomically: what ``open`` would give (temporary files are 0600).
-_FILE_MODE = 0o666 & ~_umask()
 
 
 def progress(iterable, total, desc):
@@ -79,27 +69,6 @@ def save_figure(fig, path):
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
-
-
-def package_version() -> str:
-    """The installed version of this package (part of :func:`code_revision`)."""
-    try:
-        return metadata.version("granular-quasiparticles")
-    except metadata.PackageNotFoundError:
-        return "unknown"
-
-
-def to_plain(value):
-    """``value`` as JSON-ready Python data (NumPy scalars and arrays included)."""
-    if isinstance(value, dict):
-        return {str(k): to_plain(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [to_plain(v) for v in value]
-    if isinstance(value, np.ndarray):
-        return to_plain(value.tolist())
-    if isinstance(value, np.generic):
-        return value.item()
-    return value
 
 
 def point_key(study: str, params: dict) -> str:
@@ -166,35 +135,6 @@ class Cache:
 
     def __post_init__(self):
         object.__setattr__(self, "folder", Path(self.folder))
-
-
-@contextlib.contextmanager
-def atomic_files(*paths):
-    """Temporary files beside ``paths``, renamed onto them in order when the block ends.
-
-    The block writes the temporaries (yielded as Paths, in the order of ``paths``); on
-    success each is flushed to disk and renamed into place, so a reader sees the whole
-    new file or the old one. On any error the temporaries are removed and ``paths`` keep
-    what they held.
-    """
-    paths = [Path(p) for p in paths]
-    temporaries = []
-    try:
-        for path in paths:
-            path.parent.mkdir(parents=True, exist_ok=True)
-            handle, name = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-            os.close(handle)
-            temporaries.append(Path(name))
-        yield temporaries
-        for temporary in temporaries:
-            os.chmod(temporary, _FILE_MODE)
-            with open(temporary, "rb") as f:
-                os.fsync(f.fileno())
-        for temporary, path in zip(temporaries, paths, strict=True):
-            os.replace(temporary, path)   # atomic: a reader sees the whole file or none
-    finally:
-        for temporary in temporaries:
-            temporary.unlink(missing_ok=True)
 
 
 def _read(path: Path):

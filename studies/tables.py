@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from studies.sweep import atomic_files, package_version, to_plain
+from sim.storage import atomic_files, package_version, to_plain
 
 
 def write_table(table: pd.DataFrame, folder, name: str, *, convention: str,
