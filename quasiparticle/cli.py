@@ -402,7 +402,7 @@ def build_parser():
 
 
 #: Commands that hand their arguments to a module's own ``main`` (or ``module:function``).
-STUDY_COMMANDS = {"bench": "studies.work_precision", "kernel": "studies.kernel_floor",
+STUDY_COMMANDS = {"bench": "studies.bench", "kernel": "studies.kernel_floor",
                   "window": "studies.window_cost",
                   "stability": "studies.stability", "convergence": "studies.convergence",
                   "study": "studies.programme", "cache": "studies.programme:cache_main",

@@ -7,11 +7,12 @@ event-driven active window of :mod:`sim.window` moves those bounds. Inside a win
 contacts between window beads act; the two edge contacts are kept up to date by the drifts
 but exert no force (the window keeps them force-free, :mod:`sim.window`).
 
-Common exponents take exact fast paths instead of ``pow`` (``overlap**(n-1)`` for n = 2, 5/2,
-3, 4, 5 by multiplications and one square root), which is where a generic power spends most
-of a contact's cost. A Hertz chain (n = 5/2 on every contact) gets loops of its own, which have
-no branch and vectorise; every other chain takes each contact's path in turn (one loop more
-per exponent would double the kernels' compile time, now about 20 s once per machine). A
+Two force laws have loops of their own, each without a branch, so that they vectorise: a
+Hertz chain (n = 5/2 on every contact: ``overlap**(3/2)`` by a multiplication and a square
+root), and every other chain, whose contacts take :func:`sim.power.power`, a power from
+polynomials and bit operations within one unit in the last place (the C library's ``pow``
+cannot vectorise: measured, 6.2 ns a contact against its 15; one loop more per exponent would
+double the kernels' compile time, now about 20 s once per machine). A
 kick, the drift after it, the forces the next kick needs and, at the end of a step, that kick
 too run in one pass over the beads, so a velocity Verlet step is a single pass. Measured
 (``qp kernel``, N = 1e5 Hertz, every contact closed): 3.0-3.4 ns per bead-step for velocity
@@ -29,11 +30,11 @@ import numba
 import numpy as np
 
 from sim.model import ChainODE
+from sim.power import power
 
-#: exponent -> fast-path code (0: generic power)
-FAST_EXPONENTS = {2.0: 1, 2.5: 2, 3.0: 3, 4.0: 4, 5.0: 5}
-#: the "code" of a pass that updates no forces (:func:`_kick_drift_pass`)
-_NO_FORCES = -2
+#: The force laws the loops are specialised for: every contact Hertz (n = 5/2), or each
+#: contact its own exponent; and a pass that updates no forces (:func:`_kick_drift_pass`).
+HERTZ, GENERIC, _NO_FORCES = 1, 0, -1
 
 # Loops over beads run over unsigned indices: numba then leaves out its negative-index
 # wraparound, whose per-access select otherwise keeps LLVM from vectorising them (measured:
@@ -44,46 +45,38 @@ _2 = np.uint64(2)
 
 
 @numba.njit(cache=True, _nrt=False, inline="always")
-def _power(d, code, nm1):
-    """``d**nm1`` for an overlap ``d >= 0`` by the fast path ``code``."""
-    if code == 2:
+def _overlap_power(d, law, nm1):
+    """``d**nm1`` for an overlap ``d >= 0``: by multiplications and a square root for Hertz
+    (``law`` :data:`HERTZ`, every contact n = 5/2), else by :func:`sim.power.power`, which
+    vectorises."""
+    if law == HERTZ:
         return d * math.sqrt(d)
-    if code == 3:
-        return d * d
-    if code == 1:
-        return d
-    if code == 4:
-        return d * d * d
-    if code == 5:
-        d2 = d * d
-        return d2 * d2
-    if d <= 0.0:   # an open contact: skip the generic power, the costliest call here
-        return 0.0
-    return math.pow(d, nm1)
+    return power(d, nm1)
 
 
 @numba.njit(cache=True, _nrt=False, inline="always")
-def _force_pass(z, lo, hi, delta, nm1, na, code, force, uniform):
-    """``force[i]`` for ``lo <= i < hi - 1``; ``uniform`` is every contact's fast-path code or
-    -1 (each its own, ``code[i]``). Inlined with ``uniform`` a constant, the loop has no branch
-    on the exponent and, with a fast path, vectorises."""
+def _force_pass(z, lo, hi, delta, nm1, na, force, law):
+    """``force[i]`` for ``lo <= i < hi - 1`` by the force ``law`` (:data:`HERTZ` or
+    :data:`GENERIC`). Inlined with ``law`` a constant, the loop has no branch and vectorises."""
     for i in range(np.uint64(lo), np.uint64(hi - 1)):
         d = max(delta[i] + z[_2 * i + _2], 0.0)
-        force[i] = na[i] * _power(d, uniform if uniform >= 0 else code[i], nm1[i])
+        force[i] = na[i] * _overlap_power(d, law, nm1[i])
 
 
-@numba.njit(cache=True, _nrt=False)
-def contact_forces(z, lo, hi, delta, nm1, na, code, uniform, wall, force, wall_force):
+# error_model="numpy" in every kernel that evaluates forces: the power's division then needs no
+# zero check, whose branch would keep the loop from vectorising
+@numba.njit(cache=True, _nrt=False, error_model="numpy")
+def contact_forces(z, lo, hi, delta, nm1, na, law, wall, force, wall_force):
     """Forces ``n a overlap**(n-1)`` of the contacts between window beads, into ``force``.
 
     ``force[i]`` is the contact between beads i and i+1, written for ``lo <= i < hi - 1``;
     ``wall_force`` (2,) the left and right wall forces (0 unless the window reaches that end).
     A non-positive overlap is clamped to 0, whose power is 0, so the loop has no branch on it.
     """
-    if uniform == 2:
-        _force_pass(z, lo, hi, delta, nm1, na, code, force, 2)
+    if law == HERTZ:
+        _force_pass(z, lo, hi, delta, nm1, na, force, HERTZ)
     else:
-        _force_pass(z, lo, hi, delta, nm1, na, code, force, -1)
+        _force_pass(z, lo, hi, delta, nm1, na, force, GENERIC)
     _wall_forces(z, lo, hi, wall, wall_force)
 
 
@@ -105,8 +98,8 @@ def _wall_forces(z, lo, hi, wall, wall_force):
 @numba.njit(cache=True, _nrt=False)
 def accelerations(z, lo, hi, chain, force, wall_force, out):
     """Accelerations of the window beads into ``out[lo:hi]`` from one force evaluation."""
-    delta, nm1, na, code, uniform, inv_m, w_ext, wall = chain
-    contact_forces(z, lo, hi, delta, nm1, na, code, uniform[0], wall, force, wall_force)
+    delta, nm1, na, law, inv_m, w_ext, wall = chain
+    contact_forces(z, lo, hi, delta, nm1, na, law[0], wall, force, wall_force)
     last = hi - 1
     if last == lo:
         out[lo] = (w_ext[lo] + wall_force[0] - wall_force[1]) * inv_m[lo]
@@ -147,28 +140,27 @@ def _drift(z, lo, hi, c):
 
 
 @numba.njit(cache=True, _nrt=False, inline="always")
-def _force_and_kick(i, q, v, left_force, c_after, delta, nm1, na, code, inv_m, w_ext, force,
-                    uniform):
+def _force_and_kick(i, q, v, left_force, c_after, delta, nm1, na, inv_m, w_ext, force, law):
     """Contact ``i``'s force at its drifted coordinate ``q`` (into ``force[i]``), and the
     velocity ``v`` of bead ``i`` after the kick ``c_after`` with it; returns both."""
     overlap = max(delta[i] + q, 0.0)
-    f = na[i] * _power(overlap, uniform if uniform >= 0 else code[i], nm1[i])
+    f = na[i] * _overlap_power(overlap, law, nm1[i])
     force[i] = f
     return f, v + c_after * (w_ext[i] + left_force - f) * inv_m[i]
 
 
 @numba.njit(cache=True, _nrt=False, inline="always")
-def _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, code, inv_m, w_ext, force,
-                     wall_force, uniform):
-    """The pass of :func:`_kick_drift` with the force law's code ``uniform`` (as in
-    :func:`_force_pass`, or ``_NO_FORCES``), a constant once inlined.
+def _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, inv_m, w_ext, force, wall_force,
+                     law):
+    """The pass of :func:`_kick_drift` with the force ``law`` (as in :func:`_force_pass`, or
+    ``_NO_FORCES``), a constant once inlined.
 
     Bead ``j - 1`` is finished while bead ``j`` is kicked and drifted: its right contact's
     new force is known then (its left one's was found the bead before), so the kick after
     the drift is made on it, and its velocity stored, without a second pass.
     """
     n_beads = (z.shape[0] - 1) // 2
-    forces = uniform != _NO_FORCES
+    forces = law != _NO_FORCES
     last = hi - 1
     right = force[lo] if lo < last else wall_force[1]
     v = z[2 * lo + 1] + c * (w_ext[lo] + wall_force[0] - right) * inv_m[lo]
@@ -186,7 +178,7 @@ def _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, code, inv_m, w_ex
         z[_2 * j] = q
         if forces:
             left_force, previous = _force_and_kick(i, q, previous, left_force, c_after, delta,
-                                                   nm1, na, code, inv_m, w_ext, force, uniform)
+                                                   nm1, na, inv_m, w_ext, force, law)
         z[_2 * i + _1] = previous
         previous = v
     if last > lo:
@@ -196,7 +188,7 @@ def _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, code, inv_m, w_ex
         z[2 * last] = q
         if forces:
             left_force, previous = _force_and_kick(i, q, previous, left_force, c_after, delta,
-                                                   nm1, na, code, inv_m, w_ext, force, uniform)
+                                                   nm1, na, inv_m, w_ext, force, law)
         z[2 * i + 1] = previous
     if hi == n_beads:
         z[2 * n_beads] += d * v
@@ -206,31 +198,31 @@ def _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, code, inv_m, w_ex
 
 
 @numba.njit(cache=True, _nrt=False, inline="always")
-def _kick_drift(z, lo, hi, c, d, c_after, delta, nm1, na, code, uniform, inv_m, w_ext, wall,
-                force, wall_force, with_forces):
+def _kick_drift(z, lo, hi, c, d, c_after, delta, nm1, na, law, inv_m, w_ext, wall, force,
+                wall_force, with_forces):
     """A kick ``v += c a``, the drift ``q += d D v`` after it and, ``with_forces``, the forces
     at the drifted state and the kick ``v += c_after a`` with them (``c_after`` may be 0), in
     one pass over the beads (each drifted coordinate's contact force is written once its old
     value has been used by the kick)."""
     if not with_forces:
-        _kick_drift_pass(z, lo, hi, c, d, 0.0, delta, nm1, na, code, inv_m, w_ext, force,
-                         wall_force, _NO_FORCES)
+        _kick_drift_pass(z, lo, hi, c, d, 0.0, delta, nm1, na, inv_m, w_ext, force, wall_force,
+                         _NO_FORCES)
         return
-    if uniform == 2:
-        _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, code, inv_m, w_ext, force,
-                         wall_force, 2)
+    if law == HERTZ:
+        _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, inv_m, w_ext, force,
+                         wall_force, HERTZ)
     else:
-        _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, code, inv_m, w_ext, force,
-                         wall_force, -1)
+        _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, inv_m, w_ext, force,
+                         wall_force, GENERIC)
     # the walls' new forces, and their part of the kick after the drift
     _wall_forces(z, lo, hi, wall, wall_force)
     z[2 * lo + 1] += c_after * wall_force[0] * inv_m[lo]
     z[2 * hi - 1] -= c_after * wall_force[1] * inv_m[hi - 1]
 
 
-@numba.njit(cache=True, _nrt=False)
-def splitting_step(z, lo, hi, h, kinds, coefs, delta, nm1, na, code, uniform, inv_m, w_ext, wall,
-                   force, wall_force, have_force):
+@numba.njit(cache=True, _nrt=False, error_model="numpy")
+def splitting_step(z, lo, hi, h, kinds, coefs, delta, nm1, na, law, inv_m, w_ext, wall, force,
+                   wall_force, have_force):
     """One kick/drift composition of step ``h`` on the window, in place.
 
     ``kinds[k]`` is 0 for a kick ``v += c h a`` and 1 for a drift ``q += c h D v``;
@@ -243,7 +235,7 @@ def splitting_step(z, lo, hi, h, kinds, coefs, delta, nm1, na, code, uniform, in
         c = coefs[k] * h
         if kinds[k] == 0:
             if not have_force:
-                contact_forces(z, lo, hi, delta, nm1, na, code, uniform, wall, force, wall_force)
+                contact_forces(z, lo, hi, delta, nm1, na, law, wall, force, wall_force)
                 evaluations += 1
                 have_force = True
             if k + 1 < kinds.shape[0]:   # a drift follows
@@ -251,7 +243,7 @@ def splitting_step(z, lo, hi, h, kinds, coefs, delta, nm1, na, code, uniform, in
                 # when that kick ends the composition, it is made in the same pass
                 fused = k + 3 == kinds.shape[0]
                 _kick_drift(z, lo, hi, c, coefs[k + 1] * h, coefs[k + 2] * h if fused else 0.0,
-                            delta, nm1, na, code, uniform, inv_m, w_ext, wall, force, wall_force,
+                            delta, nm1, na, law, inv_m, w_ext, wall, force, wall_force,
                             with_forces)
                 have_force = with_forces
                 evaluations += int(with_forces)
@@ -279,7 +271,7 @@ def contact_crossed(z_old, z_new, lo, hi, delta, min_change):
 
 # reassociating the two sums lets them vectorise; it changes them only by rounding
 @numba.njit(cache=True, _nrt=False, fastmath={"reassoc"})
-def window_energy(z, lo, hi, delta, nm1, na, code, uniform, wall, masses, exponents, force,
+def window_energy(z, lo, hi, delta, nm1, na, law, wall, masses, exponents, force,
                   have_force, wall_force, w_ext, external):
     """Kinetic and potential energy of the window beads and their contacts.
 
@@ -290,7 +282,7 @@ def window_energy(z, lo, hi, delta, nm1, na, code, uniform, wall, masses, expone
     """
     evaluations = 0
     if not have_force:
-        contact_forces(z, lo, hi, delta, nm1, na, code, uniform, wall, force, wall_force)
+        contact_forces(z, lo, hi, delta, nm1, na, law, wall, force, wall_force)
         evaluations = 1
     kinetic = 0.0
     for j in range(np.uint64(lo), np.uint64(hi)):
@@ -318,16 +310,15 @@ def window_energy(z, lo, hi, delta, nm1, na, code, uniform, wall, masses, expone
 class Kernel:
     """The compiled kernels' view of a :class:`sim.model.ChainODE` (arrays laid out once).
 
-    ``chain`` is the tuple the kernels take: ``(delta, n - 1, n a, fast-path codes,
-    [uniform code or -1], 1 / m, external forces, walls)`` with ``walls = [has_left,
+    ``chain`` is the tuple the kernels take: ``(delta, n - 1, n a, [force law], 1 / m,
+    external forces, walls)``, the law :data:`HERTZ` or :data:`GENERIC`, with ``walls = [has_left,
     nL - 1, nL aL, deltaL, has_right, ...]``.
     """
 
     def __init__(self, system: ChainODE):
         chain = system.chain
         n = chain.exponents
-        code = np.array([FAST_EXPONENTS.get(float(x), 0) for x in n], dtype=np.int64)
-        uniform = int(code[0]) if np.all(code == code[0]) else -1
+        law = HERTZ if n.size and np.all(n == 2.5) else GENERIC
         wall = np.zeros(8)
         for offset, w in ((0, chain.left_wall), (4, chain.right_wall)):
             if w is not None:
@@ -339,7 +330,7 @@ class Kernel:
         self.exponents = np.ascontiguousarray(n, dtype=float)
         self.prefactors = np.ascontiguousarray(chain.prefactors, dtype=float)
         self.chain = (self.delta, np.ascontiguousarray(n - 1.0), np.ascontiguousarray(n * chain.prefactors),
-                      code, np.array([uniform], dtype=np.int64), 1.0 / self.masses,
+                      np.array([law], dtype=np.int64), 1.0 / self.masses,
                       np.ascontiguousarray(chain.external_force, dtype=float), wall)
         self.force = np.zeros(max(len(n), 1))
         self.wall_force = np.zeros(2)
@@ -352,16 +343,16 @@ class Kernel:
 
     def forces(self, z):
         """Contact forces of every contact, shape (N-1,) (a view of the kernel's buffer)."""
-        delta, nm1, na, code, uniform, _, _, wall = self.chain
-        contact_forces(z, 0, self.n_beads, delta, nm1, na, code, uniform[0], wall, self.force,
+        delta, nm1, na, law, _, _, wall = self.chain
+        contact_forces(z, 0, self.n_beads, delta, nm1, na, law[0], wall, self.force,
                        self.wall_force)
         return self.force[:self.n_beads - 1]
 
     def step(self, z, h, kinds, coefs, have_force, lo=0, hi=None):
         """One composition on the window ``[lo, hi)`` (default the whole chain)."""
         hi = self.n_beads if hi is None else hi
-        delta, nm1, na, code, uniform, inv_m, w_ext, wall = self.chain
-        return splitting_step(z, lo, hi, h, kinds, coefs, delta, nm1, na, code, uniform[0], inv_m,
+        delta, nm1, na, law, inv_m, w_ext, wall = self.chain
+        return splitting_step(z, lo, hi, h, kinds, coefs, delta, nm1, na, law[0], inv_m,
                               w_ext, wall, self.force, self.wall_force, have_force)
 
     def crossed(self, z_old, z_new, lo=0, hi=None, min_change=0.0):

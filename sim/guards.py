@@ -136,6 +136,11 @@ def contact_periods(chain, state):
     chain's force, not a two-body collision's, so its period is longer than its collision
     time. ``inf`` where nothing pushes (a scene with no force).
     """
+    return _periods_and_hardest(chain, state)[0]
+
+
+def _periods_and_hardest(chain, state):
+    """:func:`contact_periods` and the index of the hardest first collision among them."""
     masses = chain.masses
     mu = masses[:-1] * masses[1:] / (masses[:-1] + masses[1:])
     n, a, delta = chain.exponents, chain.prefactors, chain.precompression
@@ -147,12 +152,29 @@ def contact_periods(chain, state):
             a, delta = np.append(a, wall.prefactor), np.append(delta, wall.precompression)
             approach = np.append(approach, max(speed, 0.0))
     overlap = np.maximum((mu * approach**2 / (2 * a)) ** (1 / n), delta)
-    force = float(np.max(n * a * overlap ** (n - 1)))
+    forces = n * a * overlap ** (n - 1)
+    hardest = int(np.argmax(forces))
+    force = float(forces[hardest])
     if force == 0.0:
-        return np.full(n.shape, np.inf)
+        return np.full(n.shape, np.inf), hardest
     overlap_at = (force / (n * a)) ** (1 / (n - 1))
     stiffness = (n - 1) * force / overlap_at
-    return 2 * np.pi * np.sqrt(mu / stiffness)
+    return 2 * np.pi * np.sqrt(mu / stiffness), hardest
+
+
+def pace_periods(chain, state):
+    """The periods a paced run steps by: :func:`contact_periods` laid out as the N - 1
+    contacts, then the left and the right wall (inf where there is none), shape (N + 1,),
+    and the period of the hardest first collision, where the step is ``dt``."""
+    periods, hardest = _periods_and_hardest(chain, state)
+    out = np.full(chain.n_beads + 1, np.inf)
+    out[:chain.n_contacts] = periods[:chain.n_contacts]
+    walls = iter(periods[chain.n_contacts:])
+    if chain.left_wall is not None:
+        out[chain.n_beads - 1] = next(walls)
+    if chain.right_wall is not None:
+        out[chain.n_beads] = next(walls)
+    return out, float(periods[hardest])
 
 
 def warn_step_size(method, dt, chain, state):

@@ -131,6 +131,39 @@ class Probe:
             raise ValueError(f"bead {bead} is not probed; the probe watches {self.beads.tolist()}")
         return int(matches[0])
 
+    def interpolate(self, bead, times):
+        """Velocity and acceleration of ``bead`` at ``times`` within the sampled run.
+
+        Read from the quintic Hermite interpolant of ``v``, ``a`` and the jerk between step
+        ends (error O(h^6) in ``v``, O(h^5) in ``a``).
+
+        Parameters
+        ----------
+        bead : int
+            A probed bead.
+        times : array_like, shape (K,)
+            Times (chain's units) between the first and the last step end.
+
+        Returns
+        -------
+        v, a : ndarray, shape (K,)
+        """
+        k = self.column(bead)
+        t, v, a, jerk = self.t, self.v[:, k], self.a[:, k], self.jerk[:, k]
+        times = np.atleast_1d(np.asarray(times, dtype=float))
+        if t.size < 2 or np.any(times < t[0]) or np.any(times > t[-1]):
+            raise ValueError(f"times must lie within the sampled run [{t[0] if t.size else 0:g}, "
+                             f"{t[-1] if t.size else 0:g}]")
+        j = np.clip(np.searchsorted(t, times, side="right"), 1, t.size - 1)
+        h = t[j] - t[j - 1]
+        x = (times - t[j - 1]) / h
+        data = np.stack([v[j - 1], h * a[j - 1], h * h * jerk[j - 1], v[j], h * a[j],
+                         h * h * jerk[j]], axis=1)
+        powers = x[:, None] ** np.arange(6)
+        slopes = np.arange(6) * np.concatenate([np.zeros((x.size, 1)), powers[:, :5]], axis=1)
+        weights = data @ _QUINTIC
+        return np.sum(weights * powers, axis=1), np.sum(weights * slopes, axis=1) / h
+
     def crossing(self, bead, level) -> float:
         """First time ``|v_bead|`` rises to ``level`` (chain's units), or NaN if it never does.
 

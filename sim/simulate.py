@@ -39,7 +39,7 @@ METHODS = {**ADAPTIVE_METHODS, **FIXED_STEP_METHODS}
 def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e-9, atol=None,
              observers=(), stop=None, keep="dense", max_steps=1_000_000, energy_tol=None,
              raise_on_failure=True, scales="scene", first_step=None, max_step=None,
-             dt=None, contact_substeps=1, window="auto",
+             dt=None, contact_substeps=1, window="auto", pace=False,
              memory_limit=guards.MEMORY_LIMIT) -> Run:
     """Integrate the chain's equations of motion and return a :class:`sim.run.Run`.
 
@@ -110,6 +110,16 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
         integrate only the beads where something happens, let the others coast exactly.
         "auto" (default) uses it wherever it applies: a fixed-step scheme on a chain without
         external forces (under which no bead coasts).
+    pace : bool
+        Fixed-step schemes: let the step follow the stiffest contact being integrated, so
+        that a medium of another time scale (the far side of an interface, a softer or
+        stiffer section) is stepped at its own pace. ``dt`` is then the step of the scene's
+        first collision, and each step is ``dt`` times the shortest period, over the first
+        collision's, among the contacts that carry force or are about to (each contact's
+        period at the scene's largest force, :func:`sim.guards.contact_periods`), rounded
+        down to a power of 2**(1/4) (:func:`sim.window._pace`). The step shrinks at once and
+        grows only once the stiffer contact has been gone for ``sim.window.PACE_BLOCK``
+        steps. Needs exponents of at least 2 (below, a contact's stiffness diverges at touch).
     memory_limit : float
         Bytes of dense output a ``keep="dense"`` run may hold (default 2 GiB,
         ``sim.guards.MEMORY_LIMIT``). A fixed-step run estimated to need more is refused
@@ -129,9 +139,9 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
                          f"got {type(state).__name__}")
     state.check(chain)
     if method == "auto":
-        if dt is not None or contact_substeps != 1:
+        if dt is not None or contact_substeps != 1 or pace is not False:
             raise ValueError("method='auto' picks the scheme and its step: give energy_tol "
-                             "(the accuracy target), not dt or contact_substeps")
+                             "(the accuracy target), not dt, contact_substeps or pace")
         return _simulate_auto(chain, state, t_end, observers=observers, stop=stop, keep=keep,
                               max_steps=max_steps, energy_tol=energy_tol,
                               raise_on_failure=raise_on_failure, scales=scales, window=window)
@@ -198,14 +208,15 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
         guards.warn_step_size(method, dt, chain, state)
         integrator = FIXED_STEP_METHODS[method](system, 0.0, z0, t_bound, dt=dt / scales.time,
                                                 contact_substeps=contact_substeps,
-                                                window=window)
+                                                window=window,
+                                                pace=_pace_periods(pace, chain, state))
     else:
         if window is True:
             raise ValueError(f"the active window is for the fixed-step schemes "
                              f"{sorted(FIXED_STEP_METHODS)}; {method!r} integrates the whole "
                              f"chain (pass window='auto' or False)")
-        if dt is not None or contact_substeps != 1:
-            raise ValueError(f"dt and contact_substeps are for the fixed-step schemes "
+        if dt is not None or contact_substeps != 1 or pace is not False:
+            raise ValueError(f"dt, contact_substeps and pace are for the fixed-step schemes "
                              f"{sorted(FIXED_STEP_METHODS)}; {method!r} adapts its step to "
                              f"rtol and atol")
         options = {}
@@ -273,7 +284,8 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
                     system.n_fev_output + (stepper.n_fev_output if fast else 0), wall_time,
                     window_mean=(stepper.bead_steps / max(integrator.n_steps, 1)
                                  if stepper is not None else None),
-                    window_widest=stepper.widest if stepper is not None else None),
+                    window_widest=stepper.widest if stepper is not None else None,
+                    n_refined=getattr(integrator, "n_refined", None)),
         energy_error=driver.error, energy_error_max=driver.worst, method=method,
         rtol=None if dt is not None else rtol, atol=None if dt is not None else atol, dt=dt,
     )
@@ -285,6 +297,25 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
     if status.failed and raise_on_failure:
         raise SimulationError(message, run)
     return run
+
+
+def _pace_periods(pace, chain: Chain, state: State):
+    """``(periods, reference)`` of :func:`sim.guards.pace_periods` for a paced run; None
+    unpaced."""
+    if pace is False:
+        return None
+    if pace is not True:
+        raise ValueError(f"pace must be True or False; got {pace!r}")
+    exponents = [chain.exponents] + [np.array([w.exponent]) for w in (chain.left_wall,
+                                                                        chain.right_wall) if w]
+    if np.min(np.concatenate(exponents)) < 2.0:
+        raise ValueError("pace needs every exponent >= 2: below, a contact's stiffness diverges "
+                         "as it touches and no step follows it; use a constant dt (pace=False)")
+    periods, reference = guards.pace_periods(chain, state)
+    if not np.isfinite(reference):
+        raise ValueError("pace needs a scene with a force (a moving bead or a precompression) "
+                         "to set the step's scale; use a constant dt (pace=False)")
+    return periods, reference
 
 
 class _Driver:

@@ -43,6 +43,9 @@ class Splitting(Integrator):
     last step is shortened to land on ``t_bound``. ``compiled=True`` takes the steps in the
     numba loop of :mod:`sim.window` (``window=True`` moves the event-driven active window, else
     the whole chain is integrated); ``compiled=False`` uses the NumPy kernels, whole chain.
+    ``pace`` (compiled only), ``(periods, reference)`` of :func:`sim.guards.pace_periods`: the
+    step follows the stiffest contact being integrated, ``dt`` being the step of a contact of
+    period ``reference`` (:meth:`sim.window.WindowedStepper.set_pace`).
     """
 
     kicks: tuple = ()
@@ -51,7 +54,7 @@ class Splitting(Integrator):
     order = 0
 
     def __init__(self, system, t0, z0, t_bound, *, dt, compiled=True, contact_substeps=1,
-                 window=False):
+                 window=False, pace=None):
         super().__init__(system, t0, z0, t_bound, rtol=None, atol=None)
         if not dt > 0 or not np.isfinite(dt):
             raise ValueError(f"dt must be a positive, finite step; got {dt}")
@@ -64,8 +67,9 @@ class Splitting(Integrator):
         self._acc = None   # forces at the current state, kept when the last stage was a kick
         self._stages = _interleave(self.kicks, self.drifts, self.kick_first)
         self.stepper = None
-        if window and not compiled:
-            raise ValueError("the active window runs in the compiled kernel: pass compiled=True")
+        if (window or pace is not None) and not compiled:
+            raise ValueError("the active window and paced steps run in the compiled kernel: "
+                             "pass compiled=True")
         if compiled:
             from sim.compiled import Kernel
             from sim.window import WindowedStepper
@@ -76,6 +80,8 @@ class Splitting(Integrator):
             self._no_probe = np.empty(0, dtype=np.int64)
             self._no_rows = np.empty((1, 1))
             self._fev_seen = 0
+            if pace is not None:
+                self.stepper.set_pace(*pace, self.dt)
 
     @property
     def n_refined(self) -> int:

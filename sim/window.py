@@ -67,9 +67,18 @@ ROUNDING_SPEED = 1e-12
 GENTLE_OVERLAP = 1e-6
 GROW_STEPS = 2.0
 
+#: Paced steps (:func:`_pace`): the step takes the values ``dt 2**(k / PACE_LEVELS)`` for an
+#: integer ``k`` in ``[-PACE_RANGE, PACE_RANGE]``, and the lowest level is remembered over two
+#: blocks of ``PACE_BLOCK`` steps, so that the step grows only once a stiffer contact has
+#: been gone for a whole block, and shrinks at once.
+PACE_LEVELS = 4
+PACE_RANGE = 10 * PACE_LEVELS   # 2**10 either way of dt
+PACE_BLOCK = 64
+
 # indices into the float state and the integer state of the compiled loop
-_T, _KE_OUT, _WORST, _LAST, _KE_PEAK, _BEAD_STEPS = range(6)
-_LO, _HI, _HAVE_FORCE, _N_FEV, _N_REFINED, _N_FEV_OUT, _ON, _WIDEST, _BOUNCES = range(9)
+_T, _KE_OUT, _WORST, _LAST, _KE_PEAK, _BEAD_STEPS, _H = range(7)
+(_LO, _HI, _HAVE_FORCE, _N_FEV, _N_REFINED, _N_FEV_OUT, _ON, _WIDEST, _BOUNCES, _BLOCK,
+ _LEVEL, _N_PACED, _LEVEL_NOW, _LEVEL_BEFORE) = range(14)
 # the flags of :func:`advance`
 REACHED, PAUSED, NON_FINITE, BLEW_UP = range(4)
 
@@ -319,11 +328,50 @@ def _bead_motion(z, b, lo, hi, delta, nm1, na, inv_m, w_ext, wall):
 
 
 @numba.njit(cache=True, _nrt=False)
-def advance(z, since, tree, fs, ist, params, t_stop, max_steps, h, kinds, coefs, kchain, masses,
-            exponents, prefactors, force, wall_force, saved, substeps, probe_beads, probe_out):
-    """Take up to ``max_steps`` steps of size ``h`` (the last one landing on ``t_stop``).
+def _paced_level(z, lo, hi, h, delta, wall, levels, n_beads):
+    """The lowest pace level (:func:`_pace`) among the window's contacts that carry force or
+    will within ``2 h`` at their present rate (walls included); ``PACE_RANGE + 1`` if none."""
+    level = PACE_RANGE + 1
+    horizon = GROW_STEPS * h
+    for i in range(lo, hi - 1):
+        if _predicted(delta[i] + z[2 * i + 2], z[2 * i + 1] - z[2 * i + 3], horizon) > 0.0:
+            level = min(level, levels[i])
+    if lo == 0 and wall[0] != 0.0 and _predicted(wall[3] - z[0], -z[1], horizon) > 0.0:
+        level = min(level, levels[n_beads - 1])
+    if hi == n_beads and wall[4] != 0.0 and _predicted(
+            wall[7] + z[2 * n_beads], z[2 * n_beads - 1], horizon) > 0.0:
+        level = min(level, levels[n_beads])
+    return level
 
-    ``params = [threshold, e0, e_in, blow-up limit, has external forces, hard crossing]``.
+
+@numba.njit(cache=True, _nrt=False)
+def _pace(fs, ist, level, dt):
+    """Set the next step of a paced run: ``dt 2**(k / PACE_LEVELS)``, ``k`` the lowest level
+    seen over the last one to two blocks of ``PACE_BLOCK`` steps (a contact's level is its
+    period's, at the scene's force, against the first collision's, :class:`WindowedStepper`)."""
+    ist[_LEVEL_NOW] = min(ist[_LEVEL_NOW], level)
+    ist[_BLOCK] += 1
+    if ist[_BLOCK] >= PACE_BLOCK:
+        ist[_LEVEL_BEFORE] = ist[_LEVEL_NOW]
+        ist[_LEVEL_NOW] = PACE_RANGE + 1
+        ist[_BLOCK] = 0
+    remembered = min(ist[_LEVEL_NOW], ist[_LEVEL_BEFORE])
+    if remembered > PACE_RANGE or remembered == ist[_LEVEL]:   # nothing pushes, or no change
+        return
+    ist[_LEVEL] = remembered
+    ist[_N_PACED] += 1
+    fs[_H] = dt * 2.0 ** (remembered / PACE_LEVELS)
+
+
+@numba.njit(cache=True, _nrt=False)
+def advance(z, since, tree, fs, ist, params, t_stop, max_steps, dt, kinds, coefs, kchain, masses,
+            exponents, prefactors, force, wall_force, saved, substeps, probe_beads, probe_out,
+            levels):
+    """Take up to ``max_steps`` steps of size ``dt`` (the last one landing on ``t_stop``).
+
+    ``params = [threshold, e0, e_in, blow-up limit, has external forces, hard crossing,
+    paced]``; ``paced`` non-zero paces the steps by the contacts' ``levels`` (N + 1: the
+    contacts, then the left and right walls; :func:`_pace`), ``fs[_H]`` being the step now.
     After every step the window's energy (plus the coasting beads' constant kinetic energy) is
     compared with ``e0``; a non-finite energy or an error above the blow-up limit (relative to
     the energy ``e_in`` at the start, or to the peak kinetic energy when it e_in none) stops the loop.
@@ -334,8 +382,10 @@ def advance(z, since, tree, fs, ist, params, t_stop, max_steps, h, kinds, coefs,
     NON_FINITE, BLEW_UP.
     """
     threshold, e0, e_in, blow_up = params[0], params[1], params[2], params[3]
-    delta, nm1, na, code, uniform_code, inv_m, w_ext, wall = kchain
-    uniform = uniform_code[0]
+    paced = params[6] != 0.0
+    n_beads = masses.shape[0]
+    delta, nm1, na, law_code, inv_m, w_ext, wall = kchain
+    law = law_code[0]
     external = params[4] != 0.0
     n_probe = probe_beads.shape[0]
     done = 0
@@ -344,6 +394,7 @@ def advance(z, since, tree, fs, ist, params, t_stop, max_steps, h, kinds, coefs,
         remaining = t_stop - t
         if remaining <= 0.0:
             return done, REACHED
+        h = fs[_H] if paced else dt
         last = remaining <= h * (1.0 + 1e-9)
         step = remaining if last else h
         if ist[_ON] != 0:
@@ -354,8 +405,8 @@ def advance(z, since, tree, fs, ist, params, t_stop, max_steps, h, kinds, coefs,
         if substeps > 1:
             for k in range(np.uint64(2 * lo), np.uint64(2 * hi + 1)):
                 saved[k] = z[k]
-        have, evaluations = splitting_step(z, lo, hi, step, kinds, coefs, delta, nm1, na, code,
-                                           uniform, inv_m, w_ext, wall, force, wall_force, have)
+        have, evaluations = splitting_step(z, lo, hi, step, kinds, coefs, delta, nm1, na, law,
+                                           inv_m, w_ext, wall, force, wall_force, have)
         ist[_N_FEV] += evaluations
         if substeps > 1 and contact_crossed(saved, z, lo, hi, delta, params[5] * step):
             # the force law is not smooth where a contact opens or closes: retake this step
@@ -366,15 +417,17 @@ def advance(z, since, tree, fs, ist, params, t_stop, max_steps, h, kinds, coefs,
             ist[_N_REFINED] += 1
             for _ in range(substeps):
                 have, evaluations = splitting_step(z, lo, hi, step / substeps, kinds, coefs,
-                                                   delta, nm1, na, code, uniform, inv_m, w_ext,
-                                                   wall, force, wall_force, have)
+                                                   delta, nm1, na, law, inv_m, w_ext, wall,
+                                                   force, wall_force, have)
                 ist[_N_FEV] += evaluations
         fs[_T] = t_stop if last else t + step
-        kinetic, potential, evaluations = window_energy(z, lo, hi, delta, nm1, na, code, uniform,
+        kinetic, potential, evaluations = window_energy(z, lo, hi, delta, nm1, na, law,
                                                         wall, masses, exponents, force, have,
                                                         wall_force, w_ext, external)
         ist[_N_FEV_OUT] += evaluations
         ist[_HAVE_FORCE] = 1
+        if paced:
+            _pace(fs, ist, _paced_level(z, lo, hi, h, delta, wall, levels, n_beads), dt)
         kinetic += fs[_KE_OUT]
         deviation = kinetic + potential - e0
         fs[_KE_PEAK] = max(fs[_KE_PEAK], kinetic)
@@ -439,13 +492,14 @@ class WindowedStepper:
         self.z = z
         self.since = np.full(n + 1, float(t0))
         self.saved = np.empty_like(z)
-        self.fs = np.zeros(6)
+        self.fs = np.zeros(7)
         self.fs[_T] = t0
-        self.ist = np.zeros(9, dtype=np.int64)
+        self.ist = np.zeros(14, dtype=np.int64)
         self.ist[_ON] = int(bool(window))
         self.tree = np.full(2 * 2 ** int(np.ceil(np.log2(n + 1))), np.inf)
         self.params = np.array([force_free_overlap(kernel), 0.0, 0.0, np.inf,
-                                float(np.any(kernel.chain[6] != 0.0)), HARD_CROSSING])
+                                float(np.any(kernel.chain[5] != 0.0)), HARD_CROSSING, 0.0])
+        self.levels = np.zeros(n + 1, dtype=np.int64)
         lo, hi = (self._initial_window() if window else (0, n))
         self.ist[_LO], self.ist[_HI], self.ist[_WIDEST] = lo, hi, hi - lo
         v = z[1:2 * n:2]
@@ -453,7 +507,7 @@ class WindowedStepper:
         self.fs[_KE_OUT] = float(np.sum(0.5 * kernel.masses[outside] * v[outside] ** 2))
         if window:
             _schedule_coasting(z, self.since, float(t0), self.params[0], kernel.delta,
-                               kernel.chain[7], n, self.tree, lo, hi)
+                               kernel.chain[6], n, self.tree, lo, hi)
 
     def _initial_window(self):
         """The beads that move or carry force, with one neighbour on each side."""
@@ -462,7 +516,7 @@ class WindowedStepper:
         loaded = self.kernel.delta + z[2:2 * n:2] > threshold
         busy[:-1] |= loaded
         busy[1:] |= loaded
-        wall = self.kernel.chain[7]
+        wall = self.kernel.chain[6]
         busy[0] |= wall[0] != 0 and wall[3] - z[0] > threshold
         busy[-1] |= wall[4] != 0 and wall[7] + z[2 * n] > threshold
         if not busy.any():
@@ -472,6 +526,36 @@ class WindowedStepper:
         if hi - lo < 2:
             lo, hi = (0, 2) if lo == 0 else (hi - 2, hi)
         return int(lo), int(hi)
+
+    def set_pace(self, periods, reference, dt):
+        """Pace the steps (:func:`_pace`).
+
+        Parameters
+        ----------
+        periods : ndarray, shape (N + 1,)
+            Each contact's period at the scene's largest force (the N - 1 contacts, then the
+            left and right walls; inf where there is none), :func:`sim.guards.contact_periods`.
+        reference : float
+            The period at which the step is ``dt`` (same units as ``periods``).
+        dt : float
+            The step there (scaled).
+        """
+        ratio = np.where(np.isfinite(periods), periods / reference, np.inf)
+        levels = np.floor(PACE_LEVELS * np.log2(np.minimum(ratio, 2.0 ** (PACE_RANGE + 1))))
+        self.levels[:] = np.clip(levels, -PACE_RANGE, PACE_RANGE + 1).astype(np.int64)
+        self.params[6] = 1.0
+        self.fs[_H] = dt
+        self.ist[_LEVEL_NOW] = self.ist[_LEVEL_BEFORE] = PACE_RANGE + 1
+
+    @property
+    def step(self) -> float:
+        """The step the next one takes (scaled; the paced one, or 0 when not paced)."""
+        return float(self.fs[_H])
+
+    @property
+    def step_changes(self) -> int:
+        """How often a paced run changed its step."""
+        return int(self.ist[_N_PACED])
 
     def set_energy_reference(self, e0, e_in, blow_up):
         """The energy the steps are compared with, the energy put in and the blow-up limit."""
@@ -529,7 +613,7 @@ class WindowedStepper:
         return advance(self.z, self.since, self.tree, self.fs, self.ist, self.params, float(t_stop),
                        int(max_steps), float(h), kinds, coefs, k.chain, k.masses, k.exponents,
                        k.prefactors, k.force, k.wall_force, self.saved, int(substeps),
-                       probe_beads, probe_out)
+                       probe_beads, probe_out, self.levels)
 
     def materialize(self):
         """Bring every coasting coordinate up to the current time (O(N))."""

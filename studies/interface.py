@@ -52,7 +52,7 @@ from studies.sweep import run_sweep
 #: Beads a measured pulse keeps from the struck end and from the interface.
 MARGIN = 5
 #: Run length in units of the slower medium's transit time over ``at`` beads, snapshots
-#: kept, and steps per bead transit of the faster medium.
+#: kept, and steps per bead transit of the struck medium (the paced fixed step).
 DURATION = 10.0
 SNAPSHOTS = 800
 PER_BEAD = 40
@@ -81,7 +81,7 @@ COLUMNS = ("n1", "n2", "at", "n_beads", "noise", "seed", "convention", "E_in", "
            "status", "wall_time")
 
 
-def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853", v0=None, mass_ratio=1.0,
+def run_point(*, n1, n2, at=50, n_beads=150, method="blanes_moan", v0=None, mass_ratio=1.0,
               noise=0.0, seed=0) -> dict:
     """One interface: the incoming, reflected and transmitted pulse energies; one row.
 
@@ -102,10 +102,12 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853", v0=None, mass_rati
         Gaussian noise of standard deviation ``noise`` added to every exponent (drawn from
         ``seed``; exponents kept above ``NOISE_FLOOR``), docs/model.md §7.5.
     method : str
-        "DOP853" (rtol 1e-8) or "blanes_moan" (windowed, ``PER_BEAD`` steps per transit of
-        the faster medium). In the SI convention the two media's time scales differ by up to
-        three orders of magnitude (2.2 against 4.0), where the adaptive step wins by 25x;
-        for close exponents the fixed step is faster. Both agree to 1e-5 in ``E_refl_frac``.
+        "blanes_moan" (default: windowed and paced, ``sim.simulate(pace=True)``: ``PER_BEAD``
+        steps per transit of the struck medium, each medium then stepped at its own time
+        scale, which in the SI convention differ by up to three orders of magnitude, 2.2
+        against 4.0) or "DOP853" (rtol 1e-8). On the quick grid (16 points) the paced scheme
+        takes 23 s against DOP853's 55 s, and the two agree to 6e-8 in ``E_refl_frac`` and
+        2e-5 in ``E_trans_frac``, with the same ``n_trans`` everywhere.
 
     Returns
     -------
@@ -133,7 +135,9 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="DOP853", v0=None, mass_rati
     # the whole chain is kept at SNAPSHOTS times; an increasing exponent reflects late, when
     # the gaps at the interface close (docs/model.md §7.2), hence the long run
     t_end = DURATION * max(transit_times) * at
-    options = ({"dt": min(transit_times) / PER_BEAD} if method == "blanes_moan"
+    # the fixed step is paced: PER_BEAD steps per transit in the struck medium, and each
+    # medium at its own time scale from there (sim.simulate's pace)
+    options = ({"dt": transit_times[0] / PER_BEAD, "pace": True} if method == "blanes_moan"
                else {"rtol": 1e-8})
     # when the pulse reaches the interface: a fifth of the fastest speed, which a pulse
     # weakened by noise still reaches (half of it may never come; then the whole run counts

@@ -34,6 +34,29 @@ def _timed(func):
     return time.perf_counter() - start
 
 
+def _compressed(n_beads, exponent):
+    """A precompressed uniform chain, its kernel and a state with a small random motion."""
+    chain = sim.Chain.uniform(n_beads, exponent).precompressed(1.0)
+    system = ChainODE(chain)
+    kernel = Kernel(system)
+    rng = np.random.default_rng(0)
+    z0 = system.pack(np.zeros(n_beads), 1e-3 * rng.standard_normal(n_beads))
+    return chain, kernel, z0
+
+
+def contact_cost(exponent=2.5, n_beads=100_000, evaluations=20, repeat=7) -> float:
+    """Nanoseconds one contact costs in one force evaluation (every bead's acceleration), on a
+    long, fully compressed uniform chain: the floor's unit (Hertz for ``exponent`` 2.5, the
+    generic power for any other)."""
+    _, kernel, z0 = _compressed(n_beads, exponent)
+    acc = np.empty(n_beads)
+    kernel.accelerations(z0, acc)
+    times = []
+    for _ in range(repeat):
+        times.append(_timed(lambda: [kernel.accelerations(z0, acc) for _ in range(evaluations)]))
+    return 1e9 * median(times) / (evaluations * (n_beads - 1))
+
+
 def measure(n_beads=100_000, exponent=2.5, steps=20, repeat=7) -> list[dict]:
     """Per scheme: ns per bead-step, the floor, and their ratio.
 
@@ -46,11 +69,7 @@ def measure(n_beads=100_000, exponent=2.5, steps=20, repeat=7) -> list[dict]:
     for name, value, least in (("n_beads", n_beads, 3), ("steps", steps, 1), ("repeat", repeat, 1)):
         if isinstance(value, bool) or not isinstance(value, int) or value < least:
             raise ValueError(f"{name} must be an integer >= {least}; got {value!r}")
-    chain = sim.Chain.uniform(n_beads, exponent).precompressed(1.0)
-    system = ChainODE(chain)
-    kernel = Kernel(system)
-    rng = np.random.default_rng(0)
-    z0 = system.pack(np.zeros(n_beads), 1e-3 * rng.standard_normal(n_beads))
+    chain, kernel, z0 = _compressed(n_beads, exponent)
     acc = np.empty(n_beads)
 
     def forces():

@@ -13,14 +13,20 @@ the steel Hertz prefactor on every contact, a 0.11 m/s striker at bead 0):
   20 monodisperse beads, N = 1000, until the pulse reaches bead N - 10.
 
 Each scene has a tight reference (DOP853 at rtol 1e-12; its own energy error is printed with
-the table) and a baseline, VODE at rtol 1e-10 (the dissertation's solver). Every method of
+the table) and a baseline: the dissertation's own solver as it was written
+(:mod:`studies.dissertation_solver`: ``scipy.integrate.ode`` with VODE at its defaults, the
+Adams method without a Jacobian, rtol 1e-10, a vectorised NumPy right-hand side, the output
+sampled by ``integrate(t + dt)`` at :data:`BASELINE_SAMPLES` times), run on its own, outside
+the engine. VODE through the engine (BDF with a banded Jacobian, one internal step per call)
+is one more method row. Every method of
 :data:`sim.METHODS` runs over a range of tolerances (adaptive schemes, ``rtol``; ``atol`` is
 the engine's default ``rtol / 1000`` in scaled units) or steps (fixed-step schemes,
 ``dt = tau / per_bead`` with ``tau = t_ref / stop_bead`` the pulse's mean transit time per
 bead in the reference run, so that ``per_bead`` means the same at any N), each also with
 ``contact_substeps`` (:data:`REFINED_PER_BEAD`: a step in which a contact opens or closes fast
-is retaken in that many sub-steps, :func:`sim.simulate`). Each run gives one row of a tidy
-table (:data:`COLUMNS`):
+is retaken in that many sub-steps, :func:`sim.simulate`) and Blanes-Moan also paced
+(:data:`PACED_PER_BEAD`, ``pace=True``: ``dt`` at the first collision, each medium then at its
+own time scale). Each run gives one row of a tidy table (:data:`COLUMNS`):
 
 - ``wall_time``: seconds spent in :func:`sim.simulate` (the median of ``repeats`` runs), and the
   work: accepted ``steps`` and force evaluations ``fev`` (``Run.stats.n_fev``);
@@ -34,9 +40,26 @@ table (:data:`COLUMNS`):
   front: a disordered chain's pulse has spread, by bead 990, into a plateau at about ``V / 2``
   (``V`` is then the struck end's rebound), which a run with a slightly weaker pulse never
   reaches at all;
-- ``velocity_error``: ``max_i |v_i(t_ref) - v_ref,i| / v0``, every bead's velocity at the
-  reference's arrival time against the reference, in units of the striker speed ``v0``;
+- ``velocity_error``: ``max_i |v_i(t_ref) - v_ref,i| / v0`` over the leading pulse (the
+  :data:`LEAD` beads behind the stop bead and every bead ahead of it), each bead's velocity
+  at the reference's arrival time against the reference, in units of the striker speed
+  ``v0``; ``trail_velocity_error``, the same over the beads behind them. Only the first is
+  held to the baseline's: behind a disordered chain's pulse the beads form a granular gas of
+  small clusters colliding, which is chaotic. Measured on the 400-bead disordered chain
+  against DOP853 at rtol 1e-12, DOP853 at rtol 1e-9, 1e-10 and 1e-11 differs there by 9, 11
+  and 8% of ``v0``, not converging, while over the leading pulse its error falls from 6.5e-8
+  to 2.3e-9: the trail of a run is one sample of that gas, not an approximation of the
+  reference's;
 - ``speedup``: the baseline's wall time over this run's, both measured in the same process.
+
+The baseline is measured the way it is used: its energy error at its samples, its end
+velocities at the sample ``t_ref`` (on its grid), its arrival on the cubic Hermite interpolant
+of the stop bead's sampled velocity and acceleration, against the reference's read from the
+same grid the same way (:func:`sampled_crossing`), so that the interpolation between samples,
+common to both, cancels. A run's speedup counts only when its energy, arrival and
+leading-pulse velocity errors are each no worse than the baseline's
+(:func:`best_against_baseline`); the speedup at the baseline's energy error alone is printed
+beside it, labelled as such.
 
 How errors are measured
 -----------------------
@@ -90,9 +113,11 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import scipy.optimize
 
 import sim
 from quasiparticle.cli import Parser, output_folder, positive_int
+from studies import dissertation_solver
 from studies.sweep import progress, save_figure
 from studies.tables import write_table
 
@@ -113,8 +138,17 @@ DESCRIPTIONS = {
 
 #: The reference of every scene.
 REFERENCE = {"method": "DOP853", "rtol": 1e-12}
-#: The baseline of the speedups: the dissertation's solver.
-BASELINE = {"method": "VODE", "rtol": 1e-10}
+#: The baseline of the speedups: the dissertation's own solver (:mod:`studies.dissertation_solver`:
+#: ``scipy.integrate.ode``, VODE-Adams at rtol 1e-10, its output sampled at
+#: :data:`BASELINE_SAMPLES` times); VODE through the engine is one more method row.
+BASELINE = {"method": "dissertation", "rtol": dissertation_solver.RTOL}
+BASELINE_SAMPLES = 2000
+#: The errors a run must hold to the baseline's, each no worse, for its speedup to count.
+ERRORS = ("energy_error", "arrival_error", "velocity_error")
+#: Beads behind the stop bead over which ``velocity_error`` is taken (module docstring).
+LEAD = 30
+BASELINE_LABEL = (f"the dissertation's solver, scipy.integrate.ode VODE-Adams rtol "
+                  f"{BASELINE['rtol']:.0e}, {BASELINE_SAMPLES} samples")
 #: The speedup the fastest run at the baseline's energy error must reach, per scene.
 TARGET_SPEEDUP = {"hertz": 300.0, "interface": 50.0, "disorder": 50.0}
 #: The arrival level, as a fraction of the chain's peak speed when the reference's pulse
@@ -156,14 +190,20 @@ REFINED_SUBSTEPS = 4
 REFINED_PER_BEAD = {"verlet": (20, 50, 100), "pefrl": (10, 20, 50),
                     "blanes_moan": (10, 20, 25, 30, 40, 50)}
 QUICK_REFINED_PER_BEAD = {"verlet": (20,), "pefrl": (10,), "blanes_moan": (10, 30, 60)}
+#: Steps per bead transit (of the first collision, which the step follows from there) of the
+#: paced refined runs (``pace=True``, :func:`sim.simulate`).
+PACED_PER_BEAD = {"blanes_moan": (20, 40, 60, 80)}
+QUICK_PACED_PER_BEAD = {"blanes_moan": (30,)}
 
 #: The columns of the study's table, one row per run.
-COLUMNS = ("scene", "N", "method", "rtol", "dt", "per_bead", "contact_substeps", "status",
+COLUMNS = ("scene", "N", "method", "rtol", "dt", "per_bead", "contact_substeps", "pace", "status",
            "wall_time", "steps", "fev",
-           "energy_error", "arrival_error", "velocity_error", "speedup", "baseline", "t_arrival",
+           "energy_error", "arrival_error", "velocity_error", "trail_velocity_error", "speedup",
+           "baseline", "t_arrival",
            "repeats", "window")
 
-_POINT_KEYS = {"scene", "method", "rtol", "dt", "per_bead", "contact_substeps", "n_beads"}
+_POINT_KEYS = {"scene", "method", "rtol", "dt", "per_bead", "contact_substeps", "pace",
+               "n_beads"}
 
 
 # --------------------------------------------------------------------------- scenes
@@ -219,10 +259,11 @@ def build_scene(name: str, n_beads: int | None = None) -> Setup:
 
 
 # --------------------------------------------------------------------------- measurement
-def _simulate(setup: Setup, t_end, method, rtol, dt, observers=(), stop=None, substeps=None):
+def _simulate(setup: Setup, t_end, method, rtol, dt, observers=(), stop=None, substeps=None,
+              pace=False):
     """One quiet study run (failures and inaccurate runs come back with their status)."""
-    options = ({"dt": dt, "contact_substeps": substeps or 1} if method in sim.FIXED_STEP_METHODS
-               else {"rtol": rtol})
+    options = ({"dt": dt, "contact_substeps": substeps or 1, "pace": pace}
+               if method in sim.FIXED_STEP_METHODS else {"rtol": rtol})
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", sim.AccuracyWarning)
         return sim.simulate(setup.chain, setup.state, t_end, method=method, stop=stop,
@@ -248,6 +289,11 @@ class Context:
         When the reference's stop bead first reaches ``level``, s.
     v_ref : ndarray, shape (n_beads,)
         The reference's velocities at ``t_ref``, m/s.
+    samples : ndarray, shape (BASELINE_SAMPLES + 1,)
+        The baseline's output grid, s: uniform, with ``t_ref`` on it (:func:`sample_times`).
+    t_arrival_sampled : float
+        When the reference's stop bead reaches ``level`` as read from ``samples`` the way the
+        baseline's is (:func:`sampled_crossing`), s.
     reference : dict
         The reference run: method, rtol, wall_time, steps, fev, energy_error.
     baseline : dict
@@ -260,6 +306,8 @@ class Context:
     level: float
     t_arrival: float
     v_ref: np.ndarray
+    samples: np.ndarray
+    t_arrival_sampled: float
     reference: dict
     baseline: dict
 
@@ -313,50 +361,128 @@ def scene_context(scene: str, n_beads: int | None = None, *, repeat: int = 1) ->
         raise RuntimeError(f"the reference run of scene {scene!r} never saw bead "
                            f"{setup.stop_bead} reach {level:.3g} m/s")
     v_ref.flags.writeable = False
+    samples = sample_times(ref.t_end)
+    on_grid = samples[samples <= ref.t_end]
+    v_grid, a_grid = probe.interpolate(setup.stop_bead, on_grid)
+    t_arrival_sampled = sampled_crossing(on_grid, v_grid, a_grid, level)
     reference = {**REFERENCE, "status": ref.status.value, "wall_time": ref.stats.wall_time,
                  "steps": ref.stats.n_steps, "fev": ref.stats.n_fev,
                  "energy_error": ref.energy_error_max}
-    partial = Context(scene, setup.chain.n_beads, ref.t_end, level, t_arrival, v_ref, reference,
-                      baseline={})
-    measured = _measure(partial, BASELINE["method"], BASELINE["rtol"], None, repeat)
-    baseline = _row(partial, BASELINE["method"], BASELINE["rtol"], None, None, measured,
-                    speedup=1.0, is_baseline=True)
+    partial = Context(scene, setup.chain.n_beads, ref.t_end, level, t_arrival, v_ref, samples,
+                      t_arrival_sampled, reference, baseline={})
+    baseline = _row(partial, BASELINE["method"], BASELINE["rtol"], None, None,
+                    _measure_baseline(partial, repeat), speedup=1.0, is_baseline=True)
     ctx = dataclasses.replace(partial, baseline=baseline)
     _CONTEXTS[key] = ctx
     return ctx
 
 
-def _measure(ctx: Context, method, rtol, dt, repeat, substeps=None):
+def sample_times(t_ref: float) -> np.ndarray:
+    """The baseline's output grid: :data:`BASELINE_SAMPLES` equal intervals to about
+    ``(1 + MARGIN) t_ref``, with ``t_ref`` one of the samples, s."""
+    at_ref = round(BASELINE_SAMPLES / (1 + MARGIN))
+    times = t_ref * np.arange(BASELINE_SAMPLES + 1) / at_ref
+    times[at_ref] = t_ref   # exactly, whatever the rounding of the product
+    return times
+
+
+def sampled_crossing(t, v, a, level) -> float:
+    """First time ``|v|`` rises to ``level`` on the cubic Hermite interpolant of samples.
+
+    Parameters
+    ----------
+    t : ndarray, shape (K,)
+        Sample times.
+    v, a : ndarray, shape (K,)
+        Velocity and acceleration at those times.
+    level : float
+        A speed, > 0.
+
+    Returns
+    -------
+    float
+        The crossing time, or NaN if the speed never rises through ``level``.
+    """
+    speed = np.abs(v)
+    above = np.flatnonzero(speed >= level)
+    above = above[above > 0]
+    if above.size == 0 or speed[above[0] - 1] >= level:
+        return math.nan
+    j = int(above[0])
+    h, sign = t[j] - t[j - 1], np.sign(v[j])
+
+    def excess(x):
+        basis = (2 * x**3 - 3 * x**2 + 1, x**3 - 2 * x**2 + x, -2 * x**3 + 3 * x**2, x**3 - x**2)
+        value = basis[0] * v[j - 1] + basis[1] * h * a[j - 1] + basis[2] * v[j] + basis[3] * h * a[j]
+        return sign * value - level
+
+    return float(t[j - 1] + h * scipy.optimize.brentq(excess, 0.0, 1.0, xtol=1e-15, rtol=1e-15))
+
+
+def _measure_baseline(ctx: Context, repeat) -> dict:
+    """The dissertation's solver on the scene: ``repeat`` runs on the grid ``ctx.samples``.
+
+    Its energy error is read at its samples, its arrival by :func:`sampled_crossing` against
+    the reference's read the same way (so the interpolation between samples, common to both,
+    cancels), its velocities at the sample ``t_ref``.
+    """
+    setup = ctx.setup
+    times = []
+    for _ in range(repeat):
+        result = dissertation_solver.solve(setup.chain, setup.state, ctx.samples)
+        times.append(result.wall_time)
+    b = setup.stop_bead
+    t_arrival = sampled_crossing(result.t, result.v[:, b], result.a[:, b], ctx.level)
+    at_ref = np.flatnonzero(result.t == ctx.t_ref)
+    lead, trail = (_velocity_errors(ctx, result.v[at_ref[0]]) if at_ref.size
+                   else (math.nan, math.nan))
+    return {"status": "success" if result.success else "failed",
+            "wall_time": statistics.median(times), "steps": math.nan, "fev": result.n_fev,
+            "energy_error": result.energy_error,
+            "arrival_error": abs(t_arrival - ctx.t_arrival_sampled) / ctx.t_arrival,
+            "velocity_error": lead, "trail_velocity_error": trail, "t_arrival": t_arrival,
+            "repeats": repeat, "window": math.nan}
+
+
+def _velocity_errors(ctx: Context, v) -> tuple[float, float]:
+    """``(velocity_error, trail_velocity_error)`` of the velocities ``v`` at ``t_ref``."""
+    error = np.abs(v - ctx.v_ref) / ctx.setup.v0
+    first = max(ctx.setup.stop_bead - LEAD, 0)
+    return float(np.max(error[first:])), float(np.max(error[:first])) if first else 0.0
+
+
+def _measure(ctx: Context, method, rtol, dt, repeat, substeps=None, pace=False):
     """Run ``repeat`` times to ``(1 + MARGIN) t_ref``; the errors and the median wall time."""
     setup = ctx.setup
     if method in sim.FIXED_STEP_METHODS:
         # load the compiled kernels first (tens of ms the first time in a process), so a
         # millisecond run is not timed with them
-        _simulate(setup, 10 * dt, method, rtol, dt, substeps=substeps)
+        _simulate(setup, 10 * dt, method, rtol, dt, substeps=substeps, pace=pace)
     times = []
     for _ in range(repeat):
         probe = sim.Probe(beads=[setup.stop_bead], times=[ctx.t_ref])
         result = _simulate(setup, (1 + MARGIN) * ctx.t_ref, method, rtol, dt, observers=[probe],
-                           substeps=substeps)
+                           substeps=substeps, pace=pace)
         times.append(result.stats.wall_time)
     snapshot = probe.snapshots.get(ctx.t_ref)
-    velocity_error = (math.nan if snapshot is None
-                      else float(np.max(np.abs(snapshot.v - ctx.v_ref)) / setup.v0))
+    lead, trail = ((math.nan, math.nan) if snapshot is None
+                   else _velocity_errors(ctx, snapshot.v))
     t_arrival = probe.crossing(setup.stop_bead, ctx.level)
     return {"status": result.status.value, "wall_time": statistics.median(times),
             "steps": result.stats.n_steps, "fev": result.stats.n_fev,
             "energy_error": float(abs(result.energy_error_max)),
             "arrival_error": abs(t_arrival - ctx.t_arrival) / ctx.t_arrival,
-            "velocity_error": velocity_error, "t_arrival": t_arrival, "repeats": repeat,
-            "window": result.stats.window_mean}
+            "velocity_error": lead, "trail_velocity_error": trail, "t_arrival": t_arrival,
+            "repeats": repeat, "window": result.stats.window_mean}
 
 
 def _row(ctx: Context, method, rtol, dt, per_bead, measured, *, speedup, is_baseline=False,
-         substeps=None):
+         substeps=None, pace=False):
     return {"scene": ctx.scene, "N": ctx.n_beads, "method": method, "rtol": rtol, "dt": dt,
-            "per_bead": per_bead, "contact_substeps": substeps,
+            "per_bead": per_bead, "contact_substeps": substeps, "pace": pace,
             **{k: measured[k] for k in ("status", "wall_time", "steps", "fev", "energy_error",
-                                        "arrival_error", "velocity_error")},
+                                        "arrival_error", "velocity_error",
+                                        "trail_velocity_error")},
             "speedup": speedup, "baseline": is_baseline, "t_arrival": measured["t_arrival"],
             "repeats": measured["repeats"], "window": measured["window"]}
 
@@ -367,11 +493,20 @@ def _check_point(point: dict) -> dict:
     unknown = set(point) - _POINT_KEYS
     if unknown:
         raise ValueError(f"unknown grid keys {sorted(unknown)}; a point has {sorted(_POINT_KEYS)}")
-    p = {"rtol": None, "dt": None, "per_bead": None, "contact_substeps": None, "n_beads": None,
-         **point}
+    p = {"rtol": None, "dt": None, "per_bead": None, "contact_substeps": None, "pace": False,
+         "n_beads": None, **point}
+    if not isinstance(p["pace"], bool) or (p["pace"] and p.get("method") not in
+                                            sim.FIXED_STEP_METHODS):
+        raise ValueError(f"pace must be True or False, and True only for a fixed-step method; "
+                         f"got {point}")
     if p.get("scene") not in SCENES:
         raise ValueError(f"scene must be one of {SCENES}; got {p.get('scene')!r}")
     method = p.get("method")
+    if method == BASELINE["method"]:
+        if p["rtol"] != BASELINE["rtol"] or any(p[k] is not None for k in
+                                                 ("dt", "per_bead", "contact_substeps")):
+            raise ValueError(f"the baseline point is {BASELINE} and nothing else; got {point}")
+        return p
     if method not in sim.METHODS:
         raise ValueError(f"method must be one of {sorted(sim.METHODS)}; got {method!r}")
     if method in sim.FIXED_STEP_METHODS:
@@ -392,7 +527,7 @@ def _check_point(point: dict) -> dict:
 
 
 def run_point(*, scene, method, rtol=None, dt=None, per_bead=None, contact_substeps=None,
-              n_beads=None, quick=False, repeat=1, context=None) -> dict:
+              pace=False, n_beads=None, quick=False, repeat=1, context=None) -> dict:
     """Run one method on one scene and measure it against the reference; one table row.
 
     Parameters
@@ -410,6 +545,9 @@ def run_point(*, scene, method, rtol=None, dt=None, per_bead=None, contact_subst
     contact_substeps : int, optional
         Fixed-step schemes: sub-steps of a step in which a contact opens or closes fast
         (default 1, no refinement).
+    pace : bool
+        Fixed-step schemes: paced steps (``sim.simulate(pace=True)``; ``dt`` is then the
+        first collision's step).
     n_beads : int, optional
         Chain length; default :data:`QUICK_N_BEADS` if ``quick``, else :data:`N_BEADS`.
     quick : bool
@@ -429,7 +567,7 @@ def run_point(*, scene, method, rtol=None, dt=None, per_bead=None, contact_subst
     """
     p = _check_point({"scene": scene, "method": method, "rtol": rtol, "dt": dt,
                       "per_bead": per_bead, "contact_substeps": contact_substeps,
-                      "n_beads": n_beads})
+                      "pace": pace, "n_beads": n_beads})
     if n_beads is None:
         n_beads = (QUICK_N_BEADS if quick else N_BEADS)[scene]
     ctx = context if context is not None else scene_context(scene, n_beads, repeat=repeat)
@@ -443,9 +581,10 @@ def run_point(*, scene, method, rtol=None, dt=None, per_bead=None, contact_subst
     elif dt is not None:
         per_bead = ctx.tau / float(dt)
     substeps = p["contact_substeps"]
-    measured = _measure(ctx, method, rtol, dt, repeat, substeps)
+    measured = _measure(ctx, method, rtol, dt, repeat, substeps, pace)
     speedup = ctx.baseline["wall_time"] / measured["wall_time"]
-    return _row(ctx, method, rtol, dt, per_bead, measured, speedup=speedup, substeps=substeps)
+    return _row(ctx, method, rtol, dt, per_bead, measured, speedup=speedup, substeps=substeps,
+                pace=pace)
 
 
 def _run_params(params: dict) -> dict:
@@ -479,8 +618,9 @@ def default_grid(*, quick=False, scenes=None, methods=None, n_beads=None) -> lis
     for m in methods:
         if m not in sim.METHODS:
             raise ValueError(f"methods must be among {sorted(sim.METHODS)}; got {m!r}")
-    rtols, per_beads, refined = ((QUICK_RTOLS, QUICK_PER_BEAD, QUICK_REFINED_PER_BEAD) if quick
-                                 else (RTOLS, PER_BEAD, REFINED_PER_BEAD))
+    rtols, per_beads, refined, paced = (
+        (QUICK_RTOLS, QUICK_PER_BEAD, QUICK_REFINED_PER_BEAD, QUICK_PACED_PER_BEAD) if quick
+        else (RTOLS, PER_BEAD, REFINED_PER_BEAD, PACED_PER_BEAD))
     grid = []
     for s in scenes:
         n = n_beads if n_beads is not None else (QUICK_N_BEADS if quick else N_BEADS)[s]
@@ -491,10 +631,12 @@ def default_grid(*, quick=False, scenes=None, methods=None, n_beads=None) -> lis
                          for k in per_beads.get(m, ())]
                 grid += [{"scene": s, "n_beads": n, "method": m, "per_bead": k,
                           "contact_substeps": REFINED_SUBSTEPS} for k in refined.get(m, ())]
+                grid += [{"scene": s, "n_beads": n, "method": m, "per_bead": k,
+                          "contact_substeps": REFINED_SUBSTEPS, "pace": True}
+                         for k in paced.get(m, ())]
             else:
                 grid += [{"scene": s, "n_beads": n, "method": m, "rtol": r}
-                         for r in rtols.get(m, ()) if not (m == BASELINE["method"]
-                                                           and r == BASELINE["rtol"])]
+                         for r in rtols.get(m, ())]
     return grid
 
 
@@ -565,8 +707,9 @@ def setting(row) -> str:
     if isinstance(row["rtol"], float) and not math.isnan(row["rtol"]):
         return f"rtol {row['rtol']:.0e}"
     refined = _substeps(row)
+    paced = bool(row.get("pace", False)) and not pd.isna(row.get("pace", False))
     return f"dt tau/{row['per_bead']:g} = {row['dt']:.3g} s" + (
-        f" x{refined} at contacts" if refined > 1 else "")
+        f" x{refined} at contacts" if refined > 1 else "") + (", paced" if paced else "")
 
 
 def _substeps(row) -> int:
@@ -582,46 +725,76 @@ def _substeps_column(rows: pd.DataFrame) -> pd.Series:
     return pd.to_numeric(rows["contact_substeps"]).fillna(1).astype(int)
 
 
+def _pace_column(rows: pd.DataFrame) -> pd.Series:
+    """Whether each row was paced (False for rows and tables without the column)."""
+    if "pace" not in rows:
+        return pd.Series(False, index=rows.index)
+    return rows["pace"].fillna(False).astype(bool)
+
+
 def series(rows: pd.DataFrame):
-    """The lines of a work-precision chart: ``(label, method, refined, rows)`` per method and
-    contact sub-steps, in :data:`sim.METHODS` order, each ordered loosest setting first."""
+    """The lines of a work-precision chart: ``(label, method, refined, rows)`` per method,
+    contact sub-steps and pacing, in :data:`sim.METHODS` order, each ordered loosest setting
+    first."""
     rows = ordered_rows(rows)
-    refined = _substeps_column(rows)
+    refined, paced = _substeps_column(rows), _pace_column(rows)
     for method in sim.METHODS:
         mine = rows["method"] == method
         for k in sorted(set(refined[mine])):
-            yield (method if k == 1 else f"{method} x{k} at contacts"), method, k > 1, \
-                rows[mine & (refined == k)]
+            for pace in sorted(set(paced[mine & (refined == k)])):
+                label = method + (f" x{k} at contacts" if k > 1 else "") + (", paced" if pace
+                                                                            else "")
+                yield label, method, k > 1, rows[mine & (refined == k) & (paced == pace)]
 
 
 def ordered_rows(rows: pd.DataFrame) -> pd.DataFrame:
-    """Rows grouped by method (in :data:`sim.METHODS` order) and contact sub-steps, loosest
-    setting first."""
-    order = {m: k for k, m in enumerate(sim.METHODS)}
+    """Rows grouped by method (in :data:`sim.METHODS` order), contact sub-steps and pacing,
+    loosest setting first."""
+    order = {BASELINE["method"]: -1, **{m: k for k, m in enumerate(sim.METHODS)}}
     loose = np.where(rows["rtol"].notna(), -rows["rtol"].fillna(0.0), rows["per_bead"].fillna(0.0))
-    return rows.assign(_m=rows["method"].map(order), _s=_substeps_column(rows), _l=loose).sort_values(
-        ["_m", "_s", "_l"], kind="stable").drop(columns=["_m", "_s", "_l"])
+    keys = {"_m": rows["method"].map(order), "_s": _substeps_column(rows), "_p": _pace_column(rows),
+            "_l": loose}
+    return rows.assign(**keys).sort_values(list(keys), kind="stable").drop(columns=list(keys))
 
 
-def best_against_baseline(rows: pd.DataFrame):
-    """The fastest successful row whose energy error is no worse than the baseline's.
+def best_against_baseline(rows: pd.DataFrame, errors=ERRORS):
+    """The fastest successful row whose every error in ``errors`` is no worse than the
+    baseline's.
 
     Parameters
     ----------
     rows : pandas.DataFrame
         The rows of one scene, the baseline's among them (``baseline`` True).
+    errors : sequence of str
+        The error columns held to the baseline's (default :data:`ERRORS`, all three: the
+        criterion of the headline speedup).
 
     Returns
     -------
     pandas.Series or None
-        None when the scene has no baseline row.
+        None when the scene has no baseline row; the baseline's own row when no other run
+        qualifies.
     """
     base = rows[rows["baseline"]]
     if base.empty:
         return None
-    ok = rows[(rows["status"] == "success")
-              & (rows["energy_error"] <= float(base["energy_error"].iloc[0]))]
+    ok = rows["status"] == "success"
+    for column in errors:
+        ok &= rows[column] <= float(base[column].iloc[0])
+    ok = rows[ok]
     return ok.loc[ok["wall_time"].idxmin()] if not ok.empty else base.iloc[0]
+
+
+def _verdict(best, scene, criterion) -> str:
+    """One line: the fastest run under ``criterion`` and its speedup against the target."""
+    if best["baseline"]:
+        return (f"fastest run with {criterion} no worse than the baseline: none (the baseline "
+                f"itself)")
+    target = TARGET_SPEEDUP.get(scene)
+    verdict = "" if target is None else (
+        f"; target {target:.0f}x: {'met' if best['speedup'] >= target else 'NOT met'}")
+    return (f"fastest run with {criterion} no worse than the baseline: {best['method']} "
+            f"({setting(best)}), speedup {best['speedup']:.1f}{verdict}")
 
 
 def format_scene(table: pd.DataFrame, scene: str) -> str:
@@ -645,30 +818,29 @@ def format_scene(table: pd.DataFrame, scene: str) -> str:
         "energy_err": rows["energy_error"].map("{:.1e}".format),
         "arrival_err": rows["arrival_error"].map("{:.1e}".format),
         "velocity_err": rows["velocity_error"].map("{:.1e}".format),
+        "trail_err": rows["trail_velocity_error"].map("{:.1e}".format),
         "speedup": rows["speedup"].map("{:.2f}".format),
         "window": rows["window"].map(lambda w: "-" if pd.isna(w) else f"{w:.0f}"),
         "status": rows["status"],
     })
     lines.append(shown.to_string(index=False))
-    lines.append(f"  * baseline (VODE rtol {BASELINE['rtol']:.0e}); wall time "
+    lines.append(f"  * baseline: {BASELINE_LABEL}; wall time "
                  f"{'median of ' + str(repeats) + ' runs' if repeats > 1 else 'one run'} per point; "
                  f"errors: energy = worst relative, arrival = |t_a - t_a,ref| / t_a,ref, velocity = "
-                 f"max |v - v_ref| / v0 at t_ref")
+                 f"max |v - v_ref| / v0 at t_ref over the leading pulse (the {LEAD} beads behind "
+                 f"the stop bead and those ahead), trail = the same behind them (chaotic in a "
+                 f"disordered chain; not held to the baseline's)")
     best = best_against_baseline(rows)
     if best is not None:
-        note = (f" (the baseline itself: no faster run reached its energy error "
-                f"{best['energy_error']:.1e})" if best["baseline"] else "")
-        target = TARGET_SPEEDUP.get(scene)
-        verdict = "" if target is None else (
-            f"; target {target:.0f}x: {'met' if best['speedup'] >= target else 'NOT met'}")
-        lines.append(f"fastest run with energy error no worse than the baseline: {best['method']} "
-                     f"({setting(best)}), speedup {best['speedup']:.2f}{note}{verdict}")
+        lines.append(_verdict(best, scene, "energy, arrival and velocity errors"))
+        lines.append("  (by energy error alone: " + _verdict(
+            best_against_baseline(rows, ("energy_error",)), scene, "energy error") + ")")
     return "\n".join(lines)
 
 
 _PANELS = (("energy_error", "energy error (worst, relative)"),
            ("arrival_error", "arrival-time error |t_a - t_a,ref| / t_a,ref"),
-           ("velocity_error", "velocity error max|v - v_ref| / v0 at t_ref"))
+           ("velocity_error", "leading-pulse velocity error max|v - v_ref| / v0 at t_ref"))
 
 
 def plot_scene(table: pd.DataFrame, scene: str, path) -> Path:
@@ -704,12 +876,13 @@ def plot_scene(table: pd.DataFrame, scene: str, path) -> Path:
             k = list(sim.METHODS).index(method)
             kind = "fixed step" if method in sim.FIXED_STEP_METHODS else "adaptive"
             ax.plot(sel["wall_time"], sel[column], marker=markers[k % len(markers)],
-                    ls="-." if refined else "--" if kind == "fixed step" else "-",
+                    ls=":" if name.endswith("paced") else "-." if refined
+                    else "--" if kind == "fixed step" else "-",
                     color=colours(k % 10), ms=6, mfc="none" if refined else None,
                     label=f"{name} ({kind})")
         if not base.empty and float(base[column].iloc[0]) > 0:
             ax.plot(base["wall_time"], base[column], marker="*", ms=18, color="black",
-                    ls="none", label=f"baseline: VODE rtol {BASELINE['rtol']:.0e}", zorder=5)
+                    ls="none", label="baseline: the dissertation's solver", zorder=5)
             ax.axhline(float(base[column].iloc[0]), color="black", ls=":", lw=1)
         ax.set_xscale("log")
         ax.set_yscale("log")
@@ -751,6 +924,12 @@ def build_parser() -> argparse.ArgumentParser:
                              "%(default)s)")
     parser.add_argument("--repeat", type=positive_int, default=1,
                         help="runs per point; wall times are their median")
+    parser.add_argument("--cost", action="store_true",
+                        help="instead: where a fixed-step run's time goes on each scene and how "
+                             "it scales with N (studies.run_cost, studies.window_cost)")
+    parser.add_argument("--lengths", type=positive_int, nargs="+", default=None,
+                        help="--cost: the chain lengths of the scaling (default 1000 10000 "
+                             "100000)")
     # a tiny configuration for smoke tests: one chain length for every scene
     parser.add_argument("--beads", type=positive_int, default=None, help=argparse.SUPPRESS)
     return parser
@@ -758,10 +937,14 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv=None) -> int:
     """Run the study, print a table per scene and write one chart per scene into ``--out``."""
+    return report(build_parser().parse_args(argv))
+
+
+def report(args) -> int:
+    """:func:`main` on parsed arguments."""
     import matplotlib
 
     matplotlib.use("Agg")
-    args = build_parser().parse_args(argv)
     started = time.perf_counter()
     grid = default_grid(quick=args.quick, scenes=args.scenes, methods=args.methods,
                         n_beads=args.beads)

@@ -103,7 +103,7 @@ def refused(argv, capsys):
     (["bench", "--repeat", "0"], "argument --repeat: must be a positive integer"),
     (["stability", "--energy-bound", "-1"], "argument --energy-bound: must be a positive number"),
     (["kernel", "--beads", "2"], "n_beads must be an integer >= 3"),
-    (["window", "--lengths", "5"], "lengths must be chain lengths above 10 beads"),
+    (["window", "--lengths", "5"], "lengths must be chain lengths above 60 beads"),
     (["figures", "--workers", "0"], "argument --workers: must be a positive integer"),
 ])
 def test_a_bad_argument_is_one_line_and_exit_code_2_before_any_run(argv, says, capsys, monkeypatch):

@@ -4,13 +4,16 @@ import numpy as np
 import pytest
 
 import sim
-from sim.compiled import FAST_EXPONENTS, Kernel
+from sim.compiled import Kernel
 from sim.model import ChainODE
+
+#: Exponents in common use: Hertz (5/2) has a loop of its own, the others the generic power.
+EXPONENTS = (2.0, 2.5, 3.0, 4.0, 5.0)
 
 
 def mixed_chain(n_beads=12, seed=0):
     rng = np.random.default_rng(seed)
-    exponents = rng.choice([1.5, 3.7, *FAST_EXPONENTS], n_beads - 1)
+    exponents = rng.choice([1.5, 3.7, *EXPONENTS], n_beads - 1)
     return sim.Chain(masses=rng.uniform(0.5, 2, n_beads), exponents=exponents,
                      prefactors=rng.uniform(0.5, 2, n_beads - 1),
                      precompression=rng.uniform(-0.1, 0.3, n_beads - 1),
@@ -39,7 +42,7 @@ def uniform_chain(exponent, n_beads=12, seed=0):
 
 
 @pytest.mark.parametrize("method", sorted(sim.FIXED_STEP_METHODS))
-@pytest.mark.parametrize("exponent", [None, 3.7, *FAST_EXPONENTS])
+@pytest.mark.parametrize("exponent", [None, 3.7, *EXPONENTS])
 def test_compiled_and_numpy_steps_agree(method, exponent):
     _assert_steps_agree(method, exponent, contact_substeps=1)
 

@@ -123,6 +123,23 @@ def test_probe_crossing_on_known_samples_converges_at_sixth_order():
     assert errors[1] < 1e-8 and 2**5.5 < errors[0] / errors[1] < 2**6.5
 
 
+def test_probe_interpolation_converges_and_gives_the_derivative():
+    errors = []
+    for h in (0.2, 0.1):
+        probe = sim.Probe(beads=[0])
+        probe.prepare(sim.Chain.uniform(2, 2.5), None)
+        t = np.arange(0.0, 2.0 + h / 2, h)
+        probe.record(t, np.sin(t), np.cos(t), -np.sin(t))
+        at = np.array([0.33, 1.01, 1.77])
+        v, a = probe.interpolate(0, at)
+        errors.append((np.abs(v - np.sin(at)).max(), np.abs(a - np.cos(at)).max()))
+    (v_coarse, a_coarse), (v_fine, a_fine) = errors
+    assert v_fine < 1e-9 and v_coarse / v_fine > 2**4
+    assert a_fine < 1e-7 and a_coarse / a_fine > 2**3
+    with pytest.raises(ValueError, match="within the sampled run"):
+        probe.interpolate(0, [3.0])
+
+
 def test_a_blow_up_stops_the_run_as_unstable_and_keeps_it():
     chain = sim.Chain.uniform(20, 5.0)
     state = sim.striker(chain, 1.0)

@@ -135,22 +135,44 @@ def test_default_grid_covers_every_method_and_the_baseline():
     grid = wp.default_grid(quick=True)
     for scene in wp.SCENES:
         points = [p for p in grid if p["scene"] == scene]
-        assert {p["method"] for p in points} == set(sim.METHODS)
-        assert sum(p.get("rtol") == wp.BASELINE["rtol"] and p["method"] == "VODE"
-                   for p in points) == 1
+        assert {p["method"] for p in points} == set(sim.METHODS) | {wp.BASELINE["method"]}
+        assert sum(p["method"] == wp.BASELINE["method"] for p in points) == 1
         assert {p["n_beads"] for p in points} == {wp.QUICK_N_BEADS[scene]}
         refined = {p["method"] for p in points if p.get("contact_substeps", 1) > 1}
         assert refined == set(sim.FIXED_STEP_METHODS)
     assert len(grid) < len(wp.default_grid())
 
 
-def test_best_against_baseline_picks_the_fastest_accurate_run():
+def test_best_against_baseline_holds_every_error_to_the_baseline():
     rows = pd.DataFrame({
-        "method": ["VODE", "DOP853", "pefrl", "verlet"], "status": ["success"] * 4,
-        "energy_error": [1e-8, 5e-9, 2e-8, 1e-9], "wall_time": [10.0, 2.0, 0.5, 3.0],
+        "method": ["dissertation", "DOP853", "pefrl", "verlet"], "status": ["success"] * 4,
+        "energy_error": [1e-8, 5e-9, 2e-8, 1e-9], "arrival_error": [1e-9, 5e-10, 1e-10, 1e-9],
+        "velocity_error": [1e-7, 5e-8, 1e-8, 1e-6], "wall_time": [10.0, 2.0, 0.5, 1.0],
         "baseline": [True, False, False, False]})
+    # pefrl is fastest but has the worse energy error, verlet the worse velocity error
     assert wp.best_against_baseline(rows)["method"] == "DOP853"
-    assert wp.best_against_baseline(rows.iloc[[0, 2]])["method"] == "VODE"
+    assert wp.best_against_baseline(rows, ("energy_error",))["method"] == "verlet"
+    assert wp.best_against_baseline(rows.iloc[[0, 2, 3]])["method"] == "dissertation"
+
+
+def test_sampled_crossing_finds_the_level_between_samples():
+    # v = sin t crosses 1/2 at pi/6; cubic Hermite between samples 0.1 apart is good to h**4
+    t = np.arange(0.0, 1.0, 0.1)
+    assert wp.sampled_crossing(t, np.sin(t), np.cos(t), 0.5) == pytest.approx(np.pi / 6, abs=1e-5)
+    assert math.isnan(wp.sampled_crossing(t, np.sin(t), np.cos(t), 2.0))
+
+
+def test_the_baseline_is_the_dissertation_solver_measured_like_the_runs():
+    ctx = wp.scene_context("hertz", N)
+    base = ctx.baseline
+    assert base["method"] == "dissertation" and base["rtol"] == 1e-10
+    assert len(ctx.samples) == wp.BASELINE_SAMPLES + 1 and ctx.t_ref in ctx.samples
+    # the reference read on the baseline's grid lands where it does on its own steps, to the
+    # interpolation between samples; the baseline's own errors are those of rtol 1e-10
+    assert abs(ctx.t_arrival_sampled - ctx.t_arrival) / ctx.t_arrival < 1e-5
+    assert 0 < base["energy_error"] < 1e-7
+    assert 0 <= base["arrival_error"] < 1e-7
+    assert 0 < base["velocity_error"] < 1e-5
 
 
 def test_main_quick_writes_a_chart(tmp_path, capsys):
@@ -158,14 +180,16 @@ def test_main_quick_writes_a_chart(tmp_path, capsys):
     assert wp.main(["--quick", "--out", str(out), "--scenes", "hertz", "--beads", str(N),
                     "--methods", "DOP853", "RK45", "pefrl"]) == 0
     printed = capsys.readouterr().out
-    assert "fastest run with energy error no worse than the baseline:" in printed
+    assert "fastest run with energy, arrival and velocity errors no worse than the baseline:" \
+        in printed
+    assert "(by energy error alone:" in printed
     assert "reference DOP853 rtol 1e-12" in printed
     png = out / "work_precision_hertz.png"
     data = png.read_bytes()
     assert data[:8] == b"\x89PNG\r\n\x1a\n"
     assert len(data) > 10_000
     table = pd.read_csv(out / "work_precision.csv")
-    assert set(table["method"]) == {"VODE", "DOP853", "RK45", "pefrl"}
+    assert set(table["method"]) == {"dissertation", "DOP853", "RK45", "pefrl"}
     assert np.isfinite(table["velocity_error"]).all()
 
 
