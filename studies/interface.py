@@ -15,7 +15,9 @@ every contact, a 0.11 m/s striker at bead 0) and measures, on the run's dense ou
   leading pulse and the train behind it) at the same time; ``n_trans`` counts those carrying
   at least ``TRAIN_SHARE`` (1%) of ``E_in`` (a multipulse has several); both NaN when nothing
   reflects;
-- ``E_refl_frac = E_refl / E_in``, ``E_trans_frac = E_trans / E_in``.
+- ``E_refl_frac = E_refl / E_in``, ``E_trans_frac = E_trans / E_in``;
+- ``v_in``, ``v_refl``: the crest speeds of the incoming and the reflected pulse, the largest
+  peak speed of each over the snapshots in which it qualifies (:func:`crest_speeds`).
 
 A pulse is a run of beads moving the same way faster than 0.1% of the fastest bead, its
 energy the kinetic energy of its beads plus the potential energy of the contacts among them
@@ -153,6 +155,7 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="blanes_moan", v0=None, mass
     # every snapshot is segmented once; the three pulses are picked from the same lists
     pulses = {t: snapshot_pulses(chain, probe.snapshots[t]) for t in times if t in probe.snapshots}
     (t_in, pulse_in), (t_refl, pulse_refl) = incoming_and_reflected(pulses, at, reach.t_end)
+    v_in, v_refl = crest_speeds(pulses, at, reach.t_end)
     transmitted = [] if pulse_refl is None else [
         p for p in pulses[t_refl] if p["direction"] > 0 and p["first"] >= at]
     e_in = pulse_in["energy"]
@@ -164,8 +167,7 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="blanes_moan", v0=None, mass
             "noise": float(noise), "seed": int(seed),
             "convention": conv.name, "E_in": e_in, "E_refl": e_refl,
             "E_trans": e_trans, "E_refl_frac": e_refl / e_in, "E_trans_frac": e_trans / e_in,
-            "n_trans": n_trans, "t_in": t_in, "t_refl": t_refl, "v_in": pulse_in["v_peak"],
-            "v_refl": math.nan if pulse_refl is None else pulse_refl["v_peak"],
+            "n_trans": n_trans, "t_in": t_in, "t_refl": t_refl, "v_in": v_in, "v_refl": v_refl,
             "energy_error": float(abs(run.energy_error_max)), "status": run.status.value,
             "wall_time": time.perf_counter() - started}
 
@@ -220,13 +222,36 @@ def incoming_and_reflected(pulses, at, t_reach):
     ((t_in, incoming), (t_refl, reflected))
         Each ``(nan, None)`` when no pulse qualifies.
     """
+    incoming, reflected = _accepts(at, t_reach)
+    return strongest_pulse(pulses, incoming), strongest_pulse(pulses, reflected)
+
+
+def crest_speeds(pulses, at, t_reach):
+    """``(v_in, v_refl)``: the largest peak speed, signed, of the incoming and the reflected
+    pulse over the snapshots in which each qualifies (:func:`incoming_and_reflected`); NaN
+    where none does. A discrete pulse's peak speed swings by some 5% as it moves from bead to
+    bead, so the peak speed of one snapshot (the most energetic, chosen by differences of its
+    energy at the level of rounding) is not a property of the pulse; its largest is, the crest
+    on a bead."""
+    speeds = []
+    for accept in _accepts(at, t_reach):
+        found = [p["v_peak"] for t, ps in pulses.items() for p in ps if accept(t, p)]
+        speeds.append(max(found, key=abs) if found else math.nan)
+    return tuple(speeds)
+
+
+def _accepts(at, t_reach):
+    """The rules that admit a snapshot's pulse as the incoming and as the reflected one."""
     middle = at // 2
-    incoming = strongest_pulse(pulses, lambda t, p: (
-        t < t_reach and p["direction"] > 0 and MARGIN <= p["first"] and p["last"] < at
-        and abs(p["position"] - middle) <= at / 4))
-    reflected = strongest_pulse(pulses, lambda t, p: (
-        t > t_reach and p["direction"] < 0 and p["first"] >= MARGIN
-        and p["last"] <= at - MARGIN and abs(p["position"] - middle) <= at / 4))
+
+    def incoming(t, p):
+        return (t < t_reach and p["direction"] > 0 and MARGIN <= p["first"] and p["last"] < at
+                and abs(p["position"] - middle) <= at / 4)
+
+    def reflected(t, p):
+        return (t > t_reach and p["direction"] < 0 and p["first"] >= MARGIN
+                and p["last"] <= at - MARGIN and abs(p["position"] - middle) <= at / 4)
+
     return incoming, reflected
 
 

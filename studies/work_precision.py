@@ -138,6 +138,12 @@ DESCRIPTIONS = {
 
 #: The reference of every scene.
 REFERENCE = {"method": "DOP853", "rtol": 1e-12}
+#: A second reference, ten times looser: its distance from the first is the reference's own
+#: resolution of each error. An error the baseline makes within :data:`RESOLVED` times that
+#: floor is not resolved by the reference (a chaotic field, not an inaccurate method), and is
+#: reported but not held to the baseline's.
+CHECK = {"method": "DOP853", "rtol": 1e-11}
+RESOLVED = 3.0
 #: The baseline of the speedups: the dissertation's own solver (:mod:`studies.dissertation_solver`:
 #: ``scipy.integrate.ode``, VODE-Adams at rtol 1e-10, its output sampled at
 #: :data:`BASELINE_SAMPLES` times); VODE through the engine is one more method row.
@@ -296,6 +302,9 @@ class Context:
         baseline's is (:func:`sampled_crossing`), s.
     reference : dict
         The reference run: method, rtol, wall_time, steps, fev, energy_error.
+    floor : dict
+        The arrival and velocity errors of :data:`CHECK` against the reference: how well the
+        reference resolves each.
     baseline : dict
         The baseline's row (as :func:`run_point` returns it; speedup 1).
     """
@@ -309,6 +318,7 @@ class Context:
     samples: np.ndarray
     t_arrival_sampled: float
     reference: dict
+    floor: dict
     baseline: dict
 
     @property
@@ -319,6 +329,13 @@ class Context:
     def tau(self) -> float:
         """Mean transit time of the pulse per bead in the reference run, s."""
         return self.t_ref / self.setup.stop_bead
+
+    @property
+    def held(self) -> tuple:
+        """The errors a run's speedup holds to the baseline's: the energy error, and each of
+        the others that the baseline makes beyond :data:`RESOLVED` times the reference's floor."""
+        return tuple(e for e in ERRORS if e not in self.floor
+                     or self.baseline[e] > RESOLVED * self.floor[e])
 
 
 _CONTEXTS: dict = {}
@@ -369,7 +386,10 @@ def scene_context(scene: str, n_beads: int | None = None, *, repeat: int = 1) ->
                  "steps": ref.stats.n_steps, "fev": ref.stats.n_fev,
                  "energy_error": ref.energy_error_max}
     partial = Context(scene, setup.chain.n_beads, ref.t_end, level, t_arrival, v_ref, samples,
-                      t_arrival_sampled, reference, baseline={})
+                      t_arrival_sampled, reference, floor={}, baseline={})
+    check = _measure(partial, CHECK["method"], CHECK["rtol"], None, 1)
+    partial = dataclasses.replace(partial, floor={e: check[e] for e in ("arrival_error",
+                                                                       "velocity_error")})
     baseline = _row(partial, BASELINE["method"], BASELINE["rtol"], None, None,
                     _measure_baseline(partial, repeat), speedup=1.0, is_baseline=True)
     ctx = dataclasses.replace(partial, baseline=baseline)
@@ -695,7 +715,8 @@ def run(grid=None, *, quick=False, executor=None, cache_dir=None, repeat=1) -> p
         ctx.scene: {**ctx.reference, "t_ref": ctx.t_ref, "t_arrival": ctx.t_arrival,
                     "level": ctx.level, "tau": ctx.tau,
                     "stop_bead": ctx.setup.stop_bead, "n_beads": ctx.n_beads,
-                    "description": ctx.setup.description}
+                    "description": ctx.setup.description,
+                    "floor": dict(ctx.floor), "held": list(ctx.held)}
         for ctx in contexts.values()}
     table.attrs["baselines"] = {ctx.scene: dict(ctx.baseline) for ctx in contexts.values()}
     return table
@@ -830,9 +851,22 @@ def format_scene(table: pd.DataFrame, scene: str) -> str:
                  f"max |v - v_ref| / v0 at t_ref over the leading pulse (the {LEAD} beads behind "
                  f"the stop bead and those ahead), trail = the same behind them (chaotic in a "
                  f"disordered chain; not held to the baseline's)")
-    best = best_against_baseline(rows)
+    held = tuple(ref["held"]) if ref is not None else ERRORS
+    if ref is not None:
+        unresolved = [e for e in ERRORS if e not in held]
+        lines.append(f"  the reference's floor ({CHECK['method']} rtol {CHECK['rtol']:.0e} against "
+                     f"it): arrival {ref['floor']['arrival_error']:.1e}, velocity "
+                     f"{ref['floor']['velocity_error']:.1e}" + (
+                         f"; not resolved (the baseline's within {RESOLVED:g}x the floor), so not "
+                         f"held to the baseline's: {', '.join(unresolved)}" if unresolved else ""))
+    best = best_against_baseline(rows, held)
     if best is not None:
-        lines.append(_verdict(best, scene, "energy, arrival and velocity errors"))
+        names = {"energy_error": "energy", "arrival_error": "arrival",
+                 "velocity_error": "velocity"}
+        words = [names[e] for e in held]
+        criterion = (", ".join(words[:-1]) + " and " + words[-1] + " errors" if len(words) > 1
+                     else words[0] + " error")
+        lines.append(_verdict(best, scene, criterion))
         lines.append("  (by energy error alone: " + _verdict(
             best_against_baseline(rows, ("energy_error",)), scene, "energy error") + ")")
     return "\n".join(lines)

@@ -155,6 +155,16 @@ def test_best_against_baseline_holds_every_error_to_the_baseline():
     assert wp.best_against_baseline(rows.iloc[[0, 2, 3]])["method"] == "dissertation"
 
 
+def test_an_error_the_reference_cannot_resolve_is_not_held():
+    ctx = wp.scene_context("hertz", N)
+    # on a tiny Hertz chain the looser reference agrees with the tight one far below the
+    # baseline's errors: every error is held
+    assert ctx.floor["velocity_error"] < ctx.baseline["velocity_error"] / wp.RESOLVED
+    assert ctx.held == wp.ERRORS
+    chaotic = wp.dataclasses.replace(ctx, floor={"arrival_error": 0.0, "velocity_error": 1.0})
+    assert chaotic.held == ("energy_error", "arrival_error")
+
+
 def test_sampled_crossing_finds_the_level_between_samples():
     # v = sin t crosses 1/2 at pi/6; cubic Hermite between samples 0.1 apart is good to h**4
     t = np.arange(0.0, 1.0, 0.1)
