@@ -7,12 +7,13 @@ event-driven active window of :mod:`sim.window` moves those bounds. Inside a win
 contacts between window beads act; the two edge contacts are kept up to date by the drifts
 but exert no force (the window keeps them force-free, :mod:`sim.window`).
 
-Two force laws have loops of their own, each without a branch, so that they vectorise: a
+Three force laws have loops of their own, each without a branch, so that they vectorise: a
 Hertz chain (n = 5/2 on every contact: ``overlap**(3/2)`` by a multiplication and a square
-root), and every other chain, whose contacts take :func:`sim.power.power`, a power from
-polynomials and bit operations within one unit in the last place (the C library's ``pow``
-cannot vectorise: measured, 6.2 ns a contact against its 15; one loop more per exponent would
-double the kernels' compile time, now about 20 s once per machine). A
+root); a chain whose exponents are all multiples of 1/2 (an interface 3.0 -> 2.5, a dimer
+2.5/3.5: selected products of the overlap's square root and powers); and every other chain,
+whose contacts take :func:`sim.power.power`, a power from polynomials and bit operations
+within one unit in the last place (the C library's ``pow`` cannot vectorise: measured, 6.2 ns
+a contact against its 15). A
 kick, the drift after it, the forces the next kick needs and, at the end of a step, that kick
 too run in one pass over the beads, so a velocity Verlet step is a single pass. Measured
 (``qp kernel``, N = 1e5 Hertz, every contact closed): 3.0-3.4 ns per bead-step for velocity
@@ -32,9 +33,11 @@ import numpy as np
 from sim.model import ChainODE
 from sim.power import power
 
-#: The force laws the loops are specialised for: every contact Hertz (n = 5/2), or each
-#: contact its own exponent; and a pass that updates no forces (:func:`_kick_drift_pass`).
-HERTZ, GENERIC, _NO_FORCES = 1, 0, -1
+#: The force laws the loops are specialised for: every contact Hertz (n = 5/2); every exponent
+#: a multiple of 1/2 from 2 to 11/2 (:data:`HALF_INTEGER_EXPONENTS`); or each contact its own
+#: exponent; and a pass that updates no forces (:func:`_kick_drift_pass`).
+HERTZ, HALF_INTEGER, GENERIC, _NO_FORCES = 1, 2, 0, -1
+HALF_INTEGER_EXPONENTS = tuple(k / 2 for k in range(4, 12))
 
 # Loops over beads run over unsigned indices: numba then leaves out its negative-index
 # wraparound, whose per-access select otherwise keeps LLVM from vectorising them (measured:
@@ -45,19 +48,35 @@ _2 = np.uint64(2)
 
 
 @numba.njit(cache=True, _nrt=False, inline="always")
+def _half_integer_power(d, p):
+    """``d**p`` for ``p`` one of 1, 3/2, 2, ..., 9/2, by selected products of ``sqrt(d)``,
+    ``d``, ``d**2`` and ``d**4`` (selections, not branches, so that a loop of it vectorises)."""
+    whole = math.floor(p)
+    half = math.sqrt(d) if p - whole > 0.25 else 1.0
+    pairs = math.floor(0.5 * whole)
+    d2 = d * d
+    value = half * (d if whole - 2.0 * pairs > 0.5 else 1.0)
+    value *= d2 if pairs - 2.0 * math.floor(0.5 * pairs) > 0.5 else 1.0
+    return value * (d2 * d2 if whole >= 4.0 else 1.0)
+
+
+@numba.njit(cache=True, _nrt=False, inline="always")
 def _overlap_power(d, law, nm1):
-    """``d**nm1`` for an overlap ``d >= 0``: by multiplications and a square root for Hertz
-    (``law`` :data:`HERTZ`, every contact n = 5/2), else by :func:`sim.power.power`, which
+    """``d**nm1`` for an overlap ``d >= 0`` by the force ``law``: multiplications and a square
+    root for :data:`HERTZ` and :data:`HALF_INTEGER`, else :func:`sim.power.power`; each
     vectorises."""
     if law == HERTZ:
         return d * math.sqrt(d)
+    if law == HALF_INTEGER:
+        return _half_integer_power(d, nm1)
     return power(d, nm1)
 
 
 @numba.njit(cache=True, _nrt=False, inline="always")
 def _force_pass(z, lo, hi, delta, nm1, na, force, law):
-    """``force[i]`` for ``lo <= i < hi - 1`` by the force ``law`` (:data:`HERTZ` or
-    :data:`GENERIC`). Inlined with ``law`` a constant, the loop has no branch and vectorises."""
+    """``force[i]`` for ``lo <= i < hi - 1`` by the force ``law`` (:data:`HERTZ`,
+    :data:`HALF_INTEGER` or :data:`GENERIC`). Inlined with ``law`` a constant, the loop has no
+    branch and vectorises."""
     for i in range(np.uint64(lo), np.uint64(hi - 1)):
         d = max(delta[i] + z[_2 * i + _2], 0.0)
         force[i] = na[i] * _overlap_power(d, law, nm1[i])
@@ -75,6 +94,8 @@ def contact_forces(z, lo, hi, delta, nm1, na, law, wall, force, wall_force):
     """
     if law == HERTZ:
         _force_pass(z, lo, hi, delta, nm1, na, force, HERTZ)
+    elif law == HALF_INTEGER:
+        _force_pass(z, lo, hi, delta, nm1, na, force, HALF_INTEGER)
     else:
         _force_pass(z, lo, hi, delta, nm1, na, force, GENERIC)
     _wall_forces(z, lo, hi, wall, wall_force)
@@ -211,6 +232,9 @@ def _kick_drift(z, lo, hi, c, d, c_after, delta, nm1, na, law, inv_m, w_ext, wal
     if law == HERTZ:
         _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, inv_m, w_ext, force,
                          wall_force, HERTZ)
+    elif law == HALF_INTEGER:
+        _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, inv_m, w_ext, force,
+                         wall_force, HALF_INTEGER)
     else:
         _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, inv_m, w_ext, force,
                          wall_force, GENERIC)
@@ -311,14 +335,15 @@ class Kernel:
     """The compiled kernels' view of a :class:`sim.model.ChainODE` (arrays laid out once).
 
     ``chain`` is the tuple the kernels take: ``(delta, n - 1, n a, [force law], 1 / m,
-    external forces, walls)``, the law :data:`HERTZ` or :data:`GENERIC`, with ``walls = [has_left,
-    nL - 1, nL aL, deltaL, has_right, ...]``.
+    external forces, walls)``, the law :data:`HERTZ`, :data:`HALF_INTEGER` or :data:`GENERIC`,
+    with ``walls = [has_left, nL - 1, nL aL, deltaL, has_right, ...]``.
     """
 
     def __init__(self, system: ChainODE):
         chain = system.chain
         n = chain.exponents
-        law = HERTZ if n.size and np.all(n == 2.5) else GENERIC
+        law = (HERTZ if n.size and np.all(n == 2.5)
+               else HALF_INTEGER if np.all(np.isin(n, HALF_INTEGER_EXPONENTS)) else GENERIC)
         wall = np.zeros(8)
         for offset, w in ((0, chain.left_wall), (4, chain.right_wall)):
             if w is not None:

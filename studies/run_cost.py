@@ -36,13 +36,15 @@ import numba
 import numpy as np
 
 import sim
-from sim.compiled import GENERIC, HERTZ, Kernel, contact_forces, splitting_step
+from sim.compiled import GENERIC, HALF_INTEGER, HERTZ, Kernel, contact_forces, splitting_step
 from sim.model import ChainODE
 from sim.units import Scales
 from studies import work_precision as wp
 from studies.interface import transit
 from studies.kernel_floor import contact_cost
 
+#: The names of the force laws of :mod:`sim.compiled`, as :func:`pass_costs` keys them.
+_LAW_NAMES = {HERTZ: "hertz", HALF_INTEGER: "half_integer", GENERIC: "generic"}
 #: Steps between two samples of the window's width.
 CHUNK = 200
 #: The fixed-step setting taken apart, per scene: scheme, steps per bead transit, sub-steps.
@@ -133,13 +135,16 @@ def _compressed_window(chain: sim.Chain, width: int):
 
 def pass_costs(chain: sim.Chain, width: int, repeat: int = 7, calls: int = 20_000) -> dict:
     """Per-contact cost (ns) of one force pass over ``width`` beads of ``chain``, every contact
-    closed: with the generic power, with the Hertz multiplications, with the C library's pow."""
+    closed, by each law: the generic power, the Hertz multiplications, the half-integer
+    products (:data:`sim.compiled.HALF_INTEGER`), and the C library's pow."""
     kernel, _, z = _compressed_window(chain, width)
     delta, nm1, na, _, _, _, wall = kernel.chain
     runs = {"generic": lambda: _force_passes(z, width, delta, nm1, na, GENERIC, wall, kernel.force,
                                              kernel.wall_force, calls),
             "hertz": lambda: _force_passes(z, width, delta, nm1, na, HERTZ, wall, kernel.force,
                                            kernel.wall_force, calls),
+            "half_integer": lambda: _force_passes(z, width, delta, nm1, na, HALF_INTEGER, wall,
+                                                  kernel.force, kernel.wall_force, calls),
             "library": lambda: _library_power_passes(z, width, delta, nm1, na, kernel.force, calls)}
     costs = {}
     for name, func in runs.items():
@@ -226,27 +231,29 @@ def breakdown(scene: str, n_beads: int | None = None, *, method=None, per_bead=N
     widths = window_widths(setup, t_end, method, dt, substeps)
     width = max(round(stats.window_mean), 2)
     contacts = stats.n_fev * (stats.window_mean - 1.0)
-    hertz = Kernel(ChainODE(setup.chain)).chain[3][0] == HERTZ
+    law = Kernel(ChainODE(setup.chain)).chain[3][0]
+    generic = law == GENERIC
     costs = pass_costs(setup.chain, width, repeat=max(repeat, 3))
-    power = 0.0 if hertz else contacts * (costs["generic"] - costs["hertz"]) * 1e-9
-    library = 0.0 if hertz else contacts * (costs["library"] - costs["hertz"]) * 1e-9
+    power = contacts * (costs["generic"] - costs["hertz"]) * 1e-9 if generic else 0.0
+    library = contacts * (costs["library"] - costs["hertz"]) * 1e-9 if generic else 0.0
     step = bare_step_cost(setup.chain, width, method, repeat=max(repeat, 3))
     kernel_time = step * (stats.n_steps + stats.n_refined * substeps)
     fev_per_step = stats.n_fev / stats.n_steps
+    # a long chain of the same law: Hertz, half-integer (n = 3) or generic (n = 2.7)
     floor = (stats.window_mean - 1.0) * fev_per_step * contact_cost(
-        2.5 if hertz else 3.0, repeat=max(repeat, 3))
+        {HERTZ: 2.5, HALF_INTEGER: 3.0}.get(law, 2.7), repeat=max(repeat, 3))
     step_ns = 1e9 * wall / stats.n_steps
     # the same floor with a contact evaluation costed at the window's own width, where each
     # force pass also pays its fixed overhead (loop set-up, the edges, the walls)
-    own_width = (stats.window_mean - 1.0) * fev_per_step * (costs["generic"] if not hertz
-                                                             else costs["hertz"])
+    own_width = (stats.window_mean - 1.0) * fev_per_step * costs[_LAW_NAMES[law]]
     return {"scene": scene, "n_beads": n, "method": method, "per_bead": per_bead,
             "substeps": substeps, "wall_time": wall, "energy_error": runs[-1].energy_error_max,
             "steps": stats.n_steps, "refined": stats.n_refined, "fev": stats.n_fev,
             "contact_evaluations": contacts, "window_mean": stats.window_mean,
             "window_median": float(np.median(widths)), "window_p90": float(np.percentile(widths, 90)),
             "window_widest": stats.window_widest, "ns_generic": costs["generic"],
-            "ns_hertz": costs["hertz"], "ns_library": costs["library"], "power_time": power,
+            "ns_hertz": costs["hertz"], "ns_half_integer": costs["half_integer"],
+            "ns_library": costs["library"], "law": _LAW_NAMES[law], "power_time": power,
             "power_share": power / wall, "library_power_time": library,
             "kernel_time": kernel_time,
             "bookkeeping_ns_per_step": 1e9 * (wall - kernel_time) / stats.n_steps,
@@ -274,8 +281,10 @@ def format_breakdown(row: dict) -> str:
             f"Hertz multiplications; the C library's pow would take {r['library_power_time']:.3f}"
             f" s at {r['ns_library']:.2f} ns)")
     else:
-        lines.append(f"  no generic power: every contact is Hertz (force pass "
-                     f"{r['ns_hertz']:.2f} ns per contact)")
+        how = {"hertz": "every contact is Hertz",
+               "half_integer": "every exponent is a multiple of 1/2"}[r["law"]]
+        lines.append(f"  no generic power: {how} (force pass {r['ns_' + r['law']]:.2f} ns per "
+                     f"contact)")
     lines.append(
         f"  bare splitting steps {r['kernel_time']:.3f} s "
         f"({100 * r['kernel_time'] / r['wall_time']:.0f}%); bookkeeping "

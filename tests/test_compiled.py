@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import sim
-from sim.compiled import Kernel
+from sim.compiled import GENERIC, HALF_INTEGER, HERTZ, Kernel
 from sim.model import ChainODE
 
 #: Exponents in common use: Hertz (5/2) has a loop of its own, the others the generic power.
@@ -72,3 +72,20 @@ def _assert_steps_agree(method, exponent, contact_substeps):
     assert fast.n_refined == slow.n_refined
     if contact_substeps > 1:
         assert fast.n_refined > 0
+
+
+@pytest.mark.parametrize("exponents, law", [
+    ((2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5), HALF_INTEGER), ((3.0, 2.5), HALF_INTEGER),
+    ((2.5,), HERTZ), ((2.5, 2.6), GENERIC), ((1.5, 3.0), GENERIC)])
+def test_each_force_law_gives_numpys_forces(exponents, law):
+    rng = np.random.default_rng(7)
+    chain = sim.Chain(masses=rng.uniform(0.5, 2, 30), exponents=rng.choice(exponents, 29),
+                      prefactors=rng.uniform(0.5, 2, 29))
+    system = ChainODE(chain)
+    kernel = Kernel(system)
+    assert kernel.chain[3][0] == law
+    # overlaps from 1e-6 to 3, and open contacts
+    z = system.pack(-np.cumsum(rng.uniform(-0.3, 1.7, 30)), rng.normal(size=30))
+    expected = system.accelerations(z)
+    np.testing.assert_allclose(kernel.accelerations(z), expected, rtol=1e-13,
+                               atol=1e-15 * np.abs(expected).max())
