@@ -48,16 +48,27 @@ _2 = np.uint64(2)
 
 
 @numba.njit(cache=True, _nrt=False, inline="always")
+def _nearest(x):
+    """The integer nearest ``|x| < 2**51`` by adding and taking away 1.5 * 2**52 (additions
+    vectorise; ``math.floor`` is a library call that keeps a loop from it)."""
+    return (x + 6755399441055744.0) - 6755399441055744.0
+
+
+@numba.njit(cache=True, _nrt=False, inline="always")
 def _half_integer_power(d, p):
-    """``d**p`` for ``p`` one of 1, 3/2, 2, ..., 9/2, by selected products of ``sqrt(d)``,
-    ``d``, ``d**2`` and ``d**4`` (selections, not branches, so that a loop of it vectorises)."""
-    whole = math.floor(p)
-    half = math.sqrt(d) if p - whole > 0.25 else 1.0
-    pairs = math.floor(0.5 * whole)
+    """``d**p`` for ``p`` one of 1, 3/2, 2, ..., 9/2: the product of ``sqrt(d)``, ``d``,
+    ``d**2`` and ``d**4`` picked by the binary digits of ``2 p``. Each factor is picked by
+    weights 0 and 1 (``b x + (1 - b)``, exact either way), not by a branch, so that a loop of
+    it vectorises."""
+    whole = _nearest(p - 0.25)   # the floor of a multiple of 1/2
+    half = 2.0 * (p - whole)
+    pairs = _nearest(0.5 * whole - 0.25)
+    ones = whole - 2.0 * pairs
+    fours = _nearest(0.5 * pairs - 0.25)
+    twos = pairs - 2.0 * fours
     d2 = d * d
-    value = half * (d if whole - 2.0 * pairs > 0.5 else 1.0)
-    value *= d2 if pairs - 2.0 * math.floor(0.5 * pairs) > 0.5 else 1.0
-    return value * (d2 * d2 if whole >= 4.0 else 1.0)
+    return ((half * math.sqrt(d) + (1.0 - half)) * (ones * d + (1.0 - ones))
+            * (twos * d2 + (1.0 - twos)) * (fours * (d2 * d2) + (1.0 - fours)))
 
 
 @numba.njit(cache=True, _nrt=False, inline="always")
