@@ -11,6 +11,7 @@ solvers and the VODE baseline driven step by step, and :func:`simulate`, which r
 ('success', True)
 """
 
+from sim import _kernel_cache
 from sim.chain import Chain, Segment, Wall
 from sim.dense import Step
 from sim.integrators import ADAPTIVE_METHODS
@@ -32,6 +33,9 @@ from sim.state import State, rectangular_pulse, striker, two_strikers
 from sim.stop import PulseReaches, SteadyState, StopRule
 from sim.symplectic import FIXED_STEP_METHODS
 from sim.units import Scales
+
+# before any kernel is first called, when numba loads its cache (sim._kernel_cache says why)
+_kernel_cache.refresh()
 
 __all__ = [
     "ADAPTIVE_METHODS",

@@ -88,14 +88,15 @@ def front(state: sim.State, v0: float) -> int:
 
 
 # the timing loops run compiled, so a small window's passes are timed without the cost of a
-# call from Python (about a microsecond, more than a 9-bead pass)
-@numba.njit(cache=True, _nrt=False, error_model="numpy")
+# call from Python (about a microsecond, more than a 9-bead pass); not cached on disk, since
+# they call the kernels of sim.compiled, whose changes numba's cache of them would not see
+@numba.njit(_nrt=False, error_model="numpy")
 def _force_passes(z, width, delta, nm1, na, law, wall, force, wall_force, calls):
     for _ in range(calls):
         contact_forces(z, 0, width, delta, nm1, na, law, wall, force, wall_force)
 
 
-@numba.njit(cache=True, _nrt=False)
+@numba.njit(_nrt=False)
 def _library_power_passes(z, width, delta, nm1, na, force, calls):
     """The generic force pass with the C library's ``pow`` (the comparison of the lever)."""
     for _ in range(calls):
@@ -104,7 +105,7 @@ def _library_power_passes(z, width, delta, nm1, na, force, calls):
             force[i] = na[i] * math.pow(d, nm1[i]) if d > 0.0 else 0.0
 
 
-@numba.njit(cache=True, _nrt=False, error_model="numpy")
+@numba.njit(_nrt=False, error_model="numpy")
 def _bare_steps(z, width, h, kinds, coefs, delta, nm1, na, law, inv_m, w_ext, wall, force,
                 wall_force, calls):
     have = False
