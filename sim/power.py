@@ -164,5 +164,5 @@ def power(d, p):
     clipped = min(max(y_hi, _EXP_MIN), _EXP_MAX)
     result = _exp2parts(clipped, y_lo)
     result = 0.0 if (y_hi < _EXP_MIN or d < _SMALLEST_NORMAL) else result
-    result = float("inf") if y_hi > _EXP_MAX else result
+    result = math.inf if y_hi > _EXP_MAX else result
     return d if d != d else result
