@@ -31,7 +31,7 @@ import numba
 import numpy as np
 
 from sim.model import ChainODE
-from sim.power import power
+from sim.power import nearest_integer, power
 
 #: The force laws the loops are specialised for: every contact Hertz (n = 5/2); every exponent
 #: a multiple of 1/2 from 2 to 11/2 (:data:`HALF_INTEGER_EXPONENTS`); or each contact its own
@@ -48,23 +48,16 @@ _2 = np.uint64(2)
 
 
 @numba.njit(cache=True, _nrt=False, inline="always")
-def _nearest(x):
-    """The integer nearest ``|x| < 2**51`` by adding and taking away 1.5 * 2**52 (additions
-    vectorise; ``math.floor`` is a library call that keeps a loop from it)."""
-    return (x + 6755399441055744.0) - 6755399441055744.0
-
-
-@numba.njit(cache=True, _nrt=False, inline="always")
 def _half_integer_power(d, p):
     """``d**p`` for ``p`` one of 1, 3/2, 2, ..., 9/2: the product of ``sqrt(d)``, ``d``,
     ``d**2`` and ``d**4`` picked by the binary digits of ``2 p``. Each factor is picked by
     weights 0 and 1 (``b x + (1 - b)``, exact either way), not by a branch, so that a loop of
     it vectorises."""
-    whole = _nearest(p - 0.25)   # the floor of a multiple of 1/2
+    whole = nearest_integer(p - 0.25)   # the floor of a multiple of 1/2
     half = 2.0 * (p - whole)
-    pairs = _nearest(0.5 * whole - 0.25)
+    pairs = nearest_integer(0.5 * whole - 0.25)
     ones = whole - 2.0 * pairs
-    fours = _nearest(0.5 * pairs - 0.25)
+    fours = nearest_integer(0.5 * pairs - 0.25)
     twos = pairs - 2.0 * fours
     d2 = d * d
     return ((half * math.sqrt(d) + (1.0 - half)) * (ones * d + (1.0 - ones))

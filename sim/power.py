@@ -103,6 +103,14 @@ def _estrin(x, c):
 
 
 @numba.njit(cache=True, _nrt=False, inline="always")
+def nearest_integer(x):
+    """The integer nearest ``|x| < 2**51``, as a double, by adding and taking away
+    ``_ROUNDER`` (additions vectorise; ``math.floor`` is a library call that keeps a loop from
+    it)."""
+    return (x + _ROUNDER) - _ROUNDER
+
+
+@numba.njit(cache=True, _nrt=False, inline="always")
 def _log2parts(d):
     """``log d`` as ``(hi, lo)``, ``hi + lo`` to about 2**-100 relative, for a normal ``d > 0``."""
     bits = _bits(d)

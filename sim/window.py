@@ -78,7 +78,7 @@ PACE_BLOCK = 64
 # indices into the float state and the integer state of the compiled loop
 _T, _KE_OUT, _WORST, _LAST, _KE_PEAK, _BEAD_STEPS, _H = range(7)
 (_LO, _HI, _HAVE_FORCE, _N_FEV, _N_REFINED, _N_FEV_OUT, _ON, _WIDEST, _BOUNCES, _BLOCK,
- _LEVEL, _N_PACED, _LEVEL_NOW, _LEVEL_BEFORE) = range(14)
+ _LEVEL, _LEVEL_NOW, _LEVEL_BEFORE) = range(13)
 # the flags of :func:`advance`
 REACHED, PAUSED, NON_FINITE, BLEW_UP = range(4)
 
@@ -359,7 +359,6 @@ def _pace(fs, ist, level, dt):
     if remembered > PACE_RANGE or remembered == ist[_LEVEL]:   # nothing pushes, or no change
         return
     ist[_LEVEL] = remembered
-    ist[_N_PACED] += 1
     fs[_H] = dt * 2.0 ** (remembered / PACE_LEVELS)
 
 
@@ -494,7 +493,7 @@ class WindowedStepper:
         self.saved = np.empty_like(z)
         self.fs = np.zeros(7)
         self.fs[_T] = t0
-        self.ist = np.zeros(14, dtype=np.int64)
+        self.ist = np.zeros(13, dtype=np.int64)
         self.ist[_ON] = int(bool(window))
         self.tree = np.full(2 * 2 ** int(np.ceil(np.log2(n + 1))), np.inf)
         self.params = np.array([force_free_overlap(kernel), 0.0, 0.0, np.inf,
@@ -540,22 +539,14 @@ class WindowedStepper:
         dt : float
             The step there (scaled).
         """
-        ratio = np.where(np.isfinite(periods), periods / reference, np.inf)
-        levels = np.floor(PACE_LEVELS * np.log2(np.minimum(ratio, 2.0 ** (PACE_RANGE + 1))))
-        self.levels[:] = np.clip(levels, -PACE_RANGE, PACE_RANGE + 1).astype(np.int64)
+        # a contact of any finite period has a level in the range; "none" (PACE_RANGE + 1)
+        # marks the walls a chain does not have
+        levels = np.floor(PACE_LEVELS * np.log2(periods / reference))
+        self.levels[:] = np.where(np.isfinite(periods),
+                                  np.clip(levels, -PACE_RANGE, PACE_RANGE), PACE_RANGE + 1)
         self.params[6] = 1.0
         self.fs[_H] = dt
         self.ist[_LEVEL_NOW] = self.ist[_LEVEL_BEFORE] = PACE_RANGE + 1
-
-    @property
-    def step(self) -> float:
-        """The step the next one takes (scaled; the paced one, or 0 when not paced)."""
-        return float(self.fs[_H])
-
-    @property
-    def step_changes(self) -> int:
-        """How often a paced run changed its step."""
-        return int(self.ist[_N_PACED])
 
     def set_energy_reference(self, e0, e_in, blow_up):
         """The energy the steps are compared with, the energy put in and the blow-up limit."""

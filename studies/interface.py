@@ -108,8 +108,9 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="blanes_moan", v0=None, mass
         steps per transit of the struck medium, each medium then stepped at its own time
         scale, which in the SI convention differ by up to three orders of magnitude, 2.2
         against 4.0) or "DOP853" (rtol 1e-8). On the quick grid (16 points) the paced scheme
-        takes 23 s against DOP853's 55 s, and the two agree to 6e-8 in ``E_refl_frac`` and
-        2e-5 in ``E_trans_frac``, with the same ``n_trans`` everywhere.
+        takes 19 s against DOP853's 39 s, and the two agree to 6e-8 in ``E_refl_frac``, 2e-5
+        in ``E_trans_frac`` and 2e-4 (relative) in ``v_refl``, with the same ``n_trans``
+        everywhere.
 
     Returns
     -------

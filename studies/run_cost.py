@@ -61,20 +61,29 @@ def pulse_time(scene: str, n_beads: int) -> float:
     return (n_beads - 10) * transit(conv, 2.5)
 
 
+def scene_run(scene: str, n_beads: int, t_end: float, dt: float, setting=None,
+              observers=()) -> sim.Run:
+    """One windowed run of ``scene`` (``n_beads`` beads) to ``t_end`` at step ``dt``, with the
+    scheme and sub-steps of ``setting`` (``(method, per_bead, substeps)``, default
+    :data:`SETTINGS`), keeping no dense output."""
+    method, _, substeps = setting or SETTINGS[scene]
+    setup = wp.build_scene(scene, n_beads)
+    return sim.simulate(setup.chain, setup.state, t_end, method=method, dt=dt,
+                        contact_substeps=substeps, keep="none", max_steps=wp.MAX_STEPS,
+                        energy_tol=wp.ENERGY_TOL, observers=observers)
+
+
 @functools.lru_cache(maxsize=32)
 def arrival_time(scene: str, n_beads: int) -> float:
     """When the pulse of ``scene`` reaches bead ``n_beads - 10`` (that bead's speed rises to
     1e-3 of the striker's), s: a windowed run of the setting of :data:`SETTINGS` with a probe,
     to twice :func:`pulse_time` (a decaying pulse slows down)."""
-    method, per_bead, substeps = SETTINGS[scene]
-    setup = wp.build_scene(scene, n_beads)
     estimate = pulse_time(scene, n_beads)
     bead = n_beads - 10
     probe = sim.Probe(beads=[bead])
-    sim.simulate(setup.chain, setup.state, 2 * estimate, method=method,
-                 dt=estimate / bead / per_bead, contact_substeps=substeps, keep="none",
-                 max_steps=wp.MAX_STEPS, energy_tol=wp.ENERGY_TOL, observers=[probe])
-    t = probe.crossing(bead, 1e-3 * setup.v0)
+    scene_run(scene, n_beads, 2 * estimate, estimate / bead / SETTINGS[scene][1],
+              observers=[probe])
+    t = probe.crossing(bead, 1e-3 * wp.build_scene(scene, n_beads).v0)
     if not np.isfinite(t):
         raise RuntimeError(f"the pulse of {scene!r} never reached bead {bead} by "
                            f"{2 * estimate:.3g} s")
@@ -224,9 +233,9 @@ def breakdown(scene: str, n_beads: int | None = None, *, method=None, per_bead=N
     n = setup.chain.n_beads
     t_end = arrival_time(scene, n)
     dt = t_end / (n - 10) / per_bead
-    runs = [sim.simulate(setup.chain, setup.state, t_end, method=method, dt=dt,
-                         contact_substeps=substeps, keep="none", max_steps=wp.MAX_STEPS,
-                         energy_tol=wp.ENERGY_TOL) for _ in range(repeat + 1)][1:]
+    # the first run loads the compiled kernels; the rest are timed
+    runs = [scene_run(scene, n, t_end, dt, (method, per_bead, substeps))
+            for _ in range(repeat + 1)][1:]
     wall = statistics.median(r.stats.wall_time for r in runs)
     stats = runs[-1].stats
     widths = window_widths(setup, t_end, method, dt, substeps)

@@ -28,7 +28,7 @@ import numpy as np
 import sim
 from quasiparticle.cli import Parser, positive_float, positive_int
 from studies import work_precision as wp
-from studies.run_cost import SETTINGS, arrival_time, front
+from studies.run_cost import SETTINGS, arrival_time, front, scene_run
 
 #: Chain lengths timed, shortest first (the ratios are to the shortest).
 LENGTHS = (1_000, 10_000, 100_000)
@@ -40,13 +40,9 @@ BUDGET = 600.0
 
 def _run(scene: str, n_beads: int) -> tuple[sim.Run, int]:
     """One timed run of ``scene`` with ``n_beads`` beads, and the beads its pulse crossed."""
-    method, per_bead, substeps = SETTINGS[scene]
-    setup = wp.build_scene(scene, n_beads)
     t_end = arrival_time(scene, n_beads)
-    run = sim.simulate(setup.chain, setup.state, t_end, method=method,
-                       dt=t_end / (n_beads - 10) / per_bead, contact_substeps=substeps,
-                       keep="none", max_steps=wp.MAX_STEPS, energy_tol=wp.ENERGY_TOL)
-    return run, front(run.final_state, setup.v0)
+    run = scene_run(scene, n_beads, t_end, t_end / (n_beads - 10) / SETTINGS[scene][1])
+    return run, front(run.final_state, wp.build_scene(scene, n_beads).v0)
 
 
 def _forecast(done: dict, n: int) -> float:
