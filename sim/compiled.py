@@ -285,16 +285,97 @@ def splitting_step(z, lo, hi, h, kinds, coefs, delta, nm1, na, law, inv_m, w_ext
     return have_force, evaluations
 
 
+@numba.njit(cache=True, _nrt=False, inline="always")
+def _crossing(before, after, min_change):
+    """A contact opened or closed (a zero overlap counts as open: beads that just touch close
+    a contact), its compression changing by more than ``min_change``."""
+    return ((before > 0.0) != (after > 0.0)) & (abs(after - before) > min_change)
+
+
 @numba.njit(cache=True, _nrt=False)
 def contact_crossed(z_old, z_new, lo, hi, delta, min_change):
     """True when a window contact opened or closed, its compression changing by more than
     ``min_change`` (a zero overlap counts as open: beads that just touch close a contact)."""
     crossed = False   # a reduction over every contact, not an early return: it vectorises
     for i in range(np.uint64(lo), np.uint64(hi - 1)):
-        before = delta[i] + z_old[_2 * i + _2]
-        after = delta[i] + z_new[_2 * i + _2]
-        crossed |= ((before > 0.0) != (after > 0.0)) & (abs(after - before) > min_change)
+        crossed |= _crossing(delta[i] + z_old[_2 * i + _2], delta[i] + z_new[_2 * i + _2],
+                             min_change)
     return crossed
+
+
+@numba.njit(cache=True, _nrt=False, inline="always")
+def _open_throughout(z_old, z_new, p, delta, horizon):
+    """Whether contact ``p`` stayed open over a step from ``z_old`` to ``z_new``: open at both
+    ends by more than its compression covers in ``horizon`` at the faster of its two rates,
+    so that no stage of the step saw it carry force."""
+    before = delta[p] + z_old[2 * p + 2]
+    after = delta[p] + z_new[2 * p + 2]
+    rate = max(abs(z_old[2 * p + 1] - z_old[2 * p + 3]), abs(z_new[2 * p + 1] - z_new[2 * p + 3]))
+    return max(before, after) + horizon * rate <= 0.0
+
+
+@numba.njit(cache=True, _nrt=False, inline="always")
+def _free_bead(z_old, z_new, j, lo, hi, delta, w_ext, wall, horizon):
+    """Whether window bead ``j`` felt no force over the step: no external force, and each of
+    its contacts is a window edge (force-free by the window's rules) or stayed open; a bead
+    against a wall is not free."""
+    n_beads = (z_new.shape[0] - 1) // 2
+    if w_ext[j] != 0.0 or (j == 0 and wall[0] != 0.0) or (j == n_beads - 1 and wall[4] != 0.0):
+        return False
+    left = j == lo or _open_throughout(z_old, z_new, j - 1, delta, horizon)
+    return left and (j == hi - 1 or _open_throughout(z_old, z_new, j, delta, horizon))
+
+
+@numba.njit(cache=True, _nrt=False)
+def crossing_segments(z_old, z_new, lo, hi, delta, w_ext, wall, min_change, horizon,
+                      segments):
+    """The parts of the window a step must be retaken in, around its contact crossings.
+
+    Each part ``[a, b)`` holds the contacts that opened or closed (by the rule of
+    :func:`contact_crossed`) and reaches out to the nearest free bead on either side
+    (:func:`_free_bead`, with ``horizon`` the reach of the step's stages), or to the window's
+    edge. A free bead moves at a constant velocity through the step, so a part evolves over
+    the step independently of the rest of the window: retaken alone, from ``z_old``, in
+    sub-steps, it gives what retaking the whole window would give inside the part.
+
+    Parameters
+    ----------
+    z_old, z_new : ndarray, shape (2N+1,)
+        The state before and after the step.
+    lo, hi : int
+        The window ``[lo, hi)``.
+    delta : ndarray, shape (N-1,)
+        Precompressions.
+    w_ext : ndarray, shape (N,)
+        External forces (a bead under one is never free).
+    wall : ndarray, shape (8,)
+        The walls of :class:`Kernel`.
+    min_change, horizon : float
+        The crossing rule's least change of compression, and the stages' reach (scaled time).
+    segments : ndarray, shape (N, 2), int
+        Receives the parts ``(a, b)``, in order.
+
+    Returns
+    -------
+    int
+        How many parts (0 when no contact crossed).
+    """
+    count = 0
+    i = lo
+    while i < hi - 1:
+        if not _crossing(delta[i] + z_old[2 * i + 2], delta[i] + z_new[2 * i + 2], min_change):
+            i += 1
+            continue
+        a = i
+        while a > lo and not _free_bead(z_old, z_new, a - 1, lo, hi, delta, w_ext, wall, horizon):
+            a -= 1
+        b = i + 2
+        while b < hi and not _free_bead(z_old, z_new, b, lo, hi, delta, w_ext, wall, horizon):
+            b += 1
+        segments[count, 0], segments[count, 1] = a, b
+        count += 1
+        i = b
+    return count
 
 
 # reassociating the two sums lets them vectorise; it changes them only by rounding

@@ -94,8 +94,8 @@ class Stats:
     #: window; the whole chain without it)
     window_mean: float | None = None
     window_widest: int | None = None
-    #: fixed-step schemes: steps retaken in ``contact_substeps`` sub-steps because a contact
-    #: opened or closed fast in them
+    #: fixed-step schemes: steps retaken (in part) in ``contact_substeps`` sub-steps because a
+    #: contact opened or closed fast in them
     n_refined: int | None = None
     #: ``method="auto"``: the scheme and step picked, and why
     picked: str | None = None

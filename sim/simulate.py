@@ -94,17 +94,19 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
     dt : float, optional
         The step of a fixed-step scheme (chain's time units); required for those.
     contact_substeps : int
-        Fixed-step schemes: retake a step in which a contact opens or closes at more than
-        ``sim.symplectic.HARD_CROSSING`` of the striker's speed in this many sub-steps (1:
-        never). The force law is not smooth there. On a steel Hertz chain of 200 beads
+        Fixed-step schemes: where a contact opens or closes in a step at more than
+        ``sim.symplectic.HARD_CROSSING`` of the striker's speed, retake the step in this many
+        sub-steps (1: never), over the beads between the nearest force-free beads on either
+        side (:func:`sim.compiled.crossing_segments`): the force law is not smooth there, and
+        the rest of the chain is not touched by it. On a steel Hertz chain of 200 beads
         (Blanes-Moan, 20 steps per bead transit) 4 sub-steps cut the worst energy error from
         3.7e-6 to 1.1e-7 for 3.5% more force evaluations. In the 1000-bead disordered chain
-        of the work-precision study, whose trail opens and closes contacts on most steps, they
-        more than double the force evaluations, yet meet the VODE baseline's energy error
-        (5.3e-7) at 25 steps per bead transit in 5.0 s, where the plain scheme needs 100
-        (7.2 s). A ``dt`` longer than ``1 / sim.guards.STEPS_PER_PERIOD[method]`` of the fastest
-        contact's period (:func:`sim.guards.contact_periods`) issues a
-        :class:`sim.run.StepSizeWarning`.
+        of the work-precision study, whose trail opens and closes contacts on 42% of the
+        steps, 4 sub-steps at 20 steps per bead transit cost 0.77 s against the plain
+        scheme's 0.62 s (1.35 s when the whole window was retaken), for an energy error of
+        about 1e-6 against 5e-6. A ``dt`` longer than
+        ``1 / sim.guards.STEPS_PER_PERIOD[method]`` of the fastest contact's period
+        (:func:`sim.guards.contact_periods`) issues a :class:`sim.run.StepSizeWarning`.
     window : "auto", True or False
         The event-driven active window of the fixed-step schemes (:mod:`sim.window`):
         integrate only the beads where something happens, let the others coast exactly.

@@ -64,6 +64,9 @@ class Splitting(Integrator):
             raise ValueError(f"contact_substeps must be an integer >= 1; got {contact_substeps!r}")
         self.contact_substeps = contact_substeps
         self._n_refined = 0
+        # the walls as the crossing rule reads them (sim.compiled.Kernel): only whether each is there
+        self._walls = np.zeros(8)
+        self._walls[[0, 4]] = (system.left is not None, system.right is not None)
         self._acc = None   # forces at the current state, kept when the last stage was a kick
         self._stages = _interleave(self.kicks, self.drifts, self.kick_first)
         self.stepper = None
@@ -83,6 +86,13 @@ class Splitting(Integrator):
             if pace is not None:
                 self.stepper.set_pace(*pace, self.dt)
 
+    @classmethod
+    def evaluations_per_step(cls) -> int:
+        """Force evaluations of a step once running: one per kick, less one when the
+        composition starts and ends with a kick (the last kick's forces are the next first's)."""
+        ends = cls.kick_first and len(cls.kicks) > len(cls.drifts)
+        return len(cls.kicks) - int(ends)
+
     @property
     def n_refined(self) -> int:
         """Steps retaken in sub-steps because a contact opened or closed."""
@@ -98,14 +108,8 @@ class Splitting(Integrator):
         last = remaining <= self.dt * (1 + 1e-9)
         h = remaining if last else self.dt
         z = self._numpy_advance(self.z.copy(), h)
-        if self.contact_substeps > 1 and self._crossed(self.z, z, h):
-            # the force law is not smooth where a contact opens or closes: retake this step
-            # in sub-steps, which is where a fixed step loses most of its accuracy
-            self._n_refined += 1
-            self._acc = None
-            z = self.z.copy()
-            for _ in range(self.contact_substeps):
-                z = self._numpy_advance(z, h / self.contact_substeps)
+        if self.contact_substeps > 1:
+            z = self._refine(self.z, z, h)
         self.z = z
         self.t = self.t_bound if last else self.t + h
         return True, None
@@ -137,12 +141,31 @@ class Splitting(Integrator):
             self.t = self.stepper.t
         return done, flag
 
-    def _crossed(self, z_old, z_new, h):
-        """The rule of :func:`sim.compiled.contact_crossed` with :data:`HARD_CROSSING`."""
-        delta = self.system.delta
-        before, after = delta + z_old[2:-1:2], delta + z_new[2:-1:2]
-        return bool(np.any(((before > 0) != (after > 0))
-                           & (np.abs(after - before) > HARD_CROSSING * h)))
+    def _refine(self, z_old, z_new, h):
+        """``z_new`` with the parts of the chain around its contact crossings retaken in
+        sub-steps (:func:`sim.compiled.crossing_segments`, the rule of the compiled loop):
+        the whole chain is sub-stepped and the parts are taken from it."""
+        from sim.compiled import crossing_segments
+        from sim.window import GROW_STEPS
+
+        n = self.system.n_beads
+        segments = np.empty((n, 2), dtype=np.int64)
+        count = crossing_segments(z_old, z_new, 0, n, self.system.delta, self.system.w_ext,
+                                  self._walls, HARD_CROSSING * h, GROW_STEPS * h, segments)
+        if count == 0:
+            return z_new
+        self._n_refined += 1
+        acc_new, self._acc = self._acc, None
+        z_fine = z_old.copy()
+        for _ in range(self.contact_substeps):
+            z_fine = self._numpy_advance(z_fine, h / self.contact_substeps)
+        acc_fine = self._acc
+        for a, b in segments[:count]:
+            z_new[2 * a:2 * b + 1] = z_fine[2 * a:2 * b + 1]
+            if acc_new is not None and acc_fine is not None:
+                acc_new[a:b] = acc_fine[a:b]
+        self._acc = acc_new if acc_fine is not None else None
+        return z_new
 
     def _numpy_advance(self, z, h):
         """One composition of step ``h`` applied to ``z`` in place (NumPy); returns ``z``."""

@@ -50,7 +50,7 @@ import math
 import numba
 import numpy as np
 
-from sim.compiled import Kernel, contact_crossed, splitting_step, window_energy
+from sim.compiled import Kernel, crossing_segments, splitting_step, window_energy
 from sim.symplectic import HARD_CROSSING
 
 #: Contact force (relative to the scale force) below which a contact counts as force-free.
@@ -76,7 +76,7 @@ PACE_RANGE = 10 * PACE_LEVELS   # 2**10 either way of dt
 PACE_BLOCK = 64
 
 # indices into the float state and the integer state of the compiled loop
-_T, _KE_OUT, _WORST, _LAST, _KE_PEAK, _BEAD_STEPS, _H = range(7)
+_T, _KE_OUT, _WORST, _LAST, _KE_PEAK, _BEAD_STEPS, _H, _REFINED_BEAD_STEPS = range(8)
 (_LO, _HI, _HAVE_FORCE, _N_FEV, _N_REFINED, _N_FEV_OUT, _ON, _WIDEST, _BOUNCES, _BLOCK,
  _LEVEL, _LEVEL_NOW, _LEVEL_BEFORE) = range(13)
 # the flags of :func:`advance`
@@ -363,9 +363,55 @@ def _pace(fs, ist, level, dt):
 
 
 @numba.njit(cache=True, _nrt=False)
+def _retake(z, saved, segments, count, lo, hi, step, substeps, kinds, coefs, kchain, force,
+            wall_force, fs):
+    """Retake the step's parts ``segments[:count]`` (:func:`sim.compiled.crossing_segments`)
+    from ``saved``, each in ``substeps`` sub-steps; the whole window instead if a sub-stepped
+    part closed a contact at its edge (the part was then not alone). Returns the force
+    evaluations, one part's: a step retaken in parts counts its sub-steps once.
+
+    The forces and wall forces left are those at the new state, as after the step itself.
+    """
+    delta, nm1, na, law_code, inv_m, w_ext, wall = kchain
+    law = law_code[0]
+    n_beads = inv_m.shape[0]
+    h = step / substeps
+    left_wall, right_wall = wall_force[0], wall_force[1]
+    evaluations = 0
+    alone = True
+    for s in range(count):
+        a, b = segments[s, 0], segments[s, 1]
+        for k in range(np.uint64(2 * a), np.uint64(2 * b + 1)):
+            z[k] = saved[k]
+        have = False
+        for _ in range(substeps):
+            have, used = splitting_step(z, a, b, h, kinds, coefs, delta, nm1, na, law, inv_m,
+                                        w_ext, wall, force, wall_force, have)
+            if s == 0:
+                evaluations += used
+        fs[_REFINED_BEAD_STEPS] += (b - a) * substeps
+        # a part's pass sets the wall forces of the ends it does not reach to zero
+        left_wall = wall_force[0] if a == 0 else left_wall
+        right_wall = wall_force[1] if b == n_beads else right_wall
+        alone = alone and (a == lo or delta[a - 1] + z[2 * a] <= 0.0) and (
+            b == hi or delta[b - 1] + z[2 * b] <= 0.0)
+    wall_force[0], wall_force[1] = left_wall, right_wall
+    if not alone:
+        for k in range(np.uint64(2 * lo), np.uint64(2 * hi + 1)):
+            z[k] = saved[k]
+        have = False
+        for _ in range(substeps):
+            have, used = splitting_step(z, lo, hi, h, kinds, coefs, delta, nm1, na, law, inv_m,
+                                        w_ext, wall, force, wall_force, have)
+            evaluations += used
+        fs[_REFINED_BEAD_STEPS] += (hi - lo) * substeps
+    return evaluations
+
+
+@numba.njit(cache=True, _nrt=False)
 def advance(z, since, tree, fs, ist, params, t_stop, max_steps, dt, kinds, coefs, kchain, masses,
-            exponents, prefactors, force, wall_force, saved, substeps, probe_beads, probe_out,
-            levels):
+            exponents, prefactors, force, wall_force, saved, segments, substeps, probe_beads,
+            probe_out, levels):
     """Take up to ``max_steps`` steps of size ``dt`` (the last one landing on ``t_stop``).
 
     ``params = [threshold, e0, e_in, blow-up limit, has external forces, hard crossing,
@@ -373,7 +419,7 @@ def advance(z, since, tree, fs, ist, params, t_stop, max_steps, dt, kinds, coefs
     contacts, then the left and right walls; :func:`_pace`), ``fs[_H]`` being the step now.
     After every step the window's energy (plus the coasting beads' constant kinetic energy) is
     compared with ``e0``; a non-finite energy or an error above the blow-up limit (relative to
-    the energy ``e_in`` at the start, or to the peak kinetic energy when it e_in none) stops the loop.
+    the energy ``e_in`` at the start, or to the peak kinetic energy when there is none) stops the loop.
     ``probe_out`` (max_steps, 1 + 3 B) gets ``t, v_b..., a_b..., jerk_b...`` at each step end
     for the beads ``probe_beads`` (B,).
 
@@ -407,18 +453,16 @@ def advance(z, since, tree, fs, ist, params, t_stop, max_steps, dt, kinds, coefs
         have, evaluations = splitting_step(z, lo, hi, step, kinds, coefs, delta, nm1, na, law,
                                            inv_m, w_ext, wall, force, wall_force, have)
         ist[_N_FEV] += evaluations
-        if substeps > 1 and contact_crossed(saved, z, lo, hi, delta, params[5] * step):
-            # the force law is not smooth where a contact opens or closes: retake this step
-            # in sub-steps, which is where a fixed step loses most of its accuracy
-            for k in range(np.uint64(2 * lo), np.uint64(2 * hi + 1)):
-                z[k] = saved[k]
-            have = False
-            ist[_N_REFINED] += 1
-            for _ in range(substeps):
-                have, evaluations = splitting_step(z, lo, hi, step / substeps, kinds, coefs,
-                                                   delta, nm1, na, law, inv_m, w_ext, wall,
-                                                   force, wall_force, have)
-                ist[_N_FEV] += evaluations
+        if substeps > 1:
+            # the force law is not smooth where a contact opens or closes: retake the parts
+            # of the window around such contacts in sub-steps, which is where a fixed step
+            # loses most of its accuracy
+            count = crossing_segments(saved, z, lo, hi, delta, w_ext, wall, params[5] * step,
+                                      GROW_STEPS * step, segments)
+            if count:
+                ist[_N_REFINED] += 1
+                ist[_N_FEV] += _retake(z, saved, segments, count, lo, hi, step, substeps, kinds,
+                                       coefs, kchain, force, wall_force, fs)
         fs[_T] = t_stop if last else t + step
         kinetic, potential, evaluations = window_energy(z, lo, hi, delta, nm1, na, law,
                                                         wall, masses, exponents, force, have,
@@ -491,7 +535,8 @@ class WindowedStepper:
         self.z = z
         self.since = np.full(n + 1, float(t0))
         self.saved = np.empty_like(z)
-        self.fs = np.zeros(7)
+        self.segments = np.empty((n, 2), dtype=np.int64)
+        self.fs = np.zeros(8)
         self.fs[_T] = t0
         self.ist = np.zeros(13, dtype=np.int64)
         self.ist[_ON] = int(bool(window))
@@ -578,6 +623,11 @@ class WindowedStepper:
         return float(self.fs[_BEAD_STEPS])
 
     @property
+    def refined_bead_steps(self) -> float:
+        """Bead-steps retaken in sub-steps (each sub-step of a part counts its beads)."""
+        return float(self.fs[_REFINED_BEAD_STEPS])
+
+    @property
     def widest(self) -> int:
         return int(self.ist[_WIDEST])
 
@@ -603,7 +653,8 @@ class WindowedStepper:
         k = self.kernel
         return advance(self.z, self.since, self.tree, self.fs, self.ist, self.params, float(t_stop),
                        int(max_steps), float(h), kinds, coefs, k.chain, k.masses, k.exponents,
-                       k.prefactors, k.force, k.wall_force, self.saved, int(substeps),
+                       k.prefactors, k.force, k.wall_force, self.saved, self.segments,
+                       int(substeps),
                        probe_beads, probe_out, self.levels)
 
     def materialize(self):

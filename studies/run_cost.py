@@ -179,8 +179,9 @@ def bare_step_cost(chain: sim.Chain, width: int, method: str, repeat: int = 7,
     return _timed(run, repeat) / calls
 
 
-def window_widths(setup, t_end, method, dt, substeps) -> np.ndarray:
-    """The window's width every :data:`CHUNK` steps of the run (compiled loop, in chunks)."""
+def window_widths(setup, t_end, method, dt, substeps) -> tuple[np.ndarray, float]:
+    """The window's width every :data:`CHUNK` steps of the run (compiled loop, in chunks), and
+    the bead-steps its retaken parts took in sub-steps."""
     scales = Scales.for_scene(setup.chain, setup.state)
     system = ChainODE(scales.scale_chain(setup.chain))
     z0 = system.pack(setup.state.u / scales.length, setup.state.v / scales.velocity)
@@ -194,7 +195,7 @@ def window_widths(setup, t_end, method, dt, substeps) -> np.ndarray:
             break
         lo, hi = integrator.stepper.bounds
         widths.append(hi - lo)
-    return np.array(widths)
+    return np.array(widths), integrator.stepper.refined_bead_steps
 
 
 def breakdown(scene: str, n_beads: int | None = None, *, method=None, per_bead=None,
@@ -238,27 +239,30 @@ def breakdown(scene: str, n_beads: int | None = None, *, method=None, per_bead=N
             for _ in range(repeat + 1)][1:]
     wall = statistics.median(r.stats.wall_time for r in runs)
     stats = runs[-1].stats
-    widths = window_widths(setup, t_end, method, dt, substeps)
+    widths, refined_bead_steps = window_widths(setup, t_end, method, dt, substeps)
     width = max(round(stats.window_mean), 2)
-    contacts = stats.n_fev * (stats.window_mean - 1.0)
+    per_step = sim.FIXED_STEP_METHODS[method].evaluations_per_step()
+    contacts = per_step * ((stats.window_mean - 1.0) * stats.n_steps + refined_bead_steps)
     law = Kernel(ChainODE(setup.chain)).chain[3][0]
     generic = law == GENERIC
     costs = pass_costs(setup.chain, width, repeat=max(repeat, 3))
     power = contacts * (costs["generic"] - costs["hertz"]) * 1e-9 if generic else 0.0
     library = contacts * (costs["library"] - costs["hertz"]) * 1e-9 if generic else 0.0
     step = bare_step_cost(setup.chain, width, method, repeat=max(repeat, 3))
-    kernel_time = step * (stats.n_steps + stats.n_refined * substeps)
-    fev_per_step = stats.n_fev / stats.n_steps
+    # a sub-step of a part of p beads costs about p / width of a window step
+    kernel_time = step * (stats.n_steps + refined_bead_steps / width)
+    contacts_per_step = contacts / stats.n_steps
     # a long chain of the same law: Hertz, half-integer (n = 3) or generic (n = 2.7)
-    floor = (stats.window_mean - 1.0) * fev_per_step * contact_cost(
-        {HERTZ: 2.5, HALF_INTEGER: 3.0}.get(law, 2.7), repeat=max(repeat, 3))
+    floor = contacts_per_step * contact_cost({HERTZ: 2.5, HALF_INTEGER: 3.0}.get(law, 2.7),
+                                             repeat=max(repeat, 3))
     step_ns = 1e9 * wall / stats.n_steps
     # the same floor with a contact evaluation costed at the window's own width, where each
     # force pass also pays its fixed overhead (loop set-up, the edges, the walls)
-    own_width = (stats.window_mean - 1.0) * fev_per_step * costs[_LAW_NAMES[law]]
+    own_width = contacts_per_step * costs[_LAW_NAMES[law]]
     return {"scene": scene, "n_beads": n, "method": method, "per_bead": per_bead,
             "substeps": substeps, "wall_time": wall, "energy_error": runs[-1].energy_error_max,
             "steps": stats.n_steps, "refined": stats.n_refined, "fev": stats.n_fev,
+            "refined_bead_steps": refined_bead_steps,
             "contact_evaluations": contacts, "window_mean": stats.window_mean,
             "window_median": float(np.median(widths)), "window_p90": float(np.percentile(widths, 90)),
             "window_widest": stats.window_widest, "ns_generic": costs["generic"],
@@ -271,6 +275,12 @@ def breakdown(scene: str, n_beads: int | None = None, *, method=None, per_bead=N
             "width_floor_ns_per_step": own_width, "ratio_to_width_floor": step_ns / own_width}
 
 
+def _part_width(row: dict) -> float:
+    """The mean width of a retaken part, beads (0 when none was)."""
+    retakes = row["refined"] * row["substeps"]
+    return row["refined_bead_steps"] / retakes if retakes else 0.0
+
+
 def format_breakdown(row: dict) -> str:
     """The printed report of :func:`breakdown`."""
     r = row
@@ -280,8 +290,9 @@ def format_breakdown(row: dict) -> str:
         f"{r['energy_error']:.1e}",
         f"  window: mean {r['window_mean']:.1f} beads, median {r['window_median']:.0f}, 90% "
         f"{r['window_p90']:.0f}, widest {r['window_widest']}",
-        f"  steps {r['steps']}, {r['refined']} retaken in sub-steps "
-        f"({100 * r['refined'] / r['steps']:.1f}%), {r['fev']} force evaluations, "
+        f"  steps {r['steps']}, {r['refined']} retaken in part in sub-steps "
+        f"({100 * r['refined'] / r['steps']:.1f}%; the parts average "
+        f"{_part_width(r):.1f} beads), {r['fev']} force evaluations, "
         f"{r['contact_evaluations']:.3g} contact evaluations",
     ]
     if r["power_time"] > 0:

@@ -24,7 +24,7 @@ the engine's default ``rtol / 1000`` in scaled units) or steps (fixed-step schem
 ``dt = tau / per_bead`` with ``tau = t_ref / stop_bead`` the pulse's mean transit time per
 bead in the reference run, so that ``per_bead`` means the same at any N), each also with
 ``contact_substeps`` (:data:`REFINED_PER_BEAD`: a step in which a contact opens or closes fast
-is retaken in that many sub-steps, :func:`sim.simulate`) and Blanes-Moan also paced
+is retaken in that many sub-steps around it, :func:`sim.simulate`) and Blanes-Moan also paced
 (:data:`PACED_PER_BEAD`, ``pace=True``: ``dt`` at the first collision, each medium then at its
 own time scale). Each run gives one row of a tidy table (:data:`COLUMNS`):
 

@@ -49,9 +49,40 @@ def test_compiled_and_numpy_steps_agree(method, exponent):
 
 @pytest.mark.parametrize("method", sorted(sim.FIXED_STEP_METHODS))
 def test_compiled_and_numpy_refine_the_same_steps(method):
-    # the refinement rule (sim.compiled.contact_crossed, Splitting._crossed) is written once
-    # per path: both must retake the same steps in sub-steps
+    # both paths take the parts to retake from sim.compiled.crossing_segments; the compiled
+    # loop retakes each part alone, the NumPy path the whole chain, keeping the parts: they
+    # must agree (on this chain every bead feels an external force, so a part is the chain)
     _assert_steps_agree(method, None, contact_substeps=4)
+
+
+def granular_gas(n_beads=40, seed=0):
+    """Beads in and out of contact at random speeds: many crossings, many free beads."""
+    rng = np.random.default_rng(seed)
+    chain = sim.Chain(masses=rng.uniform(0.5, 2, n_beads), exponents=rng.choice(EXPONENTS, n_beads - 1),
+                      prefactors=rng.uniform(0.5, 2, n_beads - 1))
+    gaps = rng.uniform(-0.05, 0.15, n_beads - 1)   # a quarter of the contacts closed
+    u = np.concatenate(([0.0], np.cumsum(gaps)))   # overlap u_i - u_(i+1) = -gap
+    return chain, ChainODE(chain).pack(u, rng.normal(scale=0.5, size=n_beads))
+
+
+@pytest.mark.parametrize("method", sorted(sim.FIXED_STEP_METHODS))
+def test_a_part_retaken_alone_moves_as_in_the_whole_chain_retaken(method):
+    """A part reaches out to beads that felt no force in the step (constant velocities), so
+    its sub-steps alone (compiled loop) give what sub-stepping the whole chain gives inside
+    it (NumPy path), and the rest keeps its plain step."""
+    chain, z0 = granular_gas()
+    scheme = sim.FIXED_STEP_METHODS[method]
+    fast, slow = (scheme(ChainODE(chain), 0.0, z0, 0.5, dt=0.01, compiled=compiled,
+                         contact_substeps=4) for compiled in (True, False))
+    while fast.status == "running":
+        fast.step()
+        slow.step()
+    np.testing.assert_allclose(fast.z, slow.z, rtol=1e-11, atol=1e-13)
+    assert fast.system.n_fev == slow.system.n_fev
+    assert fast.n_refined == slow.n_refined > 0
+    # parts, not the whole chain: fewer bead-steps retaken than whole-chain retakes would take
+    whole = fast.n_refined * 4 * chain.n_beads
+    assert 0 < fast.stepper.refined_bead_steps < whole / 3
 
 
 def _assert_steps_agree(method, exponent, contact_substeps):

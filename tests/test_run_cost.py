@@ -18,7 +18,11 @@ def test_the_breakdown_counts_the_work_of_the_run(hertz):
     r = hertz
     assert r["steps"] > 0 and 0 <= r["refined"] <= r["steps"]
     assert r["fev"] >= 6 * r["steps"]   # Blanes-Moan: six force evaluations a step
-    assert r["contact_evaluations"] == pytest.approx(r["fev"] * (r["window_mean"] - 1))
+    # at least the plain steps' contacts, at most every evaluation over the whole window (the
+    # retaken parts are no wider than the window)
+    plain = 6 * r["steps"] * (r["window_mean"] - 1)
+    assert plain < r["contact_evaluations"] <= r["fev"] * r["window_mean"]
+    assert 0 < r["refined_bead_steps"] <= r["refined"] * 4 * r["window_widest"]
     assert 2 <= r["window_median"] <= r["window_p90"] <= r["window_widest"] <= 100
     # a Hertz chain never takes the generic power
     assert r["power_time"] == 0 and r["power_share"] == 0
