@@ -39,6 +39,16 @@ from sim.power import nearest_integer, power
 HERTZ, HALF_INTEGER, GENERIC, _NO_FORCES = 1, 2, 0, -1
 HALF_INTEGER_EXPONENTS = tuple(k / 2 for k in range(4, 12))
 
+#: Compression rate (scaled: the striker's speed is one) below which a contact that opens or
+#: closes does not make a step be retaken in sub-steps (``contact_substeps``): the error of
+#: such a step falls with a high power of that rate, and in a disordered chain's trail slow
+#: crossings happen nearly every step, where refining them all would cost more than it gains.
+HARD_CROSSING = 0.05
+#: Steps over which a bead's gaps must stay open, at their closing rates, for the bead to
+#: count as free in a step (:func:`crossing_segments`): a step's stages reach no further than
+#: the step itself, and the margin covers the change of rate within it.
+FREE_REACH = 2.0
+
 # Loops over beads run over unsigned indices: numba then leaves out its negative-index
 # wraparound, whose per-access select otherwise keeps LLVM from vectorising them (measured:
 # the Hertz force pass 2x and a velocity Verlet step 2.6x faster). Unsigned and signed
@@ -327,14 +337,13 @@ def _free_bead(z_old, z_new, j, lo, hi, delta, w_ext, wall, horizon):
 
 
 @numba.njit(cache=True, _nrt=False)
-def crossing_segments(z_old, z_new, lo, hi, delta, w_ext, wall, min_change, horizon,
-                      segments):
+def crossing_segments(z_old, z_new, lo, hi, delta, w_ext, wall, h, segments):
     """The parts of the window a step must be retaken in, around its contact crossings.
 
     Each part ``[a, b)`` holds the contacts that opened or closed (by the rule of
-    :func:`contact_crossed`) and reaches out to the nearest free bead on either side
-    (:func:`_free_bead`, with ``horizon`` the reach of the step's stages), or to the window's
-    edge. A free bead moves at a constant velocity through the step, so a part evolves over
+    :func:`contact_crossed`, faster than :data:`HARD_CROSSING`) and reaches out to the nearest
+    free bead on either side (:func:`_free_bead`, over :data:`FREE_REACH` steps), or to the
+    window's edge. A free bead moves at a constant velocity through the step, so a part evolves over
     the step independently of the rest of the window: retaken alone, from ``z_old``, in
     sub-steps, it gives what retaking the whole window would give inside the part.
 
@@ -350,8 +359,8 @@ def crossing_segments(z_old, z_new, lo, hi, delta, w_ext, wall, min_change, hori
         External forces (a bead under one is never free).
     wall : ndarray, shape (8,)
         The walls of :class:`Kernel`.
-    min_change, horizon : float
-        The crossing rule's least change of compression, and the stages' reach (scaled time).
+    h : float
+        The step (scaled time).
     segments : ndarray, shape (N, 2), int
         Receives the parts ``(a, b)``, in order.
 
@@ -360,6 +369,7 @@ def crossing_segments(z_old, z_new, lo, hi, delta, w_ext, wall, min_change, hori
     int
         How many parts (0 when no contact crossed).
     """
+    min_change, horizon = HARD_CROSSING * h, FREE_REACH * h
     count = 0
     i = lo
     while i < hi - 1:

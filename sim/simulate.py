@@ -95,7 +95,7 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
         The step of a fixed-step scheme (chain's time units); required for those.
     contact_substeps : int
         Fixed-step schemes: where a contact opens or closes in a step at more than
-        ``sim.symplectic.HARD_CROSSING`` of the striker's speed, retake the step in this many
+        ``sim.compiled.HARD_CROSSING`` of the striker's speed, retake the step in this many
         sub-steps (1: never), over the beads between the nearest force-free beads on either
         side (:func:`sim.compiled.crossing_segments`): the force law is not smooth there, and
         the rest of the chain is not touched by it. On a steel Hertz chain of 200 beads

@@ -26,14 +26,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from sim.compiled import Kernel, crossing_segments
 from sim.dense import differences
 from sim.integrators import Integrator
-
-#: Compression rate (scaled: the striker's speed is one) below which a contact that opens or
-#: closes does not make a step be retaken in sub-steps (``contact_substeps``): the error of
-#: such a step falls with a high power of that rate, and in a disordered chain's trail slow
-#: crossings happen nearly every step, where refining them all would cost more than it gains.
-HARD_CROSSING = 0.05
+from sim.window import WindowedStepper
 
 
 class Splitting(Integrator):
@@ -74,9 +70,6 @@ class Splitting(Integrator):
             raise ValueError("the active window and paced steps run in the compiled kernel: "
                              "pass compiled=True")
         if compiled:
-            from sim.compiled import Kernel
-            from sim.window import WindowedStepper
-
             self.stepper = WindowedStepper(Kernel(system), self.z, self.t, window=window)
             self._kinds = np.array([0 if kind == "kick" else 1 for kind, _ in self._stages])
             self._coefs = np.array([c for _, c in self._stages])
@@ -145,13 +138,10 @@ class Splitting(Integrator):
         """``z_new`` with the parts of the chain around its contact crossings retaken in
         sub-steps (:func:`sim.compiled.crossing_segments`, the rule of the compiled loop):
         the whole chain is sub-stepped and the parts are taken from it."""
-        from sim.compiled import crossing_segments
-        from sim.window import GROW_STEPS
-
         n = self.system.n_beads
         segments = np.empty((n, 2), dtype=np.int64)
         count = crossing_segments(z_old, z_new, 0, n, self.system.delta, self.system.w_ext,
-                                  self._walls, HARD_CROSSING * h, GROW_STEPS * h, segments)
+                                  self._walls, h, segments)
         if count == 0:
             return z_new
         self._n_refined += 1

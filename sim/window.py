@@ -51,7 +51,6 @@ import numba
 import numpy as np
 
 from sim.compiled import Kernel, crossing_segments, splitting_step, window_energy
-from sim.symplectic import HARD_CROSSING
 
 #: Contact force (relative to the scale force) below which a contact counts as force-free.
 FORCE_FREE = 1e-12
@@ -414,9 +413,9 @@ def advance(z, since, tree, fs, ist, params, t_stop, max_steps, dt, kinds, coefs
             probe_out, levels):
     """Take up to ``max_steps`` steps of size ``dt`` (the last one landing on ``t_stop``).
 
-    ``params = [threshold, e0, e_in, blow-up limit, has external forces, hard crossing,
-    paced]``; ``paced`` non-zero paces the steps by the contacts' ``levels`` (N + 1: the
-    contacts, then the left and right walls; :func:`_pace`), ``fs[_H]`` being the step now.
+    ``params = [threshold, e0, e_in, blow-up limit, has external forces, paced]``; ``paced``
+    non-zero paces the steps by the contacts' ``levels`` (N + 1: the contacts, then the left
+    and right walls; :func:`_pace`), ``fs[_H]`` being the step now.
     After every step the window's energy (plus the coasting beads' constant kinetic energy) is
     compared with ``e0``; a non-finite energy or an error above the blow-up limit (relative to
     the energy ``e_in`` at the start, or to the peak kinetic energy when there is none) stops the loop.
@@ -427,7 +426,7 @@ def advance(z, since, tree, fs, ist, params, t_stop, max_steps, dt, kinds, coefs
     NON_FINITE, BLEW_UP.
     """
     threshold, e0, e_in, blow_up = params[0], params[1], params[2], params[3]
-    paced = params[6] != 0.0
+    paced = params[5] != 0.0
     n_beads = masses.shape[0]
     delta, nm1, na, law_code, inv_m, w_ext, wall = kchain
     law = law_code[0]
@@ -457,8 +456,7 @@ def advance(z, since, tree, fs, ist, params, t_stop, max_steps, dt, kinds, coefs
             # the force law is not smooth where a contact opens or closes: retake the parts
             # of the window around such contacts in sub-steps, which is where a fixed step
             # loses most of its accuracy
-            count = crossing_segments(saved, z, lo, hi, delta, w_ext, wall, params[5] * step,
-                                      GROW_STEPS * step, segments)
+            count = crossing_segments(saved, z, lo, hi, delta, w_ext, wall, step, segments)
             if count:
                 ist[_N_REFINED] += 1
                 ist[_N_FEV] += _retake(z, saved, segments, count, lo, hi, step, substeps, kinds,
@@ -542,7 +540,7 @@ class WindowedStepper:
         self.ist[_ON] = int(bool(window))
         self.tree = np.full(2 * 2 ** int(np.ceil(np.log2(n + 1))), np.inf)
         self.params = np.array([force_free_overlap(kernel), 0.0, 0.0, np.inf,
-                                float(np.any(kernel.chain[5] != 0.0)), HARD_CROSSING, 0.0])
+                                float(np.any(kernel.chain[5] != 0.0)), 0.0])
         self.levels = np.zeros(n + 1, dtype=np.int64)
         lo, hi = (self._initial_window() if window else (0, n))
         self.ist[_LO], self.ist[_HI], self.ist[_WIDEST] = lo, hi, hi - lo
@@ -589,7 +587,7 @@ class WindowedStepper:
         levels = np.floor(PACE_LEVELS * np.log2(periods / reference))
         self.levels[:] = np.where(np.isfinite(periods),
                                   np.clip(levels, -PACE_RANGE, PACE_RANGE), PACE_RANGE + 1)
-        self.params[6] = 1.0
+        self.params[5] = 1.0
         self.fs[_H] = dt
         self.ist[_LEVEL_NOW] = self.ist[_LEVEL_BEFORE] = PACE_RANGE + 1
 

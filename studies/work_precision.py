@@ -188,7 +188,7 @@ QUICK_RTOLS = {"DOP853": (1e-7, 1e-9, 1e-10), "RK45": (1e-6,), "LSODA": (1e-6,),
                "BDF": (1e-5,), "Radau": (1e-4,)}
 QUICK_PER_BEAD = {"verlet": (20, 100), "pefrl": (10, 40), "blanes_moan": (10, 30, 60)}
 #: Sub-steps of the refined fixed-step runs: a step in which a contact opens or closes faster
-#: than :data:`sim.symplectic.HARD_CROSSING` is retaken in that many sub-steps.
+#: than :data:`sim.compiled.HARD_CROSSING` is retaken in that many sub-steps.
 REFINED_SUBSTEPS = 4
 #: Steps per bead transit of the refined runs (``contact_substeps = REFINED_SUBSTEPS``). The
 #: disordered chain is where they pay: its energy error comes from the contacts that close and

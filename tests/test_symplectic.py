@@ -139,16 +139,13 @@ def test_a_step_is_retaken_around_each_crossing_out_to_the_nearest_free_beads():
     new[2:11:2] = (0.01, 0.002, -3.0, -3.0, -0.002)   # contact 1 closes, contact 4 opens
     segments = np.empty((6, 2), dtype=np.int64)
     walls = np.zeros(8)
-    count = crossing_segments(old, new, 0, 6, system.delta, np.zeros(6), walls, 1e-4, 0.1,
-                              segments)
+    count = crossing_segments(old, new, 0, 6, system.delta, np.zeros(6), walls, 0.05, segments)
     assert segments[:count].tolist() == [[0, 3], [4, 6]]
     # a bead under an external force is not free (its velocity changes in the step)
-    count = crossing_segments(old, new, 0, 6, system.delta, np.eye(6)[3], walls, 1e-4, 0.1,
-                              segments)
+    count = crossing_segments(old, new, 0, 6, system.delta, np.eye(6)[3], walls, 0.05, segments)
     assert segments[:count].tolist() == [[0, 6]]
     # nor is one whose gap would close within the stages' reach
     fast = new.copy()
     fast[2 * 3 + 1] = 40.0     # bead 3 runs at 40: a gap of 3 is crossed within 0.1
-    count = crossing_segments(old, fast, 0, 6, system.delta, np.zeros(6), walls, 1e-4, 0.1,
-                              segments)
+    count = crossing_segments(old, fast, 0, 6, system.delta, np.zeros(6), walls, 0.05, segments)
     assert segments[:count].tolist() == [[0, 6]]
