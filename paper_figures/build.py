@@ -18,8 +18,8 @@ from tqdm import tqdm
 
 from paper_figures import FIGURES
 from paper_figures.context import FigureContext
-from quasiparticle.cli import Parser, output_folder, positive_int
 from sim.storage import package_version
+from studies.arguments import Parser, output_folder, positive_int
 
 
 def build(ctx: FigureContext, names=FIGURES, progress=True) -> list[dict]:

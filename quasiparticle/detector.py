@@ -34,6 +34,8 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
+from sim import observers
+
 #: The kinds of event a timeline holds (its ``kind`` column).
 EVENT_KINDS = ("gap_open", "gap_close", "excite", "relax", "cluster_birth", "cluster_merge",
                "cluster_split", "cluster_death")
@@ -58,8 +60,9 @@ def event_frame(rows, sources=()) -> pd.DataFrame:
                              ignore_index=True)
 
 
-class Observer:
-    """Anything with ``prepare``, ``update`` and ``conclude`` can also run offline."""
+class Observer(observers.Observer):
+    """An observer of :mod:`sim.observers` (``prepare``, ``update``, ``conclude``) that can
+    also run offline, over a run that kept its dense output."""
 
     def run(self, run):
         """Apply ``self`` offline to a run that kept its dense output; returns self."""

@@ -14,6 +14,7 @@ import numpy as np
 import scipy.optimize
 
 from sim._validate import as_float
+from sim.observers import SaveRequest
 from sim.state import State
 
 #: Quintic Hermite basis on [0, 1]: rows are the weights of (f0, h f0', h^2 f0'', f1, h f1',
@@ -74,6 +75,14 @@ class Probe:
         self.beads = np.array([b % n for b in self._requested], dtype=np.int64)
         self._t, self._v, self._a, self._jerk = [], [], [], []
         self.snapshots = {}
+
+    @property
+    def save_request(self) -> SaveRequest:
+        """The beads sampled at every step end and the snapshot times (:mod:`sim.observers`)."""
+        return SaveRequest(self.beads, self.times)
+
+    def conclude(self):
+        """Nothing to finish: the samples are complete when the run ends."""
 
     # ---------------------------------------------------------------- filled by the engine
     def record(self, t, v, a, jerk):

@@ -15,7 +15,7 @@ from sim.chain import Chain
 from sim.dense import Step, StepRecord
 from sim.integrators import ADAPTIVE_METHODS
 from sim.model import ChainODE
-from sim.probe import Probe
+from sim.observers import Saving, as_observer
 from sim.run import AccuracyWarning, BudgetWarning, Run, SimulationError, Stats, Status, StepSizeWarning
 from sim.state import State
 from sim.stop import as_stop_rule
@@ -65,8 +65,9 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
     observers : sequence
         Objects with ``update(step)`` (and optionally ``prepare(chain, state)`` and
         ``conclude()``), or callables ``f(step)``, called after each accepted step with a
-        read-only :class:`sim.dense.Step`; or :class:`sim.Probe` objects, which declare the
-        beads and times they need. A fixed-step run whose observers are all probes, with
+        read-only :class:`sim.dense.Step` (:mod:`sim.observers`). An observer may instead
+        declare the beads and times it needs (:class:`sim.observers.Saving`, as
+        :class:`sim.Probe` does). A fixed-step run whose observers all do, with
         ``keep="none"`` and no ``stop``, never leaves its compiled loop (the fast path).
     stop : StopRule or callable, optional
         ``sim.SteadyState()``, ``sim.PulseReaches(bead)``, or ``f(step) -> bool``.
@@ -179,10 +180,7 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
     guards.check_energy_scale(scales)
     if callable(observers) or hasattr(observers, "update"):
         raise ValueError("observers must be a sequence, e.g. observers=[detector]")
-    observers = list(observers)
-    for k, obs in enumerate(observers):
-        if not (hasattr(obs, "update") or callable(obs)):
-            raise ValueError(f"observers[{k}] must have update(step) or be callable; got {obs!r}")
+    observers = [as_observer(obs, f"observers[{k}]") for k, obs in enumerate(observers)]
 
     system = ChainODE(scales.scale_chain(chain))
     z0 = system.pack(state.u / scales.length, state.v / scales.velocity)
@@ -239,15 +237,14 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
     if stop_rule is not None:
         stop_rule.prepare(chain)
     for obs in observers:
-        if hasattr(obs, "prepare"):
-            obs.prepare(chain, state)
+        obs.prepare(chain, state)
 
     driver = _Driver(system, scales, integrator)
     progress = guards.Progress(t_bound, max_steps, memory_limit if keep == "dense" else np.inf,
                                scales.time, chain.n_beads)
     stepper = getattr(integrator, "stepper", None)
     fast = (stepper is not None and keep == "none" and stop_rule is None and t_end is not None
-            and all(isinstance(obs, Probe) for obs in observers))
+            and all(isinstance(obs, Saving) for obs in observers))
     started = time.perf_counter()
     interrupt = None
     try:
@@ -268,8 +265,7 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
     wall_time = time.perf_counter() - started
     if interrupt is None:
         for obs in observers:
-            if hasattr(obs, "conclude"):
-                obs.conclude()
+            obs.conclude()
     if not status.failed and not driver.worst <= BLOW_UP:   # the last step counts too
         status, message, reason = driver.blew_up(driver.t_end)
 
@@ -425,7 +421,7 @@ class _Driver:
                 self.records.append(record)
                 self.nbytes += record.nbytes
             for obs in observers:
-                (obs.update if hasattr(obs, "update") else obs)(step)
+                obs.update(step)
             previous = record
             self.final, self.t_end = record, step.t
             if t_stop is not None:
@@ -452,25 +448,27 @@ class _Driver:
         return (Status.UNSTABLE, f"energy error {self.worst:.2e} at t = {t:.6g}: "
                                  f"{Status.UNSTABLE.remedy}", "failure")
 
-    def run_compiled(self, t_end, probes, max_steps):
-        """The fast path: the compiled loop of a fixed-step scheme, left only for the probes.
+    def run_compiled(self, t_end, savers, max_steps):
+        """The fast path: the compiled loop of a fixed-step scheme, left only for the
+        observers' save requests (:class:`sim.observers.Saving`).
 
-        Energy is checked after every step inside the loop; probes get their samples in
-        batches and their snapshots at steps that land on the requested times.
+        Energy is checked after every step inside the loop; the observers get their samples
+        in batches and their snapshots at steps that land on the requested times.
         """
         integ, stepper, scales = self.integrator, self.integrator.stepper, self.scales
         stepper.set_energy_reference(self.e0, self.e_in, BLOW_UP)
-        beads = np.unique(np.concatenate([p.beads for p in probes])) if probes else \
+        requests = [obs.save_request for obs in savers]
+        beads = np.unique(np.concatenate([r.beads for r in requests])) if requests else \
             np.empty(0, dtype=np.int64)
-        columns = [np.searchsorted(beads, p.beads) for p in probes]
+        columns = [np.searchsorted(beads, r.beads) for r in requests]
         a_scale = scales.velocity / scales.time
         first = self.records[0]
-        for probe, cols in zip(probes, columns, strict=True):
-            probe.record(0.0, first.v[beads][cols] * scales.velocity,
+        for saver, cols in zip(savers, columns, strict=True):
+            saver.record(0.0, first.v[beads][cols] * scales.velocity,
                          first.a[beads][cols] * a_scale,
                          first.jerk[beads][cols] * a_scale / scales.time)
         rows = np.empty((CHUNK if beads.size else 1, 1 + 3 * beads.size))
-        targets = sorted({t for p in probes for t in p.times if t < t_end} | {t_end})
+        targets = sorted({t for r in requests for t in r.times if t < t_end} | {t_end})
         outcome = Status.SUCCESS, "success", "t_end"
         try:
             for target in targets:
@@ -484,9 +482,9 @@ class _Driver:
                         break
                     done, flag = integ.advance(target / scales.time, budget, beads, rows)
                     k = beads.size
-                    for probe, cols in zip(probes, columns, strict=True):
+                    for saver, cols in zip(savers, columns, strict=True):
                         if k and done:
-                            probe.record(rows[:done, 0] * scales.time,
+                            saver.record(rows[:done, 0] * scales.time,
                                          rows[:done, 1:1 + k][:, cols] * scales.velocity,
                                          rows[:done, 1 + k:1 + 2 * k][:, cols] * a_scale,
                                          rows[:done, 1 + 2 * k:][:, cols] * a_scale
@@ -503,13 +501,13 @@ class _Driver:
                         break
                 if outcome[0] is not Status.SUCCESS:
                     break
-                wanted = [p for p in probes if target in p.times]
+                wanted = [obs for obs, r in zip(savers, requests, strict=True) if target in r.times]
                 if wanted:
                     stepper.materialize()
                     u = self.system.displacements(integ.z) * scales.length
                     v = self.system.velocities(integ.z) * scales.velocity
-                    for probe in wanted:
-                        probe.snapshot(target, u, v)
+                    for saver in wanted:
+                        saver.snapshot(target, u, v)
         finally:
             # also on Ctrl-C: the run keeps the state and the energy error reached so far
             stepper.materialize()

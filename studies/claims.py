@@ -168,7 +168,7 @@ def gather(folder) -> pd.DataFrame:
 
 def main(argv=None) -> int:
     """qp claims: every claim with its verdict, from the tables that qp study wrote."""
-    from quasiparticle.cli import Parser, output_folder
+    from studies.arguments import Parser, output_folder
     from studies.tables import write_table
 
     parser = Parser(prog="qp claims", description=main.__doc__.split(":")[1].strip())

@@ -28,7 +28,7 @@ import numpy as np
 import pandas as pd
 
 import sim
-from quasiparticle.cli import Parser
+from studies.arguments import Parser
 from studies.sweep import progress
 
 CASES = ("smooth", "two-body", "striker")

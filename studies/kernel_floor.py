@@ -23,9 +23,9 @@ from statistics import median
 import numpy as np
 
 import sim
-from quasiparticle.cli import Parser, positive_float, positive_int
 from sim.compiled import Kernel
 from sim.model import ChainODE
+from studies.arguments import Parser, positive_float, positive_int
 
 
 def _timed(func):

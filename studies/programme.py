@@ -26,7 +26,7 @@ import time
 from pathlib import Path
 
 import sim
-from quasiparticle.cli import Parser, output_folder, positive_int
+from studies.arguments import Parser, output_folder, positive_int
 from studies.claims import summarize_claims
 from studies.sweep import Cache, LocalPool, cache_info, clear_cache, code_revision, open_executor
 from studies.tables import write_table

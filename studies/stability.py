@@ -79,7 +79,7 @@ import pandas as pd
 from scipy.special import gamma
 
 import sim
-from quasiparticle.cli import Parser, output_folder, positive_float, positive_int
+from studies.arguments import Parser, output_folder, positive_float, positive_int
 from studies.sweep import progress, save_figure
 
 #: The cases, in the order they are reported.

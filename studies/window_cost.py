@@ -26,8 +26,8 @@ import statistics
 import numpy as np
 
 import sim
-from quasiparticle.cli import Parser, positive_float, positive_int
 from studies import work_precision as wp
+from studies.arguments import Parser, positive_float, positive_int
 from studies.run_cost import SETTINGS, arrival_time, front, scene_run
 
 #: Chain lengths timed, shortest first (the ratios are to the shortest).

@@ -116,8 +116,8 @@ import pandas as pd
 import scipy.optimize
 
 import sim
-from quasiparticle.cli import Parser, output_folder, positive_int
 from studies import dissertation_solver
+from studies.arguments import Parser, output_folder, positive_int
 from studies.sweep import progress, save_figure
 from studies.tables import write_table
 

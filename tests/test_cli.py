@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 
 import sim
-from quasiparticle.cli import STUDY_COMMANDS, main
+from qp.cli import STUDY_COMMANDS, main
 
 
 def test_demo_prints_a_summary_and_writes_a_png(tmp_path, capsys):
@@ -122,14 +122,14 @@ def test_an_input_the_library_refuses_is_one_line_and_exit_code_2(argv, capsys):
 
 
 def test_an_unexpected_error_keeps_its_traceback(monkeypatch):
-    from quasiparticle import cli
+    from studies import detector_cost
 
-    def broken(n_beads):
+    def broken(*args):
         raise RuntimeError("a bug")
 
-    monkeypatch.setattr(cli, "hertz_scene", broken)
+    monkeypatch.setattr(detector_cost, "measure", broken)
     with pytest.raises(RuntimeError, match="a bug"):
-        main(["wave"])
+        main(["cost"])
 
 
 @pytest.mark.parametrize("where", ["missing/events.csv", "file/events.csv", "."])

@@ -1,17 +1,15 @@
-"""The ``qp`` command line: the demo scene, the wave measurement, the method comparison.
+"""The ``qp`` command line: the demo scene, the wave measurement, the event timeline, and the
+commands of the studies and figures, whose modules it hands their arguments to.
 
-A bad argument ends the command with one line on stderr, ``qp COMMAND: error: MESSAGE``, and
-exit code 2: argparse's checks (:class:`Parser` and the ``type`` functions here, which the
-study modules' parsers share), the checks that need several arguments, and the
-``ValueError`` with which the library refuses an input. Output paths are checked before any
-computation.
+The command line sits above every other package: it parses, calls functions that return data
+(runs, tables, the study modules' reports) and prints. A bad argument ends the command with
+one line on stderr, ``qp COMMAND: error: MESSAGE``, and exit code 2: argparse's checks
+(:mod:`studies.arguments`), the checks that need several arguments, and the ``ValueError``
+with which the library refuses an input. Output paths are checked before any computation.
 """
 
 from __future__ import annotations
 
-import argparse
-import math
-import os
 import sys
 from pathlib import Path
 
@@ -21,82 +19,8 @@ import pandas as pd
 import sim
 from quasiparticle.theory import nesterenko_speed
 from quasiparticle.waves import peak, wave_speed
-
-
-class Parser(argparse.ArgumentParser):
-    """An argument parser whose errors are one line, ``PROG: error: MESSAGE`` (exit code 2)."""
-
-    def error(self, message):
-        """Print ``message`` as one line on stderr and exit with code 2 (no usage text)."""
-        self.exit(2, f"{self.prog}: error: {message}\n")
-
-
-def _checked(kind, text, ok, what):
-    try:
-        value = kind(text)
-    except ValueError:
-        value = None
-    if value is None or not ok(value):
-        raise argparse.ArgumentTypeError(f"must be {what}; got {text!r}")
-    return value
-
-
-def positive_int(text) -> int:
-    """``text`` as an integer >= 1 (an argparse ``type``)."""
-    return _checked(int, text, lambda v: v >= 1, "a positive integer")
-
-
-def nonnegative_int(text) -> int:
-    """``text`` as an integer >= 0 (an argparse ``type``)."""
-    return _checked(int, text, lambda v: v >= 0, "an integer >= 0")
-
-
-def positive_float(text) -> float:
-    """``text`` as a finite number > 0 (an argparse ``type``)."""
-    return _checked(float, text, lambda v: 0 < v < math.inf, "a positive number")
-
-
-def tolerance(text) -> float:
-    """``text`` as a relative tolerance, a number strictly between 0 and 1 (an argparse ``type``)."""
-    return _checked(float, text, lambda v: 0 < v < 1, "a relative tolerance between 0 and 1, such as 1e-9")
-
-
-def _writable(folder: Path, text):
-    if not os.access(folder, os.W_OK | os.X_OK):
-        raise argparse.ArgumentTypeError(f"cannot write to {text}: the folder {folder} is not writable; "
-                                         f"give a path in a folder you may write to")
-
-
-def output_file(text) -> str:
-    """``text`` as the path of a file to write (an argparse ``type``): its folder must exist and
-    be writable."""
-    path = Path(text)
-    if path.is_dir():
-        raise argparse.ArgumentTypeError(f"{text} is a folder: give the path of a file")
-    folder = path.parent
-    if not folder.is_dir():
-        raise argparse.ArgumentTypeError(f"cannot write to {text}: the folder {folder} does not exist; "
-                                         f"create it or give a path in an existing folder")
-    _writable(folder, text)
-    return text
-
-
-def output_folder(text) -> str:
-    """``text`` as a folder to write into, created if need be (an argparse ``type``): the
-    nearest part of it that exists must be a writable folder."""
-    existing = Path(text).absolute()
-    while not existing.exists():
-        existing = existing.parent
-    if not existing.is_dir():
-        raise argparse.ArgumentTypeError(f"cannot write into {text}: {existing} is a file, not a "
-                                         f"folder; give another folder")
-    _writable(existing, text)
-    return text
-
-
-def hertz_scene(n_beads):
-    """The steel Hertz chain of docs/model.md §2 struck at 0.11 m/s (SI units)."""
-    return sim.DISSERTATION_SI.scene("uniform", n_beads=n_beads, exponent=2.5)
+from studies import detector_cost, method_comparison
+from studies.arguments import Parser, nonnegative_int, output_file, output_folder, positive_int, tolerance
 
 
 def print_table(rows):
@@ -166,7 +90,7 @@ def cmd_wave(args):
     if not args.first < args.last < args.beads:
         raise ValueError(f"the wave is timed from bead --first to bead --last of the --beads: need "
                          f"--first < --last < --beads; got {args.first}, {args.last}, {args.beads}")
-    chain, state = hertz_scene(args.beads)
+    chain, state = sim.DISSERTATION_SI.scene("uniform", n_beads=args.beads, exponent=2.5)
     run = sim.simulate(chain, state, method=args.method, rtol=args.rtol,
                        stop=sim.PulseReaches(min(args.last + 20, args.beads - 1)))
     w = wave_speed(run, args.first, args.last)
@@ -190,27 +114,15 @@ def cmd_wave(args):
 
 
 def cmd_compare(args):
-    """Every method on the steel Hertz chain at one tolerance."""
-    chain, state = hertz_scene(args.beads)
-    stop_bead = args.beads - 1 - args.beads // 4
-    rows = []
-    for method in args.methods:
-        run = sim.simulate(chain, state, method=method, rtol=args.rtol,
-                           stop=sim.PulseReaches(stop_bead), raise_on_failure=False)
-        rejected = run.stats.n_rejected
-        rows.append({"method": method, "status": run.status.value,
-                     "wall_time_s": run.stats.wall_time, "steps": run.stats.n_steps,
-                     "rejected": "n/a" if rejected is None else rejected,
-                     "force_evals": run.stats.n_fev,
-                     "jacobians": run.stats.n_jev, "energy_error": run.energy_error,
-                     "energy_error_max": run.energy_error_max,
-                     f"arrival_at_{stop_bead}_ms": run.t_end * 1e3})
-    table = pd.DataFrame(rows)
+    """Every method on the steel Hertz chain at one tolerance (:mod:`studies.method_comparison`)."""
+    table = method_comparison.compare(args.beads, args.rtol, args.methods)
+    bead = method_comparison.stop_bead(args.beads)
     print(f"steel Hertz chain, N = {args.beads}, striker 0.11 m/s, rtol = {args.rtol:g}, "
-          f"until the pulse reaches bead {stop_bead}")
+          f"until the pulse reaches bead {bead}")
+    table = table.rename(columns={"arrival_ms": f"arrival_at_{bead}_ms"})
     with pd.option_context("display.width", 200, "display.max_columns", 20):
         formats = {"wall_time_s": "{:.3f}".format, "energy_error": "{:.2e}".format,
-                   "energy_error_max": "{:.2e}".format, f"arrival_at_{stop_bead}_ms": "{:.8f}".format}
+                   "energy_error_max": "{:.2e}".format, f"arrival_at_{bead}_ms": "{:.8f}".format}
         print(table.to_string(index=False, formatters=formats))
     print("arrival: when the pulse first moves that bead at half the chain's peak speed; "
           "rejected: n/a where the solver does not expose it")
@@ -306,27 +218,13 @@ def cmd_events(args):
 
 
 def cmd_cost(args):
-    """What the default detectors add to a run: medians of repeated runs, one process."""
-    import statistics
-
-    from quasiparticle.analysis import Analysis
-
-    chain, state = hertz_scene(args.beads)
-    stop = sim.PulseReaches(args.beads - 1 - args.beads // 100)
-    plain, detected = [], []
-    for _ in range(args.repeat):
-        plain.append(sim.simulate(chain, state, rtol=args.rtol, stop=stop,
-                                  keep="none").stats.wall_time)
-        analysis = Analysis()
-        run = sim.simulate(chain, state, rtol=args.rtol, stop=stop, keep="none",
-                           observers=[analysis])
-        detected.append(run.stats.wall_time)
-    base, with_detectors = statistics.median(plain), statistics.median(detected)
+    """What the default detectors add to a run (:mod:`studies.detector_cost`)."""
+    r = detector_cost.measure(args.beads, args.rtol, args.repeat)
     print(f"steel Hertz chain, N = {args.beads}, DOP853 rtol = {args.rtol:g}, "
-          f"{run.stats.n_steps} steps, {len(analysis.timeline)} events, {args.repeat} runs each")
-    print_table([("run alone (median)", f"{base:.2f} s"),
-                 ("run with the default detectors (median)", f"{with_detectors:.2f} s"),
-                 ("ratio", f"{with_detectors / base:.2f}")])
+          f"{r['steps']} steps, {r['events']} events, {args.repeat} runs each")
+    print_table([("run alone (median)", f"{r['alone_s']:.2f} s"),
+                 ("run with the default detectors (median)", f"{r['with_detectors_s']:.2f} s"),
+                 ("ratio", f"{r['ratio']:.2f}")])
     return 0
 
 

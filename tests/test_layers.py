@@ -1,0 +1,83 @@
+"""The layer rule: each package imports only the packages below it.
+
+``sim`` (the engine) < ``quasiparticle`` (the analysis) < ``studies`` < ``paper_figures`` <
+``qp`` (the command line). Every import counts, at the top of a module or inside a function,
+and so does a module named in a string (``importlib.import_module("studies.x")``), so a
+dependency cannot hide from the rule. Read from the source (``ast``), nothing is imported.
+"""
+
+import ast
+import re
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+LAYERS = ("sim", "quasiparticle", "studies", "paper_figures", "qp")
+RANK = {name: rank for rank, name in enumerate(LAYERS)}
+MODULE_NAME = re.compile(rf"({'|'.join(LAYERS)})(\.\w+)+")
+
+#: Figure scripts that still run simulations themselves instead of reading a study's tables
+#: or calling a study's functions. The list may only shrink: a figure that stops calling
+#: ``sim.simulate`` must leave it, and no other may join it.
+FIGURES_THAT_SIMULATE = {"genealogy", "impurity_examples", "interface_animation",
+                         "interface_down", "interface_up", "mass_references",
+                         "monodisperse_emergence", "monodisperse_shape", "perturbation"}
+
+
+def modules(package):
+    return sorted((ROOT / package).rglob("*.py"))
+
+
+def named_modules(path):
+    """``(line, module)`` for every project module that ``path`` imports or names in a string."""
+    for node in ast.walk(ast.parse(path.read_text(), filename=str(path))):
+        if isinstance(node, ast.Import):
+            names = [alias.name for alias in node.names]
+        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            names = [node.module]
+        elif isinstance(node, ast.Constant) and isinstance(node.value, str) \
+                and MODULE_NAME.fullmatch(node.value.split(":")[0]):
+            names = [node.value.split(":")[0]]
+        else:
+            continue
+        for name in names:
+            if name.split(".")[0] in RANK:
+                yield node.lineno, name
+
+
+@pytest.mark.parametrize("package", LAYERS)
+def test_a_package_uses_only_the_packages_below_it(package):
+    above = [f"{path.relative_to(ROOT)}:{line}: {name}"
+             for path in modules(package) for line, name in named_modules(path)
+             if RANK[name.split(".")[0]] > RANK[package]]
+    assert not above, f"{package} reaches up to: " + "; ".join(above)
+
+
+def calls_simulate(path):
+    """Whether the module calls ``sim.simulate`` (as ``sim.simulate`` or an imported name)."""
+    tree = ast.parse(path.read_text())
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Attribute) and node.attr == "simulate" \
+                and isinstance(node.value, ast.Name) and node.value.id == "sim":
+            return True
+        if isinstance(node, ast.ImportFrom) and node.module in ("sim", "sim.simulate") \
+                and any(alias.name == "simulate" for alias in node.names):
+            return True
+    return False
+
+
+def test_the_figures_that_simulate_are_the_known_few_and_no_more():
+    simulating = {path.stem for path in modules("paper_figures") if calls_simulate(path)}
+    assert simulating <= FIGURES_THAT_SIMULATE, (
+        f"figures that call sim.simulate: {sorted(simulating - FIGURES_THAT_SIMULATE)}; a figure "
+        f"reads a study's tables or calls a study's functions")
+    assert simulating == FIGURES_THAT_SIMULATE, (
+        f"{sorted(FIGURES_THAT_SIMULATE - simulating)} no longer simulate: take them off the list")
+
+
+def test_the_rule_sees_an_import_inside_a_function_and_a_module_named_in_a_string(tmp_path):
+    module = tmp_path / "probe.py"
+    module.write_text("def f():\n    from studies import bench\n\n"
+                      "COMMANDS = {'figures': 'paper_figures.build:main'}\n")
+    assert sorted(name for _, name in named_modules(module)) == ["paper_figures.build", "studies"]
