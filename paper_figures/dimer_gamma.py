@@ -4,7 +4,7 @@ Top, from the dimer study's table (:mod:`studies.dimer`): gamma per bead against
 n_a`` for each ``n_a`` with the fits' standard errors, and the local minima that
 :func:`studies.dimer.minima` finds (searched on each side of dn = 0, standing out by three
 combined standard errors, refined by the study's search; each with its interval marked).
-Bottom, a run at each minimum (:func:`paper_figures.dimer_motion.run_dimer`): the
+Bottom, a run at each minimum (:func:`studies.dimer.run_dimer`): the
 velocities of four consecutive beads, on which a wave that travels without decaying changes
 its shape periodically. Where no
 significant minimum is found the run is at the grid's dn of the smallest gamma (dn = 0,
@@ -16,8 +16,7 @@ from __future__ import annotations
 import numpy as np
 
 from paper_figures.context import main_for
-from paper_figures.dimer_motion import run_dimer
-from studies.dimer import minima
+from studies.dimer import minima, run_dimer
 
 NAME = "dimer_gamma"
 CAPTION = ("Exponent dimers (SI convention): leading-pulse decay rate gamma against dn = n_b - n_a for "

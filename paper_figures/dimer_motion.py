@@ -6,10 +6,8 @@ A dimer alternates the contact exponents ``n_a, n_b, n_a, ...`` (contact 0 has `
 about a micrometre there, so the contact with the smaller exponent is by far the stiffer:
 for large ``|dn|`` the two beads it joins move as one (their velocities over time are
 shown, for both signs of dn); for intermediate dn the leading pulse radiates and its energy
-decays exponentially (:func:`paper_figures.disorder_decay.track_leading_pulse`, the
-measurement of :mod:`studies.decay` on windowed Blanes-Moan).
-
-:func:`run_dimer` is shared with :mod:`paper_figures.dimer_gamma`.
+decays exponentially (:func:`studies.dimer.run_dimer`, the measurement of
+:mod:`studies.decay` on windowed Blanes-Moan).
 """
 
 from __future__ import annotations
@@ -18,11 +16,9 @@ import numpy as np
 
 import sim
 from paper_figures.context import main_for
-from paper_figures.disorder_decay import scatter, track_leading_pulse
 from quasiparticle.plots import velocity_map
-from studies.decay import MARGIN, TRANSITS
-from studies.dimer import N_BEADS
-from studies.interface import transit
+from studies.decay import fit_scatter
+from studies.dimer import N_BEADS, run_dimer
 
 NAME = "dimer_motion"
 CAPTION = ("Exponent dimers (contacts alternate n_a, n_b; SI convention): top, velocities of four "
@@ -30,8 +26,6 @@ CAPTION = ("Exponent dimers (contacts alternate n_a, n_b; SI convention): top, v
            "intermediate dn with fits E0 exp(-gamma x), and a space-time diagram.\n"
            "Top: the two beads of a pair (same colour, solid and dashed) joined by the smaller, stiffer "
            "exponent move as one; bottom: straight lines on the log scale are exponential decay.")
-#: Steps per bead transit of the uniform chain with the dimer's smaller (stiffer) exponent.
-PER_BEAD = 40
 #: Large |dn|: (n_a, n_b) of the pair panels, and the first bead of the four shown.
 PAIRS = ((2.5, 3.0), (4.0, 3.0))
 PAIR_FIRST = 30
@@ -40,25 +34,6 @@ PAIR_BEADS = 80
 DECAY_NA = 2.5
 DECAY_DN = (0.05, 0.1, 0.2)
 QUICK_BEADS = 120
-
-
-def run_dimer(n_a, n_b, n_beads, *, reach=None, beads=(), snapshots=None, per_bead=PER_BEAD):
-    """A struck dimer run long enough for its pulse to pass bead ``reach`` (default ``N -
-    MARGIN``, as the decay studies), on windowed Blanes-Moan at ``per_bead`` steps per bead
-    transit of the stiffer exponent, with the leading pulse tracked
-    (:func:`paper_figures.disorder_decay.track_leading_pulse`; ``snapshots`` defaults to its).
-
-    The run lasts ``TRANSITS`` transits over ``reach`` beads of the slower exponent's uniform
-    chain, which bounds the dimer's (between both).
-    """
-    conv = sim.DISSERTATION_SI
-    chain, state = conv.scene("dimer", n_a=float(n_a), n_b=float(n_b), n_beads=int(n_beads))
-    reach = n_beads - MARGIN if reach is None else reach
-    slow, fast = max(transit(conv, n_a), transit(conv, n_b)), min(transit(conv, n_a), transit(conv, n_b))
-    options = {} if snapshots is None else {"snapshots": snapshots}
-    res = track_leading_pulse(chain, state, t_end=TRANSITS * slow * reach, dt=fast / per_bead,
-                              beads=beads, **options)
-    return chain, res
 
 
 def pair_mismatch(chain, probe, beads):
@@ -113,8 +88,9 @@ def draw(ctx) -> str:
         xs = np.array([res["x"].min(), res["x"].max()])
         dec.semilogy(xs, fit["E0"] * np.exp(-fit["gamma"] * xs), "-", color=f"C{k}", lw=1.5,
                      label=rf"dn = {dn:+g}: $\gamma$ = ({fit['gamma'] * 1e3:.2f} ± "
-                           rf"{fit['gamma_err'] * 1e3:.2f})·10⁻³, rms {scatter(res):.2f}")
-        gammas.append(f"{fit['gamma']:.3g} ± {fit['gamma_err']:.2g} (dn = {dn:+g}, rms {scatter(res):.2f})")
+                           rf"{fit['gamma_err'] * 1e3:.2f})·10⁻³, rms {fit_scatter(res):.2f}")
+        gammas.append(f"{fit['gamma']:.3g} ± {fit['gamma_err']:.2g} (dn = {dn:+g}, "
+                      f"rms {fit_scatter(res):.2f})")
         if k == len(DECAY_DN) // 2:
             velocity_map(st, res["times"], res["v"], v0)
             st.set_title(f"space-time, n_a = {DECAY_NA:g}, dn = {dn:+g} (N = {n_beads})")

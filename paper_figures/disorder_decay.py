@@ -10,9 +10,6 @@ pulse (:func:`quasiparticle.waves.leading_pulse`) found on ``SNAPSHOTS`` snapsho
 gamma exactly. The same runs give the transfer ``E_i / E_(i-1)`` of the largest kinetic
 energies of neighbouring beads against ``n_i - n_(i-1)``, the exponents right and left of
 bead ``i`` (docs/model.md §5).
-
-:func:`track_leading_pulse` is shared with the dimer
-figures.
 """
 
 from __future__ import annotations
@@ -24,7 +21,7 @@ from paper_figures.context import main_for
 from quasiparticle.plots import velocity_map
 from quasiparticle.waves import energy_transfer
 from studies import decay
-from studies.decay import MARGIN, SNAPSHOTS, START, TRANSITS
+from studies.decay import MARGIN, START, TRANSITS
 from studies.disorder import N_BEADS, PER_BEAD
 from studies.interface import transit
 
@@ -48,31 +45,6 @@ TRANSFER_BEADS = 300
 REACH_MARGIN = 5
 
 
-def track_leading_pulse(chain, state, *, t_end, dt, snapshots=SNAPSHOTS, beads=()):
-    """The study's measurement (:func:`studies.decay.track_leading_pulse` and
-    :func:`studies.decay.fit_decay`) on windowed Blanes-Moan at step ``dt`` to ``t_end``, with
-    the snapshots' velocities kept for drawing.
-
-    Returns
-    -------
-    dict
-        ``run``, ``probe``, ``times`` (K,), ``v`` (K, N) velocities of the snapshots, the
-        leading pulse kept in ``[START, N - MARGIN]``: ``t``, ``x`` (beads), ``e`` (J), and
-        ``fit`` (with ``x_overtake``, where the trail overtakes the pulse).
-    """
-    res = decay.track_leading_pulse(chain, state, t_end, dt=dt, snapshots=snapshots,
-                                    beads=beads)
-    run, probe = res["run"], res["probe"]
-    if run.status.failed:
-        raise RuntimeError(f"run failed ({run.status.value}): {run.status.remedy}")
-    times = np.array(sorted(probe.snapshots))
-    fit = decay.fit_decay(res["x"], res["e"]) if res["x"].size >= 3 else {
-        "gamma": np.nan, "gamma_err": np.nan, "E0": np.nan, "points": res["x"].size,
-        "x_overtake": np.nan}
-    return {**res, "times": times, "v": np.array([probe.snapshots[t].v for t in times]),
-            "fit": fit}
-
-
 def transfer(chain, probe, first, last):
     """``dn_i = n_i - n_(i-1)`` and ``E_i / E_(i-1)`` (:func:`quasiparticle.waves.energy_transfer`)
     for the beads ``first < i <= last`` (all probed, and all reached by the pulse)."""
@@ -80,15 +52,6 @@ def transfer(chain, probe, first, last):
     beads = np.arange(first + 1, last + 1)
     return (chain.exponents[beads] - chain.exponents[beads - 1],
             energy_transfer(probe.v[:, k], chain.masses[first:last + 1]))
-
-
-def scatter(res) -> float:
-    """RMS of ``log E`` about the exponential fit of :func:`track_leading_pulse` over the
-    fitted range (before the trail overtakes the pulse; 0: exact)."""
-    fit = res["fit"]
-    fitted = ~(res["x"] > fit["x_overtake"])
-    x, e = res["x"][fitted], res["e"][fitted]
-    return float(np.sqrt(np.mean((np.log(e / fit["E0"]) + fit["gamma"] * x) ** 2)))
 
 
 def _gamma_label(fit) -> str:
@@ -110,7 +73,7 @@ def draw(ctx) -> str:
         chain, state = conv.scene("disordered", n_mean=n_mean, epsilon=eps, seed=SEED,
                                   n_beads=n_beads)
         tau = transits[n_mean]
-        res = track_leading_pulse(chain, state, t_end=TRANSITS * tau * (n_beads - MARGIN),
+        res = decay.tracked_decay(chain, state, t_end=TRANSITS * tau * (n_beads - MARGIN),
                                   dt=tau / PER_BEAD, beads=np.arange(first, last + 1))
         fit, c = res["fit"], colors[(n_mean, eps)]
         label = f"n̄ = {n_mean:g}, ε = {eps:g}"
@@ -119,13 +82,13 @@ def draw(ctx) -> str:
         end = fit["x_overtake"] if np.isfinite(fit["x_overtake"]) else res["x"].max()
         xs = np.array([res["x"].min(), end])
         dec.semilogy(xs, fit["E0"] * np.exp(-fit["gamma"] * xs), "-", color=c, lw=1.5,
-                     label=f"{label}: {_gamma_label(fit)}, rms {scatter(res):.2f}")
+                     label=f"{label}: {_gamma_label(fit)}, rms {decay.fit_scatter(res):.2f}")
         if np.isfinite(fit["x_overtake"]):
             dec.axvline(end, color=c, ls=":", lw=1)
         overtake = (f", trail overtakes at bead {fit['x_overtake']:.0f}"
                     if np.isfinite(fit["x_overtake"]) else "")
         keys.append(f"n̄={n_mean:g} ε={eps:g}: gamma = {fit['gamma']:.3g} ± {fit['gamma_err']:.2g} "
-                    f"(rms {scatter(res):.2f}{overtake})")
+                    f"(rms {decay.fit_scatter(res):.2f}{overtake})")
         top = max(top, res["e"].max())
         reached = min(last, int(res["x"].max()) - REACH_MARGIN)   # beads the pulse passed
         dn, ratio = transfer(chain, res["probe"], first, reached)

@@ -158,6 +158,14 @@ def fit_decay(x, e) -> dict:
     return {**fit, "x_overtake": x_overtake, "gamma_late": gamma_late}
 
 
+def _fit_if_enough(x, e) -> dict:
+    """:func:`fit_decay` of the tracked positions, or NaNs (and the count) below three."""
+    if x.size >= 3:
+        return fit_decay(x, e)
+    return {"gamma": np.nan, "gamma_err": np.nan, "E0": np.nan, "points": int(x.size),
+            "x_overtake": np.nan, "gamma_late": np.nan}
+
+
 def measure_decay(chain, state, *, rtol=1e-8, dt=None, transit=None, peaks_at=()) -> dict:
     """Run the chain and fit the leading pulse's energy decay (:func:`fit_decay`).
 
@@ -188,9 +196,7 @@ def measure_decay(chain, state, *, rtol=1e-8, dt=None, transit=None, peaks_at=()
         t_end = TRANSITS * transit * stop
     found = track_leading_pulse(chain, state, t_end, dt=dt, rtol=rtol, beads=peaks_at)
     x, e, run = found["x"], found["e"], found["run"]
-    fit = fit_decay(x, e) if x.size >= 3 else {"gamma": np.nan, "gamma_err": np.nan,
-                                                "E0": np.nan, "points": int(x.size),
-                                                "x_overtake": np.nan, "gamma_late": np.nan}
+    fit = _fit_if_enough(x, e)
     fitted = x[x < fit["x_overtake"]] if np.isfinite(fit["x_overtake"]) else x
     ok, note = fit_quality(fit["points"], float(np.ptp(fitted)) if fitted.size else 0.0,
                            fit["x_overtake"])
@@ -203,6 +209,36 @@ def measure_decay(chain, state, *, rtol=1e-8, dt=None, transit=None, peaks_at=()
         probe = found["probe"]
         out["peaks"] = [float(v) for v in sampled_peaks(probe.t, probe.v)[1]]
     return out
+
+
+def tracked_decay(chain, state, *, t_end, dt, snapshots=SNAPSHOTS, beads=()):
+    """The study's measurement (:func:`track_leading_pulse` and :func:`fit_decay`) on windowed
+    Blanes-Moan at step ``dt`` to ``t_end``, with the snapshots' velocities kept for drawing.
+
+    Returns
+    -------
+    dict
+        ``run``, ``probe``, ``times`` (K,), ``v`` (K, N) velocities of the snapshots, the
+        leading pulse kept in ``[START, N - MARGIN]``: ``t``, ``x`` (beads), ``e`` (J), and
+        ``fit`` (with ``x_overtake``, where the trail overtakes the pulse).
+    """
+    res = track_leading_pulse(chain, state, t_end, dt=dt, snapshots=snapshots, beads=beads)
+    run, probe = res["run"], res["probe"]
+    if run.status.failed:
+        raise RuntimeError(f"run failed ({run.status.value}): {run.status.remedy}")
+    times = np.array(sorted(probe.snapshots))
+    fit = _fit_if_enough(res["x"], res["e"])
+    return {**res, "times": times, "v": np.array([probe.snapshots[t].v for t in times]),
+            "fit": fit}
+
+
+def fit_scatter(res) -> float:
+    """RMS of ``log E`` about the exponential fit of :func:`tracked_decay` over the
+    fitted range (before the trail overtakes the pulse; 0: exact)."""
+    fit = res["fit"]
+    fitted = ~(res["x"] > fit["x_overtake"])
+    x, e = res["x"][fitted], res["e"][fitted]
+    return float(np.sqrt(np.mean((np.log(e / fit["E0"]) + fit["gamma"] * x) ** 2)))
 
 
 def fit_quality(points, span, x_overtake) -> tuple[bool, str]:

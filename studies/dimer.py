@@ -24,7 +24,7 @@ import pandas as pd
 
 import sim
 from studies.claims import claim_row, claims_frame, not_measured, successful
-from studies.decay import measure_decay
+from studies.decay import MARGIN, TRANSITS, measure_decay, tracked_decay
 from studies.interface import transit
 from studies.search import Extrema, Scan, coarse_points, grid_or_search
 
@@ -72,6 +72,25 @@ def run_point(*, n_a, n_b, n_beads=N_BEADS) -> dict:
     return {"n_a": float(n_a), "n_b": float(n_b), "dn": float(n_b) - float(n_a),
             "n_beads": int(n_beads), "convention": conv.name, **decay,
             "wall_time": time.perf_counter() - started}
+
+
+def run_dimer(n_a, n_b, n_beads, *, reach=None, beads=(), snapshots=None, per_bead=PER_BEAD):
+    """A struck dimer run long enough for its pulse to pass bead ``reach`` (default ``N -
+    MARGIN``, as the decay studies), on windowed Blanes-Moan at ``per_bead`` steps per bead
+    transit of the stiffer exponent, with the leading pulse tracked
+    (:func:`studies.decay.tracked_decay`; ``snapshots`` defaults to its).
+
+    The run lasts ``TRANSITS`` transits over ``reach`` beads of the slower exponent's uniform
+    chain, which bounds the dimer's (between both).
+    """
+    conv = sim.DISSERTATION_SI
+    chain, state = conv.scene("dimer", n_a=float(n_a), n_b=float(n_b), n_beads=int(n_beads))
+    reach = n_beads - MARGIN if reach is None else reach
+    slow, fast = max(transit(conv, n_a), transit(conv, n_b)), min(transit(conv, n_a), transit(conv, n_b))
+    options = {} if snapshots is None else {"snapshots": snapshots}
+    res = tracked_decay(chain, state, t_end=TRANSITS * slow * reach, dt=fast / per_bead,
+                        beads=beads, **options)
+    return chain, res
 
 
 def gamma_of(rows: pd.DataFrame) -> tuple[float, float]:

@@ -81,3 +81,14 @@ def test_the_rule_sees_an_import_inside_a_function_and_a_module_named_in_a_strin
     module.write_text("def f():\n    from studies import bench\n\n"
                       "COMMANDS = {'figures': 'paper_figures.build:main'}\n")
     assert sorted(name for _, name in named_modules(module)) == ["paper_figures.build", "studies"]
+
+
+def test_no_figure_imports_another_figure():
+    """Figures share what they measure through the studies; only the figures' common frame
+    (:mod:`paper_figures.context`) and the index that builds them all are shared."""
+    shared = {"paper_figures", "paper_figures.context"}
+    crossing = [f"{path.stem}:{line}: {name}" for path in modules("paper_figures")
+                if path.stem not in ("build", "__init__")
+                for line, name in named_modules(path)
+                if name.startswith("paper_figures") and name not in shared]
+    assert not crossing, "figures importing figures: " + "; ".join(crossing)
