@@ -362,6 +362,22 @@ def _pace(fs, ist, level, dt):
 
 
 @numba.njit(cache=True, _nrt=False)
+def _substeps(z, saved, a, b, h, substeps, kinds, coefs, kchain, force, wall_force, fs):
+    """The beads ``[a, b)`` brought back to ``saved`` and taken ``substeps`` steps of ``h``;
+    returns the force evaluations."""
+    delta, nm1, na, law_code, inv_m, w_ext, wall = kchain
+    for k in range(np.uint64(2 * a), np.uint64(2 * b + 1)):
+        z[k] = saved[k]
+    have, evaluations = False, 0
+    for _ in range(substeps):
+        have, used = splitting_step(z, a, b, h, kinds, coefs, delta, nm1, na, law_code[0], inv_m,
+                                    w_ext, wall, force, wall_force, have)
+        evaluations += used
+    fs[_REFINED_BEAD_STEPS] += (b - a) * substeps
+    return evaluations
+
+
+@numba.njit(cache=True, _nrt=False)
 def _retake(z, saved, segments, count, lo, hi, step, substeps, kinds, coefs, kchain, force,
             wall_force, fs):
     """Retake the step's parts ``segments[:count]`` (:func:`sim.compiled.crossing_segments`)
@@ -371,8 +387,7 @@ def _retake(z, saved, segments, count, lo, hi, step, substeps, kinds, coefs, kch
 
     The forces and wall forces left are those at the new state, as after the step itself.
     """
-    delta, nm1, na, law_code, inv_m, w_ext, wall = kchain
-    law = law_code[0]
+    delta, inv_m = kchain[0], kchain[4]
     n_beads = inv_m.shape[0]
     h = step / substeps
     left_wall, right_wall = wall_force[0], wall_force[1]
@@ -380,15 +395,9 @@ def _retake(z, saved, segments, count, lo, hi, step, substeps, kinds, coefs, kch
     alone = True
     for s in range(count):
         a, b = segments[s, 0], segments[s, 1]
-        for k in range(np.uint64(2 * a), np.uint64(2 * b + 1)):
-            z[k] = saved[k]
-        have = False
-        for _ in range(substeps):
-            have, used = splitting_step(z, a, b, h, kinds, coefs, delta, nm1, na, law, inv_m,
-                                        w_ext, wall, force, wall_force, have)
-            if s == 0:
-                evaluations += used
-        fs[_REFINED_BEAD_STEPS] += (b - a) * substeps
+        used = _substeps(z, saved, a, b, h, substeps, kinds, coefs, kchain, force, wall_force,
+                         fs)
+        evaluations += used if s == 0 else 0
         # a part's pass sets the wall forces of the ends it does not reach to zero
         left_wall = wall_force[0] if a == 0 else left_wall
         right_wall = wall_force[1] if b == n_beads else right_wall
@@ -396,14 +405,8 @@ def _retake(z, saved, segments, count, lo, hi, step, substeps, kinds, coefs, kch
             b == hi or delta[b - 1] + z[2 * b] <= 0.0)
     wall_force[0], wall_force[1] = left_wall, right_wall
     if not alone:
-        for k in range(np.uint64(2 * lo), np.uint64(2 * hi + 1)):
-            z[k] = saved[k]
-        have = False
-        for _ in range(substeps):
-            have, used = splitting_step(z, lo, hi, h, kinds, coefs, delta, nm1, na, law, inv_m,
-                                        w_ext, wall, force, wall_force, have)
-            evaluations += used
-        fs[_REFINED_BEAD_STEPS] += (hi - lo) * substeps
+        evaluations += _substeps(z, saved, lo, hi, h, substeps, kinds, coefs, kchain, force,
+                                 wall_force, fs)
     return evaluations
 
 
