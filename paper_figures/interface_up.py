@@ -8,7 +8,7 @@ import numpy as np
 import quasiparticle as qp
 import sim
 from paper_figures.context import main_for
-from quasiparticle.timeline import EVENT_MARKERS
+from quasiparticle.plots import EVENT_MARKERS
 from quasiparticle.waves import reflection_ratio
 from studies.interface import MARGIN, snapshot_pulses
 

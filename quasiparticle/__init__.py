@@ -13,10 +13,11 @@ from quasiparticle.detector import EVENT_COLUMNS, EVENT_KINDS, Detector
 from quasiparticle.excitation import ExcitedBeads, excited_beads
 from quasiparticle.gaps import GapEvents
 from quasiparticle.mass import effective_mass, mass_comparison, two_body
+from quasiparticle.plots import plot_timeline
 from quasiparticle.pulses import PulseTracker, segment_pulses
 from quasiparticle.storage import StoredAnalysis, load_analysis
 from quasiparticle.theory import nesterenko_speed, nesterenko_wavelength
-from quasiparticle.timeline import plot_timeline, select
+from quasiparticle.timeline import select
 from quasiparticle.waves import peak, wave_speed
 
 __all__ = [

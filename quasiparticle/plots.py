@@ -56,8 +56,6 @@ def plot_demo(run, timeline, at, path):
     """Space-time diagram with events, and velocity snapshots, of an interface run."""
     import matplotlib.pyplot as plt
 
-    from quasiparticle.timeline import plot_timeline
-
     fig, (left, right) = plt.subplots(1, 2, figsize=(14, 5.5), constrained_layout=True)
     plot_timeline(run, timeline, ax=left)
     left.axvline(at, color="k", ls="--", lw=1)
@@ -82,11 +80,38 @@ def plot_events(run, timeline, path, title=""):
     """Space-time diagram with the events of ``timeline`` overlaid, written to ``path``."""
     import matplotlib.pyplot as plt
 
-    from quasiparticle.timeline import plot_timeline
-
     fig, ax = plt.subplots(figsize=(9, 6), constrained_layout=True)
     plot_timeline(run, timeline, ax=ax)
     ax.set_title(title)
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
+
+
+#: Marker and colour of each event kind in the plots.
+EVENT_MARKERS = {"gap_open": ("v", "tab:orange"), "gap_close": ("^", "tab:green"),
+                 "cluster_birth": ("o", "tab:purple"), "cluster_merge": ("s", "tab:brown"),
+                 "cluster_split": ("D", "tab:pink"), "cluster_death": ("x", "tab:purple")}
+
+
+def plot_timeline(run, timeline, ax=None, kinds=("gap_open", "gap_close", "cluster_birth",
+                                                 "cluster_merge", "cluster_split")):
+    """Space-time diagram of ``run`` with the events of ``timeline`` overlaid; returns the Axes.
+
+    Gap events sit between their two beads; cluster events at the cluster's first bead.
+    """
+    import matplotlib.pyplot as plt
+
+    ax = ax or plt.gca()
+    space_time(run, ax=ax)
+    scale = 1e3 if "SI" in run.chain.units else 1.0
+    for kind in kinds:
+        rows = timeline[timeline["kind"] == kind]
+        if rows.empty:
+            continue
+        marker, colour = EVENT_MARKERS.get(kind, ("o", "k"))
+        x = rows["bead"].to_numpy(dtype=float) + (0.5 if kind.startswith("gap") else 0.0)
+        ax.scatter(x, rows["t"].to_numpy() * scale, marker=marker, s=14, color=colour,
+                   label=kind.replace("_", " "), zorder=3, linewidths=0.8)
+    ax.legend(loc="lower right", fontsize=8, frameon=True)
+    return ax

@@ -45,34 +45,3 @@ def select(timeline, kind=None, beads=None, window=None) -> pd.DataFrame:
         t0, t1 = window
         keep &= ((timeline["t"] >= t0) & (timeline["t"] <= t1)).to_numpy()
     return timeline[keep].reset_index(drop=True)
-
-
-#: Marker and colour of each event kind in the plots.
-EVENT_MARKERS = {"gap_open": ("v", "tab:orange"), "gap_close": ("^", "tab:green"),
-                 "cluster_birth": ("o", "tab:purple"), "cluster_merge": ("s", "tab:brown"),
-                 "cluster_split": ("D", "tab:pink"), "cluster_death": ("x", "tab:purple")}
-
-
-def plot_timeline(run, timeline, ax=None, kinds=("gap_open", "gap_close", "cluster_birth",
-                                                 "cluster_merge", "cluster_split")):
-    """Space-time diagram of ``run`` with the events of ``timeline`` overlaid; returns the Axes.
-
-    Gap events sit between their two beads; cluster events at the cluster's first bead.
-    """
-    import matplotlib.pyplot as plt
-
-    from quasiparticle.plots import space_time
-
-    ax = ax or plt.gca()
-    space_time(run, ax=ax)
-    scale = 1e3 if "SI" in run.chain.units else 1.0
-    for kind in kinds:
-        rows = timeline[timeline["kind"] == kind]
-        if rows.empty:
-            continue
-        marker, colour = EVENT_MARKERS.get(kind, ("o", "k"))
-        x = rows["bead"].to_numpy(dtype=float) + (0.5 if kind.startswith("gap") else 0.0)
-        ax.scatter(x, rows["t"].to_numpy() * scale, marker=marker, s=14, color=colour,
-                   label=kind.replace("_", " "), zorder=3, linewidths=0.8)
-    ax.legend(loc="lower right", fontsize=8, frameon=True)
-    return ax
