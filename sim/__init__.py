@@ -15,7 +15,7 @@ from sim import _kernel_cache
 from sim.chain import Chain, Segment, Wall
 from sim.dense import Step
 from sim.integrators import ADAPTIVE_METHODS
-from sim.materials import DISSERTATION_SI, STEEL, Convention, Material, hertz_prefactor, sphere_mass
+from sim.materials import DISSERTATION_SI, STEEL, Convention, Material
 from sim.probe import Probe
 from sim.run import (
     AccuracyWarning,
@@ -29,6 +29,7 @@ from sim.run import (
 )
 from sim.scenes import SCENES, Scene, scene
 from sim.simulate import METHODS, simulate
+from sim.spheres import hertz_prefactor, sphere_mass
 from sim.state import State, rectangular_pulse, striker, two_strikers
 from sim.stop import PulseReaches, SteadyState, StopRule
 from sim.symplectic import FIXED_STEP_METHODS

@@ -19,6 +19,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from sim._validate import as_array, as_float, as_index, as_real_array, check_bead_count
+from sim.spheres import hertz_prefactor, sphere_mass
 
 
 @dataclasses.dataclass(frozen=True)
@@ -332,11 +333,9 @@ class Chain:
         """Touching spheres: masses from density, prefactors from the Hertz law of each pair.
 
         ``young``, ``poisson`` and ``density`` are scalars or one value per bead; mixed pairs
-        use :func:`sim.materials.hertz_prefactor`. ``exponent`` other than 5/2 keeps the Hertz
+        use :func:`sim.spheres.hertz_prefactor`. ``exponent`` other than 5/2 keeps the Hertz
         prefactor (the dissertation's convention).
         """
-        from sim.materials import hertz_prefactor, sphere_mass
-
         radii = as_array("radii", radii, np.size(radii), positive=True)
         n_beads = radii.shape[0]
         young = as_array("young", young, n_beads, positive=True)
