@@ -92,3 +92,27 @@ def test_no_figure_imports_another_figure():
                 for line, name in named_modules(path)
                 if name.startswith("paper_figures") and name not in shared]
     assert not crossing, "figures importing figures: " + "; ".join(crossing)
+
+
+def test_no_module_imports_itself_through_others():
+    """No import cycle among the project's modules, counting the imports inside functions
+    (which would otherwise hide one). ``from package import module`` imports that module;
+    any other ``from package import name`` imports the package's ``__init__``."""
+    import networkx as nx
+
+    paths = {".".join(p.relative_to(ROOT).with_suffix("").parts).removesuffix(".__init__"): p
+             for package in LAYERS for p in modules(package)}
+    graph = nx.DiGraph()
+    for name, path in paths.items():
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.Import):
+                targets = [alias.name for alias in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+                submodules = [f"{node.module}.{a.name}" for a in node.names
+                              if f"{node.module}.{a.name}" in paths]
+                targets = submodules + ([node.module] if len(submodules) < len(node.names) else [])
+            else:
+                continue
+            graph.add_edges_from((name, t) for t in targets if t in paths and t != name)
+    cycles = sorted(nx.simple_cycles(graph), key=len)
+    assert not cycles, "import cycles: " + "; ".join(" -> ".join(c + c[:1]) for c in cycles[:5])
