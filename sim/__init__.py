@@ -13,6 +13,7 @@ solvers and the VODE baseline driven step by step, and :func:`simulate`, which r
 
 from sim import _kernel_cache
 from sim.chain import Chain, Segment, Wall
+from sim.choice import METHODS, Adaptive, Auto, FixedStep
 from sim.dense import Step
 from sim.integrators import ADAPTIVE_METHODS
 from sim.materials import DISSERTATION_SI, STEEL, Convention, Material
@@ -28,7 +29,7 @@ from sim.run import (
     load_run,
 )
 from sim.scenes import SCENES, Scene, scene
-from sim.simulate import METHODS, simulate
+from sim.simulate import simulate
 from sim.spheres import hertz_prefactor, sphere_mass
 from sim.state import State, rectangular_pulse, striker, two_strikers
 from sim.stop import PulseReaches, SteadyState, StopRule
@@ -46,9 +47,12 @@ __all__ = [
     "SCENES",
     "STEEL",
     "AccuracyWarning",
+    "Adaptive",
+    "Auto",
     "BudgetWarning",
     "Chain",
     "Convention",
+    "FixedStep",
     "Material",
     "Probe",
     "PulseReaches",

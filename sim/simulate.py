@@ -11,29 +11,23 @@ import numpy as np
 
 from sim import guards
 from sim._validate import as_float
+from sim.auto import simulate_auto
 from sim.chain import Chain
+from sim.choice import Adaptive, Auto, FixedStep, Setting, integrator_choice
 from sim.dense import Step, StepRecord
-from sim.integrators import ADAPTIVE_METHODS
 from sim.model import ChainODE
 from sim.observers import Saving, as_observer
-from sim.run import AccuracyWarning, BudgetWarning, Run, SimulationError, Stats, Status, StepSizeWarning
+from sim.run import AccuracyWarning, Run, SimulationError, Stats, Status
 from sim.state import State
 from sim.stop import as_stop_rule
-from sim.symplectic import FIXED_STEP_METHODS
 from sim.units import Scales
 from sim.window import BLEW_UP, NON_FINITE
 
 KEEP = ("dense", "none")
-WINDOW = ("auto", True, False)
 #: A relative energy error beyond this means the scheme blew up: the run stops, UNSTABLE.
 BLOW_UP = 1.0
-#: Largest adaptive step (scaled time units, where a pulse crosses a bead in a few) of a run
-#: that only a stop rule ends.
-UNBOUNDED_MAX_STEP = 1e4
 #: Steps per call of the compiled loop when nothing needs each step (keeps Ctrl-C responsive).
 CHUNK = 4096
-#: Every scheme by name: the adaptive ones (``rtol``/``atol``) and the fixed-step ones (``dt``).
-METHODS = {**ADAPTIVE_METHODS, **FIXED_STEP_METHODS}
 
 
 def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e-9, atol=None,
@@ -51,17 +45,19 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
         Initial displacements and velocities (same units).
     t_end : float, optional
         Stop time (chain's time units). Required unless ``stop`` is given.
-    method : str
-        One of ``sim.METHODS``: the adaptive "RK45", "DOP853", "LSODA", "Radau", "BDF",
-        "VODE", or the fixed-step symplectic "verlet", "pefrl", "blanes_moan" (which take
-        ``dt`` instead of tolerances); or "auto", which picks the scheme and step that meet
-        ``energy_tol`` on this scene (:func:`_simulate_auto`) and says so in
-        ``run.stats.picked``.
-    rtol : float
-        Relative tolerance (adaptive schemes), at least ``sim.guards.RTOL_MIN`` (2.2e-14).
-    atol : float, optional
-        Absolute tolerance in scaled units, where the striker speed and the wave's overlaps
-        are of order one; > 0, default ``rtol / 1000``.
+    method : str, sim.Adaptive, sim.FixedStep or sim.Auto
+        How to integrate (:mod:`sim.choice`), as a value, or as the name of a scheme with the
+        keywords below: one of ``sim.METHODS``, the adaptive "RK45", "DOP853", "LSODA",
+        "Radau", "BDF", "VODE" (with ``rtol, atol, first_step, max_step``:
+        :class:`sim.Adaptive`) or the fixed-step symplectic "verlet", "pefrl", "blanes_moan"
+        (with ``dt, contact_substeps, window, pace``: :class:`sim.FixedStep`); or "auto",
+        which picks the scheme and step that meet ``energy_tol`` on this scene
+        (:class:`sim.Auto`, :mod:`sim.auto`) and says so in ``run.stats.picked``.
+    rtol, atol, first_step, max_step
+        With an adaptive scheme's name: its tolerances and step bounds (:class:`sim.Adaptive`).
+    dt, contact_substeps, window, pace
+        With a fixed-step scheme's name: its step, its refinement at contacts, the active
+        window and the paced step (:class:`sim.FixedStep`); ``window`` also with "auto".
     observers : sequence
         Objects with ``update(step)`` (and optionally ``prepare(chain, state)`` and
         ``conclude()``), or callables ``f(step)``, called after each accepted step with a
@@ -90,39 +86,6 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
     scales : "scene", "none" or Scales
         Internal units: derived from the scene (default), the caller's units ("none"), or
         given explicitly.
-    first_step, max_step : float, optional
-        Initial and largest step sizes (chain's time units), adaptive schemes.
-    dt : float, optional
-        The step of a fixed-step scheme (chain's time units); required for those.
-    contact_substeps : int
-        Fixed-step schemes: where a contact opens or closes in a step at more than
-        ``sim.compiled.HARD_CROSSING`` of the striker's speed, retake the step in this many
-        sub-steps (1: never), over the beads between the nearest force-free beads on either
-        side (:func:`sim.compiled.crossing_segments`): the force law is not smooth there, and
-        the rest of the chain is not touched by it. On a steel Hertz chain of 200 beads
-        (Blanes-Moan, 20 steps per bead transit) 4 sub-steps cut the worst energy error from
-        3.7e-6 to 1.1e-7 for 3.5% more force evaluations. In the 1000-bead disordered chain
-        of the work-precision study, whose trail opens and closes contacts on 42% of the
-        steps, 4 sub-steps at 20 steps per bead transit cost 0.77 s against the plain
-        scheme's 0.62 s (1.35 s when the whole window was retaken), for an energy error of
-        about 1e-6 against 5e-6. A ``dt`` longer than
-        ``1 / sim.guards.STEPS_PER_PERIOD[method]`` of the fastest contact's period
-        (:func:`sim.guards.contact_periods`) issues a :class:`sim.run.StepSizeWarning`.
-    window : "auto", True or False
-        The event-driven active window of the fixed-step schemes (:mod:`sim.window`):
-        integrate only the beads where something happens, let the others coast exactly.
-        "auto" (default) uses it wherever it applies: a fixed-step scheme on a chain without
-        external forces (under which no bead coasts).
-    pace : bool
-        Fixed-step schemes: let the step follow the stiffest contact being integrated, so
-        that a medium of another time scale (the far side of an interface, a softer or
-        stiffer section) is stepped at its own pace. ``dt`` is then the step of the scene's
-        first collision, and each step is ``dt`` times the shortest period, over the first
-        collision's, among the contacts that carry force or are about to (each contact's
-        period at the scene's largest force, :func:`sim.guards.contact_periods`), rounded
-        down to a power of 2**(1/4) (:func:`sim.window._pace`). The step shrinks at once and
-        grows only once the stiffer contact has been gone for ``sim.window.PACE_BLOCK``
-        steps. Needs exponents of at least 2 (below, a contact's stiffness diverges at touch).
     memory_limit : float
         Bytes of dense output a ``keep="dense"`` run may hold (default 2 GiB,
         ``sim.guards.MEMORY_LIMIT``). A fixed-step run estimated to need more is refused
@@ -141,29 +104,35 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
         raise ValueError(f"state must be a sim.State (e.g. sim.striker(chain, v)); "
                          f"got {type(state).__name__}")
     state.check(chain)
-    if method == "auto":
-        if dt is not None or contact_substeps != 1 or pace is not False:
-            raise ValueError("method='auto' picks the scheme and its step: give energy_tol "
-                             "(the accuracy target), not dt, contact_substeps or pace")
-        return _simulate_auto(chain, state, t_end, observers=observers, stop=stop, keep=keep,
-                              max_steps=max_steps, energy_tol=energy_tol,
-                              raise_on_failure=raise_on_failure, scales=scales, window=window)
-    if method not in METHODS:
-        raise ValueError(f"method must be one of {sorted(METHODS)} or 'auto'; got {method!r}")
-    rtol = as_float("rtol", rtol, positive=True)
-    if rtol >= 1:
-        raise ValueError(f"rtol must be < 1; got {rtol}")
-    # atol > 0: beads ahead of a pulse sit at exactly zero, where a pure rtol asks the
-    # impossible; rtol / 1000 keeps the energy error of a striker run within ~50 rtol
-    rtol, atol = guards.check_tolerances(
-        rtol, None if atol is None else as_float("atol", atol, positive=True))
+    choice = method if isinstance(method, (Adaptive, FixedStep, Auto)) else integrator_choice(
+        method, rtol=rtol, atol=atol, first_step=first_step, max_step=max_step, dt=dt,
+        contact_substeps=contact_substeps, window=window, pace=pace, energy_tol=energy_tol)
+    if isinstance(choice, Auto):
+        if choice.energy_tol is None and energy_tol is not None:
+            choice = dataclasses.replace(choice, energy_tol=energy_tol)
+        return simulate_auto(simulate, chain, state, t_end, observers=observers, stop=stop,
+                             keep=keep, max_steps=max_steps, energy_tol=choice.energy_tol,
+                             raise_on_failure=raise_on_failure, scales=scales,
+                             window=choice.window)
+    # the default accuracy target follows the tolerance: an adaptive scheme's, or rtol's
+    tolerance = choice.rtol if isinstance(choice, Adaptive) else as_float("rtol", rtol,
+                                                                          positive=True)
+    energy_tol = min(1e-2, max(1e-6, 1000 * tolerance)) if energy_tol is None else as_float(
+        "energy_tol", energy_tol, positive=True)
+    scene, stop_rule, observers = _scene(chain, state, t_end, observers=observers, stop=stop,
+                                         keep=keep, max_steps=max_steps, scales=scales,
+                                         memory_limit=memory_limit)
+    return _integrate(scene, choice, choice.build(scene), stop_rule, observers, energy_tol,
+                      raise_on_failure)
+
+
+def _scene(chain, state, t_end, *, observers, stop, keep, max_steps, scales, memory_limit):
+    """The checked run set-up: ``(Setting, stop rule or None, observers)``."""
     memory_limit = as_float("memory_limit", memory_limit, positive=True)
     if keep not in KEEP:
         raise ValueError(f"keep must be one of {KEEP}; got {keep!r}")
     if isinstance(max_steps, bool) or not isinstance(max_steps, numbers.Integral) or max_steps < 1:
         raise ValueError(f"max_steps must be a positive integer; got {max_steps!r}")
-    energy_tol = min(1e-2, max(1e-6, 1000 * rtol)) if energy_tol is None else as_float(
-        "energy_tol", energy_tol, positive=True)
     stop_rule = as_stop_rule(stop)
     if t_end is None and stop_rule is None:
         raise ValueError("give t_end (a stop time) or stop (e.g. sim.SteadyState()) or both")
@@ -181,78 +150,39 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
     if callable(observers) or hasattr(observers, "update"):
         raise ValueError("observers must be a sequence, e.g. observers=[detector]")
     observers = [as_observer(obs, f"observers[{k}]") for k, obs in enumerate(observers)]
-
     system = ChainODE(scales.scale_chain(chain))
     z0 = system.pack(state.u / scales.length, state.v / scales.velocity)
     t_bound = np.inf if t_end is None else guards.scaled_time("t_end", t_end, scales)
     if t_end is not None:
         guards.check_reach(t_end, scales)
-    if window not in WINDOW:
-        raise ValueError(f"window must be 'auto', True or False; got {window!r}")
-    if method in FIXED_STEP_METHODS:
-        if window is True and system.has_external:
-            raise ValueError("window=True needs a chain without external forces (no bead "
-                             "coasts under them); pass window=False or 'auto'")
-        window = window is True or (window == "auto" and not system.has_external)
-        if dt is None:
-            raise ValueError(f"method {method!r} has a fixed step: give dt (chain's time units)")
-        if first_step is not None or max_step is not None:
-            raise ValueError(f"first_step and max_step are for adaptive schemes; {method!r} "
-                             f"takes dt")
-        dt = as_float("dt", dt, positive=True)
-        guards.scaled_time("dt", dt, scales)
-        if t_end is not None:
-            steps = guards.check_step_count(t_end, dt, max_steps)
-            if keep == "dense":
-                guards.check_dense_memory(chain.n_beads, steps, memory_limit)
-        guards.warn_step_size(method, dt, chain, state)
-        integrator = FIXED_STEP_METHODS[method](system, 0.0, z0, t_bound, dt=dt / scales.time,
-                                                contact_substeps=contact_substeps,
-                                                window=window,
-                                                pace=_pace_periods(pace, chain, state))
-    else:
-        if window is True:
-            raise ValueError(f"the active window is for the fixed-step schemes "
-                             f"{sorted(FIXED_STEP_METHODS)}; {method!r} integrates the whole "
-                             f"chain (pass window='auto' or False)")
-        if dt is not None or contact_substeps != 1 or pace is not False:
-            raise ValueError(f"dt, contact_substeps and pace are for the fixed-step schemes "
-                             f"{sorted(FIXED_STEP_METHODS)}; {method!r} adapts its step to "
-                             f"rtol and atol")
-        options = {}
-        if first_step is not None:
-            options["first_step"] = guards.scaled_time(
-                "first_step", as_float("first_step", first_step, positive=True), scales)
-        if max_step is not None:
-            options["max_step"] = guards.scaled_time(
-                "max_step", as_float("max_step", max_step, positive=True), scales)
-        elif t_end is None:
-            # only a stop rule ends this run: once every bead coasts, an adaptive step would
-            # grow without bound and overflow; bounded, a rule that never fires ends in
-            # Status.MAX_STEPS with its remedy instead of a non-finite state
-            options["max_step"] = UNBOUNDED_MAX_STEP
-        integrator = ADAPTIVE_METHODS[method](system, 0.0, z0, t_bound, rtol=rtol, atol=atol,
-                                              **options)
+    scene = Setting(chain, state, scales, system, z0, t_end, t_bound, keep, int(max_steps),
+                  memory_limit)
+    return scene, stop_rule, observers
 
+
+def _integrate(scene: Setting, choice, integrator, stop_rule, observers, energy_tol,
+               raise_on_failure) -> Run:
+    """Run ``integrator`` on ``scene``, feeding the observers, and report the run."""
+    chain, system, scales, keep = scene.chain, scene.system, scene.scales, scene.keep
     if stop_rule is not None:
         stop_rule.prepare(chain)
     for obs in observers:
-        obs.prepare(chain, state)
-
+        obs.prepare(chain, scene.state)
     driver = _Driver(system, scales, integrator)
-    progress = guards.Progress(t_bound, max_steps, memory_limit if keep == "dense" else np.inf,
-                               scales.time, chain.n_beads)
+    progress = guards.Progress(scene.t_bound, scene.max_steps,
+                               scene.memory_limit if keep == "dense" else np.inf, scales.time,
+                               chain.n_beads)
     stepper = getattr(integrator, "stepper", None)
-    fast = (stepper is not None and keep == "none" and stop_rule is None and t_end is not None
-            and all(isinstance(obs, Saving) for obs in observers))
+    fast = (stepper is not None and keep == "none" and stop_rule is None
+            and scene.t_end is not None and all(isinstance(obs, Saving) for obs in observers))
     started = time.perf_counter()
     interrupt = None
     try:
         if fast:
-            status, message, reason = driver.run_compiled(t_end, observers, max_steps)
+            status, message, reason = driver.run_compiled(scene.t_end, observers, scene.max_steps)
         else:
-            status, message, reason = driver.run(t_end, stop_rule, observers, max_steps,
-                                                 keep == "dense", progress)
+            status, message, reason = driver.run(scene.t_end, stop_rule, observers,
+                                                 scene.max_steps, keep == "dense", progress)
     except KeyboardInterrupt as err:
         interrupt = err
         status, message, reason = (Status.INTERRUPTED,
@@ -268,14 +198,14 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
             obs.conclude()
     if not status.failed and not driver.worst <= BLOW_UP:   # the last step counts too
         status, message, reason = driver.blew_up(driver.t_end)
-
     if status is Status.SUCCESS and abs(driver.worst) > energy_tol:
         status = Status.INACCURATE
         message = (f"energy error {driver.worst:.2e} exceeds energy_tol = {energy_tol:.1e}: "
                    f"{status.remedy}")
-        warnings.warn(message, AccuracyWarning, stacklevel=2)
+        warnings.warn(message, AccuracyWarning, stacklevel=3)
+    adaptive = isinstance(choice, Adaptive)
     run = Run(
-        chain=chain, initial_state=state, scales=scales, system=system,
+        chain=chain, initial_state=scene.state, scales=scales, system=system,
         records=driver.records, dense=keep == "dense", t_end=driver.t_end,
         final_record=driver.final, status=status, message=message, stop_reason=reason,
         stats=Stats(integrator.n_steps, integrator.n_rejected, system.n_fev, system.n_jev,
@@ -284,8 +214,9 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
                                  if stepper is not None else None),
                     window_widest=stepper.widest if stepper is not None else None,
                     n_refined=getattr(integrator, "n_refined", None)),
-        energy_error=driver.error, energy_error_max=driver.worst, method=method,
-        rtol=None if dt is not None else rtol, atol=None if dt is not None else atol, dt=dt,
+        energy_error=driver.error, energy_error_max=driver.worst, method=choice.name,
+        rtol=choice.rtol if adaptive else None, atol=choice.atol if adaptive else None,
+        dt=None if adaptive else choice.dt,
     )
     if interrupt is not None:
         # Ctrl-C (or running out of memory) still stops the caller; the steps so far stay
@@ -295,25 +226,6 @@ def simulate(chain: Chain, state: State, t_end=None, *, method="DOP853", rtol=1e
     if status.failed and raise_on_failure:
         raise SimulationError(message, run)
     return run
-
-
-def _pace_periods(pace, chain: Chain, state: State):
-    """``(periods, reference)`` of :func:`sim.guards.pace_periods` for a paced run; None
-    unpaced."""
-    if pace is False:
-        return None
-    if pace is not True:
-        raise ValueError(f"pace must be True or False; got {pace!r}")
-    exponents = [chain.exponents] + [np.array([w.exponent]) for w in (chain.left_wall,
-                                                                        chain.right_wall) if w]
-    if np.min(np.concatenate(exponents)) < 2.0:
-        raise ValueError("pace needs every exponent >= 2: below, a contact's stiffness diverges "
-                         "as it touches and no step follows it; use a constant dt (pace=False)")
-    periods, reference = guards.pace_periods(chain, state)
-    if not np.isfinite(reference):
-        raise ValueError("pace needs a scene with a force (a moving bead or a precompression) "
-                         "to set the step's scale; use a constant dt (pace=False)")
-    return periods, reference
 
 
 class _Driver:
@@ -521,71 +433,3 @@ class _Driver:
         self.deviation = stepper.last_deviation
         self.deviation_max = max(self.deviation_max, stepper.worst_deviation)
         self.kinetic_peak = max(self.kinetic_peak, stepper.kinetic_peak)
-
-
-#: ``method="auto"``: the first step tried (scaled units, where a pulse crosses a bead in a few
-#: time units), the trial runs before falling back to DOP853, and that fallback's rtol.
-AUTO_FIRST_DT = 0.1
-AUTO_TRIALS = 4
-AUTO_FALLBACK_RTOL = 1e-2
-#: ``method="auto"``: sub-steps of a step in which a contact opens or closes fast. The energy
-#: error of a fixed step comes from those steps (the work-precision study: at the same error,
-#: refined Blanes-Moan runs take larger steps and less time on every standard scene).
-AUTO_SUBSTEPS = 4
-
-
-def _simulate_auto(chain, state, t_end, *, observers, stop, keep, max_steps, energy_tol,
-                   raise_on_failure, scales, window) -> Run:
-    """``method="auto"``: the fastest scheme meeting ``energy_tol`` on this scene.
-
-    The compiled Blanes-Moan scheme with the active window, refined at contacts
-    (``contact_substeps = AUTO_SUBSTEPS``), is the fastest where a fixed step can meet the
-    target (the work-precision study, :mod:`studies.work_precision`). Its step is found by
-    trial runs without observers: start at ``AUTO_FIRST_DT`` scaled time units and, while the
-    energy error exceeds the target, shrink the step by the error ratio to the power 1/2 (the
-    order the energy error shows on scenes where contacts open, the lowest measured) with a
-    safety factor. If no trial meets it, DOP853 at ``rtol = energy_tol *
-    AUTO_FALLBACK_RTOL`` runs instead. The trials' wall time is counted in the run's.
-    """
-    energy_tol = 1e-6 if energy_tol is None else as_float("energy_tol", energy_tol, positive=True)
-    if scales == "scene":
-        scales = Scales.for_scene(chain, state)
-    elif scales == "none":
-        scales = Scales.identity(chain)
-    common = {"stop": stop, "max_steps": max_steps, "energy_tol": energy_tol, "scales": scales}
-    started = time.perf_counter()
-    dt = AUTO_FIRST_DT * scales.time
-    trial = None
-    with warnings.catch_warnings():
-        # the trials are the search for a step: their warnings are not the user's run's
-        for quiet in (AccuracyWarning, StepSizeWarning, BudgetWarning):
-            warnings.simplefilter("ignore", quiet)
-        for trials in range(1, AUTO_TRIALS + 1):  # noqa: B007 (quoted in picked)
-            trial = simulate(chain, state, t_end, method="blanes_moan", dt=dt, keep="none",
-                             raise_on_failure=False, window=window,
-                             contact_substeps=AUTO_SUBSTEPS, **common)
-            error = abs(trial.energy_error_max)
-            if trial.status is Status.SUCCESS:
-                break
-            factor = (energy_tol / error) ** 0.5 if np.isfinite(error) and error > 0 else 0.1
-            dt *= max(min(0.8 * factor, 0.5), 0.05)
-    if trial.status is Status.SUCCESS:
-        method, options = "blanes_moan", {"dt": trial.dt, "window": window,
-                                          "contact_substeps": AUTO_SUBSTEPS}
-        picked = (f"blanes_moan, dt = {trial.dt:.3g} ({trial.dt / scales.time:.3g} scaled), "
-                  f"{AUTO_SUBSTEPS} sub-steps where a contact opens or closes fast: "
-                  f"energy error {abs(trial.energy_error_max):.1e} <= energy_tol "
-                  f"{energy_tol:.0e} after {trials} trial run(s)")
-    else:
-        rtol = energy_tol * AUTO_FALLBACK_RTOL
-        method, options = "DOP853", {"rtol": rtol}
-        picked = (f"DOP853, rtol = {rtol:.0e}: no step of blanes_moan met energy_tol "
-                  f"{energy_tol:.0e} in {AUTO_TRIALS} trial runs (last: {trial.status.value}, "
-                  f"energy error {abs(trial.energy_error_max):.1e})")
-    reuse = (method == "blanes_moan" and keep == "none" and not list(observers))
-    run = trial if reuse else simulate(chain, state, t_end, method=method, observers=observers,
-                                       keep=keep, raise_on_failure=raise_on_failure, **options,
-                                       **common)
-    run.stats = dataclasses.replace(run.stats, wall_time=time.perf_counter() - started,
-                                    picked=picked)
-    return run

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import sim
-from sim.simulate import AUTO_SUBSTEPS
+from sim.auto import AUTO_SUBSTEPS
 
 
 def traversal(scene_name, per_bead=20, **options):
