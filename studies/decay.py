@@ -38,6 +38,11 @@ MIN_FIT_SPAN = 100.0
 TAIL_BEADS = 20
 
 
+def _scheme(rtol, dt):
+    """DOP853 at ``rtol``, or with ``dt`` (s) the windowed Blanes-Moan scheme."""
+    return sim.Adaptive("DOP853", rtol) if dt is None else sim.FixedStep("blanes_moan", dt)
+
+
 def track_leading_pulse(chain, state, t_end, *, dt=None, rtol=1e-8, snapshots=SNAPSHOTS,
                         beads=()) -> dict:
     """Run the chain to ``t_end`` and find its leading pulse at ``snapshots`` times.
@@ -55,10 +60,8 @@ def track_leading_pulse(chain, state, t_end, *, dt=None, rtol=1e-8, snapshots=SN
     """
     times = np.linspace(0.0, t_end, snapshots + 1)[1:]
     probe = sim.Probe(beads=beads, times=times)
-    options = ({"method": "DOP853", "rtol": rtol} if dt is None else
-               {"method": "blanes_moan", "dt": dt})
-    run = sim.simulate(chain, state, t_end, keep="none", observers=[probe], energy_tol=1e-4,
-                       raise_on_failure=False, **options)
+    run = sim.simulate(chain, state, t_end, method=_scheme(rtol, dt), keep="none",
+                       observers=[probe], energy_tol=1e-4, raise_on_failure=False)
     stop = chain.n_beads - MARGIN
     kept = []
     for t in times:
@@ -188,10 +191,8 @@ def measure_decay(chain, state, *, rtol=1e-8, dt=None, transit=None, peaks_at=()
     """
     stop = chain.n_beads - MARGIN
     if transit is None:
-        options = {"method": "DOP853", "rtol": rtol} if dt is None else \
-            {"method": "blanes_moan", "dt": dt}
-        t_end = sim.simulate(chain, state, method=options.pop("method"), keep="none",
-                             stop=sim.PulseReaches(stop), **options).t_end
+        t_end = sim.simulate(chain, state, method=_scheme(rtol, dt), keep="none",
+                             stop=sim.PulseReaches(stop)).t_end
     else:
         t_end = TRANSITS * transit * stop
     found = track_leading_pulse(chain, state, t_end, dt=dt, rtol=rtol, beads=peaks_at)

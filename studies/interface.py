@@ -140,19 +140,19 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="blanes_moan", v0=None, mass
     t_end = DURATION * max(transit_times) * at
     # the fixed step is paced: PER_BEAD steps per transit in the struck medium, and each
     # medium at its own time scale from there (sim.simulate's pace)
-    options = ({"dt": transit_times[0] / PER_BEAD, "pace": True} if method == "blanes_moan"
-               else {"rtol": 1e-8})
+    scheme = (sim.FixedStep("blanes_moan", transit_times[0] / PER_BEAD, pace=True)
+              if method == "blanes_moan" else sim.Adaptive(method, rtol=1e-8))
     # when the pulse reaches the interface: a fifth of the fastest speed, which a pulse
     # weakened by noise still reaches (half of it may never come; then the whole run counts
     # as before the interface)
-    reach = sim.simulate(chain, state, t_end, method=method, keep="none", energy_tol=1e-4,
+    reach = sim.simulate(chain, state, t_end, method=scheme, keep="none", energy_tol=1e-4,
                          max_steps=MAX_STEPS, raise_on_failure=False,
-                         stop=sim.PulseReaches(at, fraction=REACH_FRACTION), **options)
+                         stop=sim.PulseReaches(at, fraction=REACH_FRACTION))
     times = np.unique(np.r_[np.linspace(0.0, reach.t_end, SNAPSHOTS // 4 + 1)[1:],
                             np.linspace(reach.t_end, t_end, SNAPSHOTS)])
     probe = sim.Probe(times=times)
-    run = sim.simulate(chain, state, t_end, method=method, observers=[probe], keep="none",
-                       energy_tol=1e-4, max_steps=MAX_STEPS, raise_on_failure=False, **options)
+    run = sim.simulate(chain, state, t_end, method=scheme, observers=[probe], keep="none",
+                       energy_tol=1e-4, max_steps=MAX_STEPS, raise_on_failure=False)
     # every snapshot is segmented once; the three pulses are picked from the same lists
     pulses = {t: snapshot_pulses(chain, probe.snapshots[t]) for t in times if t in probe.snapshots}
     (t_in, pulse_in), (t_refl, pulse_refl) = incoming_and_reflected(pulses, at, reach.t_end)

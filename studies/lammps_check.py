@@ -25,6 +25,7 @@ from the table.
 from __future__ import annotations
 
 import ctypes
+import dataclasses
 import math
 import os
 import sys
@@ -167,10 +168,10 @@ def _toolkit(chain, state, method, dt, t_end):
     """Sampled velocities of beads FIRST and LAST, ns per bead-step, energy error, status."""
     beads = [FIRST, chain.n_beads + LAST]
     probe = sim.Probe(beads=beads)
-    options = {"rtol": 1e-10} if method == "DOP853" else {"dt": dt}
-    run = sim.simulate(chain, state, t_end, method=method, observers=[probe],
+    scheme = sim.Adaptive("DOP853", rtol=1e-10) if method == "DOP853" else sim.FixedStep(method, dt)
+    run = sim.simulate(chain, state, t_end, method=scheme, observers=[probe],
                        keep="dense" if method == "DOP853" else "none", energy_tol=1e-4,
-                       raise_on_failure=False, **options)
+                       raise_on_failure=False)
     t, v = probe.t, probe.v
     if method == "verlet":   # sample like LAMMPS
         t, v = t[::SAMPLE_EVERY], v[::SAMPLE_EVERY]
@@ -181,9 +182,10 @@ def _toolkit(chain, state, method, dt, t_end):
     # kernels is not counted): the whole chain for Verlet, as LAMMPS does, the window for
     # Blanes-Moan; DOP853's adaptive steps as they come
     for _ in range(2):
-        timed = sim.simulate(chain, state, t_end, method=method, keep="none", energy_tol=1e-4,
-                             raise_on_failure=False,
-                             **({"window": False} if method == "verlet" else {}), **options)
+        unsampled = (dataclasses.replace(scheme, window=False) if method == "verlet"
+                     else scheme)
+        timed = sim.simulate(chain, state, t_end, method=unsampled, keep="none",
+                             energy_tol=1e-4, raise_on_failure=False)
     cost = timed.stats.wall_time / max(timed.stats.n_steps, 1) / chain.n_beads * 1e9
     return t, v, cost, float(abs(run.energy_error_max)), run.status.value
 

@@ -235,14 +235,15 @@ def energy(chain: sim.Chain, state: sim.State) -> float:
 
 # --------------------------------------------------------------------------- one cell
 def _quiet_simulate(case: Case, method, rtol, dt, energy_bound, max_steps):
-    options = {"dt": dt} if method in sim.FIXED_STEP_METHODS else {"rtol": rtol}
+    scheme = (sim.FixedStep(method, dt) if method in sim.FIXED_STEP_METHODS
+              else sim.Adaptive(method, rtol))
     with warnings.catch_warnings(), np.errstate(all="ignore"):
         # the map is of where methods fail: the warnings that foretell it are its subject
         for quiet in (sim.AccuracyWarning, sim.StepSizeWarning, sim.BudgetWarning, RuntimeWarning):
             warnings.simplefilter("ignore", quiet)
-        return sim.simulate(case.chain, case.state, case.t_end, method=method, keep="none",
+        return sim.simulate(case.chain, case.state, case.t_end, method=scheme, keep="none",
                             max_steps=max_steps, energy_tol=energy_bound,
-                            raise_on_failure=False, **options)
+                            raise_on_failure=False)
 
 
 @functools.lru_cache(maxsize=64)

@@ -268,13 +268,13 @@ def build_scene(name: str, n_beads: int | None = None) -> Setup:
 def _simulate(setup: Setup, t_end, method, rtol, dt, observers=(), stop=None, substeps=None,
               pace=False):
     """One quiet study run (failures and inaccurate runs come back with their status)."""
-    options = ({"dt": dt, "contact_substeps": substeps or 1, "pace": pace}
-               if method in sim.FIXED_STEP_METHODS else {"rtol": rtol})
+    scheme = (sim.FixedStep(method, dt, contact_substeps=substeps or 1, pace=pace)
+              if method in sim.FIXED_STEP_METHODS else sim.Adaptive(method, rtol))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", sim.AccuracyWarning)
-        return sim.simulate(setup.chain, setup.state, t_end, method=method, stop=stop,
+        return sim.simulate(setup.chain, setup.state, t_end, method=scheme, stop=stop,
                             observers=observers, keep="none", max_steps=MAX_STEPS,
-                            energy_tol=ENERGY_TOL, raise_on_failure=False, **options)
+                            energy_tol=ENERGY_TOL, raise_on_failure=False)
 
 
 @dataclasses.dataclass(frozen=True)
