@@ -46,6 +46,7 @@ chain; it then costs no more than the full chain.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numba
 import numpy as np
@@ -80,6 +81,38 @@ _T, _KE_OUT, _WORST, _LAST, _KE_PEAK, _BEAD_STEPS, _H, _REFINED_BEAD_STEPS = ran
  _LEVEL, _LEVEL_NOW, _LEVEL_BEFORE) = range(13)
 # the flags of :func:`advance`
 REACHED, PAUSED, NON_FINITE, BLEW_UP = range(4)
+
+
+class Loop(NamedTuple):
+    """The compiled loop's state (:class:`WindowedStepper`), advanced in place."""
+
+    z: np.ndarray          #: (2N+1,) the interleaved state of :mod:`sim.model`
+    since: np.ndarray      #: (N+1,) when each relative coordinate was last current
+    tree: np.ndarray       #: the min-tree of the coasting coordinates' closing times
+    fs: np.ndarray         #: float counters and the time, indexed by ``_T, _KE_OUT, ...``
+    ist: np.ndarray        #: int counters and the window, indexed by ``_LO, _HI, ...``
+    params: np.ndarray     #: threshold, e0, e_in, blow-up limit, has external forces, paced
+    saved: np.ndarray      #: (2N+1,) the state before the step, for a retake
+    segments: np.ndarray   #: (N, 2) the parts of a retake
+    levels: np.ndarray     #: (N+1,) the contacts' and walls' pace levels
+
+
+class Model(NamedTuple):
+    """The chain as the kernels take it (:class:`sim.compiled.Kernel`), and its force buffers."""
+
+    chain: tuple           #: ``Kernel.chain``
+    masses: np.ndarray
+    exponents: np.ndarray
+    prefactors: np.ndarray
+    force: np.ndarray      #: (N-1,) the contact forces last evaluated
+    wall_force: np.ndarray  #: (2,) the wall forces last evaluated
+
+
+class Scheme(NamedTuple):
+    """A kick/drift composition: ``kinds`` (0 kick, 1 drift) and their ``coefs`` (of the step)."""
+
+    kinds: np.ndarray
+    coefs: np.ndarray
 
 
 @numba.njit(cache=True, _nrt=False)
@@ -411,11 +444,12 @@ def _retake(z, saved, segments, count, lo, hi, step, substeps, kinds, coefs, kch
 
 
 @numba.njit(cache=True, _nrt=False)
-def advance(z, since, tree, fs, ist, params, t_stop, max_steps, dt, kinds, coefs, kchain, masses,
-            exponents, prefactors, force, wall_force, saved, segments, substeps, probe_beads,
-            probe_out, levels):
+def advance(loop, model, scheme, t_stop, max_steps, dt, substeps, probe_beads, probe_out):
     """Take up to ``max_steps`` steps of size ``dt`` (the last one landing on ``t_stop``).
 
+    ``loop`` (:class:`Loop`) is the loop's state, advanced in place; ``model``
+    (:class:`Model`) the chain and the force buffers; ``scheme`` (:class:`Scheme`) the
+    kick/drift composition; ``substeps`` the sub-steps of a step retaken at a contact.
     ``params = [threshold, e0, e_in, blow-up limit, has external forces, paced]``; ``paced``
     non-zero paces the steps by the contacts' ``levels`` (N + 1: the contacts, then the left
     and right walls; :func:`_pace`), ``fs[_H]`` being the step now.
@@ -428,6 +462,9 @@ def advance(z, since, tree, fs, ist, params, t_stop, max_steps, dt, kinds, coefs
     Returns ``(steps taken, flag)``, flag one of REACHED, PAUSED (``max_steps`` taken),
     NON_FINITE, BLEW_UP.
     """
+    z, since, tree, fs, ist, params, saved, segments, levels = loop
+    kchain, masses, exponents, prefactors, force, wall_force = model
+    kinds, coefs = scheme
     threshold, e0, e_in, blow_up = params[0], params[1], params[2], params[3]
     paced = params[5] != 0.0
     n_beads = masses.shape[0]
@@ -545,6 +582,10 @@ class WindowedStepper:
         self.params = np.array([force_free_overlap(kernel), 0.0, 0.0, np.inf,
                                 float(np.any(kernel.chain[5] != 0.0)), 0.0])
         self.levels = np.zeros(n + 1, dtype=np.int64)
+        self.loop = Loop(z, self.since, self.tree, self.fs, self.ist, self.params, self.saved,
+                         self.segments, self.levels)
+        self.model = Model(kernel.chain, kernel.masses, kernel.exponents, kernel.prefactors,
+                           kernel.force, kernel.wall_force)
         lo, hi = (self._initial_window() if window else (0, n))
         self.ist[_LO], self.ist[_HI], self.ist[_WIDEST] = lo, hi, hi - lo
         v = z[1:2 * n:2]
@@ -651,12 +692,8 @@ class WindowedStepper:
 
     def advance(self, t_stop, max_steps, h, kinds, coefs, substeps, probe_beads, probe_out):
         """Run :func:`advance`; returns ``(steps taken, flag)``."""
-        k = self.kernel
-        return advance(self.z, self.since, self.tree, self.fs, self.ist, self.params, float(t_stop),
-                       int(max_steps), float(h), kinds, coefs, k.chain, k.masses, k.exponents,
-                       k.prefactors, k.force, k.wall_force, self.saved, self.segments,
-                       int(substeps),
-                       probe_beads, probe_out, self.levels)
+        return advance(self.loop, self.model, Scheme(kinds, coefs), float(t_stop),
+                       int(max_steps), float(h), int(substeps), probe_beads, probe_out)
 
     def materialize(self):
         """Bring every coasting coordinate up to the current time (O(N))."""
