@@ -23,7 +23,6 @@ from quasiparticle.waves import energy_transfer
 from studies import decay
 from studies.decay import MARGIN, START, TRANSITS
 from studies.disorder import N_BEADS, PER_BEAD
-from studies.interface import transit
 
 NAME = "disorder_decay"
 CAPTION = ("Exponent disorder n_i = n̄ + r_i ε (SI convention): space-time diagram, leading-pulse energy "
@@ -63,7 +62,7 @@ def draw(ctx) -> str:
     cases = QUICK_CASES if ctx.quick else CASES
     n_beads = QUICK_BEADS if ctx.quick else N_BEADS
     v0 = conv.striker_velocity
-    transits = {n: transit(conv, n) for n in sorted({c[0] for c in cases})}
+    transits = {n: conv.transit(n) for n in sorted({c[0] for c in cases})}
     fig, (st, dec, tr) = ctx.figure(1, 3, figsize=(15, 4.6),
                                     gridspec_kw={"width_ratios": [1.15, 1, 1]})
     colors = {case: f"C{k}" for k, case in enumerate(cases)}

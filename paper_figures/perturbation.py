@@ -8,7 +8,7 @@ import sim
 from paper_figures.context import main_for
 from quasiparticle.plots import space_time
 from studies import perturbation
-from studies.interface import NOISE_FLOOR, noisy_chain, transit
+from studies.interface import NOISE_FLOOR, noisy_chain
 
 NAME = "perturbation"
 CAPTION = """Interfaces 3.0 -> 3.0 ± 0.5 with noise sigma |Δn| on every exponent: top an example noisy chain;
@@ -82,7 +82,7 @@ def draw(ctx) -> str:
     profile_ax.legend(loc="upper right", ncol=2)
     # --- top right: the noisy decreasing interface, run
     chain, state = _noisy_chain(conv, dn_ex, sigma_ex * abs(dn_ex), SEED, **setup)
-    t_end = EXAMPLE_TRANSITS * transit(conv, perturbation.N1) * setup["at"]
+    t_end = EXAMPLE_TRANSITS * conv.transit(perturbation.N1) * setup["at"]
     run = sim.simulate(chain, state, t_end, method="DOP853", rtol=1e-8, max_steps=2_000_000)
     space_time(run, ax=map_ax)
     map_ax.axvline(setup["at"] - 0.5, color="k", ls="--", lw=0.8)

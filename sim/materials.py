@@ -9,13 +9,16 @@ one object here: :data:`DISSERTATION_SI`.
 from __future__ import annotations
 
 import dataclasses
+import functools
 
 import numpy as np
 
 from sim._validate import as_float
 from sim.chain import Chain
+from sim.simulate import simulate
 from sim.spheres import hertz_prefactor, sphere_mass
 from sim.state import State, striker
+from sim.stop import PulseReaches
 
 
 @dataclasses.dataclass(frozen=True)
@@ -113,6 +116,21 @@ class Convention:
         """``(chain, striker state)`` in this convention, in one call."""
         chain = self.chain(builder, **params)
         return chain, self.striker(chain)
+
+    def transit(self, exponent) -> float:
+        """Time per bead of the striker's pulse in a uniform chain of ``exponent`` in this
+        convention (the chain's time unit): the time the pulse takes to reach bead 30 of 40
+        (:class:`sim.PulseReaches`, DOP853 at rtol 1e-8), over 30. The studies set their steps
+        and durations by it. Kept per process (a short run, asked for by every study point)."""
+        return _transit(self, float(exponent))
+
+
+@functools.lru_cache(maxsize=256)
+def _transit(convention: Convention, exponent: float) -> float:
+    chain, state = convention.scene("uniform", exponent=exponent, n_beads=40)
+    reach = simulate(chain, state, method="DOP853", rtol=1e-8, keep="none",
+                     stop=PulseReaches(30))
+    return reach.t_end / 30
 
 
 #: The dissertation's convention: steel beads R = 4 mm, the steel Hertz prefactor on every

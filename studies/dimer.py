@@ -25,7 +25,6 @@ import pandas as pd
 import sim
 from studies.claims import claim_row, claims_frame, not_measured, successful
 from studies.decay import MARGIN, TRANSITS, measure_decay, tracked_decay
-from studies.interface import transit
 from studies.search import Extrema, Scan, coarse_points, grid_or_search
 
 #: The scans: n_a and the range of n_b on each side of n_a. Every minimum the dissertation
@@ -68,7 +67,7 @@ def run_point(*, n_a, n_b, n_beads=N_BEADS) -> dict:
     started = time.perf_counter()
     # the step resolves the stiffer contact; the pilot run finds how long the pulse takes
     decay = measure_decay(chain, conv.striker(chain),
-                          dt=min(transit(conv, n_a), transit(conv, n_b)) / PER_BEAD)
+                          dt=min(conv.transit(n_a), conv.transit(n_b)) / PER_BEAD)
     return {"n_a": float(n_a), "n_b": float(n_b), "dn": float(n_b) - float(n_a),
             "n_beads": int(n_beads), "convention": conv.name, **decay,
             "wall_time": time.perf_counter() - started}
@@ -86,7 +85,7 @@ def run_dimer(n_a, n_b, n_beads, *, reach=None, beads=(), snapshots=None, per_be
     conv = sim.DISSERTATION_SI
     chain, state = conv.scene("dimer", n_a=float(n_a), n_b=float(n_b), n_beads=int(n_beads))
     reach = n_beads - MARGIN if reach is None else reach
-    slow, fast = max(transit(conv, n_a), transit(conv, n_b)), min(transit(conv, n_a), transit(conv, n_b))
+    slow, fast = max(conv.transit(n_a), conv.transit(n_b)), min(conv.transit(n_a), conv.transit(n_b))
     options = {} if snapshots is None else {"snapshots": snapshots}
     res = tracked_decay(chain, state, t_end=TRANSITS * slow * reach, dt=fast / per_bead,
                         beads=beads, **options)

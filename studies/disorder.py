@@ -29,7 +29,6 @@ import scipy.stats
 import sim
 from studies.claims import claim_row, claims_frame, not_measured, successful
 from studies.decay import measure_decay
-from studies.interface import transit
 from studies.sweep import run_sweep
 
 N_BEADS = 1000
@@ -93,7 +92,7 @@ def run_point(*, n_mean, eps, seed, n_beads=None, measure="decay") -> dict:
     chain = conv.chain("disordered", n_mean=float(n_mean), epsilon=float(eps), seed=int(seed),
                        n_beads=n_beads)
     started = time.perf_counter()
-    per_transit = transit(conv, n_mean)
+    per_transit = conv.transit(n_mean)
     if measure == "decay":
         found = measure_decay(chain, conv.striker(chain), dt=per_transit / PER_BEAD,
                               transit=per_transit)

@@ -37,7 +37,6 @@ from quasiparticle.clusters import CollectiveClusters
 from quasiparticle.mass import effective_mass
 from quasiparticle.waves import reflection_ratio
 from studies.claims import claim_row, claims_frame, not_measured, successful
-from studies.interface import transit
 from studies.search import Crossing, Scan, coarse_points, grid_or_search
 
 #: Beads before the impurity where the incoming and reflected pulses are measured.
@@ -117,7 +116,7 @@ def run_point(*, n, n_imp, s, at=60, n_beads=None, rtol=1e-9, v0=None) -> dict:
     # until the transmitted pulse is PAST beads on and a reflected pulse has passed the
     # probe, or, if either never shows (PulseReaches compares with the fastest bead), a
     # bounded time
-    t_bound = BOUND * max(transit(conv, n), transit(conv, n_imp)) * n_beads
+    t_bound = BOUND * max(conv.transit(n), conv.transit(n_imp)) * n_beads
     probe = at - PROBE_BACK
     stop = PulsesMeasured(at + s + PAST, probe, REFLECTED * conv.striker_velocity)
     run = sim.simulate(chain, state, t_bound, method="DOP853", rtol=rtol, observers=[clusters],

@@ -36,7 +36,6 @@ the table.
 from __future__ import annotations
 
 import dataclasses
-import functools
 import math
 import time
 import warnings
@@ -134,7 +133,7 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="blanes_moan", v0=None, mass
     started = time.perf_counter()
     # each medium's transit time per bead, struck at the same speed: the step follows the
     # faster, the run's length the slower
-    transit_times = [transit(conv, n) for n in (n1, n2)]
+    transit_times = [conv.transit(n) for n in (n1, n2)]
     # the whole chain is kept at SNAPSHOTS times; an increasing exponent reflects late, when
     # the gaps at the interface close (docs/model.md §7.2), hence the long run
     t_end = DURATION * max(transit_times) * at
@@ -181,22 +180,6 @@ def noisy_chain(chain, noise, seed):
         raise ValueError(f"noise must be a standard deviation >= 0; got {noise}")
     drawn = np.random.default_rng(seed).normal(scale=noise, size=chain.n_contacts)
     return dataclasses.replace(chain, exponents=np.maximum(chain.exponents + drawn, NOISE_FLOOR))
-
-
-def transit(conv, n):
-    """Time per bead of the pulse in a uniform chain of exponent ``n`` (s).
-
-    Kept per process (a short run each time, asked for several times by every point).
-    """
-    return _transit(conv, float(n))
-
-
-@functools.lru_cache(maxsize=256)
-def _transit(conv, n):
-    chain, state = conv.scene("uniform", exponent=n, n_beads=40)
-    reach = sim.simulate(chain, state, method="DOP853", rtol=1e-8, keep="none",
-                         stop=sim.PulseReaches(30))
-    return reach.t_end / 30
 
 
 def snapshot_pulses(chain, state):

@@ -37,7 +37,6 @@ import pandas as pd
 import sim
 from quasiparticle.waves import peak, sampled_peaks
 from studies.claims import claim_row, claims_frame, not_measured
-from studies.interface import transit
 from studies.sweep import run_sweep
 
 #: Chain length (full grid and quick), and the beads between which the speed is measured.
@@ -94,7 +93,7 @@ def run_point(*, engine, method, n_beads=N_BEADS) -> dict:
     if n_beads < FIRST - LAST + 20:
         raise ValueError(f"n_beads must be at least {FIRST - LAST + 20}; got {n_beads}")
     conv, chain, state = _chain(n_beads)
-    per_transit = transit(conv, 2.5)
+    per_transit = conv.transit(2.5)
     t_end = (n_beads + LAST + 15) * per_transit   # the pulse is past bead LAST
     row = dict.fromkeys(COLUMNS, math.nan)
     row.update(engine=engine, method=method, n_beads=n_beads, convention=conv.name, message="")

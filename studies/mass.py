@@ -50,7 +50,7 @@ from quasiparticle.waves import bead_energies
 from studies import interface
 from studies.claims import claim_row, claims_frame, not_measured, successful
 from studies.decay import measure_decay
-from studies.interface import snapshot_pulses, transit
+from studies.interface import snapshot_pulses
 from studies.search import Extrema, Scan, coarse_points, grid_or_search
 
 KINDS = ("interface", "container", "tapered", "mass_disorder", "colliding", "mass_dimer")
@@ -157,7 +157,7 @@ def _interface(*, mass_ratio, n, n_beads, **_):
                               n_beads=n_beads)
     # the transmitted pulse into heavy beads is slower than the light beads thrown back, so
     # it "reaches" at a tenth of the fastest speed; a pulse slows ~ sqrt(mass), hence the bound
-    per_transit = transit(conv, n)
+    per_transit = conv.transit(n)
     end = sim.simulate(chain, state, 4.0 * n_beads * per_transit * max(ratio, 1.0) ** 0.5,
                        method="blanes_moan", keep="none", energy_tol=1e-4,
                        dt=_step(conv, n, min(ratio, 1.0)),
@@ -180,7 +180,7 @@ def _container(*, mass_ratio, n, n_beads, **_):
     conv = sim.DISSERTATION_SI
     chain, state = conv.scene("container", n_beads=n_beads, exponent=n, inside=(first, stop),
                               mass_ratio=ratio)
-    t_end = 2.0 * n_beads * transit(conv, n)
+    t_end = 2.0 * n_beads * conv.transit(n)
     probe = sim.Probe(times=[t_end])
     run = sim.simulate(chain, state, t_end, method="blanes_moan", dt=_step(conv, n, min(ratio, 1.0)),
                        observers=[probe],
@@ -209,7 +209,7 @@ def _tapered(*, q, n, n_beads, **_):
     probe = sim.Probe(beads=[first, last])
     # a collision lasts ~ R at a given speed: the step-end samples resolve the peaks at
     # STEPS_PER_TRANSIT of the smallest beads' transit; the pulse slows where beads grow
-    per_transit = transit(conv, n)
+    per_transit = conv.transit(n)
     scale = (1 - q) ** (n_beads - 1)
     t_end = 3.0 * n_beads * per_transit * max(1.0, 1 / scale)
     run = sim.simulate(chain, state, t_end, method="DOP853", rtol=1e-9, observers=[probe],
@@ -228,11 +228,11 @@ def _step(conv, n, mu_ratio=1.0):
     """The fixed step: the uniform chain's transit per bead over PER_BEAD, shortened for the
     lightest pair, whose reduced mass is ``mu_ratio`` times the uniform chain's (a collision
     lasts ~ mu**(2/5) at a given speed)."""
-    return transit(conv, n) / PER_BEAD * mu_ratio ** 0.4
+    return conv.transit(n) / PER_BEAD * mu_ratio ** 0.4
 
 
 def _decay(chain, state, conv, n, mu_ratio, peaks_at=()):
-    fit = measure_decay(chain, state, dt=_step(conv, n, mu_ratio), transit=transit(conv, n),
+    fit = measure_decay(chain, state, dt=_step(conv, n, mu_ratio), transit=conv.transit(n),
                         peaks_at=peaks_at)
     out = {"gamma": fit["gamma"], "gamma_err": fit["gamma_err"], "x_split": fit["x_overtake"],
            "gamma_late": fit["gamma_late"], "fit_ok": fit["fit_ok"], "tail": fit["tail"],
@@ -261,7 +261,7 @@ def _colliding(*, n, n_beads, **_):
     conv = sim.DISSERTATION_SI
     chain = conv.chain("uniform", n_beads=n_beads, exponent=n)
     state = sim.two_strikers(chain, conv.striker_velocity)
-    per_transit = transit(conv, n)
+    per_transit = conv.transit(n)
     # the waves meet at N/2 and each travels on to the far probe
     t_end = (n_beads - PROBE + 10) * per_transit
     probe = sim.Probe(beads=[PROBE], times=[t_end])

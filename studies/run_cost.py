@@ -40,7 +40,6 @@ from sim.compiled import GENERIC, HALF_INTEGER, HERTZ, Kernel, contact_forces, s
 from sim.model import ChainODE
 from sim.units import Scales
 from studies import work_precision as wp
-from studies.interface import transit
 from studies.kernel_floor import contact_cost
 
 #: The names of the force laws of :mod:`sim.compiled`, as :func:`pass_costs` keys them.
@@ -54,11 +53,11 @@ SETTINGS = {"hertz": ("blanes_moan", 20, 4), "interface": ("blanes_moan", 20, 4)
 
 def pulse_time(scene: str, n_beads: int) -> float:
     """About when the pulse of ``scene`` reaches bead ``n_beads - 10``, s (from the pulse's
-    time per bead in uniform chains of each exponent, :func:`studies.interface.transit`)."""
+    time per bead in uniform chains of each exponent, :meth:`sim.Convention.transit`)."""
     conv = sim.DISSERTATION_SI
     if scene == "interface":
-        return 50 * transit(conv, 3.0) + (n_beads - 60) * transit(conv, 2.5)
-    return (n_beads - 10) * transit(conv, 2.5)
+        return 50 * conv.transit(3.0) + (n_beads - 60) * conv.transit(2.5)
+    return (n_beads - 10) * conv.transit(2.5)
 
 
 def scene_run(scene: str, n_beads: int, t_end: float, dt: float, setting=None,

@@ -337,3 +337,15 @@ def test_scales_none_matches_default(mass, prefactor, v0):
     # and momentum m * v0 is conserved in both (free chain, no walls)
     assert np.sum(c.masses * plain.final_state.v) == pytest.approx(mass * v0, rel=1e-9)
     assert np.sum(c.masses * v_ref) == pytest.approx(mass * v0, rel=1e-9)
+
+
+@pytest.mark.parametrize("exponent", [2.5, 3.0])
+def test_the_transit_time_follows_the_exact_amplitude_scaling(exponent):
+    """A power-law chain has no scale of its own: a striker k times faster gives the same
+    motion, overlaps scaled by k**(2/n) and times by k**((2 - n)/n)."""
+    conv = sim.DISSERTATION_SI
+    ratio = conv.with_striker(4 * conv.striker_velocity).transit(exponent) / conv.transit(exponent)
+    assert ratio == pytest.approx(4.0 ** ((2.0 - exponent) / exponent), rel=1e-6)
+    # a pulse crosses a steel bead of 8 mm in tens to hundreds of microseconds (the same
+    # prefactor on a micrometre overlap makes n = 3 the softer contact)
+    assert 1e-5 < conv.transit(exponent) < 1e-3
