@@ -245,9 +245,12 @@ def _predicted(c, r, horizon):
 
 
 @numba.njit(cache=True, _nrt=False)
-def _update_window(z, since, t, h, threshold, delta, wall, masses, exponents, prefactors, fs,
-                   ist, tree):
+def _update_window(loop, model, t, h):
     """Grow, wake and release (module docstring) before a step of size ``h`` at time ``t``."""
+    z, since, tree, fs, ist, params = loop.z, loop.since, loop.tree, loop.fs, loop.ist, loop.params
+    masses, exponents, prefactors = model.masses, model.exponents, model.prefactors
+    delta, wall = model.chain[0], model.chain[6]
+    threshold = params[0]
     n_beads = masses.shape[0]
     lo, hi = ist[_LO], ist[_HI]
     old_lo, old_hi = lo, hi
@@ -411,15 +414,17 @@ def _substeps(z, saved, a, b, h, substeps, kinds, coefs, kchain, force, wall_for
 
 
 @numba.njit(cache=True, _nrt=False)
-def _retake(z, saved, segments, count, lo, hi, step, substeps, kinds, coefs, kchain, force,
-            wall_force, fs):
-    """Retake the step's parts ``segments[:count]`` (:func:`sim.compiled.crossing_segments`)
-    from ``saved``, each in ``substeps`` sub-steps; the whole window instead if a sub-stepped
+def _retake(loop, model, scheme, count, lo, hi, step, substeps):
+    """Retake the step's parts ``loop.segments[:count]`` (:func:`sim.compiled.crossing_segments`)
+    from ``loop.saved``, each in ``substeps`` sub-steps; the whole window instead if a sub-stepped
     part closed a contact at its edge (the part was then not alone). Returns the force
     evaluations, one part's: a step retaken in parts counts its sub-steps once.
 
     The forces and wall forces left are those at the new state, as after the step itself.
     """
+    z, saved, segments, fs = loop.z, loop.saved, loop.segments, loop.fs
+    kinds, coefs = scheme
+    kchain, force, wall_force = model.chain, model.force, model.wall_force
     delta, inv_m = kchain[0], kchain[4]
     n_beads = inv_m.shape[0]
     h = step / substeps
@@ -462,10 +467,12 @@ def advance(loop, model, scheme, t_stop, max_steps, dt, substeps, probe_beads, p
     Returns ``(steps taken, flag)``, flag one of REACHED, PAUSED (``max_steps`` taken),
     NON_FINITE, BLEW_UP.
     """
-    z, since, tree, fs, ist, params, saved, segments, levels = loop
-    kchain, masses, exponents, prefactors, force, wall_force = model
+    z, fs, ist, params, saved, segments, levels = (loop.z, loop.fs, loop.ist, loop.params,
+                                                   loop.saved, loop.segments, loop.levels)
+    kchain, masses, exponents = model.chain, model.masses, model.exponents
+    force, wall_force = model.force, model.wall_force
     kinds, coefs = scheme
-    threshold, e0, e_in, blow_up = params[0], params[1], params[2], params[3]
+    e0, e_in, blow_up = params[1], params[2], params[3]
     paced = params[5] != 0.0
     n_beads = masses.shape[0]
     delta, nm1, na, law_code, inv_m, w_ext, wall = kchain
@@ -482,8 +489,7 @@ def advance(loop, model, scheme, t_stop, max_steps, dt, substeps, probe_beads, p
         last = remaining <= h * (1.0 + 1e-9)
         step = remaining if last else h
         if ist[_ON] != 0:
-            _update_window(z, since, t, h, threshold, delta, wall, masses, exponents,
-                           prefactors, fs, ist, tree)
+            _update_window(loop, model, t, h)
         lo, hi = ist[_LO], ist[_HI]
         have = ist[_HAVE_FORCE] != 0
         if substeps > 1:
@@ -499,8 +505,7 @@ def advance(loop, model, scheme, t_stop, max_steps, dt, substeps, probe_beads, p
             count = crossing_segments(saved, z, lo, hi, delta, w_ext, wall, step, segments)
             if count:
                 ist[_N_REFINED] += 1
-                ist[_N_FEV] += _retake(z, saved, segments, count, lo, hi, step, substeps, kinds,
-                                       coefs, kchain, force, wall_force, fs)
+                ist[_N_FEV] += _retake(loop, model, scheme, count, lo, hi, step, substeps)
         fs[_T] = t_stop if last else t + step
         kinetic, potential, evaluations = window_energy(z, lo, hi, delta, nm1, na, law,
                                                         wall, masses, exponents, force, have,
