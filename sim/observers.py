@@ -67,21 +67,26 @@ class Saving(Observer, Protocol):
 
 
 class _Adapted:
-    """An observer made of an update function, with nothing to prepare or conclude."""
+    """An observer of an object that has only some of the three methods (or of a function,
+    which is its ``update``): the missing ones do nothing."""
 
-    def __init__(self, update):
-        self.update = update
+    def __init__(self, obj):
+        self._obj = obj
+        self.update = obj.update if hasattr(obj, "update") else obj
 
     def prepare(self, chain, state) -> None:
-        pass
+        if hasattr(self._obj, "prepare"):
+            self._obj.prepare(chain, state)
 
     def conclude(self) -> None:
-        pass
+        if hasattr(self._obj, "conclude"):
+            self._obj.conclude()
 
 
 def as_observer(obj, where="observer") -> Observer:
-    """``obj`` as an :class:`Observer`: itself when it is one, else its ``update`` method or
-    itself (a callable ``f(step)``) with nothing to prepare or conclude.
+    """``obj`` as an :class:`Observer`: itself when it is one; else an object with ``update``
+    (and perhaps ``prepare`` or ``conclude``), or a callable ``f(step)``, with the methods it
+    lacks doing nothing.
 
     Raises
     ------
@@ -90,8 +95,6 @@ def as_observer(obj, where="observer") -> Observer:
     """
     if isinstance(obj, Observer):
         return obj
-    if hasattr(obj, "update"):
-        return _Adapted(obj.update)
-    if callable(obj):
+    if hasattr(obj, "update") or callable(obj):
         return _Adapted(obj)
     raise ValueError(f"{where} must have update(step) or be callable; got {obj!r}")

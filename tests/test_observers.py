@@ -61,9 +61,17 @@ def test_a_function_and_an_update_only_object_become_observers(scene):
         def update(self, step):
             seen.append(step.t)
 
+    class Prepared(Counter):
+        def prepare(self, chain, state):
+            seen.append("prepared")
+
     times = []
     run = sim.simulate(chain, state, 5.0, rtol=1e-8, observers=[Counter(), lambda s: times.append(s.t)])
     assert seen == times and len(times) == run.stats.n_steps
+    # an observer with prepare but no conclude is still prepared
+    seen.clear()
+    sim.simulate(chain, state, 5.0, rtol=1e-8, observers=[Prepared()])
+    assert seen[0] == "prepared" and len(seen) > 1
     assert isinstance(as_observer(Counter()), Observer)
     with pytest.raises(ValueError, match=r"observers\[0\] must have update\(step\) or be callable"):
         sim.simulate(chain, state, 5.0, observers=[42])
