@@ -15,7 +15,7 @@ import warnings
 import numpy as np
 
 from sim.run import AccuracyWarning, BudgetWarning, Run, Status, StepSizeWarning
-from sim.units import Scales
+from sim.units import as_scales
 
 #: ``method="auto"``: the first step tried (scaled units, where a pulse crosses a bead in a few
 #: time units), the trial runs before falling back to DOP853, and that fallback's rtol.
@@ -43,10 +43,7 @@ def simulate_auto(simulate, chain, state, t_end, *, observers, stop, keep, max_s
     AUTO_FALLBACK_RTOL`` runs instead. The trials' wall time is counted in the run's.
     """
     energy_tol = 1e-6 if energy_tol is None else energy_tol
-    if scales == "scene":
-        scales = Scales.for_scene(chain, state)
-    elif scales == "none":
-        scales = Scales.identity(chain)
+    scales = as_scales(scales, chain, state)
     common = {"stop": stop, "max_steps": max_steps, "energy_tol": energy_tol, "scales": scales}
     started = time.perf_counter()
     dt = AUTO_FIRST_DT * scales.time

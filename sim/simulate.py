@@ -20,7 +20,7 @@ from sim.observers import Saving, as_observer
 from sim.run import AccuracyWarning, Run, SimulationError, Stats, Status
 from sim.state import State
 from sim.stop import as_stop_rule
-from sim.units import Scales
+from sim.units import Scales, as_scales
 from sim.window import BLEW_UP, NON_FINITE
 
 KEEP = ("dense", "none")
@@ -138,14 +138,7 @@ def _scene(chain, state, t_end, *, observers, stop, keep, max_steps, scales, mem
         raise ValueError("give t_end (a stop time) or stop (e.g. sim.SteadyState()) or both")
     if t_end is not None:
         t_end = as_float("t_end", t_end, positive=True)
-    if scales == "scene":
-        scales = Scales.for_scene(chain, state)
-    elif scales == "none":
-        scales = Scales.identity(chain)
-    elif not isinstance(scales, Scales):
-        raise ValueError(f"scales must be 'scene', 'none' or a sim.Scales; got {scales!r}")
-    for name in ("mass", "length", "time"):
-        as_float(f"scales.{name}", getattr(scales, name), positive=True)
+    scales = as_scales(scales, chain, state)
     guards.check_energy_scale(scales)
     if callable(observers) or hasattr(observers, "update"):
         raise ValueError("observers must be a sequence, e.g. observers=[detector]")

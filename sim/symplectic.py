@@ -63,6 +63,7 @@ class Splitting(Integrator):
         # the walls as the crossing rule reads them (sim.compiled.Kernel): only whether each is there
         self._walls = np.zeros(8)
         self._walls[[0, 4]] = (system.left is not None, system.right is not None)
+        self._segments = np.empty((system.n_beads, 2), dtype=np.int64)   # the parts to retake
         self._acc = None   # forces at the current state, kept when the last stage was a kick
         self._stages = _interleave(self.kicks, self.drifts, self.kick_first)
         self.stepper = None
@@ -138,10 +139,9 @@ class Splitting(Integrator):
         """``z_new`` with the parts of the chain around its contact crossings retaken in
         sub-steps (:func:`sim.compiled.crossing_segments`, the rule of the compiled loop):
         the whole chain is sub-stepped and the parts are taken from it."""
-        n = self.system.n_beads
-        segments = np.empty((n, 2), dtype=np.int64)
-        count = crossing_segments(z_old, z_new, 0, n, self.system.delta, self.system.w_ext,
-                                  self._walls, h, segments)
+        segments = self._segments
+        count = crossing_segments(z_old, z_new, 0, self.system.n_beads, self.system.delta,
+                                  self.system.w_ext, self._walls, h, segments)
         if count == 0:
             return z_new
         self._n_refined += 1

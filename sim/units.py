@@ -19,6 +19,7 @@ import dataclasses
 import numpy as np
 
 from sim import kernels
+from sim._validate import as_float
 from sim.chain import Chain, Wall
 from sim.state import State
 
@@ -169,3 +170,17 @@ class Scales:
 
     def scale_state(self, state: State) -> State:
         return State(state.u / self.length, state.v / self.velocity)
+
+
+def as_scales(scales, chain: Chain, state: State) -> Scales:
+    """The internal units a run asks for: "scene" (:meth:`Scales.for_scene`), "none" (the
+    caller's, :meth:`Scales.identity`) or a :class:`Scales`, each scale checked positive."""
+    if isinstance(scales, str) and scales == "scene":
+        scales = Scales.for_scene(chain, state)
+    elif isinstance(scales, str) and scales == "none":
+        scales = Scales.identity(chain)
+    elif not isinstance(scales, Scales):
+        raise ValueError(f"scales must be 'scene', 'none' or a sim.Scales; got {scales!r}")
+    for name in ("mass", "length", "time"):
+        as_float(f"scales.{name}", getattr(scales, name), positive=True)
+    return scales
