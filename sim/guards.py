@@ -190,7 +190,7 @@ def warn_step_size(method, dt, chain, state):
             f"scene's largest force) with {fastest / dt:.2g} steps, fewer than {steps}: "
             f"{method}'s velocities can be far off while its energy error looks small; take "
             f"dt <= {fastest / steps:.3g}", StepSizeWarning,
-            stacklevel=3)
+            stacklevel=4)   # the caller of sim.simulate (through FixedStep.build)
 
 
 def dense_forecast(n_steps, t, t_bound, nbytes, last_bytes, n_beads):
@@ -267,6 +267,7 @@ class Progress:
                                        f"{Status.MAX_MEMORY.remedy}", "failure")
         if not self.warned:
             self.warned = True
+            # the caller of sim.simulate (through _integrate and the driver's loop)
             warnings.warn(f"{forecast}; it will likely stop before t_end", BudgetWarning,
-                          stacklevel=4)
+                          stacklevel=5)
         return None

@@ -37,8 +37,9 @@ def test_impossible_tolerances_and_times_name_the_argument_and_the_fix(options, 
 
 def test_a_light_bead_stops_early_with_the_predicted_step_count():
     chain = sim.Chain([1, 1e-12, 1, 1], 2.5, 1.0)
-    with time_budget(BUDGET), pytest.warns(sim.BudgetWarning, match="at this rate it needs"):
+    with time_budget(BUDGET), pytest.warns(sim.BudgetWarning, match="at this rate it needs") as w:
         run = sim.simulate(chain, sim.striker(chain, 1.0), 40.0, raise_on_failure=False)
+    assert w[0].filename == __file__   # the caller's line, not the engine's
     assert run.status is sim.Status.MAX_STEPS
     assert "stopped early" in run.message and "max_steps = 1000000" in run.message
     predicted = float(run.message.split("needs about ")[1].split(" steps")[0])

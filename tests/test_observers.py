@@ -1,6 +1,8 @@
 """The observer contract of sim.observers: what the driver calls, and the save requests the
 compiled loop serves by themselves."""
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -75,3 +77,17 @@ def test_a_function_and_an_update_only_object_become_observers(scene):
     assert isinstance(as_observer(Counter()), Observer)
     with pytest.raises(ValueError, match=r"observers\[0\] must have update\(step\) or be callable"):
         sim.simulate(chain, state, 5.0, observers=[42])
+
+
+def test_the_engine_warnings_point_at_the_callers_line(scene):
+    """A warning names the line that called sim.simulate, not a line of the engine."""
+    chain, state = scene
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        sim.simulate(chain, state, 2.0, method="verlet", dt=0.5, keep="none",
+                     raise_on_failure=False)   # too long a step, and inaccurate
+        sim.simulate(chain, state, 20.0, rtol=1e-3, energy_tol=1e-12, keep="none")
+    kinds = {w.category for w in caught}
+    assert {sim.StepSizeWarning, sim.AccuracyWarning} <= kinds
+    assert all(w.filename == __file__ for w in caught
+               if w.category in (sim.StepSizeWarning, sim.AccuracyWarning))
