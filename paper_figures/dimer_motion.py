@@ -92,7 +92,8 @@ def draw(ctx) -> str:
         gammas.append(f"{fit['gamma']:.3g} ± {fit['gamma_err']:.2g} (dn = {dn:+g}, "
                       f"rms {fit_scatter(res):.2f})")
         if k == len(DECAY_DN) // 2:
-            velocity_map(st, res["times"], res["v"], v0)
+            velocity_map(st, res["times"], res["v"], v0,
+                         sim.time_axis(chain.units, res["times"][-1]))
             st.set_title(f"space-time, n_a = {DECAY_NA:g}, dn = {dn:+g} (N = {n_beads})")
     dec.set(xlabel="leading-pulse position x (beads)", ylabel="leading-pulse energy (J)",
             title=rf"intermediate dn (n_a = {DECAY_NA:g}): fits $E_0\,e^{{-\gamma x}}$, $\gamma$ per bead"

@@ -98,8 +98,9 @@ def draw(ctx) -> str:
         tr.plot(grid, intercept + slope * grid, "-", color=c, lw=1.5,
                 label=f"{label}: {intercept:.2f} {slope:+.1f}·Δn")
         if (n_mean, eps) == SPACE_TIME:
-            velocity_map(st, res["times"], res["v"], v0)
-            st.plot(res["x"], res["t"] * 1e3, "k.", ms=2,
+            axis = sim.time_axis(chain.units, res["times"][-1])
+            velocity_map(st, res["times"], res["v"], v0, axis)
+            st.plot(res["x"], axis(res["t"]), "k.", ms=2,
                     label="leading pulse (fitted part)")
             st.legend(loc="upper left", fontsize=8)
             st.set_title(f"space-time, {label} (N = {n_beads}, seed {SEED})")

@@ -46,18 +46,19 @@ def draw(ctx) -> str:
                                        fig.add_subplot(grid[1, :]))
 
     # (a) space-time around the interface with the cluster's life as a box
+    axis = qp.plots.run_time_axis(run)
     qp.plot_timeline(run, detector.events, ax=spacetime,
                      kinds=("cluster_birth", "cluster_merge", "cluster_split", "cluster_death"))
     for row in clusters.itertuples():
         end = row.t_death if np.isfinite(row.t_death) else run.t_end
-        spacetime.add_patch(mpatches.Rectangle((row.first - 0.5, row.t_birth * ms),
-                                               row.last - row.first + 1, (end - row.t_birth) * ms,
+        spacetime.add_patch(mpatches.Rectangle((row.first - 0.5, axis(row.t_birth)),
+                                               row.last - row.first + 1, axis(end - row.t_birth),
                                                fill=False, ec=purple, lw=1.5, zorder=4))
-    spacetime.annotate(f"collective cluster\nbeads {first}-{last}", (last + 0.5, t_death * ms),
-                       xytext=(last + 12, 0.93 * t_birth * ms), fontsize=8, color=purple,
+    spacetime.annotate(f"collective cluster\nbeads {first}-{last}", (last + 0.5, axis(t_death)),
+                       xytext=(last + 12, 0.93 * axis(t_birth)), fontsize=8, color=purple,
                        arrowprops={"arrowstyle": "->", "color": purple})
     spacetime.axvline(at - 0.5, color="k", ls="--", lw=0.8)
-    spacetime.set(xlim=(at - 15, chain.n_beads - 1), ylim=(0.85 * t_birth * ms, run.t_end * ms),
+    spacetime.set(xlim=(at - 15, chain.n_beads - 1), ylim=(0.85 * axis(t_birth), axis(run.t_end)),
                   title="space-time: reflection left, multipulse right")
 
     # (b) the beads behind the interface over time: they move as one while the cluster lives

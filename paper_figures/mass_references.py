@@ -7,7 +7,7 @@ import scipy.signal
 
 import sim
 from paper_figures.context import main_for
-from quasiparticle.plots import space_time
+from quasiparticle.plots import run_time_axis, space_time
 from studies.interface import incoming_and_reflected, snapshot_pulses
 
 NAME = "mass_references"
@@ -83,8 +83,9 @@ def draw(ctx) -> str:
             t_trains, _ = _trains(run, at + 1)
             delay = t_trains[1] - t_trains[0] if t_trains.size > 1 else np.nan
             if t_trains.size > 1:
-                ax.annotate("delayed second train", xy=(at + 3, t_trains[1] * 1e3),
-                            xytext=(at + 0.25 * (n_beads - at), t_trains[1] * 1e3 * 1.12),
+                second = run_time_axis(run)(t_trains[1])   # where the map draws it
+                ax.annotate("delayed second train", xy=(at + 3, second),
+                            xytext=(at + 0.25 * (n_beads - at), second * 1.12),
                             arrowprops={"arrowstyle": "->", "color": "k"}, fontsize=9,
                             bbox={"boxstyle": "round", "fc": "white", "ec": "0.6"})
 

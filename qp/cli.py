@@ -58,7 +58,7 @@ def cmd_demo(args):
     rows = [
         ("chain", f"{args.beads} steel beads, n = 3.0 | 2.5 at bead {args.at} ({chain.units})"),
         ("method / rtol", f"{run.method} / {run.rtol:g}"),
-        ("stopped", f"{run.stop_reason} at t = {run.t_end * 1e3:.4f} ms"),
+        ("stopped", f"{run.message} at t = {run.t_end * 1e3:.4f} ms"),
         ("steps (rejected) / force evaluations",
          f"{run.stats.n_steps} ({run.stats.n_rejected}) / {run.stats.n_fev}"),
         ("wall time", f"{run.stats.wall_time:.2f} s"),
@@ -156,15 +156,16 @@ def cmd_events(args):
         lo, hi = at - 2, at
     else:
         lo, hi = 0, chain.n_contacts - 1
-    unit, scale = ("ms", 1e3) if "SI" in chain.units else ("", 1.0)
+    axis = sim.time_axis(chain.units, run.t_end)
+    unit = axis.unit
     print(f"{scene.description}; {chain.units}; {run.method}, rtol = {run.rtol:g}")
-    print(f"stopped: {run.stop_reason} at t = {run.t_end * scale:.5f} {unit}; "
+    print(f"stopped: {run.message} at t = {float(axis(run.t_end)):.5f} {unit}; "
           f"{run.stats.n_steps} steps; energy error {run.energy_error:.2e}; "
           f"{len(timeline)} events")
     gaps = select(timeline, kind=("gap_open", "gap_close"), beads=(lo, hi + 1))
     gaps = gaps[(gaps["contact"] >= lo) & (gaps["contact"] <= hi)]
     print(f"\ngap events on contacts {lo}..{hi} (contact i joins beads i and i+1):")
-    shown = gaps.assign(t=gaps["t"] * scale, velocity=gaps["velocity"] / scene.state.v.max())
+    shown = gaps.assign(t=axis(gaps["t"]), velocity=gaps["velocity"] / scene.state.v.max())
     print(shown[["t", "kind", "contact", "first", "last", "velocity"]].rename(
         columns={"t": f"t_{unit}" if unit else "t", "velocity": "closing_speed/v0"}).to_string(
         index=False, float_format=lambda x: f"{x:.6f}"))
@@ -181,8 +182,8 @@ def cmd_events(args):
         else:
             cols = ["cluster", "first", "last", "n_beads", "mass", "t_birth", "t_death"]
             table = right[cols].assign(mass_over_m=right["mass"] / chain.masses[at],
-                                       t_birth=right["t_birth"] * scale,
-                                       t_death=right["t_death"] * scale)
+                                       t_birth=axis(right["t_birth"]),
+                                       t_death=axis(right["t_death"]))
             print(table.to_string(index=False, float_format=lambda x: f"{x:.5g}"))
             first = right.iloc[0]
             probe = at - 5

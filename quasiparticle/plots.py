@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+import sim
+
 
 def space_time(run, ax=None, n_times=400, velocity_unit=None):
     """Bead index against time, coloured by velocity (a symmetric log scale shows weak pulses).
@@ -27,14 +29,19 @@ def space_time(run, ax=None, n_times=400, velocity_unit=None):
     ax = ax or plt.gca()
     unit = velocity_unit or float(np.max(np.abs(run.initial_state.v))) or 1.0
     t = np.linspace(0.0, run.t_end, n_times)
-    velocity_map(ax, t, run.velocities(t).T, unit)
-    ax.set_ylabel("time (ms)" if "SI" in run.chain.units else "time (1e-3 units)")
+    velocity_map(ax, t, run.velocities(t).T, unit, run_time_axis(run))
     return ax
 
 
-def velocity_map(ax, times, v, unit, *, colorbar=True):
-    """Bead index against time (x 1e3: ms in SI) coloured by ``v / unit`` on a symmetric log
-    scale, from velocities sampled at ``times`` (K,): ``v`` has shape (K, N).
+def run_time_axis(run) -> sim.TimeAxis:
+    """The time axis of ``run``'s diagrams: its chain's unit system, up to ``t_end``."""
+    return sim.time_axis(run.chain.units, run.t_end)
+
+
+def velocity_map(ax, times, v, unit, time_axis, *, colorbar=True):
+    """Bead index against time coloured by ``v / unit`` on a symmetric log scale, from
+    velocities sampled at ``times`` (K,, the chain's time unit): ``v`` has shape (K, N), and
+    ``time_axis`` (:func:`sim.time_axis`) says how times are drawn.
 
     The image of :func:`space_time`, for velocities kept without a dense run (snapshots).
     Returns the image.
@@ -42,10 +49,10 @@ def velocity_map(ax, times, v, unit, *, colorbar=True):
     import matplotlib.colors as mcolors
 
     v = np.asarray(v)
-    image = ax.pcolormesh(np.arange(v.shape[1]), np.asarray(times) * 1e3, v / unit,
+    image = ax.pcolormesh(np.arange(v.shape[1]), time_axis(times), v / unit,
                           shading="nearest", cmap="RdBu_r", rasterized=True,
                           norm=mcolors.SymLogNorm(linthresh=1e-2, vmin=-1, vmax=1))
-    ax.set(xlabel="bead index", ylabel="time (ms)")
+    ax.set(xlabel="bead index", ylabel=time_axis.label)
     ax.grid(False)
     if colorbar:
         ax.figure.colorbar(image, ax=ax, label="velocity / striker speed", pad=0.01)
@@ -62,9 +69,11 @@ def plot_demo(run, timeline, at, path):
     left.set_title(f"velocity and events (interface at bead {at}, dashed)")
     v0 = float(np.max(np.abs(run.initial_state.v)))
     beads = np.arange(run.chain.n_beads)
+    axis = run_time_axis(run)
     for frac in (0.25, 0.5, 0.75, 1.0):
         t = frac * run.t_end
-        right.plot(beads, run.velocities(t) / v0, lw=1.2, label=f"t = {t * 1e3:.3f} ms")
+        right.plot(beads, run.velocities(t) / v0, lw=1.2,
+                   label=f"t = {float(axis(t)):.3f} {axis.unit}".rstrip())
     right.axvline(at, color="k", ls="--", lw=1)
     right.axhline(0, color="0.6", lw=0.8)
     right.set_xlabel("bead index")
@@ -104,14 +113,14 @@ def plot_timeline(run, timeline, ax=None, kinds=("gap_open", "gap_close", "clust
 
     ax = ax or plt.gca()
     space_time(run, ax=ax)
-    scale = 1e3 if "SI" in run.chain.units else 1.0
+    axis = run_time_axis(run)
     for kind in kinds:
         rows = timeline[timeline["kind"] == kind]
         if rows.empty:
             continue
         marker, colour = EVENT_MARKERS.get(kind, ("o", "k"))
         x = rows["bead"].to_numpy(dtype=float) + (0.5 if kind.startswith("gap") else 0.0)
-        ax.scatter(x, rows["t"].to_numpy() * scale, marker=marker, s=14, color=colour,
+        ax.scatter(x, axis(rows["t"].to_numpy()), marker=marker, s=14, color=colour,
                    label=kind.replace("_", " "), zorder=3, linewidths=0.8)
     ax.legend(loc="lower right", fontsize=8, frameon=True)
     return ax

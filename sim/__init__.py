@@ -32,9 +32,9 @@ from sim.scenes import SCENES, Scene, scene
 from sim.simulate import simulate
 from sim.spheres import hertz_prefactor, sphere_mass
 from sim.state import State, rectangular_pulse, striker, two_strikers
-from sim.stop import PulseReaches, SteadyState, StopRule
+from sim.stop import PulseReaches, SteadyState, StopReason, StopRule
 from sim.symplectic import FIXED_STEP_METHODS
-from sim.units import Scales
+from sim.units import Scales, TimeAxis, time_axis
 
 # before any kernel is first called, when numba loads its cache (sim._kernel_cache says why)
 _kernel_cache.refresh()
@@ -67,7 +67,9 @@ __all__ = [
     "SteadyState",
     "Step",
     "StepSizeWarning",
+    "StopReason",
     "StopRule",
+    "TimeAxis",
     "Wall",
     "hertz_prefactor",
     "load_run",
@@ -76,5 +78,6 @@ __all__ = [
     "simulate",
     "sphere_mass",
     "striker",
+    "time_axis",
     "two_strikers",
 ]

@@ -58,7 +58,7 @@ def to_xarray(run, times=None, beads=None):
         "title": "granular chain run", "units_label": label,
         "time_units": f"time ({label})", "length_units": f"length ({label})",
         "method": run.method, "rtol": _number(run.rtol), "atol": _number(run.atol),
-        "dt": _number(run.dt), "status": run.status.value, "stop_reason": run.stop_reason,
+        "dt": _number(run.dt), "status": run.status.value, "stop_reason": run.stop_reason.value,
         "t_end": run.t_end, "energy_error": run.energy_error,
         "energy_error_max": run.energy_error_max, "n_beads": n,
         "package_version": storage.package_version(),

@@ -18,6 +18,7 @@ import warnings
 import numpy as np
 
 from sim.run import BudgetWarning, Status, StepSizeWarning
+from sim.stop import StopReason
 
 #: Smallest rtol: below 100 machine epsilons a relative tolerance asks for digits a double
 #: does not hold (scipy raises smaller ones to this too).
@@ -242,7 +243,7 @@ class Progress:
             return (Status.MAX_MEMORY,
                     f"the dense output reached {nbytes / 1e9:.3g} GB after {n_steps} steps at "
                     f"t = {t * self.time_unit:.6g}, above memory_limit = "
-                    f"{self.memory_limit / 1e9:.3g} GB: {Status.MAX_MEMORY.remedy}", "failure")
+                    f"{self.memory_limit / 1e9:.3g} GB: {Status.MAX_MEMORY.remedy}", StopReason.FAILURE)
         if n_steps % CHECK_EVERY or not np.isfinite(self.t_bound) or t <= 0:
             return None
         share = t / self.t_bound
@@ -260,11 +261,11 @@ class Progress:
         if (over_steps and n_steps >= EARLY_SHARE * self.max_steps
                 and steps > EARLY_FACTOR * self.max_steps):
             return (Status.MAX_STEPS, f"stopped early: {forecast}, more than {EARLY_FACTOR:g} "
-                                      f"times the budget: {Status.MAX_STEPS.remedy}", "failure")
+                                      f"times the budget: {Status.MAX_STEPS.remedy}", StopReason.FAILURE)
         if not over_steps and memory > EARLY_FACTOR * self.memory_limit:
             return (Status.MAX_MEMORY, f"stopped early: {forecast}, more than "
                                        f"{EARLY_FACTOR:g} times the limit: "
-                                       f"{Status.MAX_MEMORY.remedy}", "failure")
+                                       f"{Status.MAX_MEMORY.remedy}", StopReason.FAILURE)
         if not self.warned:
             self.warned = True
             # the caller of sim.simulate (through _integrate and the driver's loop)

@@ -19,6 +19,7 @@ from sim.simulate import simulate
 from sim.spheres import hertz_prefactor, sphere_mass
 from sim.state import State, striker
 from sim.stop import PulseReaches
+from sim.units import SECOND_SYSTEMS
 
 
 @dataclasses.dataclass(frozen=True)
@@ -63,6 +64,9 @@ class Convention:
     radius: float             #: bead radius, m
     material: Material
     striker_velocity: float   #: m/s
+
+    def __post_init__(self):
+        SECOND_SYSTEMS.add(self.name)   # its chains' times are in seconds (sim.time_axis)
 
     @property
     def mass(self) -> float:

@@ -12,6 +12,7 @@ from sim.chain import Chain, Wall
 from sim.dense import Step, StepRecord
 from sim.model import ChainODE, displacements_from_q
 from sim.state import State
+from sim.stop import StopReason
 from sim.units import Scales
 
 #: The kind and format version of a kept run (:meth:`Run.save`); a file of a newer version
@@ -115,8 +116,9 @@ class Run:
     status : Status
     message : str
         What happened, with the remedy when it did not succeed.
-    stop_reason : str
-        ``"t_end"``, the stop rule's reason, or the failure.
+    stop_reason : StopReason
+        Why it ended: ``T_END``, the stop rule's reason, ``INTERRUPTED`` or ``FAILURE`` (the
+        rule's own words, such as the bead a pulse reached, are in ``message``).
     stats : Stats
     energy_error : float
         Relative total-energy deviation at ``t_end`` (see Notes).
@@ -140,7 +142,7 @@ class Run:
 
     def __init__(self, *, chain: Chain, initial_state: State, scales: Scales, system: ChainODE,
                  records: list[StepRecord], dense: bool, t_end: float, final_record: StepRecord,
-                 status: Status, message: str, stop_reason: str, stats: Stats,
+                 status: Status, message: str, stop_reason: StopReason, stats: Stats,
                  energy_error: float, energy_error_max: float, method: str, rtol: float | None,
                  atol: float | None, dt: float | None = None):
         self.chain = chain
@@ -332,7 +334,7 @@ class Run:
                                         for w in (c.left_wall, c.right_wall)],
             "scales": dataclasses.asdict(self.scales), "dense": self.dense, "t_end": self.t_end,
             "status": self.status.value, "message": self.message,
-            "stop_reason": self.stop_reason, "stats": dataclasses.asdict(self.stats),
+            "stop_reason": self.stop_reason.value, "stats": dataclasses.asdict(self.stats),
             "energy_error": self.energy_error, "energy_error_max": self.energy_error_max,
             "method": self.method, "rtol": self.rtol, "atol": self.atol, "dt": self.dt,
         }
@@ -352,7 +354,7 @@ class Run:
                    records=_unpack_records(arrays, "records"), dense=meta["dense"],
                    t_end=meta["t_end"], final_record=_unpack_records(arrays, "final")[0],
                    status=Status(meta["status"]), message=meta["message"],
-                   stop_reason=meta["stop_reason"], stats=Stats(**meta["stats"]),
+                   stop_reason=_stop_reason(meta["stop_reason"]), stats=Stats(**meta["stats"]),
                    energy_error=meta["energy_error"], energy_error_max=meta["energy_error_max"],
                    method=meta["method"], rtol=meta["rtol"], atol=meta["atol"], dt=meta["dt"])
 
@@ -364,7 +366,8 @@ class Run:
         """One flat row describing the run (for tables)."""
         return {
             "method": self.method, "rtol": self.rtol, "atol": self.atol, "dt": self.dt,
-            "status": self.status.value, "stop_reason": self.stop_reason, "t_end": self.t_end,
+            "status": self.status.value, "stop_reason": self.stop_reason.value,
+            "t_end": self.t_end,
             "steps": self.stats.n_steps, "rejected": self.stats.n_rejected,
             "fev": self.stats.n_fev, "jev": self.stats.n_jev,
             "fev_output": self.stats.n_fev_output, "window_mean": self.stats.window_mean,
@@ -393,6 +396,11 @@ def _pack_records(records, prefix) -> dict:
         arrays[f"{prefix}_{field}_size"] = np.array([s[k][2].size for s in spans], dtype=np.int64)
         arrays[f"{prefix}_{field}_values"] = np.concatenate([s[k][2] for s in spans])
     return arrays
+
+
+def _stop_reason(text: str) -> StopReason:
+    # files written before the reason was an enum keep a pulse rule's bead in it
+    return StopReason.PULSE_REACHED if text.startswith("pulse reached") else StopReason(text)
 
 
 def _unpack_records(arrays, prefix) -> list[StepRecord]:

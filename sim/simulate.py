@@ -19,7 +19,7 @@ from sim.model import ChainODE
 from sim.observers import Saving, as_observer
 from sim.run import AccuracyWarning, Run, SimulationError, Stats, Status
 from sim.state import State
-from sim.stop import as_stop_rule
+from sim.stop import StopReason, as_stop_rule
 from sim.units import Scales, as_scales
 from sim.window import BLEW_UP, NON_FINITE
 
@@ -179,12 +179,12 @@ def _integrate(scene: Setting, choice, integrator, stop_rule, observers, energy_
     except KeyboardInterrupt as err:
         interrupt = err
         status, message, reason = (Status.INTERRUPTED,
-                                   f"interrupted: {Status.INTERRUPTED.remedy}", "interrupted")
+                                   f"interrupted: {Status.INTERRUPTED.remedy}", StopReason.INTERRUPTED)
     except MemoryError as err:
         interrupt = err
         status, message, reason = (Status.MAX_MEMORY,
                                    f"out of memory after {integrator.n_steps} steps at t = "
-                                   f"{driver.t_end:.6g}: {Status.MAX_MEMORY.remedy}", "failure")
+                                   f"{driver.t_end:.6g}: {Status.MAX_MEMORY.remedy}", StopReason.FAILURE)
     wall_time = time.perf_counter() - started
     if interrupt is None:
         for obs in observers:
@@ -300,25 +300,25 @@ class _Driver:
                 return (Status.STEP_FAILED,
                         f"the solver's step raised {type(err).__name__} ({err}) after t = "
                         f"{integ.t * self.scales.time:.6g}: {Status.STEP_FAILED.remedy}",
-                        "failure")
+                        StopReason.FAILURE)
             if integ.status == "failed":
                 return (Status.STEP_FAILED,
                         f"{str(integ.message).rstrip('.')} at t = "
-                        f"{integ.t * self.scales.time:.6g}: {Status.STEP_FAILED.remedy}", "failure")
+                        f"{integ.t * self.scales.time:.6g}: {Status.STEP_FAILED.remedy}", StopReason.FAILURE)
             if not np.all(np.isfinite(integ.z)):
                 return (Status.NON_FINITE,
                         f"the state became NaN or infinite after t = "
                         f"{integ.t_old * self.scales.time:.6g}: {Status.NON_FINITE.remedy}",
-                        "failure")
+                        StopReason.FAILURE)
             record, energy = self._record(integ.t, integ.z)
             step = Step(integ.n_steps, previous, record, self.scales, self.system.delta)
-            t_stop, reason = None, None
+            t_stop, reason, message = None, None, None
             if t_end is not None and (step.t >= t_end or integ.status == "finished"):
-                t_stop, reason = t_end, "t_end"
+                t_stop, reason, message = t_end, StopReason.T_END, "reached t_end"
             if stop_rule is not None:
                 t_rule = stop_rule.check(step)
                 if t_rule is not None and (t_stop is None or t_rule < t_stop):
-                    t_stop, reason = t_rule, stop_rule.reason
+                    t_stop, reason, message = t_rule, stop_rule.reason, stop_rule.description
             if t_stop is not None and t_stop < step.t:
                 step = Step(integ.n_steps, previous, record, self.scales, self.system.delta,
                             t_end=t_stop)
@@ -337,21 +337,21 @@ class _Driver:
                     self._account(z, energy)
                 else:
                     self._account(integ.z, energy)
-                return Status.SUCCESS, "success", reason
+                return Status.SUCCESS, message, reason
             self._account(integ.z, energy)
             if self.worst > BLOW_UP:
                 return self.blew_up(step.t)
             if integ.n_steps >= max_steps:
                 return (Status.MAX_STEPS,
                         f"stopped after max_steps = {max_steps} steps at t = "
-                        f"{step.t:.6g}: {Status.MAX_STEPS.remedy}", "failure")
+                        f"{step.t:.6g}: {Status.MAX_STEPS.remedy}", StopReason.FAILURE)
             outcome = progress.check(integ.n_steps, integ.t, self.nbytes, record.nbytes)
             if outcome is not None:
                 return outcome
 
     def blew_up(self, t):
         return (Status.UNSTABLE, f"energy error {self.worst:.2e} at t = {t:.6g}: "
-                                 f"{Status.UNSTABLE.remedy}", "failure")
+                                 f"{Status.UNSTABLE.remedy}", StopReason.FAILURE)
 
     def run_compiled(self, t_end, savers, max_steps):
         """The fast path: the compiled loop of a fixed-step scheme, left only for the
@@ -374,7 +374,7 @@ class _Driver:
                          first.jerk[beads][cols] * a_scale / scales.time)
         rows = np.empty((CHUNK if beads.size else 1, 1 + 3 * beads.size))
         targets = sorted({t for r in requests for t in r.times if t < t_end} | {t_end})
-        outcome = Status.SUCCESS, "success", "t_end"
+        outcome = Status.SUCCESS, "reached t_end", StopReason.T_END
         try:
             for target in targets:
                 while integ.t < target / scales.time and integ.status == "running":
@@ -383,7 +383,7 @@ class _Driver:
                         outcome = (Status.MAX_STEPS,
                                    f"stopped after max_steps = {max_steps} steps at t = "
                                    f"{integ.t * scales.time:.6g}: {Status.MAX_STEPS.remedy}",
-                                   "failure")
+                                   StopReason.FAILURE)
                         break
                     done, flag = integ.advance(target / scales.time, budget, beads, rows)
                     k = beads.size
@@ -398,7 +398,7 @@ class _Driver:
                         outcome = (Status.NON_FINITE,
                                    f"the state became NaN or infinite before t = "
                                    f"{integ.t * scales.time:.6g}: {Status.NON_FINITE.remedy}",
-                                   "failure")
+                                   StopReason.FAILURE)
                     elif flag == BLEW_UP:
                         self._sync(stepper)
                         outcome = self.blew_up(integ.t * scales.time)

@@ -3,10 +3,13 @@
 A stop rule is asked once per accepted step, ``check(step)``, and answers None (go on) or the
 time in ``[step.t_old, step.t]`` at which the run ends; the driver then cuts the run there on
 the dense output. Any callable ``f(step) -> bool`` is also a stop rule (stop at the step end).
+Every run says why it ended as a :class:`StopReason`; a rule also describes itself in words
+(``description``, e.g. "pulse reached bead 12"), which becomes the run's message.
 """
 
 from __future__ import annotations
 
+import enum
 import numbers
 
 import numpy as np
@@ -15,10 +18,30 @@ import scipy.optimize
 from sim._validate import as_float, as_index
 
 
-class StopRule:
-    """Base class; ``prepare`` receives the chain before the first step."""
+class StopReason(enum.Enum):
+    """Why a run ended (:attr:`sim.Run.stop_reason`)."""
 
-    reason = "stop rule"
+    T_END = "t_end"                  #: it reached ``t_end``
+    STEADY_STATE = "steady state"    #: :class:`SteadyState`
+    PULSE_REACHED = "pulse reached"  #: :class:`PulseReaches`
+    STOP_CALLABLE = "stop callable"  #: a callable ``stop(step) -> bool`` said so
+    STOP_RULE = "stop rule"          #: any other :class:`StopRule`
+    INTERRUPTED = "interrupted"      #: stopped from the keyboard
+    FAILURE = "failure"              #: the run failed; its status says how
+
+
+class StopRule:
+    """Base class; ``prepare`` receives the chain before the first step.
+
+    A subclass sets ``reason`` (a :class:`StopReason`) and may set ``description``, what the
+    run's message says when the rule ends it.
+    """
+
+    reason = StopReason.STOP_RULE
+
+    @property
+    def description(self) -> str:
+        return self.reason.value
 
     def prepare(self, chain) -> None:
         pass
@@ -40,7 +63,7 @@ class SteadyState(StopRule):
     with ``t_end`` or another rule.
     """
 
-    reason = "steady state"
+    reason = StopReason.STEADY_STATE
 
     def __init__(self, tolerance=1e-5):
         self.tolerance = as_float("tolerance", tolerance, positive=True)
@@ -94,6 +117,8 @@ class PulseReaches(StopRule):
         Threshold as a fraction of the fastest bead's speed, ``0 < fraction < 1``.
     """
 
+    reason = StopReason.PULSE_REACHED
+
     def __init__(self, bead, fraction=0.5):
         if isinstance(bead, bool) or not isinstance(bead, numbers.Integral):
             raise ValueError(f"bead must be an integer bead index; got {bead!r}")
@@ -101,7 +126,10 @@ class PulseReaches(StopRule):
         self.fraction = as_float("fraction", fraction, positive=True)
         if self.fraction >= 1:
             raise ValueError(f"fraction must be < 1; got {self.fraction}")
-        self.reason = f"pulse reached bead {self.bead}"
+
+    @property
+    def description(self) -> str:
+        return f"pulse reached bead {self.bead}"
 
     def prepare(self, chain):
         n = chain.n_beads
@@ -121,7 +149,7 @@ class PulseReaches(StopRule):
 
 
 class _CallableRule(StopRule):
-    reason = "stop callable"
+    reason = StopReason.STOP_CALLABLE
 
     def __init__(self, func):
         self.func = func

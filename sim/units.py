@@ -184,3 +184,43 @@ def as_scales(scales, chain: Chain, state: State) -> Scales:
     for name in ("mass", "length", "time"):
         as_float(f"scales.{name}", getattr(scales, name), positive=True)
     return scales
+
+
+#: The unit systems whose time unit is the second: every :class:`sim.Convention` adds its name
+#: (its chains carry that name as ``Chain.units``).
+SECOND_SYSTEMS: set[str] = set()
+#: SI prefixes for a time axis, largest first.
+_SECOND_PREFIXES = ((1.0, "s"), (1e-3, "ms"), (1e-6, "µs"), (1e-9, "ns"))
+
+
+@dataclasses.dataclass(frozen=True)
+class TimeAxis:
+    """How to draw times of a chain's unit system: multiply by ``factor``, label ``label``."""
+
+    factor: float
+    label: str      #: the axis label, e.g. "time (ms)"
+    unit: str       #: the unit alone, e.g. "ms" ("" for a system without one)
+
+    def __call__(self, t):
+        """Times in the chain's units, as drawn on this axis."""
+        return np.asarray(t, dtype=float) * self.factor
+
+
+def time_axis(system: str, span: float) -> TimeAxis:
+    """The axis for times up to ``span`` in the unit system ``system`` (``Chain.units``).
+
+    A system measured in seconds (:data:`SECOND_SYSTEMS`) gets the largest SI prefix that
+    keeps ``span`` at or above one (0.0276 s is drawn as 27.6 ms); any other system is drawn
+    as it is, labelled with its name.
+
+    >>> time_axis("SI (dissertation convention)", 0.0276).label
+    'time (ms)'
+    >>> time_axis("user", 40.0).label
+    'time (user units)'
+    """
+    if system in SECOND_SYSTEMS:
+        span = abs(float(span))
+        factor, unit = next(((f, u) for f, u in _SECOND_PREFIXES if span >= f),
+                            _SECOND_PREFIXES[-1])
+        return TimeAxis(1.0 / factor, f"time ({unit})", unit)
+    return TimeAxis(1.0, f"time ({system} units)", "")

@@ -101,7 +101,7 @@ def test_pulse_reaches_stops_at_the_crossing(hertz20):
     chain, state = hertz20
     run = sim.simulate(chain, state, stop=sim.PulseReaches(12, fraction=0.5))
     v = np.abs(run.final_state.v)
-    assert run.stop_reason == "pulse reached bead 12"
+    assert run.stop_reason is sim.StopReason.PULSE_REACHED and run.message == "pulse reached bead 12"
     assert v[12] == pytest.approx(0.5 * v.max(), rel=1e-9)
     earlier = np.abs(run.velocities(0.999 * run.t_end))
     assert earlier[12] < 0.5 * earlier.max()
@@ -110,7 +110,7 @@ def test_pulse_reaches_stops_at_the_crossing(hertz20):
 def test_steady_state_means_no_overlap_and_separating_beads(hertz20):
     chain, state = hertz20
     run = sim.simulate(chain, state, stop=sim.SteadyState())
-    assert run.stop_reason == "steady state"
+    assert run.stop_reason is sim.StopReason.STEADY_STATE
     assert np.all(run.compressions(run.t_end) <= 0)
     v = run.final_state.v
     assert np.all(np.diff(v) > -1e-5 * np.abs(v).max())

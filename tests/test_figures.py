@@ -53,3 +53,34 @@ def test_an_unknown_study_table_is_refused_with_the_choices(tmp_path):
     ctx = FigureContext(tmp_path, quick=True, tables=tmp_path)
     with pytest.raises(ValueError, match="study must be one of"):
         ctx.table("nonsense")
+
+
+@pytest.mark.parametrize("si", [False, True])
+def test_timeline_events_sit_on_their_space_time_diagram_in_any_unit_system(si):
+    # the map and the event markers take their times from the same axis: an event at time t
+    # is drawn at the height where the map shows time t, in user units as in seconds
+    import matplotlib.pyplot as plt
+
+    import quasiparticle as qp
+    import sim
+
+    if si:
+        chain, state = sim.DISSERTATION_SI.scene("interface", n1=3.0, n2=2.5, at=15, n_beads=40)
+    else:
+        chain = sim.Chain.interface(3.0, 2.5, at=15, n_beads=40)
+        state = sim.striker(chain, 1.0)
+    gaps = qp.GapEvents()
+    run = sim.simulate(chain, state, stop=sim.PulseReaches(30), observers=[gaps])
+    fig, ax = plt.subplots()
+    try:
+        qp.plot_timeline(run, gaps.events, ax=ax, kinds=("gap_open",))
+        mesh = next(c for c in ax.collections if hasattr(c, "get_coordinates"))
+        heights = mesh.get_coordinates()[:, 0, 1]   # the map's rows: the sampled times
+        drawn = next(c for c in ax.collections if c is not mesh).get_offsets()[:, 1]
+        axis = sim.time_axis(chain.units, run.t_end)
+        np.testing.assert_allclose(drawn, axis(gaps.events.query("kind == 'gap_open'")["t"]))
+        assert heights.min() <= drawn.min() and drawn.max() <= heights.max()
+        np.testing.assert_allclose(heights.max(), axis(run.t_end), rtol=1e-2)
+        assert ax.get_ylabel() == ("time (ms)" if si else "time (user units)")
+    finally:
+        plt.close(fig)

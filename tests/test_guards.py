@@ -129,7 +129,7 @@ def test_a_stop_rule_must_answer_a_bool(answer, shown):
 def test_a_numpy_bool_is_a_bool():
     chain, state = hertz(8)
     run = sim.simulate(chain, state, 24.0, stop=lambda step: np.float64(step.t) > 3.0)
-    assert run.stop_reason == "stop callable" and 3.0 < run.t_end < 5.0
+    assert run.stop_reason is sim.StopReason.STOP_CALLABLE and 3.0 < run.t_end < 5.0
 
 
 def test_a_released_precompression_counts_in_the_energy_error():

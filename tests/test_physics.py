@@ -23,7 +23,7 @@ def test_two_body_collision(n, mass_ratio):
     chain = sim.Chain(masses=[1.0, mass_ratio], exponents=n, prefactors=a)
     run = sim.simulate(chain, sim.striker(chain, v), rtol=1e-11, stop=sim.SteadyState())
     expected = two_body_velocities(1.0, mass_ratio, v)
-    assert run.stop_reason == "steady state"
+    assert run.stop_reason is sim.StopReason.STEADY_STATE
     np.testing.assert_allclose(run.final_state.v, expected, rtol=0, atol=1e-8)
     assert contact_end(run) == pytest.approx(contact_time(1.0, mass_ratio, v, n, a), rel=1e-8)
 

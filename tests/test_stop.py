@@ -55,7 +55,7 @@ def test_steady_state_without_force_still_stops(striker20):
     """Zero external force (given explicitly) is fine: the rule stops with separating beads."""
     chain = sim.Chain.uniform(20, 2.5, external_force=0.0)
     run = sim.simulate(chain, sim.striker(chain, 1.0), stop=sim.SteadyState())
-    assert run.stop_reason == "steady state"
+    assert run.stop_reason is sim.StopReason.STEADY_STATE
     assert np.all(run.compressions(run.t_end) <= 0)
 
 
@@ -67,7 +67,7 @@ def test_pulse_reaches_striker_does_not_stop_at_first_step(striker20):
     chain, state = striker20
     run = sim.simulate(chain, state, t_end=40.0, stop=sim.PulseReaches(0))
     assert run.stats.n_steps > 1
-    assert run.stop_reason == "t_end"
+    assert run.stop_reason is sim.StopReason.T_END and run.message == "reached t_end"
     assert run.t_end == 40.0
 
 
@@ -77,7 +77,7 @@ def test_pulse_reaches_waits_for_a_new_crossing_from_below():
     the rule fires when bead 0's rebound speed rises to half the fastest speed."""
     chain = sim.Chain.uniform(20, 2.5).with_walls(right=True)
     run = sim.simulate(chain, sim.striker(chain, 1.0), t_end=80.0, stop=sim.PulseReaches(0))
-    assert run.stop_reason == "pulse reached bead 0"
+    assert run.stop_reason is sim.StopReason.PULSE_REACHED and run.message == "pulse reached bead 0"
     free = sim.Chain.uniform(20, 2.5)
     arrival = sim.simulate(free, sim.striker(free, 1.0), stop=sim.PulseReaches(-1)).t_end
     assert run.t_end > arrival                            # the pulse is at the wall by then
@@ -91,7 +91,7 @@ def test_pulse_reaches_stops_where_the_bead_crosses_half_the_peak(striker20):
     """PulseReaches(12): |v_12| = 0.5 max|v| at the stop, below it at 0.999 t_end."""
     chain, state = striker20
     run = sim.simulate(chain, state, stop=sim.PulseReaches(12))
-    assert run.stop_reason == "pulse reached bead 12"
+    assert run.stop_reason is sim.StopReason.PULSE_REACHED and run.message == "pulse reached bead 12"
     v = np.abs(run.final_state.v)
     assert v[12] == pytest.approx(0.5 * v.max(), rel=1e-9)
     earlier = np.abs(run.velocities(0.999 * run.t_end))
@@ -126,7 +126,7 @@ def test_pulse_reaches_bead_must_be_in_the_chain(striker20, bead):
 def test_pulse_reaches_accepts_numpy_integers(striker20):
     chain, state = striker20
     run = sim.simulate(chain, state, stop=sim.PulseReaches(np.int64(12)))
-    assert run.stop_reason == "pulse reached bead 12"
+    assert run.stop_reason is sim.StopReason.PULSE_REACHED and run.message == "pulse reached bead 12"
 
 
 def test_a_stop_rule_that_never_fires_ends_in_max_steps_not_an_overflow():
@@ -137,3 +137,4 @@ def test_a_stop_rule_that_never_fires_ends_in_max_steps_not_an_overflow():
                        raise_on_failure=False, keep="none")
     assert run.status is sim.Status.MAX_STEPS and np.all(np.isfinite(run.final_state.u))
     assert sim.Status.MAX_STEPS.remedy in run.message
+    assert run.stop_reason is sim.StopReason.FAILURE

@@ -11,7 +11,8 @@ import pytest
 
 import quasiparticle as qp
 import sim
-from sim.run import RUN_FORMAT_VERSION
+from sim import storage
+from sim.run import RUN_FORMAT_VERSION, RUN_KIND
 
 
 @pytest.fixture(scope="module")
@@ -21,6 +22,16 @@ def traversal(tmp_path_factory):
     run = sim.simulate(chain, sim.striker(chain, 1.0), stop=sim.PulseReaches(900))
     path = run.save(tmp_path_factory.mktemp("runs") / "traversal")
     return run, path, sim.load_run(path)
+
+
+def test_a_run_kept_with_the_reason_in_words_reads_back_with_the_reason(traversal, tmp_path):
+    # before the reason was an enum, a pulse rule's file kept "pulse reached bead 900"
+    _, path, _ = traversal
+    meta, arrays = storage.read_archive(path, RUN_KIND, RUN_FORMAT_VERSION)
+    assert meta["stop_reason"] == "pulse reached"
+    meta["stop_reason"] = "pulse reached bead 900"
+    older = storage.write_archive(tmp_path / "older", RUN_KIND, RUN_FORMAT_VERSION, meta, arrays)
+    assert sim.load_run(older).stop_reason is sim.StopReason.PULSE_REACHED
 
 
 def test_a_kept_run_reads_back_identically(traversal):
@@ -33,6 +44,7 @@ def test_a_kept_run_reads_back_identically(traversal):
     np.testing.assert_array_equal(back.final_state.v, run.final_state.v)
     assert (back.status, back.message, back.stop_reason, back.stats) == \
         (run.status, run.message, run.stop_reason, run.stats)
+    assert back.stop_reason is sim.StopReason.PULSE_REACHED
     assert (back.energy_error, back.energy_error_max, back.t_end, back.method, back.rtol) == \
         (run.energy_error, run.energy_error_max, run.t_end, run.method, run.rtol)
     np.testing.assert_array_equal(back.chain.masses, run.chain.masses)

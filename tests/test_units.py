@@ -349,3 +349,18 @@ def test_the_transit_time_follows_the_exact_amplitude_scaling(exponent):
     # a pulse crosses a steel bead of 8 mm in tens to hundreds of microseconds (the same
     # prefactor on a micrometre overlap makes n = 3 the softer contact)
     assert 1e-5 < conv.transit(exponent) < 1e-3
+
+
+def test_time_axis_takes_the_unit_from_the_chain_unit_system():
+    conv = sim.DISSERTATION_SI
+    chain = conv.chain("uniform", exponent=2.5, n_beads=5)
+    for span, unit, factor in ((2.0, "s", 1.0), (0.0276, "ms", 1e3), (3e-6, "µs", 1e6),
+                               (5e-10, "ns", 1e9), (5e-13, "ns", 1e9)):
+        axis = sim.time_axis(chain.units, span)
+        assert (axis.unit, axis.label) == (unit, f"time ({unit})")
+        assert axis(span) == pytest.approx(span * factor)
+    # a convention of its own is measured in seconds too; any other system is drawn as it is
+    other = sim.Convention("SI, 2 mm beads", 2e-3, sim.STEEL, 0.5)
+    assert sim.time_axis(other.chain("uniform", exponent=2.5, n_beads=5).units, 0.01).unit == "ms"
+    axis = sim.time_axis(sim.Chain.uniform(5, 2.5).units, 0.01)
+    assert (axis.factor, axis.label, axis.unit) == (1.0, "time (user units)", "")

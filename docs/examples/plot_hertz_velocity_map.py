@@ -16,7 +16,7 @@ from quasiparticle import nesterenko_speed, plots, wave_speed
 
 chain, state = sim.DISSERTATION_SI.scene("uniform", exponent=2.5, n_beads=100)
 run = sim.simulate(chain, state, method="DOP853", rtol=1e-10, stop=sim.PulseReaches(80))
-print(run.status.value, run.stop_reason)
+print(run.status.value, run.message)
 print(f"t_end = {run.t_end * 1e3:.3f} ms, {run.stats.n_steps} steps, "
       f"energy error {run.energy_error:.1e}")
 

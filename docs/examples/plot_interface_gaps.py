@@ -18,7 +18,7 @@ chain, state = sim.DISSERTATION_SI.scene("interface", n1=3.0, n2=2.5, at=50, n_b
 analysis = qp.Analysis()
 run = sim.simulate(chain, state, rtol=1e-10, stop=sim.PulseReaches(135), observers=[analysis])
 timeline = analysis.timeline
-print(f"{run.status.value}: {run.stop_reason} at t = {run.t_end * 1e3:.3f} ms; "
+print(f"{run.status.value}: {run.message} at t = {run.t_end * 1e3:.3f} ms; "
       f"{len(timeline)} events")
 print(timeline["kind"].astype(str).value_counts().to_string())
 
