@@ -4,8 +4,10 @@ A figure module has ``NAME`` (the PNG's stem), ``CAPTION`` (two lines: what it s
 to read it) and ``draw(ctx) -> str``, which draws the figure from the study tables of
 :class:`paper_figures.context.FigureContext`, saves it with ``ctx.save`` and returns the key
 number it yields (one short line for the index). ``qp figures`` (:mod:`paper_figures.build`)
-runs them all and writes ``index.html`` beside the PNGs; ``python -m paper_figures.NAME``
-runs one.
+runs them all and writes ``index.html`` beside the PNGs; ``qp figures --only NAME`` runs one.
+The charts of ``qp bench`` and ``qp stability`` are drawn here too
+(:func:`paper_figures.work_precision.plot_scene`, :func:`paper_figures.stability_map.plot_map`):
+the studies compute, these modules draw.
 """
 
 #: The figure modules in the order of the index (docs/model.md §7 order, then the comparisons).

@@ -1,9 +1,9 @@
-"""``qp figures [--quick] [--out DIR] [--tables DIR] [--only NAME ...]``: regenerate the figures.
+"""Regenerate the figures (``qp figures``): draw them, then write their index.
 
-Runs every module of :data:`paper_figures.FIGURES` (with a progress bar), then writes
-``index.html`` in the output folder: each figure with its two-line caption and the key number
-it yields. A figure that fails is listed with its error and the command exits with status 1;
-the others are still drawn.
+:func:`build` runs every module of :data:`paper_figures.FIGURES` (with a progress bar), and
+:func:`write_index` writes ``index.html`` in the output folder: each figure with its two-line
+caption and the key number it yields. A figure that fails is recorded with its error; the
+others are still drawn.
 """
 
 from __future__ import annotations
@@ -19,7 +19,6 @@ from tqdm import tqdm
 from paper_figures import FIGURES
 from paper_figures.context import FigureContext
 from sim.storage import package_version
-from studies.arguments import Parser, output_folder, positive_int
 
 
 def build(ctx: FigureContext, names=FIGURES, progress=True) -> list[dict]:
@@ -66,33 +65,3 @@ def write_index(records: list[dict], ctx: FigureContext) -> Path:
     path = ctx.out / "index.html"
     path.write_text("\n".join(parts))
     return path
-
-
-def main(argv=None) -> int:
-    parser = Parser(prog="qp figures", description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true",
-                        help="quick study grids and short runs (minutes instead of an hour)")
-    parser.add_argument("--out", type=output_folder, default="paper_figures/out",
-                        help="folder of the PNGs")
-    parser.add_argument("--tables", type=output_folder, default="studies_out",
-                        help="folder of the study tables (read if present, else computed)")
-    parser.add_argument("--workers", type=positive_int, default=None,
-                        help="processes for the studies computed here (default: all cores)")
-    parser.add_argument("--only", nargs="+", choices=FIGURES, metavar="NAME",
-                        help=f"draw only these figures (of: {', '.join(FIGURES)})")
-    args = parser.parse_args(argv)
-    ctx = FigureContext(Path(args.out), quick=args.quick, tables=Path(args.tables),
-                        workers=args.workers)
-    started = time.perf_counter()
-    records = build(ctx, args.only or FIGURES)
-    index = write_index(records, ctx)
-    for r in records:
-        print(f"{r['name']:24s} {r['seconds']:6.1f} s  {r['key']}")
-    failed = [r["name"] for r in records if not r["ok"]]
-    print(f"{len(records) - len(failed)} figures in {time.perf_counter() - started:.0f} s; "
-          f"wrote {index}" + (f"; failed: {', '.join(failed)}" if failed else ""))
-    return 1 if failed else 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -8,7 +8,6 @@ import matplotlib.colors as mcolors
 import matplotlib.pyplot as plt
 import numpy as np
 
-from paper_figures.context import main_for
 from studies import combined
 
 NAME = "combined_map"
@@ -102,6 +101,3 @@ def draw(ctx) -> str:
     return ("reflection sets in (the balance m_qp m2 = m1) at: " + "; ".join(parts)
             + (f"; below the grid for Δn <= {_dn(below['dn'].max()):+.1f}" if len(below) else ""))
 
-
-if __name__ == "__main__":
-    raise SystemExit(main_for(__name__))

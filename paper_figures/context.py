@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
-import sys
 from pathlib import Path
 
 import matplotlib
@@ -94,24 +93,15 @@ class FigureContext:
 
     def save(self, fig, name: str) -> Path:
         """Write ``fig`` as ``out/name.png``, close it, return the path."""
-        path = self.out / f"{name}.png"
-        with plt.rc_context(STYLE):
-            fig.savefig(path, dpi=DPI)
-        plt.close(fig)
-        return path
+        return save_png(fig, self.out / f"{name}.png")
 
 
-def main_for(module_name: str, argv=None) -> int:
-    """``python -m paper_figures.NAME [--quick] [--out DIR] [--tables DIR]``: one figure."""
-    import argparse
-
-    module = importlib.import_module(module_name)
-    parser = argparse.ArgumentParser(prog=f"python -m {module_name}",
-                                     description=module.CAPTION.splitlines()[0])
-    parser.add_argument("--quick", action="store_true")
-    parser.add_argument("--out", default="paper_figures/out")
-    parser.add_argument("--tables", default="studies_out")
-    args = parser.parse_args(sys.argv[1:] if argv is None else argv)
-    ctx = FigureContext(Path(args.out), quick=args.quick, tables=Path(args.tables))
-    print(module.draw(ctx))
-    return 0
+def save_png(fig, path) -> Path:
+    """Write ``fig`` as a PNG at ``path`` in the shared style (creating its folder), close it,
+    return the path."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with plt.rc_context(STYLE):
+        fig.savefig(path, dpi=DPI)
+    plt.close(fig)
+    return path

@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from paper_figures.context import main_for
 from studies.dimer import minima, run_dimer
 
 NAME = "dimer_gamma"
@@ -92,6 +91,3 @@ def draw(ctx) -> str:
     ctx.save(fig, NAME)
     return "; ".join(keys)
 
-
-if __name__ == "__main__":
-    raise SystemExit(main_for(__name__))

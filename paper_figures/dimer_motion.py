@@ -15,7 +15,6 @@ from __future__ import annotations
 import numpy as np
 
 import sim
-from paper_figures.context import main_for
 from quasiparticle.plots import velocity_map
 from studies.decay import fit_scatter
 from studies.dimer import N_BEADS, run_dimer
@@ -103,6 +102,3 @@ def draw(ctx) -> str:
     return ("; ".join(keys) + f"; gamma per bead (n_a = {DECAY_NA:g}, N = {n_beads}; rms: scatter of ln E "
             "about the fit): " + ", ".join(gammas))
 
-
-if __name__ == "__main__":
-    raise SystemExit(main_for(__name__))

@@ -17,7 +17,6 @@ from __future__ import annotations
 import numpy as np
 
 import sim
-from paper_figures.context import main_for
 from quasiparticle.plots import velocity_map
 from quasiparticle.waves import energy_transfer
 from studies import decay
@@ -119,6 +118,3 @@ def draw(ctx) -> str:
             f"transfer slope d(E_i/E_(i-1))/dΔn = "
             f"{', '.join(slopes)}")
 
-
-if __name__ == "__main__":
-    raise SystemExit(main_for(__name__))

@@ -12,7 +12,6 @@ from __future__ import annotations
 import matplotlib.ticker
 import numpy as np
 
-from paper_figures.context import main_for
 from studies.disorder import fit_law, law_rows
 
 NAME = "disorder_law"
@@ -103,6 +102,3 @@ def draw(ctx) -> str:
                           f"at n̄ = {n_mean:g}")
     return f"no law fit on this grid ({failure}); " + "; ".join(slopes) + note
 
-
-if __name__ == "__main__":
-    raise SystemExit(main_for(__name__))

@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 
 import sim
-from paper_figures.context import main_for
 
 NAME = "force_law"
 CAPTION = """Contact force F = n a δ^(n-1) for n = 2 ... 5: left with a = 1 and δ in units of one length
@@ -37,6 +36,3 @@ def draw(ctx) -> str:
     return (f"at the striker overlap {natural * 1e6:.2f} µm: F = {f25:.1f} N for n = 2.5, "
             f"{f3:.2e} N for n = 3 (the SI convention is part of the physics)")
 
-
-if __name__ == "__main__":
-    raise SystemExit(main_for(__name__))

@@ -8,7 +8,6 @@ from matplotlib.lines import Line2D
 
 import quasiparticle as qp
 import sim
-from paper_figures.context import main_for
 
 NAME = "genealogy"
 CAPTION = """Cluster genealogy at the exponent interface 3.0 -> 3.5 (SI): one bar per cluster life (label: the
@@ -127,6 +126,3 @@ def draw(ctx) -> str:
             f"{near['merges']} merges, {near['splits']} splits (whole run: {every['lives']} lives, "
             f"{every['births']} births, {every['merges']} merges, {every['splits']} splits)")
 
-
-if __name__ == "__main__":
-    raise SystemExit(main_for(__name__))

@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 
 import sim
-from paper_figures.context import main_for
 from quasiparticle.plots import space_time
 from quasiparticle.waves import reflection_ratio
 from studies.impurity import PROBE_BACK
@@ -84,6 +83,3 @@ def draw(ctx) -> str:
     return (f"impurity-bead velocity spread during the passage: {' vs '.join(described)}; "
             f"|v_out/v_in| = {ratios} (two-body s/(s+2) = {S / (S + 2):.3f})")
 
-
-if __name__ == "__main__":
-    raise SystemExit(main_for(__name__))

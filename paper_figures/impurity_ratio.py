@@ -5,8 +5,6 @@ from __future__ import annotations
 import matplotlib.ticker as mticker
 import numpy as np
 
-from paper_figures.context import main_for
-
 NAME = "impurity_ratio"
 CAPTION = """|v_out/v_in| of s impurity contacts against δn = n_imp - n (left; dashed: two-body s/(s+2));
 right the mass M = m(1-r)/(1+r) read back from it (dashed: s + 1 beads; open: the detected cluster)."""
@@ -75,6 +73,3 @@ def draw(ctx) -> str:
                      f"δn = {low['dn']:+.2f}, M = {low['m_eff']:.2f} m)")
     return "|v_out/v_in| at the most negative δn against s/(s+2): " + "; ".join(parts)
 
-
-if __name__ == "__main__":
-    raise SystemExit(main_for(__name__))

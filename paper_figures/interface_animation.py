@@ -10,7 +10,7 @@ from matplotlib.lines import Line2D
 
 import quasiparticle as qp
 import sim
-from paper_figures.context import STYLE, main_for
+from paper_figures.context import STYLE
 
 NAME = "interface_animation"
 CAPTION = """Velocity profile of the 3.0 -> 2.5 interface over time (SI), gap and cluster events listed as
@@ -138,6 +138,3 @@ def draw(ctx) -> str:
     return (f"{n_frames} frames ({times[0] * 1e3:.2f}-{times[-1] * 1e3:.2f} ms, {FPS} fps, "
             f"{size:.1f} MB GIF), {len(events)} events shown at the interface")
 
-
-if __name__ == "__main__":
-    raise SystemExit(main_for(__name__))

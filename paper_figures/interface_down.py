@@ -9,7 +9,7 @@ import numpy as np
 
 import quasiparticle as qp
 import sim
-from paper_figures.context import STYLE, main_for
+from paper_figures.context import STYLE
 from quasiparticle.waves import reflection_ratio
 
 NAME = "interface_down"
@@ -115,6 +115,3 @@ def draw(ctx) -> str:
             f"{int(big['max_beads'])}), lifetime {life * ms:.3f} ms = {contact_times:.1f} contact times; "
             f"the reflection at bead {at - 5} implies M_eff = {m_eff / m:.1f} m")
 
-
-if __name__ == "__main__":
-    raise SystemExit(main_for(__name__))

@@ -5,7 +5,6 @@ from __future__ import annotations
 import matplotlib.ticker as mticker
 import numpy as np
 
-from paper_figures.context import main_for
 from studies.interface import collapse_misfit, fit_pivot
 
 NAME = "interface_map"
@@ -88,6 +87,3 @@ def draw(ctx) -> str:
             + ("; misfit flat in p: undetermined on this grid" if flat else "") + "); "
             f"largest reflection {y.max():.3f} at n1 = {n1[np.argmax(y)]:g}, n2 = {n2[np.argmax(y)]:g}")
 
-
-if __name__ == "__main__":
-    raise SystemExit(main_for(__name__))

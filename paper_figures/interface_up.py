@@ -7,7 +7,6 @@ import numpy as np
 
 import quasiparticle as qp
 import sim
-from paper_figures.context import main_for
 from quasiparticle.plots import EVENT_MARKERS
 from quasiparticle.waves import reflection_ratio
 from studies.interface import MARGIN, snapshot_pulses
@@ -132,6 +131,3 @@ def draw(ctx) -> str:
                  f"reflected/incoming {reflection['ratio']:.3f} (bead {probe_left})")
     return "; ".join(parts) + f"; {len(events)} gap events on contacts {contacts[0]}..{contacts[-1]}"
 
-
-if __name__ == "__main__":
-    raise SystemExit(main_for(__name__))

@@ -6,7 +6,6 @@ import numpy as np
 import scipy.signal
 
 import sim
-from paper_figures.context import main_for
 from quasiparticle.plots import run_time_axis, space_time
 from studies.interface import incoming_and_reflected, snapshot_pulses
 
@@ -113,6 +112,3 @@ def draw(ctx) -> str:
             + ", ".join(f"{k} {f:.3f}" for k, f in fractions.items())
             + f"; heavy → light second train {delay * 1e3:.2f} ms after the first")
 
-
-if __name__ == "__main__":
-    raise SystemExit(main_for(__name__))

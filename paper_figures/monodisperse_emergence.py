@@ -6,7 +6,6 @@ import matplotlib
 import numpy as np
 
 import sim
-from paper_figures.context import main_for
 from quasiparticle.plots import space_time
 from studies.monodisperse import REBOUND
 
@@ -81,6 +80,3 @@ def draw(ctx) -> str:
     ctx.save(fig, NAME)
     return "; ".join(keys)
 
-
-if __name__ == "__main__":
-    raise SystemExit(main_for(__name__))

@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 from matplotlib.ticker import FixedLocator, FormatStrFormatter, NullFormatter
 
-from paper_figures.context import main_for
 from quasiparticle.theory import nesterenko_wavelength
 
 NAME = "monodisperse_scaling"
@@ -52,6 +51,3 @@ def draw(ctx) -> str:
     return (f"max |speed error| vs continuum {abs(rel[worst]):.2f}% at n = {n[worst]:g} "
             f"(least {abs(rel[best]):.2f}% at n = {n[best]:g}; {len(n)} exponents)")
 
-
-if __name__ == "__main__":
-    raise SystemExit(main_for(__name__))

@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 
 import sim
-from paper_figures.context import main_for
 from quasiparticle.theory import nesterenko_speed, nesterenko_wavelength
 from quasiparticle.waves import continuum_shape, sampled_peaks, shape_collapse
 from studies.monodisperse import PER_BEAD, default_beads
@@ -90,6 +89,3 @@ def draw(ctx) -> str:
     ctx.save(fig, NAME)
     return "; ".join(keys)
 
-
-if __name__ == "__main__":
-    raise SystemExit(main_for(__name__))

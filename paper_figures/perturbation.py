@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 
 import sim
-from paper_figures.context import main_for
 from quasiparticle.plots import space_time
 from studies import perturbation
 from studies.interface import NOISE_FLOOR, noisy_chain
@@ -129,6 +128,3 @@ def draw(ctx) -> str:
     parts = [f"Δn = {r.dn:+.1f} {_survival(r)}" for r in found.itertuples()]
     return "the reflection stands out over noise alone: " + "; ".join(parts)
 
-
-if __name__ == "__main__":
-    raise SystemExit(main_for(__name__))

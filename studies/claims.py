@@ -164,21 +164,3 @@ def gather(folder) -> pd.DataFrame:
                f"no claims table of the {study} study in {folder} (run: qp study {study})")
         rows.extend(found.get(claim) or [not_measured(claim, "", why)])
     return claims_frame(rows)
-
-
-def main(argv=None) -> int:
-    """qp claims: every claim with its verdict, from the tables that qp study wrote."""
-    from studies.arguments import Parser, output_folder
-    from studies.tables import write_table
-
-    parser = Parser(prog="qp claims", description=main.__doc__.split(":")[1].strip())
-    parser.add_argument("--tables", type=output_folder, default="studies_out",
-                        help="folder of the study tables (where qp study writes them)")
-    args = parser.parse_args(argv)
-    claims = gather(args.tables)
-    print(summarize_claims(claims))
-    counts = claims["verdict"].value_counts()
-    print(", ".join(f"{counts.get(v, 0)} {v}" for v in VERDICTS))
-    paths = write_table(claims, args.tables, "claims", convention="per study (see each study's table)")
-    print(f"wrote {paths['parquet']} and {paths['csv']}")
-    return 0

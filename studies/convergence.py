@@ -17,7 +17,7 @@ overlap for n < 3), so on the striker scene the fourth-order schemes fall toward
 order (measured: Verlet 2.0, PEFRL 2.9, Blanes-Moan 1.6); velocity Verlet stays at 2. The
 isolated collision is symmetric in time, and the symmetric schemes can gain from it (Verlet
 4.0, PEFRL 4.9, Blanes-Moan 2.7 measured): it is expected only to converge at least at
-second order. Run ``python -m studies.convergence`` (``qp convergence``).
+second order. Run ``qp convergence``.
 """
 
 from __future__ import annotations
@@ -28,7 +28,6 @@ import numpy as np
 import pandas as pd
 
 import sim
-from studies.arguments import Parser
 from studies.sweep import progress
 
 CASES = ("smooth", "two-body", "striker")
@@ -111,16 +110,3 @@ def format_table(table: pd.DataFrame) -> str:
         lines.append(f"{r['case']:<9} {r['method']:<12} {r['nominal']:>7} {r['observed']:>8.2f}  "
                      f"({r['low']:.2f}, {r['high']:.2f})  {errors}{mark}")
     return "\n".join(lines)
-
-
-def main(argv=None) -> int:
-    parser = Parser(prog="qp convergence", description=__doc__.splitlines()[0])
-    parser.add_argument("--quick", action="store_true", help="cheaper steps (a few seconds)")
-    args = parser.parse_args(argv)
-    table = run(quick=args.quick)
-    print(format_table(table))
-    return 0 if table["within"].all() else 1
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -12,7 +12,7 @@ one evaluation a step, must still make a half kick and a kick-and-drift pass).
 The step is timed by calling the compiled splitting step directly, without the engine's
 bookkeeping. The floor and the steps are timed in turn, round after round, in this process,
 each over as many passes as the timed steps make (the same cache state); the ratios are
-medians of the ratios within a round. Run ``qp kernel`` (``python -m studies.kernel_floor``).
+medians of the ratios within a round. Run ``qp kernel``.
 """
 
 from __future__ import annotations
@@ -25,7 +25,6 @@ import numpy as np
 import sim
 from sim.compiled import Kernel
 from sim.model import ChainODE
-from studies.arguments import Parser, positive_float, positive_int
 
 
 def _timed(func):
@@ -119,27 +118,15 @@ def measure(n_beads=100_000, exponent=2.5, steps=20, repeat=7) -> list[dict]:
     return rows
 
 
-def main(argv=None) -> int:
-    parser = Parser(prog="qp kernel", description=__doc__.splitlines()[0])
-    parser.add_argument("--beads", type=positive_int, default=100_000)
-    parser.add_argument("--exponent", type=positive_float, default=2.5)
-    parser.add_argument("--repeat", type=positive_int, default=7)
-    args = parser.parse_args(argv)
-    try:
-        rows = measure(args.beads, args.exponent, repeat=args.repeat)
-    except ValueError as err:
-        parser.error(str(err))
-    print(f"compiled full-chain step, N = {args.beads}, n = {args.exponent:g}, every contact "
-          f"closed; per contact: force evaluation {rows[0]['ns_per_contact_evaluation']:.2f} ns, "
-          f"force pass alone {rows[0]['ns_per_force_pass']:.2f} ns (medians of {args.repeat})")
-    print(f"  {'method':<12} {'evals/step':>10} {'ns/bead-step':>13} {'floor':>8} "
-          f"{'ratio':>6} {'ratio to force-pass floor':>26}")
+def format_rows(rows: list[dict], n_beads: int, exponent: float, repeat: int) -> str:
+    """The rows of :func:`measure` as a text table, with the per-contact costs above it."""
+    lines = [f"compiled full-chain step, N = {n_beads}, n = {exponent:g}, every contact closed; "
+             f"per contact: force evaluation {rows[0]['ns_per_contact_evaluation']:.2f} ns, "
+             f"force pass alone {rows[0]['ns_per_force_pass']:.2f} ns (medians of {repeat})",
+             f"  {'method':<12} {'evals/step':>10} {'ns/bead-step':>13} {'floor':>8} "
+             f"{'ratio':>6} {'ratio to force-pass floor':>26}"]
     for r in rows:
-        print(f"  {r['method']:<12} {r['force_evaluations_per_step']:>10.0f} "
-              f"{r['ns_per_bead_step']:>13.2f} {r['floor_ns_per_bead_step']:>8.2f} "
-              f"{r['ratio_to_floor']:>6.2f} {r['ratio_to_force_pass_floor']:>26.2f}")
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())
+        lines.append(f"  {r['method']:<12} {r['force_evaluations_per_step']:>10.0f} "
+                     f"{r['ns_per_bead_step']:>13.2f} {r['floor_ns_per_bead_step']:>8.2f} "
+                     f"{r['ratio_to_floor']:>6.2f} {r['ratio_to_force_pass_floor']:>26.2f}")
+    return "\n".join(lines)

@@ -1,4 +1,4 @@
-"""``qp study NAME``: run one study of the programme, write its table, print its summary.
+"""One study of the programme run, its table written, its summary made (``qp study NAME``).
 
 Every study module has ``run(grid=None, *, quick, executor, cache_dir, workers, scheduler)``
 returning a tidy table, ``summarize(table) -> str``, ``claims(table)`` (the claims it
@@ -6,29 +6,29 @@ answers, :mod:`studies.claims`) and ``CONVENTION`` (its unit convention). The ta
 claims table (``NAME_claims``) are written side by side. The points are cached under
 ``--out``/cache, so an interrupted study started again resumes where it stopped; points
 measured by other code are measured again, and failed ones retried unless ``--keep-failed``.
-The command exits with status 1 when a point failed, and lists those points. ``qp cache``
-(:func:`cache_main`) shows and prunes that cache.
+``qp study`` exits with status 1 when a point failed, and lists those points; ``qp cache``
+shows and prunes that cache (:func:`studies.sweep.cache_info`, :func:`studies.sweep.clear_cache`).
 """
 
 from __future__ import annotations
 
-import argparse
 import ast
 import contextlib
+import dataclasses
 import importlib
 import importlib.util
 import inspect
 import math
 import re
-import sys
 import textwrap
 import time
 from pathlib import Path
 
+import pandas as pd
+
 import sim
-from studies.arguments import Parser, output_folder, positive_int
 from studies.claims import summarize_claims
-from studies.sweep import Cache, LocalPool, cache_info, clear_cache, code_revision, open_executor
+from studies.sweep import Cache, LocalPool, open_executor
 from studies.tables import write_table
 
 #: Study name -> module.
@@ -47,13 +47,6 @@ MEASURED = {status.value for status in sim.Status if not status.failed} | {"skip
 SHOWN_FAILURES = 10
 
 
-def _seconds(text):
-    value = float(text)
-    if not value > 0:
-        raise argparse.ArgumentTypeError(f"must be a positive number of seconds; got {text}")
-    return value
-
-
 def _summary(module: str) -> str:
     """What a study does: the first paragraph of its module's docstring, without its references
     (read from the source, so the help imports no study)."""
@@ -62,7 +55,7 @@ def _summary(module: str) -> str:
     return re.sub(r" \(docs/[^)]*\)", "", " ".join(first.split()))
 
 
-def _study_list() -> str:
+def study_list() -> str:
     lines = ["studies:"]
     for name in sorted(STUDIES):
         lines.append(textwrap.fill(_summary(STUDIES[name]), width=100, initial_indent=f"  {name:<14}",
@@ -94,97 +87,92 @@ def _given(value) -> bool:
     return value is not None and not (isinstance(value, float) and math.isnan(value))
 
 
-def main(argv=None) -> int:
-    """Run one study; 0, or 1 when a point failed (they are listed on stderr)."""
-    parser = Parser(prog="qp study", description=__doc__.splitlines()[0].replace("``", ""),
-                    epilog=_study_list(),
-                    formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("name", choices=sorted(STUDIES), metavar="NAME",
-                        help="the study, one of those listed below")
-    parser.add_argument("--quick", action="store_true", help="the small grid (under a minute)")
-    parser.add_argument("--out", type=output_folder, default="studies_out",
-                        help="folder for the table and cache")
-    parser.add_argument("--workers", type=positive_int, default=None,
-                        help="processes of the local pool (default: all cores)")
-    parser.add_argument("--scheduler", default=None,
-                        help="address of a Dask scheduler to run the points on")
-    parser.add_argument("--timeout", type=_seconds, default=None, metavar="SECONDS",
-                        help="stop a point after this long and record it as 'timeout' (the "
-                             "local pool only; with --workers 1 the points then run in one "
-                             "worker process)")
-    cache = parser.add_mutually_exclusive_group()
-    cache.add_argument("--keep-failed", action="store_true",
-                       help="reuse the cached failures instead of running those points again")
-    cache.add_argument("--no-cache", action="store_true",
-                       help="run every point; read and write no cache")
-    args = parser.parse_args(argv)
-    if args.timeout is not None and args.scheduler is not None:
-        parser.error("--timeout applies to the local pool only (Dask cannot stop a running "
-                     "task): drop it or --scheduler")
-    module = importlib.import_module(STUDIES[args.name])
-    out = Path(args.out)
-    cache_dir = None if args.no_cache else Cache(out / "cache", keep_failed=args.keep_failed)
+@dataclasses.dataclass
+class StudyOutcome:
+    """What :func:`run_study` measured and wrote."""
+
+    name: str                  #: the table's name: the study's, ``_quick`` for the small grid
+    table: pd.DataFrame        #: one row per point
+    claims: pd.DataFrame       #: the claims it answers (:mod:`studies.claims`)
+    summary: str               #: the study's own summary of its table
+    paths: dict                #: the table's files (parquet, csv, meta)
+    claim_paths: dict          #: the claims table's files
+    seconds: float             #: wall time of the sweep
+    failed: pd.DataFrame       #: the rows whose point failed (:func:`failed_points`)
+    failures: str              #: those rows described (:func:`describe_failures`), or ""
+
+
+def run_study(name, *, quick=False, out="studies_out", workers=None, scheduler=None,
+              timeout=None, keep_failed=False, cache=True) -> StudyOutcome:
+    """Run the study ``name`` of :data:`STUDIES` and write its table and claims table to ``out``.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`STUDIES`.
+    quick : bool
+        The small grid (tables named ``NAME_quick``).
+    out : str or Path
+        Folder of the tables; the point cache is ``out/cache`` (a study started again resumes).
+    workers : int, optional
+        Processes of the local pool (default: all cores).
+    scheduler : str, optional
+        Address of a Dask scheduler to run the points on instead.
+    timeout : float, optional
+        Seconds after which a point is stopped and recorded as "timeout" (the local pool only).
+    keep_failed : bool
+        Reuse cached failures instead of running those points again.
+    cache : bool
+        Read and write the point cache.
+
+    Raises
+    ------
+    ValueError
+        For an unknown study, or a timeout together with a scheduler.
+    ConnectionError
+        When nobody answers at ``scheduler``.
+    """
+    if name not in STUDIES:
+        raise ValueError(f"name must be one of {sorted(STUDIES)}; got {name!r}")
+    if timeout is not None and scheduler is not None:
+        raise ValueError("timeout applies to the local pool only (Dask cannot stop a running "
+                         "task): drop the timeout or the scheduler")
+    module = importlib.import_module(STUDIES[name])
+    out = Path(out)
+    cache_dir = Cache(out / "cache", keep_failed=keep_failed) if cache else None
     started = time.perf_counter()
     with contextlib.ExitStack() as stack:
-        if args.scheduler is not None:   # connected first: an address that nobody answers is a bad argument
-            try:
-                where = {"executor": stack.enter_context(open_executor(scheduler=args.scheduler))}
-            except ConnectionError as err:   # its message names the address and the fix
-                parser.error(str(err))
-        elif args.timeout is None:
-            where = {"workers": args.workers}
+        if scheduler is not None:
+            where = {"executor": stack.enter_context(open_executor(scheduler=scheduler))}
+        elif timeout is None:
+            where = {"workers": workers}
         else:   # only a pool this opens knows the limit
-            where = {"executor": stack.enter_context(LocalPool(args.workers, args.timeout))}
-        table = module.run(quick=args.quick, cache_dir=cache_dir, **where)
-    elapsed = time.perf_counter() - started
-    name = f"{args.name}_quick" if args.quick else args.name
-    paths = write_table(table, out, name, convention=module.CONVENTION,
-                        parameters={"quick": args.quick, "workers": args.workers,
-                                    "scheduler": args.scheduler, "timeout": args.timeout})
-    print(module.summarize(table))
+            where = {"executor": stack.enter_context(LocalPool(workers, timeout))}
+        table = module.run(quick=quick, cache_dir=cache_dir, **where)
+    seconds = time.perf_counter() - started
+    table_name = f"{name}_quick" if quick else name
+    paths = write_table(table, out, table_name, convention=module.CONVENTION,
+                        parameters={"quick": quick, "workers": workers, "scheduler": scheduler,
+                                    "timeout": timeout})
     claims = module.claims(table)
-    claim_paths = write_table(claims, out, f"{name}_claims", convention=module.CONVENTION)
-    print(summarize_claims(claims))
-    counts = table.attrs.get("counts", {})
+    claim_paths = write_table(claims, out, f"{table_name}_claims", convention=module.CONVENTION)
+    failed = failed_points(table)
+    failures = (describe_failures(failed, inspect.signature(module.run_point).parameters)
+                if len(failed) else "")
+    return StudyOutcome(table_name, table, claims, module.summarize(table), paths, claim_paths,
+                        seconds, failed, failures)
+
+
+def format_outcome(outcome: StudyOutcome) -> str:
+    """The summary, the claims and what was run and written, as :program:`qp study` prints it."""
+    counts = outcome.table.attrs.get("counts", {})
     failed, stale = counts.get("failed", 0), counts.get("stale", 0)
-    how = f": {counts.get('crashed', 0)} crashed, {counts.get('timeout', 0)} timed out" if failed else ""
+    how = (f": {counts.get('crashed', 0)} crashed, {counts.get('timeout', 0)} timed out"
+           if failed else "")
     again = f"; {stale} stale records measured again" if stale else ""
-    print(f"{len(table)} points ({counts.get('run', 0)} run, {counts.get('cached', 0)} cached, "
-          f"{failed} failed{how}{again}) in {elapsed:.1f} s; wrote {paths['parquet']}, "
-          f"{paths['csv']} and {paths['meta']}, and the claims to {claim_paths['parquet']}")
-    failed_rows = failed_points(table)
-    if len(failed_rows):
-        print(f"qp study {args.name}: {len(failed_rows)} of {len(table)} points failed "
-              f"(parameters: status: error):",
-              describe_failures(failed_rows, inspect.signature(module.run_point).parameters),
-              sep="\n", file=sys.stderr)
-        return 1
-    return 0
-
-
-def cache_main(argv=None) -> int:
-    """qp cache info|clear: what the point cache of qp study holds, and pruning it."""
-    parser = Parser(prog="qp cache", description=cache_main.__doc__.split(": ")[1])
-    sub = parser.add_subparsers(dest="action", required=True)
-    info = sub.add_parser("info", help="records per study: current, stale, failed, bytes")
-    clear = sub.add_parser("clear", help="remove records (all, one study's, or the stale ones)")
-    for command in (info, clear):
-        command.add_argument("--out", default="studies_out",
-                             help="the folder qp study writes to (its cache is OUT/cache)")
-    clear.add_argument("--study", default=None, help="only this study's records")
-    clear.add_argument("--stale", action="store_true",
-                       help="only the records of other code (a sweep would measure them again)")
-    args = parser.parse_args(argv)
-    folder = Path(args.out) / "cache"
-    if args.action == "info":
-        table = cache_info(folder)
-        print(f"point cache {folder}, code revision {code_revision()[:12]}")
-        print(table.to_string(index=False) if len(table) else "no cached points")
-    else:
-        removed = clear_cache(folder, study=args.study, stale_only=args.stale)
-        print(f"removed {removed} {'stale ' if args.stale else ''}records from {folder}")
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())
+    return "\n".join([
+        outcome.summary, summarize_claims(outcome.claims),
+        f"{len(outcome.table)} points ({counts.get('run', 0)} run, {counts.get('cached', 0)} "
+        f"cached, {failed} failed{how}{again}) in {outcome.seconds:.1f} s; wrote "
+        f"{outcome.paths['parquet']}, {outcome.paths['csv']} and {outcome.paths['meta']}, and "
+        f"the claims to {outcome.claim_paths['parquet']}"])

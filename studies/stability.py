@@ -65,22 +65,18 @@ vary from machine to machine; steps are exact counts.
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import functools
 import math
-import sys
 import time
 import warnings
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 from scipy.special import gamma
 
 import sim
-from studies.arguments import Parser, output_folder, positive_float, positive_int
-from studies.sweep import progress, save_figure
+from studies.sweep import progress
 
 #: The cases, in the order they are reported.
 CASES = ("hertz", "n2.05", "n1.5", "n5", "precomp", "mass1/8", "mass8", "mass1000")
@@ -691,7 +687,7 @@ _FAILURE_LABELS = {"step_failed": "step failed", "non_finite": "non-finite",
                    "unstable": "blew up", EXCEPTION: "exception"}
 
 
-def _cell_text(cell) -> str:
+def cell_text(cell) -> str:
     if cell["outcome"] == "failed":
         return _FAILURE_LABELS.get(cell["status"], cell["status"]).replace("_", " ")
     e = cell["energy_error"]
@@ -700,131 +696,3 @@ def _cell_text(cell) -> str:
     return f"{e:.0e}" if e >= 1e-99 else "0"
 
 
-def plot_map(table: pd.DataFrame, path) -> Path:
-    """Write the categorical stability map (green ok, amber inaccurate, red failed) to ``path``.
-
-    Parameters
-    ----------
-    table : pandas.DataFrame
-        The study's table (from :func:`run`).
-    path : str or Path
-        PNG to write.
-
-    Returns
-    -------
-    Path
-    """
-    import matplotlib.pyplot as plt
-    from matplotlib.colors import ListedColormap
-    from matplotlib.patches import Patch
-
-    rows, cases, cells = outcome_matrix(table)
-    code = np.full((len(rows), len(cases)), np.nan)
-    for i, line in enumerate(cells):
-        for j, cell in enumerate(line):
-            if cell is not None:
-                code[i, j] = OUTCOMES.index(cell["outcome"])
-    cmap = ListedColormap([COLOURS[o] for o in OUTCOMES]).with_extremes(bad="#dddddd")
-    height = 1.6 + 0.3 * len(rows)
-    width = 3.2 + 1.15 * len(cases)
-    fig, ax = plt.subplots(figsize=(width, height), layout="constrained")
-    ax.imshow(np.ma.masked_invalid(code), cmap=cmap, vmin=-0.5, vmax=2.5, aspect="auto",
-              interpolation="nearest")
-    for i, line in enumerate(cells):
-        for j, cell in enumerate(line):
-            if cell is None:
-                continue
-            ax.text(j, i, _cell_text(cell), ha="center", va="center", fontsize=7,
-                    color="white" if cell["outcome"] != "inaccurate" else "black")
-    info = table.attrs.get("cases", {})
-    labels = [f"{c}\nt_c = {info[c]['t_c']:.3g}" if c in info else c for c in cases]
-    ax.set_xticks(range(len(cases)), labels, rotation=0, fontsize=9)
-    ax.xaxis.tick_top()
-    ax.xaxis.set_label_position("top")
-    ax.set_yticks(range(len(rows)), [f"{m}  {s}" for m, s in rows], fontsize=8)
-    # white lines between cells, black ones between methods
-    ax.set_xticks(np.arange(-0.5, len(cases)), minor=True)
-    ax.set_yticks(np.arange(-0.5, len(rows)), minor=True)
-    ax.grid(which="minor", color="white", lw=1)
-    ax.tick_params(which="minor", length=0)
-    for i in range(1, len(rows)):
-        if rows[i][0] != rows[i - 1][0]:
-            ax.axhline(i - 0.5, color="black", lw=1.5)
-    ax.set_xlabel("case (columns)")
-    ax.set_ylabel("method and setting (rtol: adaptive; dt in units of the contact time t_c)")
-    bound = table.attrs.get("energy_bound", ENERGY_BOUND)
-    handles = [Patch(color=COLOURS["ok"], label=f"ok: energy error <= {bound:.0e}"),
-               Patch(color=COLOURS["inaccurate"], label="inaccurate: finished, energy error above"),
-               Patch(color=COLOURS["failed"], label="failed: blew up (energy error > 1), "
-                                                    "non-finite, step failure, max steps, "
-                                                    "exception")]
-    fig.legend(handles=handles, loc="outside lower center", ncol=1, fontsize=8, frameon=False)
-    ns = sorted({v["N"] for v in info.values()})
-    title = "Where the methods fail: outcome of each run (label: worst energy error, or what failed)"
-    if ns:
-        title += (f"\nN = {', '.join(map(str, ns))} beads, m = a = 1, unit striker at bead 0, "
-                  f"t_end = {T_PER_BEAD:g} N; max {table.attrs.get('max_steps', MAX_STEPS)} steps")
-    fig.suptitle(title, fontsize=9)
-    return save_figure(fig, path)
-
-
-def build_parser() -> argparse.ArgumentParser:
-    parser = Parser(
-        prog="qp stability",
-        description="Where each integrator fails: ok / inaccurate / failed over hard cases.")
-    parser.add_argument("--quick", action="store_true",
-                        help=f"chains of {QUICK_N_BEADS} beads and three settings per method")
-    parser.add_argument("--out", type=output_folder, default="paper_figures/out",
-                        help="directory for the PNG and the CSV (default: %(default)s)")
-    parser.add_argument("--cases", nargs="+", choices=CASES, default=list(CASES),
-                        help="a subset of the cases")
-    parser.add_argument("--methods", nargs="+", choices=list(sim.METHODS), default=None,
-                        help="a subset of the methods")
-    parser.add_argument("--energy-bound", type=positive_float, default=ENERGY_BOUND,
-                        help="energy error above which a run is inaccurate (default: %(default)g)")
-    parser.add_argument("--max-steps", type=positive_int, default=MAX_STEPS,
-                        help="step budget of each run (default: %(default)d)")
-    parser.add_argument("--jobs", type=positive_int, default=1,
-                        help="worker processes (outcomes are unchanged; wall times are not)")
-    parser.add_argument("--beads", type=positive_int, default=None,
-                        help=f"chain length of every case (default {N_BEADS}, {QUICK_N_BEADS} "
-                             f"with --quick)")
-    return parser
-
-
-def main(argv=None) -> int:
-    """Run the map, print it as a text table and write ``stability_map.png`` and ``stability.csv``."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    args = build_parser().parse_args(argv)
-    started = time.perf_counter()
-    grid = default_grid(quick=args.quick, cases=args.cases, methods=args.methods,
-                        n_beads=args.beads)
-    kwargs = {"quick": args.quick, "energy_bound": args.energy_bound, "max_steps": args.max_steps}
-    if args.jobs > 1:
-        import concurrent.futures
-
-        with concurrent.futures.ProcessPoolExecutor(max_workers=args.jobs) as pool:
-            table = run(grid, executor=pool, **kwargs)
-    else:
-        table = run(grid, **kwargs)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    print("cases:")
-    print(format_cases(table))
-    print()
-    print(format_map(table))
-    print()
-    print(format_findings(table))
-    path = plot_map(table, out / "stability_map.png")
-    csv = out / "stability.csv"
-    table.to_csv(csv, index=False)
-    print(f"wrote {path}")
-    print(f"wrote {csv} ({len(table)} runs, {table['wall_time'].sum():.1f} s in the runs); "
-          f"study took {time.perf_counter() - started:.1f} s")
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -60,17 +60,6 @@ def progress(iterable, total, desc):
     return tqdm(iterable, total=total, desc=desc, leave=False)
 
 
-def save_figure(fig, path):
-    """Write ``fig`` as a PNG at ``path`` (creating its folder), close it, return the Path."""
-    import matplotlib.pyplot as plt
-
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
-
-
 def point_key(study: str, params: dict) -> str:
     """The name of one point's cache record: a hash of the study and its parameters.
 

@@ -15,7 +15,7 @@ are timed in turn, round after round, and the ratio to the shortest chain is the
 the ratios within a round. A length whose run is forecast (from the two before it) to take
 longer than ``budget`` seconds is skipped, and its row says so.
 
-Run ``qp window`` (``python -m studies.window_cost``), or ``qp bench --cost`` for every scene.
+Run ``qp window``, or ``qp bench --cost`` for every scene.
 """
 
 from __future__ import annotations
@@ -27,7 +27,6 @@ import numpy as np
 
 import sim
 from studies import work_precision as wp
-from studies.arguments import Parser, positive_float, positive_int
 from studies.run_cost import SETTINGS, arrival_time, front, scene_run
 
 #: Chain lengths timed, shortest first (the ratios are to the shortest).
@@ -148,24 +147,3 @@ def format_rows(scene: str, rows: list[dict], repeat: int) -> str:
                  f"in it")
     lines.append(line)
     return "\n".join(lines)
-
-
-def main(argv=None) -> int:
-    parser = Parser(prog="qp window", description=__doc__.splitlines()[0])
-    parser.add_argument("--lengths", type=positive_int, nargs="+", default=list(LENGTHS))
-    parser.add_argument("--repeat", type=positive_int, default=5)
-    parser.add_argument("--scenes", nargs="+", choices=wp.SCENES, default=["hertz"])
-    parser.add_argument("--budget", type=positive_float, default=BUDGET,
-                        help="seconds one run may be forecast to take (default: %(default)s)")
-    args = parser.parse_args(argv)
-    for scene in args.scenes:
-        try:
-            rows = measure(args.lengths, args.repeat, scene, args.budget)
-        except ValueError as err:
-            parser.error(str(err))
-        print(format_rows(scene, rows, args.repeat))
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -101,15 +101,11 @@ the machine): read speedups as rough ratios, ``steps`` and ``fev`` as exact work
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import functools
 import math
 import statistics
-import sys
-import time
 import warnings
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
@@ -117,9 +113,7 @@ import scipy.optimize
 
 import sim
 from studies import dissertation_solver
-from studies.arguments import Parser, output_folder, positive_int
-from studies.sweep import progress, save_figure
-from studies.tables import write_table
+from studies.sweep import progress
 
 #: The scenes, in the order they are reported.
 SCENES = ("hertz", "interface", "disorder")
@@ -872,134 +866,3 @@ def format_scene(table: pd.DataFrame, scene: str) -> str:
     return "\n".join(lines)
 
 
-_PANELS = (("energy_error", "energy error (worst, relative)"),
-           ("arrival_error", "arrival-time error |t_a - t_a,ref| / t_a,ref"),
-           ("velocity_error", "leading-pulse velocity error max|v - v_ref| / v0 at t_ref"))
-
-
-def plot_scene(table: pd.DataFrame, scene: str, path) -> Path:
-    """Write the work-precision chart of one scene (three log-log panels) to ``path``.
-
-    Parameters
-    ----------
-    table : pandas.DataFrame
-        The study's table (from :func:`run`).
-    scene : str
-        The scene to draw.
-    path : str or Path
-        PNG to write.
-
-    Returns
-    -------
-    Path
-    """
-    import matplotlib.pyplot as plt
-    from matplotlib import ticker
-
-    rows = ordered_rows(table[table["scene"] == scene])
-    ref = table.attrs.get("references", {}).get(scene)
-    fig, axes = plt.subplots(1, len(_PANELS), figsize=(16, 5), layout="constrained")
-    colours = plt.get_cmap("tab10")
-    markers = "osD^v<>ph"
-    base = rows[rows["baseline"]]
-    for ax, (column, label) in zip(axes, _PANELS, strict=True):
-        for name, method, refined, sel in series(rows[~rows["baseline"]]):   # baseline: a star
-            sel = sel[(sel[column] > 0) & np.isfinite(sel[column])]
-            if sel.empty:
-                continue
-            k = list(sim.METHODS).index(method)
-            kind = "fixed step" if method in sim.FIXED_STEP_METHODS else "adaptive"
-            ax.plot(sel["wall_time"], sel[column], marker=markers[k % len(markers)],
-                    ls=":" if name.endswith("paced") else "-." if refined
-                    else "--" if kind == "fixed step" else "-",
-                    color=colours(k % 10), ms=6, mfc="none" if refined else None,
-                    label=f"{name} ({kind})")
-        if not base.empty and float(base[column].iloc[0]) > 0:
-            ax.plot(base["wall_time"], base[column], marker="*", ms=18, color="black",
-                    ls="none", label="baseline: the dissertation's solver", zorder=5)
-            ax.axhline(float(base[column].iloc[0]), color="black", ls=":", lw=1)
-        ax.set_xscale("log")
-        ax.set_yscale("log")
-        # wall times often span less than a decade: then label 1, 2, 5 times powers of ten
-        times = rows["wall_time"][rows["wall_time"] > 0]
-        narrow = len(times) > 0 and times.max() < 100 * times.min()
-        ax.xaxis.set_major_locator(ticker.LogLocator(base=10, subs=(1.0, 2.0, 5.0) if narrow
-                                                     else (1.0,)))
-        ax.xaxis.set_major_formatter(ticker.FuncFormatter(lambda x, _: f"{x:g}"))
-        ax.xaxis.set_minor_formatter(ticker.NullFormatter())
-        ax.set_xlabel("wall time (s)")
-        ax.set_ylabel(label)
-        ax.grid(True, which="major", alpha=0.3)
-    handles, labels = axes[0].get_legend_handles_labels()
-    fig.legend(handles, labels, loc="outside right center", fontsize=9)
-    title = f"work-precision, {scene}"
-    if ref is not None:
-        title += (f": {ref['description']}, N = {ref['n_beads']}, until the pulse reaches bead "
-                  f"{ref['stop_bead']}; reference {ref['method']} rtol {ref['rtol']:.0e} "
-                  f"(energy error {ref['energy_error']:.1e})")
-    fig.suptitle(title, fontsize=10)
-    return save_figure(fig, path)
-
-
-def build_parser() -> argparse.ArgumentParser:
-    parser = Parser(
-        prog="qp bench",
-        description="Speed against accuracy of every integrator on standard granular-chain scenes.")
-    parser.add_argument("--quick", action="store_true",
-                        help=f"short chains {QUICK_N_BEADS} and few tolerance points")
-    parser.add_argument("--out", type=output_folder, default="paper_figures/out",
-                        help="directory for the PNGs and the CSV (default: %(default)s)")
-    parser.add_argument("--scenes", nargs="+", choices=SCENES, default=list(SCENES),
-                        help="a subset of the scenes")
-    parser.add_argument("--methods", nargs="+", choices=sorted(sim.METHODS), default=None,
-                        help="a subset of the methods (the baseline always runs)")
-    parser.add_argument("--tables", type=output_folder, default="studies_out",
-                        help="folder where the table is written for `qp figures` (default: "
-                             "%(default)s)")
-    parser.add_argument("--repeat", type=positive_int, default=1,
-                        help="runs per point; wall times are their median")
-    parser.add_argument("--cost", action="store_true",
-                        help="instead: where a fixed-step run's time goes on each scene and how "
-                             "it scales with N (studies.run_cost, studies.window_cost)")
-    parser.add_argument("--lengths", type=positive_int, nargs="+", default=None,
-                        help="--cost: the chain lengths of the scaling (default 1000 10000 "
-                             "100000)")
-    # a tiny configuration for smoke tests: one chain length for every scene
-    parser.add_argument("--beads", type=positive_int, default=None, help=argparse.SUPPRESS)
-    return parser
-
-
-def main(argv=None) -> int:
-    """Run the study, print a table per scene and write one chart per scene into ``--out``."""
-    return report(build_parser().parse_args(argv))
-
-
-def report(args) -> int:
-    """:func:`main` on parsed arguments."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    started = time.perf_counter()
-    grid = default_grid(quick=args.quick, scenes=args.scenes, methods=args.methods,
-                        n_beads=args.beads)
-    table = run(grid, quick=args.quick, repeat=args.repeat)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    for scene in args.scenes:
-        print(format_scene(table, scene))
-        path = plot_scene(table, scene, out / f"work_precision_{scene}.png")
-        print(f"wrote {path}\n")
-    csv = out / "work_precision.csv"
-    table.to_csv(csv, index=False)
-    if args.scenes == list(SCENES) and args.methods is None and args.beads is None:
-        # the whole grid: the table the work-precision figure reads
-        name = "work_precision_quick" if args.quick else "work_precision"
-        paths = write_table(table, args.tables, name, convention=sim.DISSERTATION_SI.name,
-                            parameters={"quick": args.quick, "repeat": args.repeat})
-        print(f"wrote {paths['parquet']}")
-    print(f"wrote {csv} ({len(table)} runs); study took {time.perf_counter() - started:.1f} s")
-    return 0
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -8,7 +8,7 @@ import pandas as pd
 import pytest
 
 import sim
-from qp.cli import STUDY_COMMANDS, main
+from qp.cli import build_parser, main
 
 
 def test_demo_prints_a_summary_and_writes_a_png(tmp_path, capsys):
@@ -201,7 +201,7 @@ def test_version(capsys):
     assert capsys.readouterr().out == f"qp {version('granular-quasiparticles')}\n"
 
 
-@pytest.mark.parametrize("command", sorted(STUDY_COMMANDS))
+@pytest.mark.parametrize("command", sorted(build_parser().commands))
 def test_every_command_names_itself_in_its_help(command, capsys):
     with pytest.raises(SystemExit) as stop:
         main([command, "--help"])

@@ -6,7 +6,8 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from studies import interface, programme
+from qp.cli import main as qp_main
+from studies import interface
 from studies.tables import read_table, write_table
 
 
@@ -76,7 +77,7 @@ def test_qp_study_writes_the_table_and_prints_the_summary(tmp_path, monkeypatch,
     # the command's plumbing, on the points computed above (the sweep itself is tested apart)
     monkeypatch.setattr(interface, "default_grid", lambda quick=False: [
         {"n1": 3.0, "n2": 2.5}, {"n1": 3.0, "n2": 3.0}])
-    assert programme.main(["interface", "--quick", "--out", str(tmp_path), "--workers", "1"]) == 0
+    assert qp_main(["study", "interface", "--quick", "--out", str(tmp_path), "--workers", "1"]) == 0
     out = capsys.readouterr().out
     assert "reflected energy fraction" in out and "2 points (2 run, 0 cached" in out
     assert "C6.3 not measured" in out   # two points: no pivot fit, said so
@@ -87,7 +88,7 @@ def test_qp_study_writes_the_table_and_prints_the_summary(tmp_path, monkeypatch,
     assert table.set_index(["n1", "n2"]).loc[(3.0, 2.5), "E_refl_frac"] == pytest.approx(
         rows.loc[(3.0, 2.5), "E_refl_frac"], rel=1e-12)
     # started again, it resumes from the cache
-    programme.main(["interface", "--quick", "--out", str(tmp_path), "--workers", "1"])
+    qp_main(["study", "interface", "--quick", "--out", str(tmp_path), "--workers", "1"])
     assert "2 points (0 run, 2 cached" in capsys.readouterr().out
 
 

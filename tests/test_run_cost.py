@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 import sim
-from studies import bench, run_cost, window_cost
+from qp.cli import main as qp_main
+from studies import run_cost, window_cost
 
 
 @pytest.fixture(scope="module")
@@ -53,7 +54,7 @@ def test_the_scaling_skips_what_the_budget_cannot_pay():
 
 
 def test_qp_bench_cost_prints_both_reports(capsys):
-    assert bench.main(["--cost", "--scenes", "hertz", "--lengths", "100", "200", "--repeat", "1",
+    assert qp_main(["bench", "--cost", "--scenes", "hertz", "--lengths", "100", "200", "--repeat", "1",
                        "--beads", "100"]) == 0
     out = capsys.readouterr().out
     assert "against its floor" in out and "cost per traversed bead, N = 200 over N = 100" in out

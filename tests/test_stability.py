@@ -12,6 +12,7 @@ import pandas as pd
 import pytest
 
 import sim
+from qp.cli import main as qp_main
 from studies import stability as st
 
 N = 10  # ten beads: every cell below takes well under a second
@@ -261,7 +262,7 @@ def test_the_text_map_has_methods_by_settings_and_cases(table):
 
 def test_main_writes_the_map(tmp_path, capsys):
     out = tmp_path / "figures"
-    assert st.main(["--quick", "--out", str(out), "--cases", "hertz", "n5", "--beads", str(N),
+    assert qp_main(["stability", "--quick", "--out", str(out), "--cases", "hertz", "n5", "--beads", str(N),
                     "--methods", "DOP853", "verlet"]) == 0
     printed = capsys.readouterr().out
     assert "no silent wrong answers" in printed

@@ -11,6 +11,7 @@ import pandas as pd
 import pytest
 
 import sim
+from qp.cli import main as qp_main
 from studies import work_precision as wp
 
 N = 40  # a tiny Hertz chain: reference, baseline and a point take a fraction of a second
@@ -187,7 +188,7 @@ def test_the_baseline_is_the_dissertation_solver_measured_like_the_runs():
 
 def test_main_quick_writes_a_chart(tmp_path, capsys):
     out = tmp_path / "figures"
-    assert wp.main(["--quick", "--out", str(out), "--scenes", "hertz", "--beads", str(N),
+    assert qp_main(["bench", "--quick", "--out", str(out), "--scenes", "hertz", "--beads", str(N),
                     "--methods", "DOP853", "RK45", "pefrl"]) == 0
     printed = capsys.readouterr().out
     assert "fastest run with energy, arrival and velocity errors no worse than the baseline:" \
@@ -210,6 +211,7 @@ def test_the_whole_grid_leaves_its_table_for_the_figures(tmp_path, monkeypatch):
         p["n_beads"] = wp.QUICK_N_BEADS[p["scene"]] if p["scene"] != "hertz" else N
     monkeypatch.setattr(wp, "default_grid", lambda **kwargs: grid)
     tables = tmp_path / "tables"
-    assert wp.main(["--quick", "--out", str(tmp_path / "out"), "--tables", str(tables)]) == 0
+    assert qp_main(["bench", "--quick", "--out", str(tmp_path / "out"), "--tables",
+                    str(tables)]) == 0
     table = pd.read_parquet(tables / "work_precision_quick.parquet")
     assert set(table["scene"]) == set(wp.SCENES)

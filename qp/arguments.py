@@ -2,8 +2,7 @@
 
 A bad argument ends a command with one line on stderr, ``PROG: error: MESSAGE``, and exit code
 2 (:class:`Parser`); the ``type`` functions here check single arguments, and output paths are
-checked before any computation. The ``qp`` command (:mod:`qp.cli`) and the parsers of the
-study and figure modules share them.
+checked before any computation. Every command of ``qp`` (:mod:`qp.cli`) uses them.
 """
 
 from __future__ import annotations
