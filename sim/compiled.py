@@ -1,7 +1,8 @@
 """Compiled kernels (numba) for the fixed-step schemes: forces and whole splitting steps.
 
-One implementation per kernel, checked against the vectorised NumPy one of
-:mod:`sim.model` in the tests. Every kernel works on a window of beads ``[lo, hi)`` of the
+The contact law's one implementation: the fixed-step schemes, the window and the adaptive
+solvers' right-hand side (:class:`sim.model.ChainODE`) all evaluate forces here, checked in the
+tests against a plain NumPy statement of the law. Every kernel works on a window of beads ``[lo, hi)`` of the
 interleaved state of :mod:`sim.model` (the whole chain is the window ``[0, N)``); the
 event-driven active window of :mod:`sim.window` moves those bounds. Inside a window only the
 contacts between window beads act; the two edge contacts are kept up to date by the drifts
@@ -30,7 +31,7 @@ import math
 import numba
 import numpy as np
 
-from sim.model import ChainODE
+from sim.chain import Chain
 from sim.power import nearest_integer, power
 
 #: The force laws the loops are specialised for: every contact Hertz (n = 5/2); every exponent
@@ -123,11 +124,11 @@ def _wall_forces(z, lo, hi, wall, wall_force):
     if wall[0] != 0.0 and lo == 0:
         d = wall[3] - z[0]
         if d > 0.0:
-            wall_force[0] = wall[2] * math.pow(d, wall[1])
+            wall_force[0] = wall[2] * power(d, wall[1])
     if wall[4] != 0.0 and hi == n_beads:
         d = wall[7] + z[2 * n_beads]
         if d > 0.0:
-            wall_force[1] = wall[6] * math.pow(d, wall[5])
+            wall_force[1] = wall[6] * power(d, wall[5])
 
 
 @numba.njit(cache=True, _nrt=False)
@@ -426,16 +427,59 @@ def window_energy(z, lo, hi, delta, nm1, na, law, wall, masses, exponents, force
     return kinetic, potential, evaluations
 
 
+@numba.njit(cache=True, _nrt=False, inline="always")
+def _contact_motion(d, rate, law, nm1, na):
+    """Force of a contact at overlap ``d`` (0 if open) and its rate of change at the
+    compression rate ``rate``: ``dF/dt = (n - 1) F / d * rate``."""
+    if d <= 0.0:
+        return 0.0, 0.0
+    f = na * _overlap_power(d, law, nm1)
+    return f, nm1 * f / d * rate
+
+
+@numba.njit(cache=True, _nrt=False)
+def bead_motion(z, b, lo, hi, chain):
+    """Acceleration and jerk of bead ``b`` from its contacts inside the window ``[lo, hi)``
+    (0, 0 for a bead outside it): what a probe reads at a step end, in O(1)."""
+    delta, nm1, na, law_code, inv_m, w_ext, wall = chain
+    if b < lo or b >= hi:
+        return 0.0, 0.0
+    law = law_code[0]
+    n_beads = inv_m.shape[0]
+    v = z[2 * b + 1]
+    f, df = w_ext[b], 0.0
+    if b > lo:
+        g, dg = _contact_motion(delta[b - 1] + z[2 * b], z[2 * b - 1] - v, law, nm1[b - 1],
+                                na[b - 1])
+        f, df = f + g, df + dg
+    if b < hi - 1:
+        g, dg = _contact_motion(delta[b] + z[2 * b + 2], v - z[2 * b + 3], law, nm1[b], na[b])
+        f, df = f - g, df - dg
+    if b == 0 and lo == 0 and wall[0] != 0.0:
+        g, dg = _contact_motion(wall[3] - z[0], -v, GENERIC, wall[1], wall[2])
+        f, df = f + g, df + dg
+    if b == n_beads - 1 and hi == n_beads and wall[4] != 0.0:
+        g, dg = _contact_motion(wall[7] + z[2 * n_beads], v, GENERIC, wall[5], wall[6])
+        f, df = f - g, df - dg
+    return f * inv_m[b], df * inv_m[b]
+
+
+@numba.njit(cache=True, _nrt=False)
+def _beads_motion(z, beads, chain, acc, jerk):
+    n_beads = chain[4].shape[0]
+    for k in range(beads.shape[0]):
+        acc[k], jerk[k] = bead_motion(z, beads[k], 0, n_beads, chain)
+
+
 class Kernel:
-    """The compiled kernels' view of a :class:`sim.model.ChainODE` (arrays laid out once).
+    """The compiled kernels' view of a chain (arrays laid out once).
 
     ``chain`` is the tuple the kernels take: ``(delta, n - 1, n a, [force law], 1 / m,
     external forces, walls)``, the law :data:`HERTZ`, :data:`HALF_INTEGER` or :data:`GENERIC`,
     with ``walls = [has_left, nL - 1, nL aL, deltaL, has_right, ...]``.
     """
 
-    def __init__(self, system: ChainODE):
-        chain = system.chain
+    def __init__(self, chain: Chain):
         n = chain.exponents
         law = (HERTZ if n.size and np.all(n == 2.5)
                else HALF_INTEGER if np.all(np.isin(n, HALF_INTEGER_EXPONENTS)) else GENERIC)
@@ -467,6 +511,13 @@ class Kernel:
         contact_forces(z, 0, self.n_beads, delta, nm1, na, law[0], wall, self.force,
                        self.wall_force)
         return self.force[:self.n_beads - 1]
+
+    def bead_motion(self, z, beads):
+        """Accelerations and jerks of the beads ``beads`` (B,) of the whole chain, each (B,)."""
+        beads = np.ascontiguousarray(beads, dtype=np.int64)
+        acc, jerk = np.empty(beads.shape[0]), np.empty(beads.shape[0])
+        _beads_motion(z, beads, self.chain, acc, jerk)
+        return acc, jerk
 
     def step(self, z, h, kinds, coefs, have_force, lo=0, hi=None):
         """One composition on the window ``[lo, hi)`` (default the whole chain)."""

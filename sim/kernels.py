@@ -1,6 +1,7 @@
-"""Physics kernels: contact forces, stiffnesses and energies (docs/model.md §1, §3).
+"""Physics kernels derived from the contact law: stiffnesses and energies (docs/model.md §1, §3).
 
-Plain vectorised NumPy, one implementation per kernel; they work in any consistent units.
+Plain vectorised NumPy; they work in any consistent units. The forces themselves come from
+the compiled kernels (:mod:`sim.compiled`), the law's one implementation.
 ``compression`` is the signed quantity ``Delta_i + u_i - u_{i+1}``; the overlap is its
 positive part, so a negative compression (a gap) carries no force.
 """
@@ -10,20 +11,10 @@ from __future__ import annotations
 import numpy as np
 
 
-def contact_force(compression, n, a):
-    """Repulsive contact force ``n a overlap**(n-1)``, shape of ``compression``.
-
-    >>> contact_force(np.array([-1.0, 0.0, 4.0]), 2.5, 1.0)
-    array([ 0.,  0., 20.])
-    """
-    overlap = np.maximum(compression, 0.0)
-    return n * a * overlap ** (np.asarray(n) - 1.0)
-
-
 def contact_stiffness(compression, force, n):
     """Contact stiffness ``dF/d(overlap) = (n-1) F / overlap``; 0 where there is no overlap.
 
-    Taking ``force`` from :func:`contact_force` avoids a second power. For ``n < 2`` the
+    Taking ``force`` from the force evaluation avoids a second power. For ``n < 2`` the
     stiffness diverges as the overlap goes to 0 (docs/model.md §8); it stays finite here
     because an overlap of exactly 0 has stiffness 0.
     """

@@ -19,6 +19,7 @@ import scipy.sparse
 
 from sim import kernels
 from sim.chain import Chain
+from sim.compiled import Kernel
 
 
 def displacements_from_q(q: np.ndarray) -> np.ndarray:
@@ -37,7 +38,9 @@ class ChainODE:
     """Right-hand side, Jacobian and energies of a chain, in the units of ``chain``.
 
     The engine builds it from the scaled chain (:meth:`sim.units.Scales.scale_chain`).
-    ``n_fev`` and ``n_jev`` count calls of :meth:`rhs` and of the Jacobians.
+    ``n_fev`` and ``n_jev`` count calls of :meth:`rhs` and of the Jacobians. Forces come from
+    the compiled kernels (:class:`sim.compiled.Kernel`, the contact law's one implementation);
+    the stiffnesses, the jerk and the energies are derived from them here.
 
     Parameters
     ----------
@@ -53,12 +56,12 @@ class ChainODE:
         uniform = np.all(chain.exponents == chain.exponents[0])
         # a scalar exponent lets NumPy use a faster power than an array of equal exponents
         self.n = float(chain.exponents[0]) if uniform else chain.exponents
-        self.a = chain.prefactors
         self.delta = chain.precompression
         self.w_ext = chain.external_force
         self.left = chain.left_wall
         self.right = chain.right_wall
         self.has_external = bool(np.any(self.w_ext != 0))
+        self.kernel = Kernel(chain)
         self.n_fev = 0
         self.n_jev = 0
         self.n_fev_output = 0
@@ -93,21 +96,13 @@ class ChainODE:
     # ------------------------------------------------------------------ forces
     def _forces(self, z):
         """Compressions, contact forces and the wall forces (each 0 without a wall)."""
-        compression = self.compressions(z)
-        force = kernels.contact_force(compression, self.n, self.a)
-        f_left = f_right = 0.0
-        if self.left is not None:
-            f_left = float(kernels.contact_force(self.left.precompression - z[0],
-                                                 self.left.exponent, self.left.prefactor))
-        if self.right is not None:
-            f_right = float(kernels.contact_force(self.right.precompression + z[-1],
-                                                  self.right.exponent, self.right.prefactor))
-        return compression, force, f_left, f_right
+        force = self.kernel.forces(np.ascontiguousarray(z, dtype=float)).copy()
+        f_left, f_right = (float(f) for f in self.kernel.wall_force)
+        return self.compressions(z), force, f_left, f_right
 
     def accelerations(self, z) -> np.ndarray:
         """Bead accelerations, shape (N,)."""
-        _, force, f_left, f_right = self._forces(z)
-        return self._accelerations(force, f_left, f_right)
+        return self.kernel.accelerations(np.ascontiguousarray(z, dtype=float))
 
     def _accelerations(self, force, f_left, f_right):
         acc = self.w_ext.copy() if self.has_external else np.zeros(self.n_beads)
@@ -159,41 +154,9 @@ class ChainODE:
     def bead_motion(self, z, beads):
         """Accelerations and jerks of the selected beads only, each shape (B,); O(B) work.
 
-        What a probe needs at a step end, without the whole chain's forces (plain floats:
-        for a few beads, NumPy's per-call overhead would cost more than the arithmetic).
+        What a probe needs at a step end, without the whole chain's forces.
         """
-        n, exponents = self.n_beads, self.chain.exponents
-        acc, jerk = np.zeros(len(beads)), np.zeros(len(beads))
-
-        def contact(compression, exponent, prefactor, rate):
-            """Force and its rate of change of one contact."""
-            if compression <= 0.0:
-                return 0.0, 0.0
-            force = exponent * prefactor * compression ** (exponent - 1.0)
-            return force, (exponent - 1.0) * force / compression * rate
-
-        for k, b in enumerate(np.asarray(beads, dtype=int)):
-            v = z[2 * b + 1]
-            f, df = (float(self.w_ext[b]) if self.has_external else 0.0), 0.0
-            if b > 0:
-                c = b - 1
-                g, dg = contact(self.delta[c] + z[2 * c + 2], exponents[c], self.a[c],
-                                z[2 * c + 1] - v)
-                f, df = f + g, df + dg
-            if b < n - 1:
-                g, dg = contact(self.delta[b] + z[2 * b + 2], exponents[b], self.a[b],
-                                v - z[2 * b + 3])
-                f, df = f - g, df - dg
-            if b == 0 and self.left is not None:
-                w = self.left
-                g, dg = contact(w.precompression - z[0], w.exponent, w.prefactor, -v)
-                f, df = f + g, df + dg
-            if b == n - 1 and self.right is not None:
-                w = self.right
-                g, dg = contact(w.precompression + z[-1], w.exponent, w.prefactor, v)
-                f, df = f - g, df - dg
-            acc[k], jerk[k] = f / self.m[b], df / self.m[b]
-        return acc, jerk
+        return self.kernel.bead_motion(np.ascontiguousarray(z, dtype=float), beads)
 
     def jac_banded(self, t, z) -> np.ndarray:
         """Jacobian in LAPACK banded form, shape (3, 2N+1): ``ab[1 + i - j, j] = J[i, j]``."""
@@ -237,21 +200,21 @@ class ChainODE:
         compression, force, _, _ = self._forces(z) if forces is None else forces
         return np.maximum(compression, 0.0) * force / self.n
 
-    def wall_energy(self, z) -> float:
-        """Potential energy stored in the wall contacts."""
+    def wall_energy(self, z, forces=None) -> float:
+        """Potential energy stored in the wall contacts (``overlap F / n`` each)."""
+        _, _, f_left, f_right = self._forces(z) if forces is None else forces
         e = 0.0
-        if self.left is not None:
-            e += float(kernels.contact_potential(self.left.precompression - z[0],
-                                                 self.left.exponent, self.left.prefactor))
-        if self.right is not None:
-            e += float(kernels.contact_potential(self.right.precompression + z[-1],
-                                                 self.right.exponent, self.right.prefactor))
+        if self.left is not None and f_left:
+            e += (self.left.precompression - z[0]) * f_left / self.left.exponent
+        if self.right is not None and f_right:
+            e += (self.right.precompression + z[-1]) * f_right / self.right.exponent
         return e
 
     def total_energy(self, z, forces=None) -> float:
         """Kinetic + contact + wall energy, minus the work of the external forces."""
+        forces = self._forces(z) if forces is None else forces
         e = float(np.sum(self.kinetic_energy(z)) + np.sum(self.potential_energy(z, forces)))
-        e += self.wall_energy(z)
+        e += self.wall_energy(z, forces)
         if self.has_external:
             e -= float(np.dot(self.w_ext, self.displacements(z)))
         return e

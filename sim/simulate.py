@@ -318,7 +318,7 @@ class _Driver:
             if stop_rule is not None:
                 t_rule = stop_rule.check(step)
                 if t_rule is not None and (t_stop is None or t_rule < t_stop):
-                    t_stop, reason, message = t_rule, stop_rule.reason, stop_rule.description
+                    t_stop, (reason, message) = t_rule, stop_rule.ending()
             if t_stop is not None and t_stop < step.t:
                 step = Step(integ.n_steps, previous, record, self.scales, self.system.delta,
                             t_end=t_stop)

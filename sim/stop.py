@@ -33,8 +33,9 @@ class StopReason(enum.Enum):
 class StopRule:
     """Base class; ``prepare`` receives the chain before the first step.
 
-    A subclass sets ``reason`` (a :class:`StopReason`) and may set ``description``, what the
-    run's message says when the rule ends it.
+    A subclass may set ``description``, what the run's message says when the rule ends it;
+    its ``reason`` stays ``StopReason.STOP_RULE`` (a ``reason`` given as words, as rules wrote
+    it before the reasons were an enum, counts as the description).
     """
 
     reason = StopReason.STOP_RULE
@@ -42,6 +43,12 @@ class StopRule:
     @property
     def description(self) -> str:
         return self.reason.value
+
+    def ending(self) -> tuple[StopReason, str]:
+        """``(reason, description)`` of a run this rule ends."""
+        if isinstance(self.reason, StopReason):
+            return self.reason, self.description
+        return StopReason.STOP_RULE, str(self.reason)
 
     def prepare(self, chain) -> None:
         pass

@@ -71,7 +71,7 @@ class Splitting(Integrator):
             raise ValueError("the active window and paced steps run in the compiled kernel: "
                              "pass compiled=True")
         if compiled:
-            self.stepper = WindowedStepper(Kernel(system), self.z, self.t, window=window)
+            self.stepper = WindowedStepper(Kernel(system.chain), self.z, self.t, window=window)
             self._kinds = np.array([0 if kind == "kick" else 1 for kind, _ in self._stages])
             self._coefs = np.array([c for _, c in self._stages])
             self._no_probe = np.empty(0, dtype=np.int64)

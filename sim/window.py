@@ -51,7 +51,7 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
-from sim.compiled import Kernel, crossing_segments, splitting_step, window_energy
+from sim.compiled import Kernel, bead_motion, crossing_segments, splitting_step, window_energy
 
 #: Contact force (relative to the scale force) below which a contact counts as force-free.
 FORCE_FREE = 1e-12
@@ -324,45 +324,6 @@ def _update_window(loop, model, t, h):
 
 
 @numba.njit(cache=True, _nrt=False)
-def _bead_motion(z, b, lo, hi, delta, nm1, na, inv_m, w_ext, wall):
-    """Acceleration and jerk of bead ``b`` from its window contacts (0, 0 for a coasting bead).
-
-    The jerk is ``sum_c k_c d(compression_c)/dt / m`` with the contact stiffness
-    ``k = (n - 1) n a overlap**(n-2)``.
-    """
-    if b < lo or b >= hi:
-        return 0.0, 0.0
-    n_beads = inv_m.shape[0]
-    v = z[2 * b + 1]
-    f, df = w_ext[b], 0.0
-    if b > lo:
-        d = delta[b - 1] + z[2 * b]
-        if d > 0.0:
-            power = math.pow(d, nm1[b - 1] - 1.0)
-            f += na[b - 1] * power * d
-            df += nm1[b - 1] * na[b - 1] * power * (z[2 * b - 1] - v)
-    if b < hi - 1:
-        d = delta[b] + z[2 * b + 2]
-        if d > 0.0:
-            power = math.pow(d, nm1[b] - 1.0)
-            f -= na[b] * power * d
-            df -= nm1[b] * na[b] * power * (v - z[2 * b + 3])
-    if b == 0 and lo == 0 and wall[0] != 0.0:
-        d = wall[3] - z[0]
-        if d > 0.0:
-            power = math.pow(d, wall[1] - 1.0)
-            f += wall[2] * power * d
-            df -= wall[1] * wall[2] * power * v
-    if b == n_beads - 1 and hi == n_beads and wall[4] != 0.0:
-        d = wall[7] + z[2 * n_beads]
-        if d > 0.0:
-            power = math.pow(d, wall[5] - 1.0)
-            f -= wall[6] * power * d
-            df -= wall[5] * wall[6] * power * v
-    return f * inv_m[b], df * inv_m[b]
-
-
-@numba.njit(cache=True, _nrt=False)
 def _paced_level(z, lo, hi, h, delta, wall, levels, n_beads):
     """The lowest pace level (:func:`_pace`) among the window's contacts that carry force or
     will within ``2 h`` at their present rate (walls included); ``PACE_RANGE + 1`` if none."""
@@ -527,8 +488,8 @@ def advance(loop, model, scheme, t_stop, max_steps, dt, substeps, probe_beads, p
             for k in range(n_probe):
                 b = probe_beads[k]
                 row[1 + k] = z[2 * b + 1]
-                row[1 + n_probe + k], row[1 + 2 * n_probe + k] = _bead_motion(
-                    z, b, lo, hi, delta, nm1, na, inv_m, w_ext, wall)
+                row[1 + n_probe + k], row[1 + 2 * n_probe + k] = bead_motion(z, b, lo, hi,
+                                                                             kchain)
         done += 1
         if size == np.inf:
             return done, NON_FINITE

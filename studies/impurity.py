@@ -145,7 +145,7 @@ class PulsesMeasured(sim.StopRule):
     to half its largest. A slow impurity reflects late, after the transmitted pulse is gone.
     """
 
-    reason = "transmitted and reflected pulses measured"
+    description = "transmitted and reflected pulses measured"
 
     def __init__(self, far, probe, floor):
         self.reaches = sim.PulseReaches(far)

@@ -37,7 +37,7 @@ def _compressed(n_beads, exponent):
     """A precompressed uniform chain, its kernel and a state with a small random motion."""
     chain = sim.Chain.uniform(n_beads, exponent).precompressed(1.0)
     system = ChainODE(chain)
-    kernel = Kernel(system)
+    kernel = Kernel(chain)
     rng = np.random.default_rng(0)
     z0 = system.pack(np.zeros(n_beads), 1e-3 * rng.standard_normal(n_beads))
     return chain, kernel, z0

@@ -139,7 +139,7 @@ def _compressed_window(chain: sim.Chain, width: int):
     system = ChainODE(scales.scale_chain(head))
     rng = np.random.default_rng(0)
     z = system.pack(-np.cumsum(rng.uniform(0.1, 1.0, width)), rng.normal(0, 0.1, width))
-    return Kernel(system), system, z
+    return Kernel(system.chain), system, z
 
 
 def pass_costs(chain: sim.Chain, width: int, repeat: int = 7, calls: int = 20_000) -> dict:
@@ -242,7 +242,7 @@ def breakdown(scene: str, n_beads: int | None = None, *, method=None, per_bead=N
     width = max(round(stats.window_mean), 2)
     per_step = sim.FIXED_STEP_METHODS[method].evaluations_per_step()
     contacts = per_step * ((stats.window_mean - 1.0) * stats.n_steps + refined_bead_steps)
-    law = Kernel(ChainODE(setup.chain)).chain[3][0]
+    law = Kernel(setup.chain).chain[3][0]
     generic = law == GENERIC
     costs = pass_costs(setup.chain, width, repeat=max(repeat, 3))
     power = contacts * (costs["generic"] - costs["hertz"]) * 1e-9 if generic else 0.0

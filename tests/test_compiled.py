@@ -1,7 +1,8 @@
-"""The compiled kernels against the NumPy ones they replace."""
+"""The compiled kernels, the contact law's one implementation, against a NumPy oracle."""
 
 import numpy as np
 import pytest
+from _oracle import accelerations, jerks
 
 import sim
 from sim.compiled import GENERIC, HALF_INTEGER, HERTZ, Kernel
@@ -27,9 +28,30 @@ def test_compiled_accelerations_match_numpy(seed):
     chain = mixed_chain(seed=seed)
     system = ChainODE(chain)
     z = np.random.default_rng(seed + 10).normal(scale=0.2, size=system.size)
-    expected = system.accelerations(z)
-    np.testing.assert_allclose(Kernel(system).accelerations(z), expected, rtol=1e-13,
+    expected = accelerations(system, z)
+    np.testing.assert_allclose(Kernel(chain).accelerations(z), expected, rtol=1e-13,
                                atol=1e-15 * np.abs(expected).max())
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_every_path_to_the_forces_gives_the_law(seed):
+    """The adaptive solvers' right-hand side, the step-end record (accelerations, jerk,
+    energy) and a probe's few beads all come from the compiled law; each against the oracle."""
+    chain = mixed_chain(seed=seed)
+    system = ChainODE(chain)
+    z = np.random.default_rng(seed + 20).normal(scale=0.2, size=system.size)
+    expected, expected_jerk = accelerations(system, z), jerks(system, z)
+    scale, jerk_scale = np.abs(expected).max(), np.abs(expected_jerk).max()
+    np.testing.assert_allclose(system.rhs(0.0, z)[1:2 * chain.n_beads:2], expected, rtol=1e-12,
+                               atol=1e-14 * scale)
+    acc, jerk, _ = system.step_end(z)
+    np.testing.assert_allclose(acc, expected, rtol=1e-12, atol=1e-14 * scale)
+    np.testing.assert_allclose(jerk, expected_jerk, rtol=1e-11, atol=1e-13 * jerk_scale)
+    beads = np.array([0, 4, chain.n_beads - 1])
+    a_b, jerk_b = system.bead_motion(z, beads)
+    np.testing.assert_allclose(a_b, expected[beads], rtol=1e-12, atol=1e-14 * scale)
+    np.testing.assert_allclose(jerk_b, expected_jerk[beads], rtol=1e-11,
+                               atol=1e-13 * jerk_scale)
 
 
 def uniform_chain(exponent, n_beads=12, seed=0):
@@ -113,10 +135,10 @@ def test_each_force_law_gives_numpys_forces(exponents, law):
     chain = sim.Chain(masses=rng.uniform(0.5, 2, 30), exponents=rng.choice(exponents, 29),
                       prefactors=rng.uniform(0.5, 2, 29))
     system = ChainODE(chain)
-    kernel = Kernel(system)
+    kernel = Kernel(chain)
     assert kernel.chain[3][0] == law
     # overlaps from 1e-6 to 3, and open contacts
     z = system.pack(-np.cumsum(rng.uniform(-0.3, 1.7, 30)), rng.normal(size=30))
-    expected = system.accelerations(z)
+    expected = accelerations(system, z)
     np.testing.assert_allclose(kernel.accelerations(z), expected, rtol=1e-13,
                                atol=1e-15 * np.abs(expected).max())

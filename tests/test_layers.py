@@ -76,6 +76,20 @@ def test_the_figures_that_simulate_are_the_known_few_and_no_more():
         f"{sorted(FIGURES_THAT_SIMULATE - simulating)} no longer simulate: take them off the list")
 
 
+def test_the_engine_and_the_studies_draw_nothing():
+    """Only the analysis's plots (:mod:`quasiparticle.plots`), the figures and the command line
+    touch matplotlib: the engine and the studies compute, and what they draw is a figure's."""
+    drawing = [f"{path.relative_to(ROOT)}:{node.lineno}"
+               for package in ("sim", "quasiparticle", "studies") for path in modules(package)
+               if path.name != "plots.py" or package != "quasiparticle"
+               for node in ast.walk(ast.parse(path.read_text()))
+               if isinstance(node, ast.Import | ast.ImportFrom)
+               and any(name.split(".")[0] == "matplotlib" for name in (
+                   [a.name for a in node.names] if isinstance(node, ast.Import)
+                   else [node.module or ""]))]
+    assert not drawing, "matplotlib imported by: " + "; ".join(drawing)
+
+
 def test_the_rule_sees_an_import_inside_a_function_and_a_module_named_in_a_string(tmp_path):
     module = tmp_path / "probe.py"
     module.write_text("def f():\n    from studies import bench\n\n"

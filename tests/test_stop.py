@@ -138,3 +138,20 @@ def test_a_stop_rule_that_never_fires_ends_in_max_steps_not_an_overflow():
     assert run.status is sim.Status.MAX_STEPS and np.all(np.isfinite(run.final_state.u))
     assert sim.Status.MAX_STEPS.remedy in run.message
     assert run.stop_reason is sim.StopReason.FAILURE
+
+
+def test_a_rule_of_its_own_says_in_words_why_the_run_ended():
+    class Halfway(sim.StopRule):
+        description = "halfway there"
+
+        def check(self, step):
+            return step.t if step.t > 5.0 else None
+
+    class Older(Halfway):
+        reason = "in words, as rules said it before the reasons were an enum"
+
+    chain = sim.Chain.uniform(10, 2.5)
+    for rule, words in ((Halfway(), "halfway there"), (Older(), Older.reason)):
+        run = sim.simulate(chain, sim.striker(chain, 1.0), t_end=20.0, stop=rule)
+        assert run.stop_reason is sim.StopReason.STOP_RULE and run.message == words
+        assert 5.0 < run.t_end < 20.0

@@ -118,7 +118,7 @@ def test_a_crossing_counts_from_a_zero_overlap_and_only_above_the_hard_rate():
     from sim.model import ChainODE
 
     system = ChainODE(sim.Chain.uniform(3, 2.5))
-    kernel = Kernel(system)
+    kernel = Kernel(system.chain)
     old = system.pack(np.zeros(3), np.zeros(3))
     new = old.copy()
     new[2] = 1e-3   # contact 0 closes from exactly touching

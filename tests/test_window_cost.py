@@ -2,7 +2,8 @@
 
 import pytest
 
-from studies.window_cost import main, measure
+from qp.cli import main as qp_main
+from studies.window_cost import measure
 
 
 def test_window_cost_rows_are_consistent():
@@ -23,7 +24,7 @@ def test_window_cost_rows_are_consistent():
 
 
 def test_window_cost_prints_its_verdict(capsys):
-    assert main(["--lengths", "100", "200", "--repeat", "1"]) == 0
+    assert qp_main(["window", "--lengths", "100", "200", "--repeat", "1"]) == 0
     assert "N = 200 over N = 100" in capsys.readouterr().out
 
 

@@ -205,7 +205,7 @@ def test_main_quick_writes_a_chart(tmp_path, capsys):
 
 
 def test_the_whole_grid_leaves_its_table_for_the_figures(tmp_path, monkeypatch):
-    # every scene, a tiny grid each: main() writes the table `qp figures` reads
+    # every scene, a tiny grid each: qp bench writes the table `qp figures` reads
     grid = [dict(p, scene=s) for s in wp.SCENES for p in TINY_GRID[:1]]
     for p in grid:
         p["n_beads"] = wp.QUICK_N_BEADS[p["scene"]] if p["scene"] != "hertz" else N
