@@ -75,9 +75,15 @@ class FigureContext:
         name = self._name(study, quick)
         if not self.has_table(study, quick):
             module = importlib.import_module(modules[study])
-            kwargs = {"workers": self.workers} if study in STUDIES else {}
-            table = module.run(quick=quick, cache_dir=self.tables / "cache", **kwargs)
-            write_table(table, self.tables, name, convention=getattr(module, "CONVENTION", ""),
+            if study in STUDIES:
+                contract = module.STUDY
+                table = contract.run(quick=quick, cache_dir=self.tables / "cache",
+                                     workers=self.workers)
+                convention = contract.convention
+            else:   # the engine's studies, outside the programme
+                table = module.run(quick=quick, cache_dir=self.tables / "cache")
+                convention = module.CONVENTION
+            write_table(table, self.tables, name, convention=convention,
                         parameters={"quick": quick, "from": "qp figures"})
         table, meta = read_table(self.tables, name)
         table.attrs = meta.get("attrs", {})

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
@@ -13,6 +15,26 @@ from studies import stability
 NAME = "stability_map"
 CAPTION = """Outcome of every method (rows: method and step or tolerance) on the hard cases (columns:
 n → 2, n < 2, n = 5, precompression, mass ratios): ok, inaccurate (energy error above the bound) or failed."""
+
+
+#: The outcomes' colours (green ok, amber inaccurate, red failed).
+COLOURS = {"ok": "#2e9e44", "inaccurate": "#f0a30a", "failed": "#d62728"}
+
+
+#: How a failed cell names its failure.
+_FAILURE_LABELS = {"step_failed": "step failed", "non_finite": "non-finite",
+                   "max_steps": "max steps", "interrupted": "interrupted",
+                   "unstable": "blew up", stability.EXCEPTION: "exception"}
+
+
+def cell_text(cell) -> str:
+    """A cell's label: its worst energy error, or what failed."""
+    if cell["outcome"] == "failed":
+        return _FAILURE_LABELS.get(cell["status"], cell["status"]).replace("_", " ")
+    e = cell["energy_error"]
+    if not math.isfinite(e):
+        return "inf"
+    return f"{e:.0e}" if e >= 1e-99 else "0"
 
 
 def draw(ctx) -> str:
@@ -34,7 +56,7 @@ def plot_map(table: pd.DataFrame):
         for j, cell in enumerate(line):
             if cell is not None:
                 code[i, j] = stability.OUTCOMES.index(cell["outcome"])
-    cmap = ListedColormap([stability.COLOURS[o] for o in stability.OUTCOMES]).with_extremes(bad="#dddddd")
+    cmap = ListedColormap([COLOURS[o] for o in stability.OUTCOMES]).with_extremes(bad="#dddddd")
     height = 1.6 + 0.3 * len(rows)
     width = 3.2 + 1.15 * len(cases)
     fig, ax = plt.subplots(figsize=(width, height), layout="constrained")
@@ -44,7 +66,7 @@ def plot_map(table: pd.DataFrame):
         for j, cell in enumerate(line):
             if cell is None:
                 continue
-            ax.text(j, i, stability.cell_text(cell), ha="center", va="center", fontsize=7,
+            ax.text(j, i, cell_text(cell), ha="center", va="center", fontsize=7,
                     color="white" if cell["outcome"] != "inaccurate" else "black")
     info = table.attrs.get("cases", {})
     labels = [f"{c}\nt_c = {info[c]['t_c']:.3g}" if c in info else c for c in cases]
@@ -63,9 +85,9 @@ def plot_map(table: pd.DataFrame):
     ax.set_xlabel("case (columns)")
     ax.set_ylabel("method and setting (rtol: adaptive; dt in units of the contact time t_c)")
     bound = table.attrs.get("energy_bound", stability.ENERGY_BOUND)
-    handles = [Patch(color=stability.COLOURS["ok"], label=f"ok: energy error <= {bound:.0e}"),
-               Patch(color=stability.COLOURS["inaccurate"], label="inaccurate: finished, energy error above"),
-               Patch(color=stability.COLOURS["failed"], label="failed: blew up (energy error > 1), "
+    handles = [Patch(color=COLOURS["ok"], label=f"ok: energy error <= {bound:.0e}"),
+               Patch(color=COLOURS["inaccurate"], label="inaccurate: finished, energy error above"),
+               Patch(color=COLOURS["failed"], label="failed: blew up (energy error > 1), "
                                                     "non-finite, step failure, max steps, "
                                                     "exception")]
     fig.legend(handles=handles, loc="outside lower center", ncol=1, fontsize=8, frameon=False)

@@ -122,7 +122,7 @@ def cmd_bench(args) -> int:
     if args.scenes == list(wp.SCENES) and args.methods is None and args.beads is None:
         # the whole grid: the table the work-precision figure reads
         name = "work_precision_quick" if args.quick else "work_precision"
-        paths = write_table(table, args.tables, name, convention=sim.DISSERTATION_SI.name,
+        paths = write_table(table, args.tables, name, convention=wp.CONVENTION,
                             parameters={"quick": args.quick, "repeat": args.repeat})
         print(f"wrote {paths['parquet']}")
     print(f"wrote {csv} ({len(table)} runs); study took {time.perf_counter() - started:.1f} s")

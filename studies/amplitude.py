@@ -17,7 +17,7 @@ import pandas as pd
 import sim
 from studies import impurity, interface
 from studies.claims import claim_row, claims_frame, not_measured, successful
-from studies.sweep import run_sweep
+from studies.study import Study
 
 #: Striker speeds, m/s: four decades around the dissertation's 0.11 m/s.
 SPEEDS = tuple(float(v) for v in np.round(np.logspace(-3, 1, 9), 6))
@@ -42,14 +42,6 @@ def run_point(*, kind, v0) -> dict:
 
 def default_grid(*, quick=False) -> list[dict]:
     return [{"kind": k, "v0": v} for k in KINDS for v in (QUICK_SPEEDS if quick else SPEEDS)]
-
-
-def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
-        scheduler=None) -> pd.DataFrame:
-    """The amplitude study: one row per (kind, v0), through a sweep."""
-    points = default_grid(quick=quick) if grid is None else list(grid)
-    return run_sweep("amplitude", run_point, points, columns=COLUMNS, executor=executor,
-                     cache_dir=cache_dir, workers=workers, scheduler=scheduler)
 
 
 def summarize(table: pd.DataFrame) -> str:
@@ -129,3 +121,7 @@ def _claim_speed_dependence(ok, kind, column) -> dict:
         method = f"the interval holds the criterion; {method}"
     return claim_row("A.1", quantity, spread, low, high, f"> {DEPENDS:g}", verdict,
                      f"{trend}; {method}")
+
+
+#: The study's contract (:class:`studies.study.Study`); ``STUDY.run`` makes its table.
+STUDY = Study("amplitude", run_point, COLUMNS, CONVENTION, default_grid, summarize, claims)

@@ -30,7 +30,8 @@ import pandas as pd
 import sim
 from studies import interface
 from studies.claims import claim_row, claims_frame, not_measured, successful
-from studies.search import Crossing, Scan, coarse_points, grid_or_search
+from studies.search import Crossing, Scan, coarse_points
+from studies.study import Study
 
 N1 = 3.0
 #: Reflected energy share at which reflection counts as set in (:func:`balance`).
@@ -102,20 +103,6 @@ def scans(*, quick=False) -> list[Scan]:
 def default_grid(*, quick=False) -> list[dict]:
     """The coarse points of :func:`scans` (the search adds its refined points to them)."""
     return coarse_points(scans(quick=quick))
-
-
-def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
-        scheduler=None) -> pd.DataFrame:
-    """The combined-interface map: one row per (dn, mass_ratio).
-
-    With ``grid``, exactly those points (a sweep). Without, the onset search of
-    :func:`scans` (:func:`studies.search.search`; quick: :data:`QUICK_ROUNDS` refinement
-    rounds), rows marked by ``stage`` ("coarse", "refined") and ``round``.
-    """
-    options = {"max_rounds": QUICK_ROUNDS} if quick else {}
-    return grid_or_search("combined", run_point, grid, scans(quick=quick), columns=COLUMNS,
-                          executor=executor, cache_dir=cache_dir, workers=workers,
-                          scheduler=scheduler, **options)
 
 
 # ------------------------------------------------------------------------ the readers
@@ -294,3 +281,9 @@ def summarize(table: pd.DataFrame) -> str:
     if failed:
         lines.append(f"{failed} point(s) did not succeed")
     return "\n".join(lines)
+
+
+#: The study's contract (:class:`studies.study.Study`); ``STUDY.run`` makes its table.
+STUDY = Study("combined", run_point, COLUMNS, CONVENTION, default_grid, summarize, claims,
+              scans=scans,
+              quick_rounds=QUICK_ROUNDS)

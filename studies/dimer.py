@@ -25,7 +25,8 @@ import pandas as pd
 import sim
 from studies.claims import claim_row, claims_frame, not_measured, successful
 from studies.decay import MARGIN, TRANSITS, measure_decay, tracked_decay
-from studies.search import Extrema, Scan, coarse_points, grid_or_search
+from studies.search import Extrema, Scan, coarse_points
+from studies.study import Study
 
 #: The scans: n_a and the range of n_b on each side of n_a. Every minimum the dissertation
 #: names lies inside (n_b = 2.635 for n_a = 2.5, n_b = 5.0 for n_a = 4.0). Far from n_a the
@@ -126,15 +127,6 @@ def scans(*, quick=False) -> list[Scan]:
 def default_grid(*, quick=False) -> list[dict]:
     """The coarse points of :func:`scans` (the search adds its refined points to them)."""
     return coarse_points(scans(quick=quick))
-
-
-def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
-        scheduler=None) -> pd.DataFrame:
-    """The dimer scan: the coarse points and the refinement around every minimum of gamma
-    (:func:`scans`, :func:`studies.search.search`), or exactly ``grid`` when given."""
-    return grid_or_search("dimer", run_point, grid, scans(quick=quick), columns=COLUMNS,
-                          executor=executor, cache_dir=cache_dir, workers=workers,
-                          scheduler=scheduler)
 
 
 def minima(table: pd.DataFrame, *, significance=SIGNIFICANCE) -> pd.DataFrame:
@@ -281,3 +273,8 @@ def summarize(table: pd.DataFrame) -> str:
     if not failed.empty:
         lines.append(f"{len(failed)} point(s) did not succeed")
     return "\n".join(lines)
+
+
+#: The study's contract (:class:`studies.study.Study`); ``STUDY.run`` makes its table.
+STUDY = Study("dimer", run_point, COLUMNS, CONVENTION, default_grid, summarize, claims,
+              scans=scans)

@@ -29,7 +29,7 @@ import scipy.stats
 import sim
 from studies.claims import claim_row, claims_frame, not_measured, successful
 from studies.decay import measure_decay
-from studies.sweep import run_sweep
+from studies.study import Study
 
 N_BEADS = 1000
 #: Steps per bead transit of the windowed runs.
@@ -138,14 +138,6 @@ def default_grid(*, quick=False) -> list[dict]:
     beyond = [{"n_mean": n, "eps": e, "seed": s} for n in BREAKDOWN_N for e in BREAKDOWN_EPS
               for s in BREAKDOWN_SEEDS]
     return law + beyond + [dict(p) for p in TRANSFER_GRID]
-
-
-def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
-        scheduler=None) -> pd.DataFrame:
-    """The disorder study: one row per (n_mean, eps, seed) (:func:`run_point`)."""
-    points = default_grid(quick=quick) if grid is None else list(grid)
-    return run_sweep("disorder", run_point, points, columns=COLUMNS, executor=executor,
-                     cache_dir=cache_dir, workers=workers, scheduler=scheduler)
 
 
 def law_rows(table: pd.DataFrame) -> pd.DataFrame:
@@ -375,3 +367,7 @@ def summarize(table: pd.DataFrame) -> str:
     if not failed.empty:
         lines.append(f"{len(failed)} point(s) did not succeed")
     return "\n".join(lines)
+
+
+#: The study's contract (:class:`studies.study.Study`); ``STUDY.run`` makes its table.
+STUDY = Study("disorder", run_point, COLUMNS, CONVENTION, default_grid, summarize, claims)

@@ -37,7 +37,8 @@ from quasiparticle.clusters import CollectiveClusters
 from quasiparticle.mass import effective_mass
 from quasiparticle.waves import reflection_ratio
 from studies.claims import claim_row, claims_frame, not_measured, successful
-from studies.search import Crossing, Scan, coarse_points, grid_or_search
+from studies.search import Crossing, Scan, coarse_points
+from studies.study import Study
 
 #: Beads before the impurity where the incoming and reflected pulses are measured.
 PROBE_BACK = 10
@@ -213,21 +214,6 @@ def default_grid(*, quick=False) -> list[dict]:
     """The coarse points of :func:`scans` and the dn > 0 points: every (n, dn, s) of the
     grid with ``n_imp > 2.05`` (the search adds its refined points to them)."""
     return coarse_points(scans(quick=quick)) + positive_points(quick=quick)
-
-
-def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
-        scheduler=None) -> pd.DataFrame:
-    """The impurity study: one row per point (:func:`run_point`).
-
-    With ``grid``, exactly those points (a sweep). Without, the collectivity search of
-    :func:`scans` (:func:`studies.search.search`; quick: :data:`QUICK_ROUNDS` rounds) with
-    the dn > 0 points among its coarse points, rows marked by ``stage`` ("coarse",
-    "refined") and ``round``.
-    """
-    options = {"max_rounds": QUICK_ROUNDS} if quick else {}
-    return grid_or_search("impurity", run_point, grid, scans(quick=quick),
-                          extra=positive_points(quick=quick), columns=COLUMNS, executor=executor,
-                          cache_dir=cache_dir, workers=workers, scheduler=scheduler, **options)
 
 
 # ------------------------------------------------------------------------ the readers
@@ -434,3 +420,10 @@ def summarize(table: pd.DataFrame) -> str:
     if failed:
         lines.append(f"{failed} point(s) did not succeed")
     return "\n".join(lines)
+
+
+#: The study's contract (:class:`studies.study.Study`); ``STUDY.run`` makes its table.
+STUDY = Study("impurity", run_point, COLUMNS, CONVENTION, default_grid, summarize, claims,
+              scans=scans,
+              extra=positive_points,
+              quick_rounds=QUICK_ROUNDS)

@@ -48,7 +48,7 @@ import scipy.stats
 import sim
 from quasiparticle.pulses import segment_pulses
 from studies.claims import claim_row, claims_frame, not_measured, successful
-from studies.sweep import run_sweep
+from studies.study import Study
 
 #: Beads a measured pulse keeps from the struck end and from the interface.
 MARGIN = 5
@@ -257,14 +257,6 @@ def default_grid(*, quick=False) -> list[dict]:
     pairs = [(float(a), float(b)) for a in exponents for b in exponents]
     pairs += [pair for pair in DESCRIBED if pair not in pairs]
     return [{"n1": a, "n2": b} for a, b in pairs]
-
-
-def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
-        scheduler=None) -> pd.DataFrame:
-    """The interface map: one row per (n1, n2) point (:func:`run_point`), through a sweep."""
-    points = default_grid(quick=quick) if grid is None else list(grid)
-    return run_sweep("interface", run_point, points, columns=COLUMNS, executor=executor,
-                     cache_dir=cache_dir, workers=workers, scheduler=scheduler)
 
 
 def collapse_misfit(p, n1, n2, y):
@@ -549,3 +541,7 @@ def _claim_raised(ok) -> dict:
     else:
         verdict, why = "not measured", "the interval holds 0: this grid does not resolve the sign"
     return claim_row("C6.4", quantity, fit.slope, low, high, "< 0", verdict, f"{why}; {method}")
+
+
+#: The study's contract (:class:`studies.study.Study`); ``STUDY.run`` makes its table.
+STUDY = Study("interface", run_point, COLUMNS, CONVENTION, default_grid, summarize, claims)

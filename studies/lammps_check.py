@@ -37,7 +37,7 @@ import pandas as pd
 import sim
 from quasiparticle.waves import peak, sampled_peaks
 from studies.claims import claim_row, claims_frame, not_measured
-from studies.sweep import run_sweep
+from studies.study import Study
 
 #: Chain length (full grid and quick), and the beads between which the speed is measured.
 N_BEADS, QUICK_N_BEADS = 200, 100
@@ -195,20 +195,6 @@ def default_grid(*, quick=False) -> list[dict]:
     return [{"engine": e, "method": m, "n_beads": n} for e, m in ENGINES]
 
 
-def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
-        scheduler=None) -> pd.DataFrame:
-    """The comparison: one row per engine and method, through a sweep.
-
-    Timings are compared, so the points run one at a time unless ``workers``, an
-    ``executor`` or a ``scheduler`` says otherwise.
-    """
-    points = default_grid(quick=quick) if grid is None else list(grid)
-    if executor is None and scheduler is None and workers is None:
-        workers = 1
-    return run_sweep("lammps_check", run_point, points, columns=COLUMNS, executor=executor,
-                     cache_dir=cache_dir, workers=workers, scheduler=scheduler)
-
-
 def summarize(table: pd.DataFrame) -> str:
     """The comparison table, LAMMPS against the toolkit's same-step Verlet and its reference."""
     lines = [table[["engine", "method", "n_beads", "v_ratio", "speed", "ns_per_bead_step",
@@ -287,3 +273,8 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
         answers.append(claim_row("V.1", quantity, value, value - resolution, value + resolution,
                                  "0 (the same chain)", verdict, note))
     return claims_frame(answers)
+
+
+#: The study's contract (:class:`studies.study.Study`); ``STUDY.run`` makes its table.
+STUDY = Study("lammps_check", run_point, COLUMNS, CONVENTION, default_grid, summarize, claims,
+              workers=1)

@@ -51,7 +51,8 @@ from studies import interface
 from studies.claims import claim_row, claims_frame, not_measured, successful
 from studies.decay import measure_decay
 from studies.interface import snapshot_pulses
-from studies.search import Extrema, Scan, coarse_points, grid_or_search
+from studies.search import Extrema, Scan, coarse_points
+from studies.study import Study
 
 KINDS = ("interface", "container", "tapered", "mass_disorder", "colliding", "mass_dimer")
 #: Exponent of every contact (Hertz).
@@ -361,14 +362,9 @@ def default_grid(*, quick=False) -> list[dict]:
     return points + coarse_points(dimer_scans(quick=quick)[:1])
 
 
-def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
-        scheduler=None) -> pd.DataFrame:
-    """The mass references: every kind's points, and the mass dimers' search around their
-    anti-resonances and resonances (:func:`dimer_scans`); or exactly ``grid`` when given."""
-    others = [p for p in default_grid(quick=quick) if p["kind"] != "mass_dimer"]
-    return grid_or_search("mass", run_point, grid, dimer_scans(quick=quick), extra=others,
-                          columns=COLUMNS, executor=executor, cache_dir=cache_dir,
-                          workers=workers, scheduler=scheduler)
+def other_points(*, quick=False) -> list[dict]:
+    """The points of every kind but the mass dimers, which the search runs beside their scans."""
+    return [p for p in default_grid(quick=quick) if p["kind"] != "mass_dimer"]
 
 
 def fit_power(table: pd.DataFrame, *, small=SMALL_SIGMA) -> dict:
@@ -562,3 +558,9 @@ def summarize(table: pd.DataFrame) -> str:
         lines.append(f"{len(failed)} point(s) did not succeed: "
                      + ", ".join(f"{r.kind} {r.status}" for r in failed.itertuples()))
     return "\n".join(lines)
+
+
+#: The study's contract (:class:`studies.study.Study`); ``STUDY.run`` makes its table.
+STUDY = Study("mass", run_point, COLUMNS, CONVENTION, default_grid, summarize, claims,
+              scans=dimer_scans,
+              extra=other_points)

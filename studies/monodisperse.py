@@ -37,7 +37,7 @@ from quasiparticle.excitation import excited_beads
 from quasiparticle.theory import nesterenko_speed, nesterenko_wavelength
 from quasiparticle.waves import sampled_peaks, shape_collapse
 from studies.claims import claim_row, claims_frame, not_measured, successful
-from studies.sweep import run_sweep
+from studies.study import Study
 
 #: Steps per bead transit of the sampled run.
 PER_BEAD = 40
@@ -101,14 +101,6 @@ def run_point(*, n, n_beads=None) -> dict:
 
 def default_grid(*, quick=False) -> list[dict]:
     return [{"n": float(n)} for n in (QUICK_EXPONENTS if quick else EXPONENTS)]
-
-
-def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
-        scheduler=None) -> pd.DataFrame:
-    """The monodisperse study: one row per exponent (:func:`run_point`), through a sweep."""
-    points = default_grid(quick=quick) if grid is None else list(grid)
-    return run_sweep("monodisperse", run_point, points, columns=COLUMNS, executor=executor,
-                     cache_dir=cache_dir, workers=workers, scheduler=scheduler)
 
 
 def summarize(table: pd.DataFrame) -> str:
@@ -278,3 +270,7 @@ def _claim_speed(ok) -> dict:
             f"{np.nanmax(np.abs(peak)):.3g}")
     return claim_row("C5.4", quantity, error[worst], error.min(), error.max(),
                      f"|.| < {SPEED_AGREES:g}", verdict, note)
+
+
+#: The study's contract (:class:`studies.study.Study`); ``STUDY.run`` makes its table.
+STUDY = Study("monodisperse", run_point, COLUMNS, CONVENTION, default_grid, summarize, claims)

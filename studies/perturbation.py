@@ -36,7 +36,8 @@ import scipy.stats
 import sim
 from studies import interface
 from studies.claims import claim_row, claims_frame, not_measured, successful
-from studies.search import Crossing, Scan, coarse_points, grid_or_search
+from studies.search import Crossing, Scan, coarse_points
+from studies.study import Study
 
 N1 = 3.0
 DNS = (0.5, -0.5)
@@ -167,21 +168,6 @@ def default_grid(*, quick=False) -> list[dict]:
     """The noise-free references and the coarse points of :func:`scans` (the search adds
     its refined points to them)."""
     return reference_points(quick=quick) + coarse_points(scans(quick=quick))
-
-
-def run(grid=None, *, quick=False, executor=None, cache_dir=None, workers=None,
-        scheduler=None) -> pd.DataFrame:
-    """The perturbation study: one row per (dn, sigma, seed, background).
-
-    With ``grid``, exactly those points (a sweep). Without, the threshold search of
-    :func:`scans` (:func:`studies.search.search`; quick: :data:`QUICK_ROUNDS` refinement
-    rounds) with the noise-free references among its coarse points, rows marked by
-    ``stage`` ("coarse", "refined") and ``round``.
-    """
-    options = {"max_rounds": QUICK_ROUNDS} if quick else {}
-    return grid_or_search("perturbation", run_point, grid, scans(quick=quick),
-                          extra=reference_points(quick=quick), columns=COLUMNS, executor=executor,
-                          cache_dir=cache_dir, workers=workers, scheduler=scheduler, **options)
 
 
 # ------------------------------------------------------------------------ the readers
@@ -410,3 +396,10 @@ def summarize(table: pd.DataFrame) -> str:
     if failed:
         lines.append(f"{failed} point(s) did not succeed")
     return "\n".join(lines)
+
+
+#: The study's contract (:class:`studies.study.Study`); ``STUDY.run`` makes its table.
+STUDY = Study("perturbation", run_point, COLUMNS, CONVENTION, default_grid, summarize, claims,
+              scans=scans,
+              extra=reference_points,
+              quick_rounds=QUICK_ROUNDS)

@@ -1,11 +1,11 @@
 """One study of the programme run, its table written, its summary made (``qp study NAME``).
 
-Every study module has ``run(grid=None, *, quick, executor, cache_dir, workers, scheduler)``
-returning a tidy table, ``summarize(table) -> str``, ``claims(table)`` (the claims it
-answers, :mod:`studies.claims`) and ``CONVENTION`` (its unit convention). The table and its
-claims table (``NAME_claims``) are written side by side. The points are cached under
-``--out``/cache, so an interrupted study started again resumes where it stopped; points
-measured by other code are measured again, and failed ones retried unless ``--keep-failed``.
+Every study module declares its contract, ``STUDY`` (:class:`studies.study.Study`): its
+points, its row, its summary, the claims it answers and its unit convention; ``STUDY.run``
+makes its table. The table and its claims table (``NAME_claims``) are written side by side.
+The points are cached under ``--out``/cache, so an interrupted study started again resumes
+where it stopped; points measured by other code are measured again, and failed ones retried
+unless ``--keep-failed``.
 ``qp study`` exits with status 1 when a point failed, and lists those points; ``qp cache``
 shows and prunes that cache (:func:`studies.sweep.cache_info`, :func:`studies.sweep.clear_cache`).
 """
@@ -137,7 +137,7 @@ def run_study(name, *, quick=False, out="studies_out", workers=None, scheduler=N
     if timeout is not None and scheduler is not None:
         raise ValueError("timeout applies to the local pool only (Dask cannot stop a running "
                          "task): drop the timeout or the scheduler")
-    module = importlib.import_module(STUDIES[name])
+    study = importlib.import_module(STUDIES[name]).STUDY
     out = Path(out)
     cache_dir = Cache(out / "cache", keep_failed=keep_failed) if cache else None
     started = time.perf_counter()
@@ -148,18 +148,18 @@ def run_study(name, *, quick=False, out="studies_out", workers=None, scheduler=N
             where = {"workers": workers}
         else:   # only a pool this opens knows the limit
             where = {"executor": stack.enter_context(LocalPool(workers, timeout))}
-        table = module.run(quick=quick, cache_dir=cache_dir, **where)
+        table = study.run(quick=quick, cache_dir=cache_dir, **where)
     seconds = time.perf_counter() - started
     table_name = f"{name}_quick" if quick else name
-    paths = write_table(table, out, table_name, convention=module.CONVENTION,
+    paths = write_table(table, out, table_name, convention=study.convention,
                         parameters={"quick": quick, "workers": workers, "scheduler": scheduler,
                                     "timeout": timeout})
-    claims = module.claims(table)
-    claim_paths = write_table(claims, out, f"{table_name}_claims", convention=module.CONVENTION)
+    claims = study.claims(table)
+    claim_paths = write_table(claims, out, f"{table_name}_claims", convention=study.convention)
     failed = failed_points(table)
-    failures = (describe_failures(failed, inspect.signature(module.run_point).parameters)
+    failures = (describe_failures(failed, inspect.signature(study.run_point).parameters)
                 if len(failed) else "")
-    return StudyOutcome(table_name, table, claims, module.summarize(table), paths, claim_paths,
+    return StudyOutcome(table_name, table, claims, study.summarize(table), paths, claim_paths,
                         seconds, failed, failures)
 
 

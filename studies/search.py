@@ -290,18 +290,6 @@ def search(study: str, run_point, scans: Sequence[Scan], *, extra=(), columns=()
     return table
 
 
-def grid_or_search(study: str, run_point, grid, scans: Sequence[Scan], *, extra=(), columns=(),
-                   max_rounds=MAX_ROUNDS, executor=None, cache_dir=None, workers=None,
-                   scheduler=None) -> pd.DataFrame:
-    """A study's ``run``: exactly ``grid`` when one is given (a plain sweep), else the
-    :func:`search` of ``scans`` with the ``extra`` points."""
-    options = {"columns": columns, "executor": executor, "cache_dir": cache_dir,
-               "workers": workers, "scheduler": scheduler}
-    if grid is not None:
-        return run_sweep(study, run_point, list(grid), **options)
-    return search(study, run_point, scans, extra=extra, max_rounds=max_rounds, **options)
-
-
 def coarse_points(scans: Sequence[Scan]) -> list[dict]:
     """Every sweep point of the scans' coarse values (a study's ``default_grid``; the search
     adds its refined points to them)."""

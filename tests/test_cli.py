@@ -1,5 +1,6 @@
 """The ``qp`` command line on small scenes, and how it refuses bad arguments."""
 
+import dataclasses
 import math
 import time
 
@@ -171,7 +172,9 @@ def test_a_study_with_a_failed_point_exits_1_and_lists_it(tmp_path, monkeypatch,
             "engine": engine, "method": method, "n_beads": n_beads, "message": "",
             "status": "skipped" if engine == "lammps" else "success"}
 
-    monkeypatch.setattr(lammps_check, "run_point", flaky)   # in-process: it runs with workers=1
+    # in-process: it runs with workers=1
+    monkeypatch.setattr(lammps_check, "STUDY", dataclasses.replace(lammps_check.STUDY,
+                                                                   run_point=flaky))
     assert main(["study", "lammps_check", "--quick", "--out", str(tmp_path)]) == 1
     captured = capsys.readouterr()
     assert "4 points (4 run, 0 cached, 1 failed" in captured.out   # the tables are still written

@@ -1,5 +1,6 @@
 """The exponent-interface study: physics of the reflection, the pivot fit, the table files."""
 
+import dataclasses
 import json
 
 import numpy as np
@@ -14,7 +15,7 @@ from studies.tables import read_table, write_table
 @pytest.fixture(scope="module")
 def rows():
     points = [{"n1": 3.0, "n2": 2.5}, {"n1": 3.0, "n2": 3.5}, {"n1": 3.0, "n2": 3.0}]
-    return interface.run(points, workers=1).set_index(["n1", "n2"])
+    return interface.STUDY.run(points, workers=1).set_index(["n1", "n2"])
 
 
 def test_a_decreasing_exponent_reflects_and_an_increasing_one_hardly(rows):
@@ -75,8 +76,9 @@ def test_tables_round_trip_with_their_metadata(tmp_path):
 
 def test_qp_study_writes_the_table_and_prints_the_summary(tmp_path, monkeypatch, capsys, rows):
     # the command's plumbing, on the points computed above (the sweep itself is tested apart)
-    monkeypatch.setattr(interface, "default_grid", lambda quick=False: [
-        {"n1": 3.0, "n2": 2.5}, {"n1": 3.0, "n2": 3.0}])
+    monkeypatch.setattr(interface, "STUDY", dataclasses.replace(
+        interface.STUDY, default_grid=lambda quick=False: [{"n1": 3.0, "n2": 2.5},
+                                                           {"n1": 3.0, "n2": 3.0}]))
     assert qp_main(["study", "interface", "--quick", "--out", str(tmp_path), "--workers", "1"]) == 0
     out = capsys.readouterr().out
     assert "reflected energy fraction" in out and "2 points (2 run, 0 cached" in out
@@ -95,7 +97,7 @@ def test_qp_study_writes_the_table_and_prints_the_summary(tmp_path, monkeypatch,
 def test_a_heavier_right_side_reflects_and_reads_back_a_heavier_mass():
     from studies import combined
 
-    row = combined.run([{"dn": 0.0, "mass_ratio": 2.0}], workers=1).iloc[0]
+    row = combined.STUDY.run([{"dn": 0.0, "mass_ratio": 2.0}], workers=1).iloc[0]
     assert row["status"] == "success" and row["E_refl_frac"] > 0.05
     # a pure mass interface: light -> heavy reflects; the mass read back lies between
     assert 1.0 < row["m_eff"] < 2.0 and row["n2"] == row["n1"] == combined.N1

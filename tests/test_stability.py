@@ -285,7 +285,7 @@ def test_a_run_whose_state_overflowed_is_a_failed_cell_not_an_error():
 
 def test_the_final_state_of_an_overflowed_run_says_how_the_run_ended():
     case = st.build_case("n5", st.N_BEADS)
-    run = st._quiet_simulate(case, "blanes_moan", None, case.t_c, st.ENERGY_BOUND, st.MAX_STEPS)
+    run = st.measure._quiet_simulate(case, "blanes_moan", None, case.t_c, st.ENERGY_BOUND, st.MAX_STEPS)
     assert run.status == sim.Status.NON_FINITE
     with pytest.raises(ValueError, match=f"not finite: the run ended {run.status.value}"):
         _ = run.final_state

@@ -192,10 +192,10 @@ def test_cache_info_and_clear_count_the_records(tmp_path, capsys):
     assert sweep.cache_info(cache).empty and sweep.clear_cache(tmp_path / "nowhere") == 0
 
 
-def test_qp_study_refuses_a_timeout_on_dask():
-    with pytest.raises(SystemExit) as stop:
-        qp(["study", "interface", "--timeout", "5", "--scheduler", "tcp://127.0.0.1:1"])
-    assert stop.value.code == 2
+def test_qp_study_refuses_a_timeout_on_dask(capsys):
+    assert qp(["study", "interface", "--timeout", "5", "--scheduler", "tcp://127.0.0.1:1"]) == 2
+    assert capsys.readouterr().err.startswith("qp study: error: timeout applies to the local "
+                                              "pool only")
 
 
 def test_a_table_is_written_whole_or_not_at_all(tmp_path, monkeypatch):

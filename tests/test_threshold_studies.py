@@ -145,7 +145,7 @@ def test_a_reflection_under_the_noise_at_the_smallest_sigma_stands_out_nowhere()
 def test_the_perturbation_search_brackets_the_threshold_to_its_resolution(monkeypatch):
     monkeypatch.setattr(perturbation, "run_point", noisy_interface)
     monkeypatch.setattr(perturbation, "SEEDS", (1, 2, 3))
-    table = perturbation.run(workers=1)
+    table = perturbation.STUDY.run(workers=1)
     assert {"coarse", "refined"} <= set(table["stage"])
     assert (table["sigma"] == 0.0).sum() == 2   # the clean references run with the coarse scan
     assert all(s["resolved"] for s in table.attrs["search"])
@@ -159,7 +159,7 @@ def test_the_perturbation_search_brackets_the_threshold_to_its_resolution(monkey
 
 def test_a_perturbation_study_whose_points_fail_answers_not_measured(monkeypatch):
     monkeypatch.setattr(perturbation, "run_point", failing)
-    table = perturbation.run(quick=True, workers=1)
+    table = perturbation.STUDY.run(quick=True, workers=1)
     assert (table["status"] == "exception").all()
     assert perturbation.thresholds(table).empty
     claims = perturbation.claims(table)
@@ -212,7 +212,7 @@ def test_the_transition_claim_reads_below_grid_not_the_note():
 def test_the_combined_search_brackets_the_onset_to_its_resolution(monkeypatch):
     monkeypatch.setattr(combined, "run_point", combined_interface)
     monkeypatch.setattr(combined, "GRID_DN", tuple(ONSET_AT))
-    table = combined.run(workers=1)
+    table = combined.STUDY.run(workers=1)
     assert set(table["stage"]) == {"coarse", "refined"}
     found = combined.balance(table).set_index("dn")
     for dn in (-0.2, 0.0):
@@ -224,7 +224,7 @@ def test_the_combined_search_brackets_the_onset_to_its_resolution(monkeypatch):
 
 def test_a_combined_study_whose_points_fail_answers_not_measured(monkeypatch):
     monkeypatch.setattr(combined, "run_point", failing)
-    table = combined.run(quick=True, workers=1)
+    table = combined.STUDY.run(quick=True, workers=1)
     assert combined.balance(table).empty
     claims = combined.claims(table)
     _claims_are_valid(claims, {"C6.7"})
@@ -307,7 +307,7 @@ def test_collectivity_says_when_the_beads_never_or_always_move_as_one():
 def test_the_impurity_search_brackets_the_threshold_to_its_resolution(monkeypatch):
     monkeypatch.setattr(impurity, "run_point", impurity_point)
     monkeypatch.setattr(impurity, "GRID_S", (1,))
-    table = impurity.run(workers=1)
+    table = impurity.STUDY.run(workers=1)
     assert (table["dn"] > 0).sum() == 2 * sum(dn > 0 for dn in impurity.GRID_DN)
     found = impurity.collectivity(table)
     assert len(found) == 2
@@ -319,7 +319,7 @@ def test_the_impurity_search_brackets_the_threshold_to_its_resolution(monkeypatc
 
 def test_an_impurity_study_whose_points_fail_answers_not_measured(monkeypatch):
     monkeypatch.setattr(impurity, "run_point", failing)
-    table = impurity.run(quick=True, workers=1)
+    table = impurity.STUDY.run(quick=True, workers=1)
     assert impurity.collectivity(table).empty
     claims = impurity.claims(table)
     _claims_are_valid(claims, {"C6.5"})

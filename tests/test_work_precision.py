@@ -4,6 +4,7 @@ Wall times are never compared: they vary from run to run on a shared machine.
 """
 
 import concurrent.futures
+import dataclasses
 import math
 
 import numpy as np
@@ -162,7 +163,7 @@ def test_an_error_the_reference_cannot_resolve_is_not_held():
     # baseline's errors: every error is held
     assert ctx.floor["velocity_error"] < ctx.baseline["velocity_error"] / wp.RESOLVED
     assert ctx.held == wp.ERRORS
-    chaotic = wp.dataclasses.replace(ctx, floor={"arrival_error": 0.0, "velocity_error": 1.0})
+    chaotic = dataclasses.replace(ctx, floor={"arrival_error": 0.0, "velocity_error": 1.0})
     assert chaotic.held == ("energy_error", "arrival_error")
 
 

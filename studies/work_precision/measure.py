@@ -1,108 +1,9 @@
-"""Work-precision study: how fast each integrator reaches a given accuracy on standard scenes.
-
-What it measures
-----------------
-Three scenes in the dissertation's SI convention (:data:`sim.DISSERTATION_SI`: steel beads,
-the steel Hertz prefactor on every contact, a 0.11 m/s striker at bead 0):
-
-- ``hertz``: a monodisperse Hertz chain (n = 2.5), N = 1000, watched until the pulse reaches
-  bead N - 10;
-- ``interface``: the exponent interface 3.0 -> 2.5 at bead 50, N = 150, until the pulse reaches
-  bead 134 (the set-up of ``sim.scene("interface-down")``);
-- ``disorder``: exponents ``n_i = 2.5 + 0.04 r_i`` (``r_i`` uniform in [-1, 1], seed 1) behind
-  20 monodisperse beads, N = 1000, until the pulse reaches bead N - 10.
-
-Each scene has a tight reference (DOP853 at rtol 1e-12; its own energy error is printed with
-the table) and a baseline: the dissertation's own solver as it was written
-(:mod:`studies.dissertation_solver`: ``scipy.integrate.ode`` with VODE at its defaults, the
-Adams method without a Jacobian, rtol 1e-10, a vectorised NumPy right-hand side, the output
-sampled by ``integrate(t + dt)`` at :data:`BASELINE_SAMPLES` times), run on its own, outside
-the engine. VODE through the engine (BDF with a banded Jacobian, one internal step per call)
-is one more method row. Every method of
-:data:`sim.METHODS` runs over a range of tolerances (adaptive schemes, ``rtol``; ``atol`` is
-the engine's default ``rtol / 1000`` in scaled units) or steps (fixed-step schemes,
-``dt = tau / per_bead`` with ``tau = t_ref / stop_bead`` the pulse's mean transit time per
-bead in the reference run, so that ``per_bead`` means the same at any N), each also with
-``contact_substeps`` (:data:`REFINED_PER_BEAD`: a step in which a contact opens or closes fast
-is retaken in that many sub-steps around it, :func:`sim.simulate`) and Blanes-Moan also paced
-(:data:`PACED_PER_BEAD`, ``pace=True``: ``dt`` at the first collision, each medium then at its
-own time scale). Each run gives one row of a tidy table (:data:`COLUMNS`):
-
-- ``wall_time``: seconds spent in :func:`sim.simulate` (the median of ``repeats`` runs), and the
-  work: accepted ``steps`` and force evaluations ``fev`` (``Run.stats.n_fev``);
-- ``energy_error``: the largest relative deviation of the total energy over the run
-  (``Run.energy_error_max``), the accuracy figure every run carries;
-- ``arrival_error``: ``|t_a - t_a,ref| / t_a,ref``, where ``t_a`` is when the stop bead's speed
-  first reaches the level ``ARRIVAL_FRACTION V`` in the run and ``t_a,ref`` when it does in the
-  reference, ``V`` being the chain's peak speed at ``t_ref``, when the reference's pulse reaches
-  the stop bead by the rule of :class:`sim.PulseReaches` (that bead reaches ``V / 2``). The
-  level is a quarter of ``V``, not the stop rule's half, so that it is crossed on the rising
-  front: a disordered chain's pulse has spread, by bead 990, into a plateau at about ``V / 2``
-  (``V`` is then the struck end's rebound), which a run with a slightly weaker pulse never
-  reaches at all;
-- ``velocity_error``: ``max_i |v_i(t_ref) - v_ref,i| / v0`` over the leading pulse (the
-  :data:`LEAD` beads behind the stop bead and every bead ahead of it), each bead's velocity
-  at the reference's arrival time against the reference, in units of the striker speed
-  ``v0``; ``trail_velocity_error``, the same over the beads behind them. Only the first is
-  held to the baseline's: behind a disordered chain's pulse the beads form a granular gas of
-  small clusters colliding, which is chaotic. Measured on the 400-bead disordered chain
-  against DOP853 at rtol 1e-12, DOP853 at rtol 1e-9, 1e-10 and 1e-11 differs there by 9, 11
-  and 8% of ``v0``, not converging, while over the leading pulse its error falls from 6.5e-8
-  to 2.3e-9: the trail of a run is one sample of that gas, not an approximation of the
-  reference's;
-- ``speedup``: the baseline's wall time over this run's, both measured in the same process.
-
-The baseline is measured the way it is used: its energy error at its samples, its end
-velocities at the sample ``t_ref`` (on its grid), its arrival on the cubic Hermite interpolant
-of the stop bead's sampled velocity and acceleration, against the reference's read from the
-same grid the same way (:func:`sampled_crossing`), so that the interpolation between samples,
-common to both, cancels. A run's speedup counts only when its energy, arrival and
-leading-pulse velocity errors are each no worse than the baseline's
-(:func:`best_against_baseline`); the speedup at the baseline's energy error alone is printed
-beside it, labelled as such.
-
-How errors are measured
------------------------
-Every run integrates the scene to the same fixed time, ``(1 + MARGIN) t_ref``, with a
-:class:`sim.Probe` that samples the stop bead at every step end (``t_a`` is located on the
-cubic Hermite interpolant of its velocity and acceleration) and keeps the whole chain at
-``t_ref``, where a fixed-step scheme lands a step. A probe declares what it needs, so a
-fixed-step run never leaves its compiled loop, as in any real use. One run thus gives both
-errors, and each measures one thing. Comparing the final states of runs
-cut by the stop rule instead would compare every run at its own arrival time: the velocity
-difference would then mix the solution's error with the arrival error (a pulse a fraction
-``e`` late is compared ``e t_ref`` before its reference position, which near the steep front
-is a velocity error of order ``e t_ref / (pulse width in time)``, amplified with N). The margin
-lets a run whose pulse is slightly late still report its arrival; a run that has not seen the
-arrival by ``(1 + MARGIN) t_ref`` reports NaN. All runs, the baseline included, pay the same
-margin, so speedups are unaffected. The reference has an error of its own (its energy error
-is printed with each table): errors that come within about ten times that level measure the
-reference as much as the run.
-
-How to read the charts
-----------------------
-One PNG per scene, ``work_precision_<scene>.png``, with three log-log panels: energy error,
-arrival-time error and end-velocity error (vertical) against wall time (horizontal), one
-line with markers per method (solid for the adaptive schemes, dashed for the fixed-step
-ones, dash-dotted with open markers for those refined at contacts), ordered by tolerance or
-step. Down and to the left is better: at a given wall time the
-lowest line is the most accurate method; at a given error the leftmost is the fastest. The
-baseline is the black star; the dotted line is its error, so any point below the dotted line
-and left of the star is both faster and more accurate than the baseline.
-
-``--quick`` runs one to three points per method on shorter chains (N = 200, 150 and 60), to
-check the whole pipeline in under a minute; its numbers are indicative only. The full study,
-with N = 1000 for the Hertz and disordered chains, takes hours on a small machine, most of it
-on the disordered chain, whose closing contacts make every scheme take many short steps.
-
-Wall times vary from run to run and from machine to machine (and with other processes on
-the machine): read speedups as rough ratios, ``steps`` and ``fev`` as exact work counts.
-"""
+"""The work-precision study's measurement: the reference and the baseline of each scene, and
+every method's run against them (its wall time and its three errors)."""
 
 from __future__ import annotations
 
 import dataclasses
-import functools
 import math
 import statistics
 import warnings
@@ -114,21 +15,7 @@ import scipy.optimize
 import sim
 from studies import dissertation_solver
 from studies.sweep import progress
-
-#: The scenes, in the order they are reported.
-SCENES = ("hertz", "interface", "disorder")
-#: Chain length of each scene in the full study and in ``--quick`` mode. The disordered chain
-#: keeps closing contacts behind its pulse (every closing is a non-smooth event the adaptive
-#: schemes must step through), so its cost grows about like N**1.7 (measured from N = 100 to
-#: 400): at N = 200 its reference and baseline alone take 25 to 50 s on a small machine, hence
-#: N = 60 in quick mode (its disordered section then spans beads 20 to 59).
-N_BEADS = {"hertz": 1000, "interface": 150, "disorder": 1000}
-QUICK_N_BEADS = {"hertz": 200, "interface": 150, "disorder": 60}
-DESCRIPTIONS = {
-    "hertz": "steel Hertz chain (n = 2.5)",
-    "interface": "exponent interface 3.0 -> 2.5 at bead 50",
-    "disorder": "disordered exponents 2.5 +- 0.04 (seed 1) after 20 monodisperse beads",
-}
+from studies.work_precision.scenes import N_BEADS, QUICK_N_BEADS, SCENES, Setup, build_scene
 
 #: The reference of every scene.
 REFERENCE = {"method": "DOP853", "rtol": 1e-12}
@@ -147,10 +34,6 @@ BASELINE_SAMPLES = 2000
 ERRORS = ("energy_error", "arrival_error", "velocity_error")
 #: Beads behind the stop bead over which ``velocity_error`` is taken (module docstring).
 LEAD = 30
-BASELINE_LABEL = (f"the dissertation's solver, scipy.integrate.ode VODE-Adams rtol "
-                  f"{BASELINE['rtol']:.0e}, {BASELINE_SAMPLES} samples")
-#: The speedup the fastest run at the baseline's energy error must reach, per scene.
-TARGET_SPEEDUP = {"hertz": 300.0, "interface": 50.0, "disorder": 50.0}
 #: The arrival level, as a fraction of the chain's peak speed when the reference's pulse
 #: reaches the stop bead (module docstring).
 ARRIVAL_FRACTION = 0.25
@@ -160,7 +43,6 @@ MARGIN = 0.02
 ENERGY_TOL = 1e-3
 #: Step budget of one run (a 1000-bead disordered chain needs over a million VODE steps).
 MAX_STEPS = 10_000_000
-
 #: Tolerances of the adaptive schemes, chosen (by measurement) to span energy errors from about
 #: 1e-4 to 1e-10 where the scheme gets there at a bearable cost.
 RTOLS = {
@@ -194,68 +76,14 @@ QUICK_REFINED_PER_BEAD = {"verlet": (20,), "pefrl": (10,), "blanes_moan": (10, 3
 #: paced refined runs (``pace=True``, :func:`sim.simulate`).
 PACED_PER_BEAD = {"blanes_moan": (20, 40, 60, 80)}
 QUICK_PACED_PER_BEAD = {"blanes_moan": (30,)}
-
 #: The columns of the study's table, one row per run.
 COLUMNS = ("scene", "N", "method", "rtol", "dt", "per_bead", "contact_substeps", "pace", "status",
            "wall_time", "steps", "fev",
            "energy_error", "arrival_error", "velocity_error", "trail_velocity_error", "speedup",
            "baseline", "t_arrival",
            "repeats", "window")
-
 _POINT_KEYS = {"scene", "method", "rtol", "dt", "per_bead", "contact_substeps", "pace",
                "n_beads"}
-
-
-# --------------------------------------------------------------------------- scenes
-@dataclasses.dataclass(frozen=True)
-class Setup:
-    """One scene: chain, initial state and the bead whose arrival ends the reference run."""
-
-    name: str
-    description: str
-    chain: sim.Chain
-    state: sim.State
-    stop_bead: int
-
-    @property
-    def v0(self) -> float:
-        """Striker speed, m/s."""
-        return float(np.max(np.abs(self.state.v)))
-
-
-@functools.lru_cache(maxsize=16)
-def build_scene(name: str, n_beads: int | None = None) -> Setup:
-    """The scene ``name`` (one of :data:`SCENES`) with ``n_beads`` beads (default: full size).
-
-    Parameters
-    ----------
-    name : str
-        "hertz", "interface" or "disorder".
-    n_beads : int, optional
-        Chain length; default :data:`N_BEADS`. The interface sits at bead 50, so that scene
-        needs more than 60 beads.
-
-    Returns
-    -------
-    Setup
-    """
-    if name not in SCENES:
-        raise ValueError(f"scene must be one of {SCENES}; got {name!r}")
-    n = N_BEADS[name] if n_beads is None else int(n_beads)
-    conv = sim.DISSERTATION_SI
-    if name == "hertz":
-        chain, state = conv.scene("uniform", exponent=2.5, n_beads=n)
-        stop_bead = n - 10
-    elif name == "interface":
-        if n <= 60:
-            raise ValueError(f"n_beads must exceed 60 for the interface at bead 50; got {n}")
-        s = sim.scene("interface-down", n_beads=n)
-        chain, state, stop_bead = s.chain, s.state, s.stop.bead
-    else:
-        chain = conv.chain("disordered", n_mean=2.5, epsilon=0.04, seed=1, n_beads=n)
-        state = conv.striker(chain)
-        stop_bead = n - 10
-    return Setup(name, DESCRIPTIONS[name], chain, state, stop_bead)
 
 
 # --------------------------------------------------------------------------- measurement
@@ -714,155 +542,3 @@ def run(grid=None, *, quick=False, executor=None, cache_dir=None, repeat=1) -> p
         for ctx in contexts.values()}
     table.attrs["baselines"] = {ctx.scene: dict(ctx.baseline) for ctx in contexts.values()}
     return table
-
-
-# --------------------------------------------------------------------------- reporting
-def setting(row) -> str:
-    """``rtol 1e-08``, ``dt tau/20 = 1.75e-07 s`` or ``dt tau/20 = 1.75e-07 s x4 at contacts``."""
-    if isinstance(row["rtol"], float) and not math.isnan(row["rtol"]):
-        return f"rtol {row['rtol']:.0e}"
-    refined = _substeps(row)
-    paced = bool(row.get("pace", False)) and not pd.isna(row.get("pace", False))
-    return f"dt tau/{row['per_bead']:g} = {row['dt']:.3g} s" + (
-        f" x{refined} at contacts" if refined > 1 else "") + (", paced" if paced else "")
-
-
-def _substeps(row) -> int:
-    """The row's contact sub-steps (1 for adaptive rows and tables written without them)."""
-    value = row.get("contact_substeps", 1)
-    return 1 if value is None or pd.isna(value) else int(value)
-
-
-def _substeps_column(rows: pd.DataFrame) -> pd.Series:
-    """:func:`_substeps` of every row."""
-    if "contact_substeps" not in rows:
-        return pd.Series(1, index=rows.index)
-    return pd.to_numeric(rows["contact_substeps"]).fillna(1).astype(int)
-
-
-def _pace_column(rows: pd.DataFrame) -> pd.Series:
-    """Whether each row was paced (False for rows and tables without the column)."""
-    if "pace" not in rows:
-        return pd.Series(False, index=rows.index)
-    return rows["pace"].fillna(False).astype(bool)
-
-
-def series(rows: pd.DataFrame):
-    """The lines of a work-precision chart: ``(label, method, refined, rows)`` per method,
-    contact sub-steps and pacing, in :data:`sim.METHODS` order, each ordered loosest setting
-    first."""
-    rows = ordered_rows(rows)
-    refined, paced = _substeps_column(rows), _pace_column(rows)
-    for method in sim.METHODS:
-        mine = rows["method"] == method
-        for k in sorted(set(refined[mine])):
-            for pace in sorted(set(paced[mine & (refined == k)])):
-                label = method + (f" x{k} at contacts" if k > 1 else "") + (", paced" if pace
-                                                                            else "")
-                yield label, method, k > 1, rows[mine & (refined == k) & (paced == pace)]
-
-
-def ordered_rows(rows: pd.DataFrame) -> pd.DataFrame:
-    """Rows grouped by method (in :data:`sim.METHODS` order), contact sub-steps and pacing,
-    loosest setting first."""
-    order = {BASELINE["method"]: -1, **{m: k for k, m in enumerate(sim.METHODS)}}
-    loose = np.where(rows["rtol"].notna(), -rows["rtol"].fillna(0.0), rows["per_bead"].fillna(0.0))
-    keys = {"_m": rows["method"].map(order), "_s": _substeps_column(rows), "_p": _pace_column(rows),
-            "_l": loose}
-    return rows.assign(**keys).sort_values(list(keys), kind="stable").drop(columns=list(keys))
-
-
-def best_against_baseline(rows: pd.DataFrame, errors=ERRORS):
-    """The fastest successful row whose every error in ``errors`` is no worse than the
-    baseline's.
-
-    Parameters
-    ----------
-    rows : pandas.DataFrame
-        The rows of one scene, the baseline's among them (``baseline`` True).
-    errors : sequence of str
-        The error columns held to the baseline's (default :data:`ERRORS`, all three: the
-        criterion of the headline speedup).
-
-    Returns
-    -------
-    pandas.Series or None
-        None when the scene has no baseline row; the baseline's own row when no other run
-        qualifies.
-    """
-    base = rows[rows["baseline"]]
-    if base.empty:
-        return None
-    ok = rows["status"] == "success"
-    for column in errors:
-        ok &= rows[column] <= float(base[column].iloc[0])
-    ok = rows[ok]
-    return ok.loc[ok["wall_time"].idxmin()] if not ok.empty else base.iloc[0]
-
-
-def _verdict(best, scene, criterion) -> str:
-    """One line: the fastest run under ``criterion`` and its speedup against the target."""
-    if best["baseline"]:
-        return (f"fastest run with {criterion} no worse than the baseline: none (the baseline "
-                f"itself)")
-    target = TARGET_SPEEDUP.get(scene)
-    verdict = "" if target is None else (
-        f"; target {target:.0f}x: {'met' if best['speedup'] >= target else 'NOT met'}")
-    return (f"fastest run with {criterion} no worse than the baseline: {best['method']} "
-            f"({setting(best)}), speedup {best['speedup']:.1f}{verdict}")
-
-
-def format_scene(table: pd.DataFrame, scene: str) -> str:
-    """The printed report of one scene: header, the table and the best run."""
-    rows = ordered_rows(table[table["scene"] == scene])
-    ref = table.attrs.get("references", {}).get(scene)
-    lines = []
-    if ref is not None:
-        lines.append(f"{scene}: {ref['description']}, N = {ref['n_beads']}, until the pulse reaches "
-                     f"bead {ref['stop_bead']}; units: {sim.DISSERTATION_SI.name}")
-        lines.append(f"  reference {ref['method']} rtol {ref['rtol']:.0e}: arrival t_ref = "
-                     f"{ref['t_ref'] * 1e3:.6f} ms, energy error {ref['energy_error']:.1e}, "
-                     f"{ref['steps']} steps, {ref['wall_time']:.2f} s; "
-                     f"tau = t_ref / {ref['stop_bead']} = {ref['tau']:.3g} s")
-    repeats = int(rows["repeats"].max()) if len(rows) else 1
-    shown = pd.DataFrame({
-        "method": rows["method"] + np.where(rows["baseline"], " *", ""),
-        "rtol/dt": [setting(r) for _, r in rows.iterrows()],
-        "wall_s": rows["wall_time"].map("{:.3f}".format),
-        "steps": rows["steps"], "fev": rows["fev"],
-        "energy_err": rows["energy_error"].map("{:.1e}".format),
-        "arrival_err": rows["arrival_error"].map("{:.1e}".format),
-        "velocity_err": rows["velocity_error"].map("{:.1e}".format),
-        "trail_err": rows["trail_velocity_error"].map("{:.1e}".format),
-        "speedup": rows["speedup"].map("{:.2f}".format),
-        "window": rows["window"].map(lambda w: "-" if pd.isna(w) else f"{w:.0f}"),
-        "status": rows["status"],
-    })
-    lines.append(shown.to_string(index=False))
-    lines.append(f"  * baseline: {BASELINE_LABEL}; wall time "
-                 f"{'median of ' + str(repeats) + ' runs' if repeats > 1 else 'one run'} per point; "
-                 f"errors: energy = worst relative, arrival = |t_a - t_a,ref| / t_a,ref, velocity = "
-                 f"max |v - v_ref| / v0 at t_ref over the leading pulse (the {LEAD} beads behind "
-                 f"the stop bead and those ahead), trail = the same behind them (chaotic in a "
-                 f"disordered chain; not held to the baseline's)")
-    held = tuple(ref["held"]) if ref is not None else ERRORS
-    if ref is not None:
-        unresolved = [e for e in ERRORS if e not in held]
-        lines.append(f"  the reference's floor ({CHECK['method']} rtol {CHECK['rtol']:.0e} against "
-                     f"it): arrival {ref['floor']['arrival_error']:.1e}, velocity "
-                     f"{ref['floor']['velocity_error']:.1e}" + (
-                         f"; not resolved (the baseline's within {RESOLVED:g}x the floor), so not "
-                         f"held to the baseline's: {', '.join(unresolved)}" if unresolved else ""))
-    best = best_against_baseline(rows, held)
-    if best is not None:
-        names = {"energy_error": "energy", "arrival_error": "arrival",
-                 "velocity_error": "velocity"}
-        words = [names[e] for e in held]
-        criterion = (", ".join(words[:-1]) + " and " + words[-1] + " errors" if len(words) > 1
-                     else words[0] + " error")
-        lines.append(_verdict(best, scene, criterion))
-        lines.append("  (by energy error alone: " + _verdict(
-            best_against_baseline(rows, ("energy_error",)), scene, "energy error") + ")")
-    return "\n".join(lines)
-
-

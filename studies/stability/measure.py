@@ -1,71 +1,8 @@
-"""Stability study: where each integrator fails, and whether it says so.
-
-What it maps
-------------
-Every method of :data:`sim.METHODS` runs over a range of settings on a set of hard cases, and
-each run (one *cell*) is sorted into one of three outcomes:
-
-- ``ok``: the run finished with a relative energy error (worst over the run) within the bound
-  (default :data:`ENERGY_BOUND` = 1e-4);
-- ``inaccurate``: it finished, but its energy error exceeds the bound;
-- ``failed``: the state became non-finite, a step failed, the step budget ran out
-  (:data:`MAX_STEPS` accepted steps), or :func:`sim.simulate` raised.
-
-The settings are the tolerance of the adaptive schemes (``rtol`` from 1e-2 to 1e-10; ``atol``
-is the engine's default ``rtol / 1000`` in scaled units) and the step of the fixed-step ones,
-``dt = f t_c`` with ``f`` from 0.01 to 3, where ``t_c`` is the case's contact time scale (below).
-
-The cases are short chains in dimensionless units (``m = a = 1`` on the striker's side, bead 0
-struck at unit speed, every other bead at rest and touching), integrated to
-``t_end = 2.5 N`` time units (a Hertz pulse moves about 1.3 beads per unit time, so this is about
-three traversals of the chain; the faster media of the precompressed chain and n = 1.5 see more):
-
-- ``hertz``: n = 2.5, the control case;
-- ``n2.05``: n close to 2, whose waves are very long (a wavelength of about 38 beads);
-- ``n1.5``: n < 2, a force whose stiffness is infinite at first contact;
-- ``n5``: a stiff exponent with narrow waves;
-- ``precomp``: n = 2.5 precompressed by an end force ``F0 = 100`` (static overlaps of about
-  11.7, so the striker launches nearly linear sound waves);
-- ``mass1/8``, ``mass8``, ``mass1000``: n = 2.5 with beads ``N/2 + 1 ..`` lighter by 8,
-  heavier by 8, or 1000 times heavier (a wall), :meth:`sim.Chain.mass_interface`.
-
-The contact time scale ``t_c`` is the duration of a two-body collision at the striker speed,
-``t_c = (2 delta_m / v) sqrt(pi) Gamma(1 + 1/n) / Gamma(1/2 + 1/n)`` with
-``delta_m = (mu v**2 / (2 a))**(1/n)`` and ``mu`` the reduced mass of the lightest pair of
-touching beads (two light beads in ``mass1/8``); for the precompressed chain it is the
-half-period ``pi sqrt(mu / k)`` of two beads on the linearised contact,
-``k = n (n - 1) a Delta**(n - 2)``, which there sets the step a fixed-step scheme can take.
-
-Every cell also records ``velocity_error``, ``max_i |v_i(t_end) - v_ref,i| / v0`` against a
-tight reference of the same case (DOP853, rtol 1e-12), which the outcome does not use: it tells
-how wrong an ``ok`` run's final state still is, and lets a wrong answer that conserves energy
-stand out. The energy error the outcome uses is the larger of the engine's figure
-(``Run.energy_error_max``) and this study's own evaluation of the final state's energy.
-
-How to read the map
--------------------
-``stability_map.png`` has one row per method and setting (adaptive schemes from the loosest
-``rtol`` down, then the fixed-step schemes from the finest step up) and one column per case;
-green is ok, amber inaccurate, red failed. Each cell is labelled with its energy error (ok and
-inaccurate) or with what failed. Reading down a column shows the setting at which a method
-becomes trustworthy on that case; reading across a row shows which cases break a setting that
-works on the control. The printed table is the same map in text (``ok`` / ``inacc`` / ``FAIL``).
-
-The study's guarantee is that a run is never silently wrong: every failed cell was reported
-by the run's status (a failed :class:`sim.Status`, whose message names a remedy) or by an
-exception, every inaccurate one by ``Status.INACCURATE``, and only ``Status.SUCCESS`` runs are
-ok. The ``consistent`` column checks that per cell, and the report lists any cell where the
-status and the evidence disagree.
-
-``--quick`` runs shorter chains (N = 16) on three settings per method, in about half a minute.
-The default map (N = 30, five tolerances and six steps) takes about two minutes on a small
-machine, most of it in Radau and BDF at tight tolerances. Wall times are measured per run and
-vary from machine to machine; steps are exact counts.
-"""
+"""The stability study's measurement: every method at every setting on every case, each
+cell's outcome (ok, inaccurate, failed) and whether its run said so."""
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 import math
 import time
@@ -73,160 +10,31 @@ import warnings
 
 import numpy as np
 import pandas as pd
-from scipy.special import gamma
 
 import sim
+from studies.stability.cases import CASES, N_BEADS, QUICK_N_BEADS, V0, Case, build_case, energy
 from studies.sweep import progress
 
-#: The cases, in the order they are reported.
-CASES = ("hertz", "n2.05", "n1.5", "n5", "precomp", "mass1/8", "mass8", "mass1000")
-DESCRIPTIONS = {
-    "hertz": "Hertz chain, n = 2.5 (control)",
-    "n2.05": "n = 2.05, close to a linear one-sided spring",
-    "n1.5": "n = 1.5, infinite stiffness at first contact",
-    "n5": "n = 5, stiff and narrow waves",
-    "precomp": "n = 2.5 precompressed by F0 = 100: nearly linear sound",
-    "mass1/8": "n = 2.5, beads N/2+1.. 8 times lighter",
-    "mass8": "n = 2.5, beads N/2+1.. 8 times heavier",
-    "mass1000": "n = 2.5, beads N/2+1.. 1000 times heavier (a wall)",
-}
-#: Chain length of every case in the default map and in ``--quick`` mode.
-N_BEADS = 30
-QUICK_N_BEADS = 16
-#: Integration time per bead: ``t_end = T_PER_BEAD * N`` (about three Hertz traversals).
-T_PER_BEAD = 2.5
-#: The end force of the precompressed case.
-PRECOMPRESSION_FORCE = 100.0
-#: Striker speed (dimensionless units).
-V0 = 1.0
 #: Energy error above which a finished run is "inaccurate".
 ENERGY_BOUND = 1e-4
 #: Accepted steps before a run stops with ``Status.MAX_STEPS`` (a failure).
 MAX_STEPS = 200_000
 #: The reference every cell's final velocities are compared with.
 REFERENCE = {"method": "DOP853", "rtol": 1e-12}
-
 #: Tolerances of the adaptive schemes and steps (in units of ``t_c``) of the fixed-step ones.
 RTOLS = (1e-2, 1e-4, 1e-6, 1e-8, 1e-10)
 DT_OVER_TC = (0.01, 0.03, 0.1, 0.3, 1.0, 3.0)
 QUICK_RTOLS = (1e-2, 1e-5, 1e-7)
 QUICK_DT_OVER_TC = (0.03, 0.3, 3.0)
-
 #: The outcomes of a cell, best first, and their short forms in the printed table.
 OUTCOMES = ("ok", "inaccurate", "failed")
-SHORT = {"ok": "ok", "inaccurate": "inacc", "failed": "FAIL"}
 #: ``status`` of a cell in which :func:`sim.simulate` raised.
 EXCEPTION = "exception"
-
 #: The columns of the study's table, one row per cell.
 COLUMNS = ("case", "N", "method", "rtol", "dt", "dt_over_tc", "t_c", "t_end", "status", "outcome",
            "consistent", "energy_error", "velocity_error", "steps", "wall_time", "exception",
            "message")
-
 _POINT_KEYS = {"case", "method", "rtol", "dt", "dt_over_tc", "n_beads"}
-
-
-# --------------------------------------------------------------------------- cases
-def contact_time(mu, v, n, a=1.0) -> float:
-    """Duration of a two-body collision of reduced mass ``mu`` at relative speed ``v``.
-
-    Parameters
-    ----------
-    mu : float
-        Reduced mass ``m1 m2 / (m1 + m2)``.
-    v : float
-        Relative speed before the collision.
-    n, a : float
-        Exponent and prefactor of the contact potential ``a delta**n``.
-
-    Returns
-    -------
-    float
-        ``(2 delta_m / v) sqrt(pi) Gamma(1 + 1/n) / Gamma(1/2 + 1/n)`` with
-        ``delta_m = (mu v**2 / (2 a))**(1/n)``.
-
-    Examples
-    --------
-    >>> round(contact_time(0.5, 1.0, 2.0), 12) == round(math.pi * math.sqrt(0.5 / 2.0), 12)
-    True
-    """
-    delta_m = (mu * v**2 / (2.0 * a)) ** (1.0 / n)
-    return float(2.0 * delta_m / v * np.sqrt(np.pi) * gamma(1.0 + 1.0 / n) / gamma(0.5 + 1.0 / n))
-
-
-@dataclasses.dataclass(frozen=True)
-class Case:
-    """One hard case: chain, initial state, integration time and contact time scale."""
-
-    name: str
-    description: str
-    chain: sim.Chain
-    state: sim.State
-    t_end: float
-    t_c: float
-
-    @property
-    def n_beads(self) -> int:
-        return self.chain.n_beads
-
-
-@functools.lru_cache(maxsize=64)
-def build_case(name: str, n_beads: int = N_BEADS) -> Case:
-    """The case ``name`` (one of :data:`CASES`) on a chain of ``n_beads`` beads.
-
-    Parameters
-    ----------
-    name : str
-        One of :data:`CASES`.
-    n_beads : int
-        Chain length (at least 4); the mass interfaces sit at bead ``n_beads // 2``.
-
-    Returns
-    -------
-    Case
-    """
-    if name not in CASES:
-        raise ValueError(f"case must be one of {CASES}; got {name!r}")
-    if isinstance(n_beads, bool) or not isinstance(n_beads, int | np.integer) or n_beads < 4:
-        raise ValueError(f"n_beads must be an integer >= 4; got {n_beads!r}")
-    n_beads = int(n_beads)
-    exponent = {"n2.05": 2.05, "n1.5": 1.5, "n5": 5.0}.get(name, 2.5)
-    ratio = {"mass1/8": 1.0 / 8.0, "mass8": 8.0, "mass1000": 1000.0}.get(name)
-    if ratio is not None:
-        chain = sim.Chain.mass_interface(exponent, ratio, n_beads // 2, n_beads)
-        light = min(1.0, ratio)
-        t_c = contact_time(light / 2.0, V0, exponent)
-    else:
-        chain = sim.Chain.uniform(n_beads, exponent)
-        t_c = contact_time(0.5, V0, exponent)
-    if name == "precomp":
-        chain = chain.precompressed(PRECOMPRESSION_FORCE)
-        delta = float(chain.precompression[0])
-        stiffness = exponent * (exponent - 1.0) * delta ** (exponent - 2.0)
-        t_c = float(np.pi * np.sqrt(0.5 / stiffness))
-    return Case(name, DESCRIPTIONS[name], chain, sim.striker(chain, V0), T_PER_BEAD * n_beads, t_c)
-
-
-def energy(chain: sim.Chain, state: sim.State) -> float:
-    """Total energy of a state: kinetic + contact potential - work of the external forces.
-
-    Computed here, independently of the engine's own bookkeeping (chains without walls).
-
-    Parameters
-    ----------
-    chain : sim.Chain
-    state : sim.State
-
-    Returns
-    -------
-    float
-    """
-    u, v = np.asarray(state.u, float), np.asarray(state.v, float)
-    overlap = np.maximum(chain.precompression + u[:-1] - u[1:], 0.0)
-    with np.errstate(all="ignore"):
-        return float(0.5 * np.sum(chain.masses * v**2)
-                     + np.sum(chain.prefactors * overlap**chain.exponents)
-                     - np.sum(chain.external_force * u))
 
 
 # --------------------------------------------------------------------------- one cell
@@ -545,154 +353,3 @@ def run(grid=None, *, quick=False, executor=None, cache_dir=None, energy_bound=E
     table.attrs["energy_bound"] = energy_bound
     table.attrs["max_steps"] = max_steps
     return table
-
-
-# --------------------------------------------------------------------------- reporting
-def setting_label(row) -> str:
-    """``rtol 1e-06`` or ``dt 0.3 t_c`` (or ``dt 0.05`` for a step given in time units)."""
-    rtol = row["rtol"]
-    if rtol is not None and not (isinstance(rtol, float) and math.isnan(rtol)):
-        return f"rtol {float(rtol):.0e}"
-    f = row["dt_over_tc"]
-    if f is not None and not (isinstance(f, float) and math.isnan(f)):
-        return f"dt {float(f):g} t_c"
-    return f"dt {float(row['dt']):.3g}"
-
-
-def _rows_and_cases(table: pd.DataFrame):
-    """Row keys ``(method, setting label)`` in reading order, and the cases present."""
-    order = {m: k for k, m in enumerate(sim.METHODS)}
-    keyed = table.assign(
-        _m=table["method"].map(order),
-        # loosest tolerance first; finest step first
-        _s=np.where(table["rtol"].notna(), -np.log10(table["rtol"].astype(float).fillna(1.0)),
-                    table["dt_over_tc"].astype(float).fillna(table["dt"].astype(float))),
-        _label=[setting_label(r) for _, r in table.iterrows()])
-    keyed = keyed.sort_values(["_m", "_s"], kind="stable")
-    rows = list(dict.fromkeys(zip(keyed["method"], keyed["_label"], strict=True)))
-    cases = [c for c in CASES if c in set(table["case"])]
-    return keyed, rows, cases
-
-
-def outcome_matrix(table: pd.DataFrame):
-    """The map as a matrix: outcome of every (method, setting) row and case column.
-
-    Parameters
-    ----------
-    table : pandas.DataFrame
-        The study's table (from :func:`run`).
-
-    Returns
-    -------
-    rows : list of (str, str)
-        ``(method, setting label)`` per row, adaptive schemes loosest first, fixed-step
-        schemes finest step first.
-    cases : list of str
-        The cases, in :data:`CASES` order.
-    cells : list of list of pandas.Series or None
-        The table row of each cell (None where the grid has no such cell).
-    """
-    keyed, rows, cases = _rows_and_cases(table)
-    index = {(r["method"], r["_label"], r["case"]): r for _, r in keyed.iterrows()}
-    cells = [[index.get((m, s, c)) for c in cases] for m, s in rows]
-    return rows, cases, cells
-
-
-def format_map(table: pd.DataFrame) -> str:
-    """The printed map: one line per method and setting, one column per case."""
-    rows, cases, cells = outcome_matrix(table)
-    bound = table.attrs.get("energy_bound", ENERGY_BOUND)
-    width = max(7, *(len(c) for c in cases))
-    mwidth = max(len(m) for m, _ in rows) if rows else 6
-    swidth = max(len(s) for _, s in rows) if rows else 7
-    lines = [f"{'method':<{mwidth}}  {'setting':<{swidth}}  "
-             + " ".join(f"{c:>{width}}" for c in cases)]
-    previous = None
-    for (method, setting), line in zip(rows, cells, strict=True):
-        name = method if method != previous else ""
-        previous = method
-        lines.append(f"{name:<{mwidth}}  {setting:<{swidth}}  " + " ".join(
-            f"{(SHORT[cell['outcome']] if cell is not None else '-'):>{width}}" for cell in line))
-    counts = table["outcome"].value_counts()
-    lines.append(f"ok: energy error <= {bound:.0e}; inacc: finished, energy error above it; FAIL: "
-                 f"blow-up, non-finite state, step failure, step budget or exception.  "
-                 + ", ".join(f"{SHORT[o]} {int(counts.get(o, 0))}" for o in OUTCOMES))
-    return "\n".join(lines)
-
-
-def format_cases(table: pd.DataFrame) -> str:
-    """One line per case: description, chain length, t_end, t_c and its reference."""
-    lines = []
-    for name, info in table.attrs.get("cases", {}).items():
-        ref = info["reference"]
-        lines.append(f"  {name:<9} {info['description']}; N = {info['N']}, t_end = "
-                     f"{info['t_end']:g}, t_c = {info['t_c']:.3g}; reference {ref['method']} rtol "
-                     f"{ref['rtol']:.0e}: energy error {ref['energy_error']:.1e}")
-    return "\n".join(lines)
-
-
-def inconsistent(table: pd.DataFrame) -> pd.DataFrame:
-    """The cells whose status disagrees with their outcome; empty when the guarantee holds.
-
-    Such a cell is a run that was silently wrong (status "success" with an out-of-bound or
-    non-finite result), or a failure reported without a remedy.
-
-    Parameters
-    ----------
-    table : pandas.DataFrame
-        The study's table (from :func:`run`).
-
-    Returns
-    -------
-    pandas.DataFrame
-    """
-    return table[~table["consistent"].astype(bool)]
-
-
-def format_findings(table: pd.DataFrame) -> str:
-    """The guarantee check and the worst final-state error of an ok run."""
-    lines = []
-    bad = inconsistent(table)
-    if bad.empty:
-        lines.append("every failed cell was reported by a failed status with a remedy or by an "
-                     "exception, every inaccurate one by status 'inaccurate': no silent wrong "
-                     "answers")
-    else:
-        lines.append(f"{len(bad)} cell(s) where the status disagrees with the evidence:")
-        for _, r in bad.iterrows():
-            lines.append(f"  {r['case']} {r['method']} {setting_label(r)}: status {r['status']}, "
-                         f"outcome {r['outcome']}, energy error {r['energy_error']:.2e}, "
-                         f"message {r['message']!r}")
-    ok = table[table["outcome"] == "ok"]
-    if not ok.empty and ok["velocity_error"].notna().any():
-        worst = ok.loc[ok["velocity_error"].idxmax()]
-        lines.append(f"largest final-velocity error of an ok cell, max|v - v_ref| / v0 = "
-                     f"{worst['velocity_error']:.1e} ({worst['case']}, {worst['method']} "
-                     f"{setting_label(worst)}, energy error {worst['energy_error']:.1e})")
-    blown = table[table["status"] == sim.Status.UNSTABLE.value]
-    if not blown.empty:
-        lines.append(f"{len(blown)} cell(s) blew up (energy error above 1, i.e. more than the "
-                     f"energy put in; the run stopped there with status 'unstable'): "
-                     + ", ".join(f"{r['case']} {r['method']} {setting_label(r)}"
-                                 for _, r in blown.iterrows()))
-    exceptions = table[table["status"] == EXCEPTION]
-    for _, r in exceptions.iterrows():
-        lines.append(f"exception: {r['case']} {r['method']} {setting_label(r)}: {r['message']}")
-    return "\n".join(lines)
-
-
-COLOURS = {"ok": "#2e9e44", "inaccurate": "#f0a30a", "failed": "#d62728"}
-_FAILURE_LABELS = {"step_failed": "step failed", "non_finite": "non-finite",
-                   "max_steps": "max steps", "interrupted": "interrupted",
-                   "unstable": "blew up", EXCEPTION: "exception"}
-
-
-def cell_text(cell) -> str:
-    if cell["outcome"] == "failed":
-        return _FAILURE_LABELS.get(cell["status"], cell["status"]).replace("_", " ")
-    e = cell["energy_error"]
-    if not math.isfinite(e):
-        return "inf"
-    return f"{e:.0e}" if e >= 1e-99 else "0"
-
-
