@@ -9,7 +9,7 @@ two-body collision formula.
 
 from quasiparticle.analysis import Analysis, analyze, default_detectors
 from quasiparticle.clusters import CollectiveClusters, ContactClusters
-from quasiparticle.detector import EVENT_COLUMNS, EVENT_KINDS, Detector
+from quasiparticle.detector import EVENT_COLUMNS, EVENT_KINDS, Detector, Results
 from quasiparticle.excitation import ExcitedBeads, excited_beads
 from quasiparticle.gaps import GapEvents
 from quasiparticle.mass import effective_mass, mass_comparison, two_body
@@ -22,7 +22,7 @@ from quasiparticle.waves import peak, wave_speed
 
 __all__ = [
     "EVENT_COLUMNS", "EVENT_KINDS", "Analysis", "CollectiveClusters", "ContactClusters",
-    "Detector", "ExcitedBeads", "GapEvents", "PulseTracker", "StoredAnalysis", "analyze",
+    "Detector", "ExcitedBeads", "GapEvents", "PulseTracker", "Results", "StoredAnalysis", "analyze",
     "default_detectors", "effective_mass", "excited_beads", "load_analysis", "mass_comparison",
     "nesterenko_speed",
     "nesterenko_wavelength", "peak", "plot_timeline", "segment_pulses", "select", "two_body",

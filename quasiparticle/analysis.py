@@ -14,7 +14,7 @@ import networkx as nx
 import pandas as pd
 
 from quasiparticle.clusters import CLUSTER_COLUMNS, CollectiveClusters, ContactClusters
-from quasiparticle.detector import Detector, Observer
+from quasiparticle.detector import Detector, Observer, Results
 from quasiparticle.excitation import ExcitedBeads
 from quasiparticle.gaps import GapEvents
 from quasiparticle.pulses import PulseTracker
@@ -65,6 +65,14 @@ class Analysis(Observer):
             if d.name == name:
                 return d
         raise KeyError(f"no detector named {name!r}; have {[d.name for d in self.detectors]}")
+
+    @property
+    def results(self) -> Results:
+        """The bundle's tables (``timeline``, ``clusters``, ``genealogy``, ``pulses``) and each
+        detector's own results under its name."""
+        return Results({"timeline": self.timeline, "clusters": self.clusters,
+                        "genealogy": self.genealogy, "pulses": self.pulses,
+                        **{d.name: d.results for d in self.detectors}})
 
     @property
     def timeline(self) -> pd.DataFrame:

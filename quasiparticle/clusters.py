@@ -187,6 +187,7 @@ class _ClusterDetector(Detector):
     """Shared lifecycle of the two cluster detectors."""
 
     kind = "?"
+    result_names = ("events", "clusters", "genealogy")
     #: cluster ids of the two kinds never collide, so one timeline can hold both
     id_offset = 0
 

@@ -2,7 +2,8 @@
 
 A detector follows a fixed lifecycle, after MDAnalysis' analysis classes:
 ``prepare(chain, state)`` once, ``update(step)`` for each accepted step (a read-only
-:class:`sim.Step`), ``conclude()`` once, then its tables. The same object works live, passed
+:class:`sim.Step`), ``conclude()`` once, then its tables, all of them in one
+:class:`Results` object (``detector.results.events``, ``.clusters``, ...). The same object works live, passed
 to ``sim.simulate(..., observers=[...])``, and offline through :meth:`Detector.run` over a run
 that kept its dense output; both see the very same steps, so both give identical tables.
 Detectors keep O(N) working state, never the trajectory; what they output grows with what
@@ -60,6 +61,17 @@ def event_frame(rows, sources=()) -> pd.DataFrame:
                              ignore_index=True)
 
 
+class Results(dict):
+    """What a detector (or an analysis) found, by name: ``results["events"]`` or
+    ``results.events``."""
+
+    def __getattr__(self, name):
+        try:
+            return self[name]
+        except KeyError:
+            raise AttributeError(f"no result named {name!r}; have {sorted(self)}") from None
+
+
 class Observer(observers.Observer):
     """An observer of :mod:`sim.observers` (``prepare``, ``update``, ``conclude``) that can
     also run offline, over a run that kept its dense output."""
@@ -80,9 +92,12 @@ class Detector(Observer):
     ----------
     name : str
         Written to the ``source`` column of its events.
+    result_names : tuple of str
+        The tables of :attr:`results` (each also a property of its own).
     """
 
     name = "detector"
+    result_names = ("events",)
 
     def __init__(self):
         self._events = []
@@ -113,6 +128,12 @@ class Detector(Observer):
         if not self._concluded:
             raise RuntimeError(f"{type(self).__name__} has no results yet: pass it to "
                                f"sim.simulate(..., observers=[...]) or call .run(run) first")
+
+    @property
+    def results(self) -> Results:
+        """Every table this detector found (:attr:`result_names`), after the run."""
+        self._need_concluded()
+        return Results({name: getattr(self, name) for name in self.result_names})
 
     @property
     def events(self) -> pd.DataFrame:

@@ -35,6 +35,8 @@ class ExcitedBeads(Detector):
         Fraction of the largest overlap above which a contact excites its two beads.
     """
 
+    result_names = ("events", "counts")
+
     name = "excitation"
 
     def __init__(self, threshold=1e-3):

@@ -129,6 +129,8 @@ class PulseTracker(Detector):
         Sample every ``every``-th step.
     """
 
+    result_names = ("events", "table")
+
     name = "pulses"
 
     def __init__(self, threshold=1e-3, min_energy=1e-3, max_jump=3.0, every=1):

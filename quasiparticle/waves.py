@@ -173,6 +173,38 @@ def leading_pulse(chain, state, floor=0.3):
     return max(ahead, key=lambda p: p["position"]) if ahead else None
 
 
+def leading_pulse_track(chain, snapshots, first, last, tail_beads) -> dict:
+    """The leading pulse (:func:`leading_pulse`) of every snapshot, where it lies between beads
+    ``first`` and ``last``, with the energy it leaves behind.
+
+    Parameters
+    ----------
+    chain : sim.Chain
+    snapshots : mapping of float to sim.State
+        States by time (a :class:`sim.Probe`'s ``snapshots``), in order of time.
+    first, last : float
+        The positions (beads) a pulse is kept between.
+    tail_beads : int
+        The tail is the energy of the beads from ``tail_beads`` behind the pulse's first bead
+        to 2 behind it.
+
+    Returns
+    -------
+    dict
+        Arrays of the kept snapshots, each shape (K,): ``t``, the pulse's position ``x``
+        (beads) and energy ``e``, and ``tail``, the tail's energy over the pulse's.
+    """
+    kept = []
+    for t, state in snapshots.items():
+        p = leading_pulse(chain, state)
+        if p is not None and first <= p["position"] <= last:
+            behind = bead_energies(chain, state)[max(p["first"] - tail_beads, 0):
+                                                 max(p["first"] - 2, 0)].sum()
+            kept.append((t, p["position"], p["energy"], behind / p["energy"]))
+    t, x, e, tail = np.array(kept, dtype=float).reshape(-1, 4).T
+    return {"t": t, "x": x, "e": e, "tail": tail}
+
+
 def energy_decay(positions, energies) -> dict:
     """Fit ``E(x) = E0 exp(-gamma x)`` by least squares on ``log E`` (docs/model.md §5).
 

@@ -12,12 +12,21 @@ implicit ones with the tridiagonal Jacobian of :class:`sim.model.ChainODE`), and
 
 from __future__ import annotations
 
+import enum
 import typing
 
 import numpy as np
 import scipy.integrate
 
 from sim.model import ChainODE
+
+
+class StepStatus(enum.Enum):
+    """Where an integrator is: stepping, at ``t_bound``, or stopped by a failed step."""
+
+    RUNNING = "running"
+    FINISHED = "finished"
+    FAILED = "failed"
 
 
 class Integrator:
@@ -40,8 +49,8 @@ class Integrator:
 
     Attributes
     ----------
-    status : str
-        ``"running"``, ``"finished"`` (reached ``t_bound``) or ``"failed"``.
+    status : StepStatus
+        ``RUNNING``, ``FINISHED`` (reached ``t_bound``) or ``FAILED``.
     message : str or None
         The solver's reason for a failure.
     n_steps : int
@@ -59,25 +68,25 @@ class Integrator:
         self.t = float(t0)
         self.z = np.array(z0, dtype=float)
         self.t_bound = float(t_bound)
-        self.status = "running"
+        self.status = StepStatus.RUNNING
         self.message = None
         self.n_steps = 0
         self.n_rejected = 0
 
     def step(self) -> None:
         """Take one accepted step, updating ``t_old``, ``t``, ``z``, the status and counters."""
-        if self.status != "running":
-            raise RuntimeError(f"cannot step an integrator whose status is {self.status!r}")
+        if self.status is not StepStatus.RUNNING:
+            raise RuntimeError(f"cannot step an integrator whose status is {self.status.value!r}")
         t_old = self.t
         ok, message = self._step_impl()
         if not ok:
-            self.status = "failed"
+            self.status = StepStatus.FAILED
             self.message = message
             return
         self.t_old = t_old
         self.n_steps += 1
         if self.t >= self.t_bound:
-            self.status = "finished"
+            self.status = StepStatus.FINISHED
 
     def _step_impl(self):
         """Advance ``self.t`` and ``self.z``; return ``(ok, message)``."""

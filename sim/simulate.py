@@ -15,6 +15,7 @@ from sim.auto import simulate_auto
 from sim.chain import Chain
 from sim.choice import Adaptive, Auto, FixedStep, Setting, integrator_choice
 from sim.dense import Step, StepRecord
+from sim.integrators import StepStatus
 from sim.model import ChainODE
 from sim.observers import Saving, as_observer
 from sim.run import AccuracyWarning, Run, SimulationError, Stats, Status
@@ -301,7 +302,7 @@ class _Driver:
                         f"the solver's step raised {type(err).__name__} ({err}) after t = "
                         f"{integ.t * self.scales.time:.6g}: {Status.STEP_FAILED.remedy}",
                         StopReason.FAILURE)
-            if integ.status == "failed":
+            if integ.status is StepStatus.FAILED:
                 return (Status.STEP_FAILED,
                         f"{str(integ.message).rstrip('.')} at t = "
                         f"{integ.t * self.scales.time:.6g}: {Status.STEP_FAILED.remedy}", StopReason.FAILURE)
@@ -313,7 +314,7 @@ class _Driver:
             record, energy = self._record(integ.t, integ.z)
             step = Step(integ.n_steps, previous, record, self.scales, self.system.delta)
             t_stop, reason, message = None, None, None
-            if t_end is not None and (step.t >= t_end or integ.status == "finished"):
+            if t_end is not None and (step.t >= t_end or integ.status is StepStatus.FINISHED):
                 t_stop, reason, message = t_end, StopReason.T_END, "reached t_end"
             if stop_rule is not None:
                 t_rule = stop_rule.check(step)
@@ -377,7 +378,7 @@ class _Driver:
         outcome = Status.SUCCESS, "reached t_end", StopReason.T_END
         try:
             for target in targets:
-                while integ.t < target / scales.time and integ.status == "running":
+                while integ.t < target / scales.time and integ.status is StepStatus.RUNNING:
                     budget = min(CHUNK if beads.size else 16 * CHUNK, max_steps - integ.n_steps)
                     if budget <= 0:
                         outcome = (Status.MAX_STEPS,

@@ -28,7 +28,7 @@ import numpy as np
 
 from sim.compiled import Kernel, crossing_segments
 from sim.dense import differences
-from sim.integrators import Integrator
+from sim.integrators import Integrator, StepStatus
 from sim.window import WindowedStepper
 
 
@@ -122,7 +122,7 @@ class Splitting(Integrator):
         if done:
             self.n_steps += done
             if self.t >= self.t_bound:
-                self.status = "finished"
+                self.status = StepStatus.FINISHED
         return done, flag
 
     def _run_compiled(self, t_stop, max_steps, probe_beads, probe_out):

@@ -2,9 +2,9 @@
 
 A run keeps the whole chain at ``SNAPSHOTS`` times (a :class:`sim.Probe`) until its pulse
 reaches bead ``N - MARGIN``; at each the leading pulse is found
-(:func:`quasiparticle.waves.leading_pulse`, :func:`track_leading_pulse`), and ``E(x) = E0
-exp(-gamma x)`` is fitted to its energy against its position over the beads ``[START, N -
-MARGIN]`` up to where the trailing noise overtakes it (:func:`fit_decay`).
+(:func:`quasiparticle.waves.leading_pulse_track`, run by :func:`track_leading_pulse`), and
+``E(x) = E0 exp(-gamma x)`` is fitted to its energy against its position over the beads
+``[START, N - MARGIN]`` up to where the trailing noise overtakes it (:func:`fit_decay`).
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ import numpy as np
 import scipy.stats
 
 import sim
-from quasiparticle.waves import bead_energies, energy_decay, leading_pulse, sampled_peaks
+from quasiparticle.waves import energy_decay, leading_pulse_track, sampled_peaks
 
 SNAPSHOTS = 400
 #: Run length, given a transit time per bead, in units of that transit over the chain.
@@ -62,18 +62,9 @@ def track_leading_pulse(chain, state, t_end, *, dt=None, rtol=1e-8, snapshots=SN
     probe = sim.Probe(beads=beads, times=times)
     run = sim.simulate(chain, state, t_end, method=_scheme(rtol, dt), keep="none",
                        observers=[probe], energy_tol=1e-4, raise_on_failure=False)
-    stop = chain.n_beads - MARGIN
-    kept = []
-    for t in times:
-        if t in probe.snapshots:
-            state = probe.snapshots[t]
-            p = leading_pulse(chain, state)
-            if p is not None and START <= p["position"] <= stop:
-                behind = bead_energies(chain, state)[max(p["first"] - TAIL_BEADS, 0):
-                                                     max(p["first"] - 2, 0)].sum()
-                kept.append((t, p["position"], p["energy"], behind / p["energy"]))
-    t, x, e, tail = np.array(kept, dtype=float).reshape(-1, 4).T
-    return {"t": t, "x": x, "e": e, "tail": tail, "probe": probe, "run": run}
+    snapshots = {t: probe.snapshots[t] for t in times if t in probe.snapshots}
+    track = leading_pulse_track(chain, snapshots, START, chain.n_beads - MARGIN, TAIL_BEADS)
+    return {**track, "probe": probe, "run": run}
 
 
 def tail_energy(x, tail) -> tuple[float, float]:

@@ -6,6 +6,7 @@ from _oracle import accelerations, jerks
 
 import sim
 from sim.compiled import GENERIC, HALF_INTEGER, HERTZ, Kernel
+from sim.integrators import StepStatus
 from sim.model import ChainODE
 
 #: Exponents in common use: Hertz (5/2) has a loop of its own, the others the generic power.
@@ -96,7 +97,7 @@ def test_a_part_retaken_alone_moves_as_in_the_whole_chain_retaken(method):
     scheme = sim.FIXED_STEP_METHODS[method]
     fast, slow = (scheme(ChainODE(chain), 0.0, z0, 0.5, dt=0.01, compiled=compiled,
                          contact_substeps=4) for compiled in (True, False))
-    while fast.status == "running":
+    while fast.status is StepStatus.RUNNING:
         fast.step()
         slow.step()
     np.testing.assert_allclose(fast.z, slow.z, rtol=1e-11, atol=1e-13)
@@ -116,7 +117,7 @@ def _assert_steps_agree(method, exponent, contact_substeps):
                   contact_substeps=contact_substeps)
     slow = scheme(ChainODE(chain), 0.0, z0, 1.0, dt=0.01, compiled=False,
                   contact_substeps=contact_substeps)
-    while fast.status == "running":
+    while fast.status is StepStatus.RUNNING:
         fast.step()
         slow.step()
         assert fast.t == slow.t

@@ -259,3 +259,23 @@ def test_decreasing_exponent_interface_forms_a_collective_cluster_on_the_right()
     assert len(right) >= 1
     heaviest = right.sort_values("mass").iloc[-1]
     assert heaviest["first"] == 50 and heaviest["n_beads"] >= 2
+
+
+def test_every_detector_keeps_what_it_found_in_one_results_object():
+    chain = sim.Chain.interface(3.0, 2.5, at=15, n_beads=40)
+    run = sim.simulate(chain, sim.striker(chain, 1.0), stop=sim.PulseReaches(30))
+    fresh = qp.GapEvents()
+    with pytest.raises(RuntimeError, match="no results yet"):
+        _ = fresh.results
+    analysis = qp.analyze(run)
+    results = analysis.results
+    pd.testing.assert_frame_equal(results.timeline, analysis.timeline)
+    pd.testing.assert_frame_equal(results["clusters"], analysis.clusters)
+    for detector in analysis.detectors:
+        own = results[detector.name]
+        assert set(own) == set(detector.result_names) and "events" in own
+        pd.testing.assert_frame_equal(own.events, detector.events)
+    clusters = results["collective_clusters"]
+    assert set(clusters.genealogy.nodes) == set(clusters.clusters["cluster"])
+    with pytest.raises(AttributeError, match="no result named 'nothing'"):
+        _ = results.nothing

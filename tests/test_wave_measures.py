@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import sim
-from quasiparticle.waves import bead_energies, energy_transfer, sampled_peaks
+from quasiparticle.waves import bead_energies, energy_transfer, leading_pulse_track, sampled_peaks
 from studies.stability import energy
 
 
@@ -31,3 +31,20 @@ def test_sampled_peaks_find_a_parabola_vertex_between_samples():
     v = (1 - (t - 0.437) ** 2)[:, None]
     times, values = sampled_peaks(t, v)
     assert times[0] == pytest.approx(0.437, abs=1e-12) and values[0] == pytest.approx(1.0)
+
+
+def test_the_track_of_a_solitary_wave_moves_at_one_speed_and_keeps_its_energy():
+    # a monodisperse Hertz chain: the formed wave neither decays nor leaves a tail behind it
+    chain = sim.Chain.uniform(120, 2.5)
+    times = np.linspace(10.0, 100.0, 30)
+    probe = sim.Probe(times=times)
+    sim.simulate(chain, sim.striker(chain, 1.0), times[-1], rtol=1e-10, observers=[probe],
+                 keep="none")
+    track = leading_pulse_track(chain, probe.snapshots, 20, 100, 10)
+    kept = (track["x"] >= 20) & (track["x"] <= 100)
+    assert kept.all() and len(track["t"]) >= 15
+    speed = np.polyfit(track["t"], track["x"], 1)[0]
+    np.testing.assert_allclose(np.diff(track["x"]) / np.diff(track["t"]), speed, rtol=0.05)
+    e_in = 0.5 * chain.masses[0]
+    assert np.ptp(track["e"]) < 0.02 * e_in and 0.9 * e_in < track["e"].min() < e_in
+    assert track["tail"].max() < 0.01
