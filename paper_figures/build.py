@@ -36,7 +36,11 @@ def build(ctx: FigureContext, names=FIGURES, progress=True) -> list[dict]:
         module = importlib.import_module(f"paper_figures.{name}")
         started = time.perf_counter()
         try:
-            key, ok = module.draw(ctx), True
+            data = module.compute(ctx)
+            ctx.save(module.plot(data), module.NAME)
+            if hasattr(module, "animate"):
+                module.animate(data, ctx.out / f"{module.NAME}.gif")
+            key, ok = module.key(data), True
         except Exception as error:   # one broken figure must not cost the others
             key, ok = f"failed: {type(error).__name__}: {error}", False
             traceback.print_exc()

@@ -92,14 +92,19 @@ class FigureContext:
     def _name(self, study, quick):
         return f"{study}_quick" if (self.quick if quick is None else quick) else study
 
-    def figure(self, *args, **kwargs):
-        """``plt.subplots`` in the shared style."""
-        with plt.rc_context(STYLE):
-            return plt.subplots(*args, **kwargs)
-
     def save(self, fig, name: str) -> Path:
         """Write ``fig`` as ``out/name.png``, close it, return the path."""
         return save_png(fig, self.out / f"{name}.png")
+
+
+def subplots(axes=None, *args, **kwargs):
+    """``(figure, axes)`` for a figure's ``plot``: the figure of the ``axes`` given, or new
+    ones from ``plt.subplots(*args, **kwargs)`` in the shared style."""
+    if axes is not None:
+        first = axes.flat[0] if hasattr(axes, "flat") else axes
+        return first.figure, axes
+    with plt.rc_context(STYLE):
+        return plt.subplots(*args, **kwargs)
 
 
 def save_png(fig, path) -> Path:

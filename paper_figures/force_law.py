@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 import sim
+from paper_figures.context import subplots
 
 NAME = "force_law"
 CAPTION = """Contact force F = n a δ^(n-1) for n = 2 ... 5: left with a = 1 and δ in units of one length
@@ -12,27 +13,36 @@ CAPTION = """Contact force F = n a δ^(n-1) for n = 2 ... 5: left with a = 1 and
 EXPONENTS = (2.0, 2.5, 3.0, 3.5, 4.0, 5.0)
 
 
-def draw(ctx) -> str:
+def compute(ctx) -> dict:
+    """The law on a dimensionless range and around the SI striker's natural overlap."""
     conv = sim.DISSERTATION_SI
     a = conv.prefactor
-    mu = conv.mass / 2
-    natural = (mu * conv.striker_velocity**2 / (2 * a)) ** (1 / 2.5)   # Hertz striker overlap
-    fig, (unit, si) = ctx.figure(1, 2, figsize=(10, 4))
+    natural = (conv.mass / 2 * conv.striker_velocity**2 / (2 * a)) ** (1 / 2.5)   # Hertz, m
     delta = np.linspace(0.0, 1.5, 400)
     overlap = np.geomspace(1e-2, 10.0, 400) * natural
+    return {"a": a, "natural": natural, "delta": delta, "overlap": overlap,
+            "unit": {n: n * delta ** (n - 1) for n in EXPONENTS},
+            "si": {n: n * a * overlap ** (n - 1) for n in EXPONENTS}}
+
+
+def plot(data, axes=None):
+    fig, (unit, si) = subplots(axes, 1, 2, figsize=(10, 4))
     for n in EXPONENTS:
-        unit.plot(delta, n * delta ** (n - 1), label=f"n = {n:g}")
-        si.loglog(overlap * 1e6, n * a * overlap ** (n - 1), label=f"n = {n:g}")
+        unit.plot(data["delta"], data["unit"][n], label=f"n = {n:g}")
+        si.loglog(data["overlap"] * 1e6, data["si"][n], label=f"n = {n:g}")
     unit.set(xlabel="overlap δ (dimensionless)", ylabel="force F / a", ylim=(0, 8),
              title="a = 1: the exponent shapes the law")
-    si.axvline(natural * 1e6, color="0.5", ls=":", lw=1)
-    si.text(natural * 1e6 * 1.1, 1e-18, "Hertz striker overlap\nat 0.11 m/s", fontsize=8,
-            color="0.3")
+    natural = data["natural"] * 1e6
+    si.axvline(natural, color="0.5", ls=":", lw=1)
+    si.text(natural * 1.1, 1e-18, "Hertz striker overlap\nat 0.11 m/s", fontsize=8, color="0.3")
     si.set(xlabel="overlap δ (µm)", ylabel="contact force F (N)",
-           title=f"SI: a = {a:.3g} N/m^n on every contact")
+           title=f"SI: a = {data['a']:.3g} N/m^n on every contact")
     unit.legend()
-    ctx.save(fig, NAME)
+    return fig
+
+
+def key(data) -> str:
+    a, natural = data["a"], data["natural"]
     f25, f3 = 2.5 * a * natural**1.5, 3 * a * natural**2
     return (f"at the striker overlap {natural * 1e6:.2f} µm: F = {f25:.1f} N for n = 2.5, "
             f"{f3:.2e} N for n = 3 (the SI convention is part of the physics)")
-

@@ -33,20 +33,35 @@ def test_a_failing_figure_is_reported_and_does_not_stop_the_others(tmp_path, mon
     import paper_figures.force_law as force_law
 
     ctx = FigureContext(tmp_path / "out", quick=True, tables=tmp_path / "tables")
-    monkeypatch.setattr(force_law, "draw", lambda ctx: 1 / 0)
+    monkeypatch.setattr(force_law, "compute", lambda ctx: 1 / 0)
     records = build(ctx, ["force_law"], progress=False)
     assert records[0]["ok"] is False and "ZeroDivisionError" in records[0]["key"]
     assert "failed" in write_index(records, ctx).read_text()
 
 
-def test_every_registered_figure_has_its_module_name_caption_and_draw():
+def test_every_registered_figure_has_its_name_caption_and_compute_plot_key():
     import importlib
 
     for name in FIGURES:
         module = importlib.import_module(f"paper_figures.{name}")
         assert module.NAME == name
         assert len(module.CAPTION.strip().splitlines()) == 2, name
-        assert callable(module.draw)
+        assert all(callable(getattr(module, f, None)) for f in ("compute", "plot", "key")), name
+        assert not hasattr(module, "draw"), f"{name}: draw is compute, plot and key"
+
+
+def test_a_figure_draws_on_the_axes_it_is_given(tmp_path):
+    import matplotlib.pyplot as plt
+
+    import paper_figures.force_law as force_law
+
+    data = force_law.compute(FigureContext(tmp_path, quick=True, tables=tmp_path))
+    fig, axes = plt.subplots(1, 2)
+    try:
+        assert force_law.plot(data, axes) is fig
+        assert all(len(ax.lines) == len(force_law.EXPONENTS) + (ax is axes[1]) for ax in axes)
+    finally:
+        plt.close(fig)
 
 
 def test_an_unknown_study_table_is_refused_with_the_choices(tmp_path):

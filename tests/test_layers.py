@@ -17,12 +17,6 @@ LAYERS = ("sim", "quasiparticle", "studies", "paper_figures", "qp")
 RANK = {name: rank for rank, name in enumerate(LAYERS)}
 MODULE_NAME = re.compile(rf"({'|'.join(LAYERS)})(\.\w+)+")
 
-#: Figure scripts that still run simulations themselves instead of reading a study's tables
-#: or calling a study's functions. The list may only shrink: a figure that stops calling
-#: ``sim.simulate`` must leave it, and no other may join it.
-FIGURES_THAT_SIMULATE = {"genealogy", "impurity_examples", "interface_animation",
-                         "interface_down", "interface_up", "mass_references",
-                         "monodisperse_emergence", "monodisperse_shape", "perturbation"}
 
 
 def modules(package):
@@ -67,13 +61,10 @@ def calls_simulate(path):
     return False
 
 
-def test_the_figures_that_simulate_are_the_known_few_and_no_more():
-    simulating = {path.stem for path in modules("paper_figures") if calls_simulate(path)}
-    assert simulating <= FIGURES_THAT_SIMULATE, (
-        f"figures that call sim.simulate: {sorted(simulating - FIGURES_THAT_SIMULATE)}; a figure "
-        f"reads a study's tables or calls a study's functions")
-    assert simulating == FIGURES_THAT_SIMULATE, (
-        f"{sorted(FIGURES_THAT_SIMULATE - simulating)} no longer simulate: take them off the list")
+def test_no_figure_runs_a_simulation():
+    simulating = sorted(path.stem for path in modules("paper_figures") if calls_simulate(path))
+    assert not simulating, (f"figures that call sim.simulate: {simulating}; a figure reads a "
+                            f"study's tables or calls a study's functions")
 
 
 def test_the_engine_and_the_studies_draw_nothing():
