@@ -8,6 +8,7 @@ import matplotlib.colors as mcolors
 import matplotlib.pyplot as plt
 import numpy as np
 
+from paper_figures.context import subplots
 from studies import combined
 
 NAME = "combined_map"
@@ -34,20 +35,27 @@ def _ratio_label(log2_ratio):
     return str(Fraction(2.0**log2_ratio).limit_denominator(64))
 
 
-def draw(ctx) -> str:
+def compute(ctx) -> dict:
+    """The study's runs, their map over (Δn, log2 m2/m1) on the coarse grid, and the balance line."""
     table = ctx.table("combined")
     ok = table[(table["status"] == "success") & np.isfinite(table["E_refl_frac"])]
     found = combined.balance(table)
     # the map shows the coarse grid (a search's refined ratios differ per dn: holes in a map)
     coarse = ok[ok["stage"] == "coarse"] if "stage" in ok else ok
     grid = coarse.pivot_table(index="dn", columns="mass_ratio", values="E_refl_frac")
-    dn = grid.index.to_numpy(float)
-    x = np.log2(grid.columns.to_numpy(float))
-    dn_step = float(np.min(np.diff(combined.GRID_DN)))
-    x_step = float(np.min(np.diff(np.log2(combined.GRID_RATIO))))
+    return {"rows": ok, "dn": grid.index.to_numpy(float),
+            "x": np.log2(grid.columns.to_numpy(float)), "values": grid.to_numpy(),
+            "dn_step": float(np.min(np.diff(combined.GRID_DN))),
+            "x_step": float(np.min(np.diff(np.log2(combined.GRID_RATIO)))),
+            "found": found, "inside": found[~found["below_grid"].astype(bool)],
+            "below": found[found["below_grid"].astype(bool)]}
 
-    fig, (mapping, mass_ax) = ctx.figure(1, 2, figsize=(11, 4.6), gridspec_kw={"width_ratios": (1.2, 1)})
-    values = grid.to_numpy()
+
+def plot(data, axes=None):
+    ok, dn, x, values = data["rows"], data["dn"], data["x"], data["values"]
+    dn_step, x_step, inside, below = data["dn_step"], data["x_step"], data["inside"], data["below"]
+    fig, (mapping, mass_ax) = subplots(axes, 1, 2, figsize=(11, 4.6),
+                                       gridspec_kw={"width_ratios": (1.2, 1)})
     image = mapping.pcolormesh(_edges(x, x_step), _edges(dn, dn_step), values, cmap="viridis",
                                vmin=0.0, vmax=float(np.nanmax(values)))
     fig.colorbar(image, ax=mapping, label="E_refl / E_in")
@@ -56,16 +64,14 @@ def draw(ctx) -> str:
             if np.isfinite(value):
                 mapping.text(x[j], dn[i], f"{value:.2f}", ha="center", va="center", fontsize=8,
                              color="w" if value < 0.6 * np.nanmax(values) else "k")
-    inside = found[~found["below_grid"].astype(bool)]
     if not inside.empty:
         mapping.errorbar(np.log2(inside["mass_ratio"]), inside["dn"], xerr=inside["log2_err"],
                          color="w", marker="o", ms=5, mec="k", capsize=3, lw=1.5,
                          label="reflection sets in (m_qp m2 = m1)")
-    below = found[found["below_grid"].astype(bool)]
     if not below.empty:
         mapping.plot(np.log2(below["mass_ratio"]) - 0.5 * x_step, below["dn"], "w<", ms=7,
                      mec="k", label="onset below the grid")
-    if not found.empty:
+    if not data["found"].empty:
         mapping.legend(loc="lower right", fontsize=8)
     mapping.set_xticks(x, [_ratio_label(v) for v in x])
     if len(dn) <= 12:
@@ -91,8 +97,11 @@ def draw(ctx) -> str:
                 title="m_eff = m1 (1 + r)/(1 - r), r = sqrt(E_refl / E_in)")
     mass_ax.legend(loc="best", fontsize=8)
     fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap=cmap), ax=mass_ax, label="Δn = n2 - n1")
-    ctx.save(fig, NAME)
+    return fig
 
+
+def key(data) -> str:
+    values, inside, below = data["values"], data["inside"], data["below"]
     if inside.empty:
         return (f"reflection sets in inside the grid for no Δn (E_refl/E_in "
                 f"{np.nanmin(values):.2f} to {np.nanmax(values):.2f})")

@@ -15,6 +15,7 @@ from __future__ import annotations
 import numpy as np
 
 import sim
+from paper_figures.context import subplots
 from quasiparticle.plots import velocity_map
 from studies.decay import fit_scatter
 from studies.dimer import N_BEADS, run_dimer
@@ -48,13 +49,13 @@ def pair_mismatch(chain, probe, beads):
     return float(np.median(within)), float(np.median(across))
 
 
-def draw(ctx) -> str:
+def compute(ctx) -> dict:
+    """The pair runs (four beads' velocities and how far neighbours differ) and the decay runs
+    (leading-pulse energy, fits, and the space-time diagram of the middle one)."""
     n_beads = QUICK_BEADS if ctx.quick else N_BEADS
-    v0 = sim.DISSERTATION_SI.striker_velocity
-    fig, axes = ctx.figure(2, 2, figsize=(11, 8))
-    keys = []
     watched = np.arange(PAIR_FIRST - 10, PAIR_FIRST + 30)
-    for ax, (n_a, n_b) in zip(axes[0], PAIRS, strict=True):
+    pairs = []
+    for n_a, n_b in PAIRS:
         chain, res = run_dimer(n_a, n_b, PAIR_BEADS, reach=PAIR_FIRST + 40, beads=watched,
                                snapshots=40)
         probe = res["probe"]
@@ -65,40 +66,60 @@ def draw(ctx) -> str:
         t_first, t_last = probe.t[np.argmax(v_first)], probe.t[np.argmax(v_last)]
         rise = t_first - probe.t[np.argmax(v_first > 0.02 * v_first.max())]
         span = (probe.t >= t_first - 2 * rise) & (probe.t <= t_last + 2 * rise)
+        within, across = pair_mismatch(chain, probe, watched)
+        pairs.append({"n_a": n_a, "n_b": n_b, "first": first, "t": probe.t[span],
+                      "v": [probe.v[span, probe.column(b)] for b in range(first, first + 4)],
+                      "within": within, "across": across})
+    decays = []
+    space_time = None
+    for k, dn in enumerate(DECAY_DN):
+        n_b = round(DECAY_NA + dn, 4)
+        chain, res = run_dimer(DECAY_NA, n_b, n_beads)
+        decays.append({"dn": dn, "x": res["x"], "e": res["e"], "fit": res["fit"],
+                       "scatter": fit_scatter(res)})
+        if k == len(DECAY_DN) // 2:
+            space_time = {"dn": dn, "times": res["times"], "v": res["v"],
+                          "axis": sim.time_axis(chain.units, res["times"][-1])}
+    return {"n_beads": n_beads, "v0": sim.DISSERTATION_SI.striker_velocity, "pairs": pairs,
+            "decays": decays, "space_time": space_time}
+
+
+def plot(data, axes=None):
+    fig, axes = subplots(axes, 2, 2, figsize=(11, 8))
+    for ax, pair in zip(axes[0], data["pairs"], strict=True):
+        n_a, n_b, first = pair["n_a"], pair["n_b"], pair["first"]
         for k, (bead, color, ls) in enumerate(zip(range(first, first + 4), ("C0", "C0", "C1", "C1"),
                                                   ("-", "--", "-", "--"), strict=True)):
-            ax.plot(probe.t[span] * 1e3, probe.v[span, probe.column(bead)], color=color, ls=ls,
+            ax.plot(pair["t"] * 1e3, pair["v"][k], color=color, ls=ls,
                     lw=1.6 if ls == "-" else 1.3, label=f"bead {bead}" + (" (pair)" if k % 2 else ""))
-        within, across = pair_mismatch(chain, probe, watched)
+        within, across = pair["within"], pair["across"]
         dn = n_b - n_a
         ax.set(xlabel="time (ms)", ylabel="velocity (m/s)",
                title=f"n_a = {n_a:g}, n_b = {n_b:g} (dn = {dn:+g}): pairs joined by n = {min(n_a, n_b):g}\n"
                      f"max |v_i - v_(i+1)| / peak: {within:.1%} within pairs, {across:.0%} across")
         ax.legend(loc="upper left", fontsize=8)
-        keys.append(f"dn = {dn:+g} (n_a = {n_a:g}): velocities differ by {within:.1%} within pairs, "
-                    f"{across:.1%} across")
     dec, st = axes[1]
-    gammas = []
-    for k, dn in enumerate(DECAY_DN):
-        n_b = round(DECAY_NA + dn, 4)
-        chain, res = run_dimer(DECAY_NA, n_b, n_beads)
-        fit = res["fit"]
-        dec.semilogy(res["x"], res["e"], ".", ms=3, color=f"C{k}", alpha=0.6)
-        xs = np.array([res["x"].min(), res["x"].max()])
+    for k, d in enumerate(data["decays"]):
+        fit, dn = d["fit"], d["dn"]
+        dec.semilogy(d["x"], d["e"], ".", ms=3, color=f"C{k}", alpha=0.6)
+        xs = np.array([d["x"].min(), d["x"].max()])
         dec.semilogy(xs, fit["E0"] * np.exp(-fit["gamma"] * xs), "-", color=f"C{k}", lw=1.5,
                      label=rf"dn = {dn:+g}: $\gamma$ = ({fit['gamma'] * 1e3:.2f} ± "
-                           rf"{fit['gamma_err'] * 1e3:.2f})·10⁻³, rms {fit_scatter(res):.2f}")
-        gammas.append(f"{fit['gamma']:.3g} ± {fit['gamma_err']:.2g} (dn = {dn:+g}, "
-                      f"rms {fit_scatter(res):.2f})")
-        if k == len(DECAY_DN) // 2:
-            velocity_map(st, res["times"], res["v"], v0,
-                         sim.time_axis(chain.units, res["times"][-1]))
-            st.set_title(f"space-time, n_a = {DECAY_NA:g}, dn = {dn:+g} (N = {n_beads})")
+                           rf"{fit['gamma_err'] * 1e3:.2f})·10⁻³, rms {d['scatter']:.2f}")
+    shown = data["space_time"]
+    velocity_map(st, shown["times"], shown["v"], data["v0"], shown["axis"])
+    st.set_title(f"space-time, n_a = {DECAY_NA:g}, dn = {shown['dn']:+g} (N = {data['n_beads']})")
     dec.set(xlabel="leading-pulse position x (beads)", ylabel="leading-pulse energy (J)",
             title=rf"intermediate dn (n_a = {DECAY_NA:g}): fits $E_0\,e^{{-\gamma x}}$, $\gamma$ per bead"
                   "\n(rms: scatter of ln E about the fit)")
     dec.legend(fontsize=8, loc="lower left")
-    ctx.save(fig, NAME)
-    return ("; ".join(keys) + f"; gamma per bead (n_a = {DECAY_NA:g}, N = {n_beads}; rms: scatter of ln E "
-            "about the fit): " + ", ".join(gammas))
+    return fig
 
+
+def key(data) -> str:
+    keys = [f"dn = {p['n_b'] - p['n_a']:+g} (n_a = {p['n_a']:g}): velocities differ by "
+            f"{p['within']:.1%} within pairs, {p['across']:.1%} across" for p in data["pairs"]]
+    gammas = [f"{d['fit']['gamma']:.3g} ± {d['fit']['gamma_err']:.2g} (dn = {d['dn']:+g}, "
+              f"rms {d['scatter']:.2f})" for d in data["decays"]]
+    return ("; ".join(keys) + f"; gamma per bead (n_a = {DECAY_NA:g}, N = {data['n_beads']}; rms: "
+            "scatter of ln E about the fit): " + ", ".join(gammas))

@@ -17,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 import sim
+from paper_figures.context import subplots
 from quasiparticle.plots import velocity_map
 from quasiparticle.waves import energy_transfer
 from studies import decay
@@ -56,53 +57,68 @@ def _gamma_label(fit) -> str:
     return rf"$\gamma$ = ({fit['gamma'] * 1e3:.2f} ± {fit['gamma_err'] * 1e3:.2f})·10⁻³"
 
 
-def draw(ctx) -> str:
+def compute(ctx) -> dict:
+    """Per case: the leading-pulse energy and its fit, the transfer and its linear fit; and the
+    space-time diagram of ``SPACE_TIME``."""
     conv = sim.DISSERTATION_SI
     cases = QUICK_CASES if ctx.quick else CASES
     n_beads = QUICK_BEADS if ctx.quick else N_BEADS
-    v0 = conv.striker_velocity
     transits = {n: conv.transit(n) for n in sorted({c[0] for c in cases})}
-    fig, (st, dec, tr) = ctx.figure(1, 3, figsize=(15, 4.6),
-                                    gridspec_kw={"width_ratios": [1.15, 1, 1]})
-    colors = {case: f"C{k}" for k, case in enumerate(cases)}
     first, last = START, min(START + TRANSFER_BEADS, n_beads - MARGIN)
-    keys, slopes, top = [], [], 0.0
+    shown, space_time = [], None
     for n_mean, eps in cases:
         chain, state = conv.scene("disordered", n_mean=n_mean, epsilon=eps, seed=SEED,
                                   n_beads=n_beads)
         tau = transits[n_mean]
         res = decay.tracked_decay(chain, state, t_end=TRANSITS * tau * (n_beads - MARGIN),
                                   dt=tau / PER_BEAD, beads=np.arange(first, last + 1))
-        fit, c = res["fit"], colors[(n_mean, eps)]
-        label = f"n̄ = {n_mean:g}, ε = {eps:g}"
-        dec.semilogy(res["x"], res["e"], ".", ms=3, color=c, alpha=0.6)
-        # the fit runs up to where the trail overtakes the pulse (dotted beyond)
-        end = fit["x_overtake"] if np.isfinite(fit["x_overtake"]) else res["x"].max()
-        xs = np.array([res["x"].min(), end])
-        dec.semilogy(xs, fit["E0"] * np.exp(-fit["gamma"] * xs), "-", color=c, lw=1.5,
-                     label=f"{label}: {_gamma_label(fit)}, rms {decay.fit_scatter(res):.2f}")
-        if np.isfinite(fit["x_overtake"]):
-            dec.axvline(end, color=c, ls=":", lw=1)
-        overtake = (f", trail overtakes at bead {fit['x_overtake']:.0f}"
-                    if np.isfinite(fit["x_overtake"]) else "")
-        keys.append(f"n̄={n_mean:g} ε={eps:g}: gamma = {fit['gamma']:.3g} ± {fit['gamma_err']:.2g} "
-                    f"(rms {decay.fit_scatter(res):.2f}{overtake})")
-        top = max(top, res["e"].max())
         reached = min(last, int(res["x"].max()) - REACH_MARGIN)   # beads the pulse passed
         dn, ratio = transfer(chain, res["probe"], first, reached)
         slope, intercept = np.polyfit(dn, ratio, 1)
-        slopes.append(f"{slope:.1f} (ε={eps:g}, n̄={n_mean:g})")
-        tr.plot(dn, ratio, ".", ms=3, alpha=0.4, color=c)
+        shown.append({"n_mean": n_mean, "eps": eps, "x": res["x"], "e": res["e"], "fit": res["fit"],
+                      "scatter": decay.fit_scatter(res), "dn": dn, "ratio": ratio,
+                      "slope": slope, "intercept": intercept})
+        if (n_mean, eps) == SPACE_TIME:
+            space_time = {"label": _label(n_mean, eps), "times": res["times"], "v": res["v"],
+                          "x": res["x"], "t": res["t"],
+                          "axis": sim.time_axis(chain.units, res["times"][-1])}
+    return {"n_beads": n_beads, "v0": conv.striker_velocity, "cases": shown,
+            "space_time": space_time}
+
+
+def _label(n_mean, eps) -> str:
+    return f"n̄ = {n_mean:g}, ε = {eps:g}"
+
+
+def plot(data, axes=None):
+    fig, (st, dec, tr) = subplots(axes, 1, 3, figsize=(15, 4.6),
+                                  gridspec_kw={"width_ratios": [1.15, 1, 1]})
+    top = 0.0
+    for k, case in enumerate(data["cases"]):
+        fit, c = case["fit"], f"C{k}"
+        label = _label(case["n_mean"], case["eps"])
+        dec.semilogy(case["x"], case["e"], ".", ms=3, color=c, alpha=0.6)
+        # the fit runs up to where the trail overtakes the pulse (dotted beyond)
+        end = fit["x_overtake"] if np.isfinite(fit["x_overtake"]) else case["x"].max()
+        xs = np.array([case["x"].min(), end])
+        dec.semilogy(xs, fit["E0"] * np.exp(-fit["gamma"] * xs), "-", color=c, lw=1.5,
+                     label=f"{label}: {_gamma_label(fit)}, rms {case['scatter']:.2f}")
+        if np.isfinite(fit["x_overtake"]):
+            dec.axvline(end, color=c, ls=":", lw=1)
+        top = max(top, case["e"].max())
+        dn, slope, intercept = case["dn"], case["slope"], case["intercept"]
+        tr.plot(dn, case["ratio"], ".", ms=3, alpha=0.4, color=c)
         grid = np.array([dn.min(), dn.max()])
         tr.plot(grid, intercept + slope * grid, "-", color=c, lw=1.5,
                 label=f"{label}: {intercept:.2f} {slope:+.1f}·Δn")
-        if (n_mean, eps) == SPACE_TIME:
-            axis = sim.time_axis(chain.units, res["times"][-1])
-            velocity_map(st, res["times"], res["v"], v0, axis)
-            st.plot(res["x"], axis(res["t"]), "k.", ms=2,
-                    label="leading pulse (fitted part)")
-            st.legend(loc="upper left", fontsize=8)
-            st.set_title(f"space-time, {label} (N = {n_beads}, seed {SEED})")
+    shown = data["space_time"]
+    if shown is not None:
+        axis = shown["axis"]
+        velocity_map(st, shown["times"], shown["v"], data["v0"], axis)
+        st.plot(shown["x"], axis(shown["t"]), "k.", ms=2,
+                label="leading pulse (fitted part)")
+        st.legend(loc="upper left", fontsize=8)
+        st.set_title(f"space-time, {shown['label']} (N = {data['n_beads']}, seed {SEED})")
     dec.set(xlabel="leading-pulse position x (beads)", ylabel="leading-pulse energy (J)",
             title="leading-pulse energy, fits $E_0\\,e^{-\\gamma x}$ ($\\gamma$ per bead;\n"
                   "rms: scatter of ln E about the fit)")
@@ -113,8 +129,18 @@ def draw(ctx) -> str:
            ylabel="transfer E_i / E_(i-1) (max kinetic energies)",
            title="bead-to-bead transfer, linear fits")
     tr.legend(fontsize=7.5, loc="upper left")
-    ctx.save(fig, NAME)
-    return (f"{'; '.join(keys)} per bead (N = {n_beads}; rms: scatter of ln E about the fit); "
+    return fig
+
+
+def key(data) -> str:
+    keys, slopes = [], []
+    for case in data["cases"]:
+        fit, n_mean, eps = case["fit"], case["n_mean"], case["eps"]
+        overtake = (f", trail overtakes at bead {fit['x_overtake']:.0f}"
+                    if np.isfinite(fit["x_overtake"]) else "")
+        keys.append(f"n̄={n_mean:g} ε={eps:g}: gamma = {fit['gamma']:.3g} ± {fit['gamma_err']:.2g} "
+                    f"(rms {case['scatter']:.2f}{overtake})")
+        slopes.append(f"{case['slope']:.1f} (ε={eps:g}, n̄={n_mean:g})")
+    return (f"{'; '.join(keys)} per bead (N = {data['n_beads']}; rms: scatter of ln E about the fit); "
             f"transfer slope d(E_i/E_(i-1))/dΔn = "
             f"{', '.join(slopes)}")
-

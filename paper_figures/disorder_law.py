@@ -12,6 +12,7 @@ from __future__ import annotations
 import matplotlib.ticker
 import numpy as np
 
+from paper_figures.context import subplots
 from studies.disorder import fit_law, law_rows
 
 NAME = "disorder_law"
@@ -32,7 +33,8 @@ def seed_means(ok):
     return rows
 
 
-def draw(ctx) -> str:
+def compute(ctx) -> dict:
+    """The law's rows of the disorder study, their seed means and the fitted law (or why none)."""
     table = ctx.table("disorder")
     ok = law_rows(table)   # the law's range, trusted fits (the breakdown is the study's table)
     dropped = int((table["status"] == "success").sum()) - len(ok)
@@ -40,9 +42,15 @@ def draw(ctx) -> str:
         law, failure = fit_law(table), None
     except ValueError as error:
         law, failure = None, str(error)
-    means = seed_means(ok)
-    fig, (by_eps, by_n) = ctx.figure(1, 2, figsize=(10.5, 4.3))
-    n_values, eps_values = sorted(ok["n_mean"].unique()), sorted(ok["eps"].unique())
+    return {"rows": ok, "dropped": dropped, "law": law, "failure": failure,
+            "means": seed_means(ok), "n_values": sorted(ok["n_mean"].unique()),
+            "eps_values": sorted(ok["eps"].unique())}
+
+
+def plot(data, axes=None):
+    ok, law, failure, means = data["rows"], data["law"], data["failure"], data["means"]
+    n_values, eps_values = data["n_values"], data["eps_values"]
+    fig, (by_eps, by_n) = subplots(axes, 1, 2, figsize=(10.5, 4.3))
     eps_grid = np.geomspace(min(eps_values) / 1.3, max(eps_values) * 1.3, 50)
     n_grid = np.linspace(min(n_values) - 0.15, max(n_values) + 0.15, 50)
     for k, n_mean in enumerate(n_values):
@@ -87,7 +95,11 @@ def draw(ctx) -> str:
              title=rf"$\gamma$ against n̄ (seed means); {title}")
     by_eps.legend(loc="lower right")
     by_n.legend(loc="center left", bbox_to_anchor=(1.0, 0.5))
-    ctx.save(fig, NAME)
+    return fig
+
+
+def key(data) -> str:
+    law, failure, means, dropped = data["law"], data["failure"], data["means"], data["dropped"]
     note = (f" ({dropped} successful rows outside the law's range, flagged, without gamma > 0 "
             "or transfer runs left out)") if dropped else ""
     if law:
@@ -95,7 +107,7 @@ def draw(ctx) -> str:
                 f"B = {law['B']:.3f} ± {law['B_err']:.3f}, C = {law['C']:.3f} ± {law['C_err']:.3f} "
                 f"({law['points']} runs, rms residual {law['residual']:.2f} in ln gamma){note}")
     slopes = []
-    for n_mean in n_values:
+    for n_mean in data["n_values"]:
         m = np.array([r[1:3] for r in means if r[0] == n_mean])
         if len(m) >= 2:
             slopes.append(f"d ln gamma / d ln ε = {np.polyfit(np.log(m[:, 0]), np.log(m[:, 1]), 1)[0]:.2f} "

@@ -7,17 +7,17 @@ import numpy as np
 from matplotlib.lines import Line2D
 
 import quasiparticle as qp
-import sim
+from paper_figures.context import subplots
+from studies.interface import scene_run_with_events
 
 NAME = "genealogy"
 CAPTION = """Cluster genealogy at the exponent interface 3.0 -> 3.5 (SI): one bar per cluster life (label: the
 beads it held longest), arrows for splits and merges; right, the same events on the space-time diagram."""
-#: Solver tolerance in both modes: at 1e-9 the contact clusters fragment differently (24 lives, not 13).
-RTOL = 1e-10
 #: A life belongs to the interface event when it is born within this many beads of the interface.
 NEAR = 3
 EDGE_COLOURS = {"split": "tab:pink", "merge": "tab:brown"}
 KIND_COLOURS = {"contact": "tab:blue", "collective": "tab:purple"}
+CLUSTER_KINDS = ("cluster_birth", "cluster_merge", "cluster_split", "cluster_death")
 
 
 def interface_lives(graph: nx.DiGraph, at: int) -> nx.DiGraph:
@@ -97,32 +97,38 @@ def draw_genealogy(graph: nx.DiGraph, t_end: float, ax, scale=1e3):
     return lane
 
 
-def draw(ctx) -> str:
-    scene = sim.scene("interface-up")
-    at = scene.interface
-    analysis = qp.Analysis([qp.ContactClusters(), qp.CollectiveClusters()])
-    run = sim.simulate(scene.chain, scene.state, rtol=RTOL,
-                       stop=scene.stop, observers=[analysis])
-    whole = analysis.genealogy
+def compute(ctx) -> dict:
+    """The run of the scene "interface-up" (SI), the genealogy of its interface event and the
+    cluster events of those lives."""
+    found = scene_run_with_events("interface-up")
+    run, at, whole = found["run"], found["scene"].interface, found["genealogy"]
     graph = interface_lives(whole, at)
-    fig, (tree, spacetime) = ctx.figure(1, 2, figsize=(13, 4.8), gridspec_kw={"width_ratios": [1.45, 1]})
-    draw_genealogy(graph, run.t_end, tree)
+    lives = list(graph.nodes)
+    events = qp.select(found["timeline"], kind=CLUSTER_KINDS)
+    events = events[events["cluster"].isin(lives) & (events["other"].isna() | events["other"].isin(lives))]
+    return {"run": run, "at": at, "graph": graph, "events": events, "near": counts(graph),
+            "every": counts(whole)}
+
+
+def plot(data, axes=None):
+    """The genealogy and the space-time diagram; ``axes``, if given, a pair of them."""
+    run, at = data["run"], data["at"]
+    fig, (tree, spacetime) = subplots(axes, 1, 2, figsize=(13, 4.8),
+                                      gridspec_kw={"width_ratios": [1.45, 1]})
+    draw_genealogy(data["graph"], run.t_end, tree)
     tree.set(xlabel="time (ms)", ylabel="cluster life (lane: beads held longest)",
              title=f"genealogy of the clusters born at the interface (bead {at}) and their relatives")
     tree.grid(True, axis="x")
 
-    cluster_kinds = ("cluster_birth", "cluster_merge", "cluster_split", "cluster_death")
-    events = qp.select(analysis.timeline, kind=cluster_kinds)
-    lives = list(graph.nodes)
-    events = events[events["cluster"].isin(lives) & (events["other"].isna() | events["other"].isin(lives))]
-    qp.plot_timeline(run, events, ax=spacetime, kinds=cluster_kinds)
+    qp.plot_timeline(run, data["events"], ax=spacetime, kinds=CLUSTER_KINDS)
     spacetime.axvline(at - 0.5, color="k", ls="--", lw=0.8)
     spacetime.set_xlim(0, at + 40)
     spacetime.set_title("the same lives' events in space-time")
-    ctx.save(fig, NAME)
+    return fig
 
-    near, every = counts(graph), counts(whole)
+
+def key(data) -> str:
+    near, every = data["near"], data["every"]
     return (f"interface event: {near['lives']} cluster lives, {near['births']} births, "
             f"{near['merges']} merges, {near['splits']} splits (whole run: {every['lives']} lives, "
             f"{every['births']} births, {every['merges']} merges, {every['splits']} splits)")
-

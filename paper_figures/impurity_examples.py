@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-import sim
+from paper_figures.context import subplots
 from quasiparticle.plots import space_time
 from quasiparticle.waves import reflection_ratio
-from studies.impurity import PROBE_BACK
+from studies.impurity import PROBE_BACK, passage_run
 
 NAME = "impurity_examples"
 CAPTION = """One impurity contact (s = 1) in a chain of n = 4.0, for δn = n_imp - n < 0 and > 0: space-time
@@ -24,62 +24,78 @@ PASSAGE = 0.1
 AS_ONE = 0.01
 
 
-def _example(conv, n_imp, at, n_beads):
-    """The run (to the pulse 8 beads before the far end), ``v_in`` and ``v_out`` at the probe."""
-    chain, state = conv.scene("impurity", n=N, n_imp=n_imp, at=at, s=S, n_beads=n_beads)
-    run = sim.simulate(chain, state, method="DOP853", rtol=1e-9, stop=sim.PulseReaches(n_beads - 8))
-    return run, reflection_ratio(run, at - PROBE_BACK)
-
-
-def draw(ctx) -> str:
-    conv = sim.DISSERTATION_SI
-    setup = QUICK if ctx.quick else FULL
-    at = setup["at"]
+def _example(n_imp, at, n_beads) -> dict:
+    """The passage run of one impurity (:func:`studies.impurity.passage_run`), its ratio
+    ``|v_out / v_in|`` at the probe bead, and the velocities (over ``v_in``) of the impurity
+    beads and their neighbours around the passage (times in ms)."""
+    run = passage_run(n=N, n_imp=n_imp, s=S, at=at, n_beads=n_beads)
+    r = reflection_ratio(run, at - PROBE_BACK)
     beads = np.arange(at, at + S + 1)
-    fig, axes = ctx.figure(2, 2, figsize=(10, 8), gridspec_kw={"width_ratios": (1.15, 1)})
-    found = []
-    for (map_ax, v_ax), n_imp in zip(axes, N_IMP, strict=True):
-        run, r = _example(conv, n_imp, **setup)
-        dn = n_imp - N
-        space_time(run, ax=map_ax)
+    t = np.linspace(0.0, run.t_end, 3000)
+    v = run.velocities(t) / r["v_in"]
+    imp = v[beads]
+    on = np.nonzero(np.abs(imp).max(axis=0) > PASSAGE)[0]
+    spread = float(np.max(imp[:, on].max(axis=0) - imp[:, on].min(axis=0)))
+    t0, t1 = t[on[0]], t[on[-1]]
+    pad = 0.25 * (t1 - t0)
+    window = (t >= t0 - pad) & (t <= t1 + pad)
+    return {"dn": n_imp - N, "n_imp": n_imp, "run": run, "ratio": abs(r["ratio"]),
+            "spread": spread, "passage_ms": (t0 * 1e3, t1 * 1e3), "ms": t[window] * 1e3,
+            "impurity": imp[:, window],
+            "neighbours": {bead: v[bead, window] for bead in (at - 1, at + S + 1)}}
+
+
+def compute(ctx) -> dict:
+    """Per sign of δn: the run, the impurity beads' velocities during the passage, their
+    largest spread (over v_in) and the reflection ratio."""
+    setup = QUICK if ctx.quick else FULL
+    return {"at": setup["at"],
+            "examples": [_example(n_imp, **setup) for n_imp in N_IMP]}
+
+
+def plot(data, axes=None):
+    """The figure; ``axes``, if given, is a 2 x 2 array (rows: the examples; columns:
+    space-time diagram, impurity beads' velocities) of a figure with a constrained layout
+    (the legend goes below, outside)."""
+    fig, axes = subplots(axes, 2, 2, figsize=(10, 8), gridspec_kw={"width_ratios": (1.15, 1)})
+    at = data["at"]
+    beads = np.arange(at, at + S + 1)
+    for (map_ax, v_ax), e in zip(axes, data["examples"], strict=True):
+        dn = e["dn"]
+        space_time(e["run"], ax=map_ax)
         for edge in (at - 0.5, at + S + 0.5):
             map_ax.axvline(edge, color="k", ls="--", lw=0.8)
         map_ax.axvline(at - PROBE_BACK, color="k", ls=":", lw=1)
         contacts = f"contact {at}" if S == 1 else f"contacts {at}..{at + S - 1}"
-        map_ax.set_title(f"δn = {dn:+.1f}: n_imp = {n_imp:g} on {contacts} (dashed)")
-        t = np.linspace(0.0, run.t_end, 3000)
-        v = run.velocities(t) / r["v_in"]
-        imp = v[beads]
-        on = np.nonzero(np.abs(imp).max(axis=0) > PASSAGE)[0]
-        spread = float(np.max(imp[:, on].max(axis=0) - imp[:, on].min(axis=0)))
-        t0, t1 = t[on[0]], t[on[-1]]
-        pad = 0.25 * (t1 - t0)
-        window = (t >= t0 - pad) & (t <= t1 + pad)
-        ms = t[window] * 1e3
+        map_ax.set_title(f"δn = {dn:+.1f}: n_imp = {e['n_imp']:g} on {contacts} (dashed)")
+        ms, imp = e["ms"], e["impurity"]
         for bead, neighbour in ((at - 1, "before"), (at + S + 1, "after")):
-            v_ax.plot(ms, v[bead, window], color="0.6", lw=1, ls="--" if neighbour == "before" else ":",
-                      label=f"bead {bead} ({neighbour})")
-        v_ax.fill_between(ms, imp[:, window].min(axis=0), imp[:, window].max(axis=0),
+            v_ax.plot(ms, e["neighbours"][bead], color="0.6", lw=1,
+                      ls="--" if neighbour == "before" else ":", label=f"bead {bead} ({neighbour})")
+        v_ax.fill_between(ms, imp.min(axis=0), imp.max(axis=0),
                           color="tab:red", alpha=0.2, lw=0, label="spread of the impurity beads")
         for k, bead in enumerate(beads):   # thick first, thin dashed on top: both stay visible
-            v_ax.plot(ms, imp[k, window], lw=2.6 - 1.4 * k / max(S, 1), ls="-" if k == 0 else "--",
+            v_ax.plot(ms, imp[k], lw=2.6 - 1.4 * k / max(S, 1), ls="-" if k == 0 else "--",
                       label=f"impurity bead {bead}")
-        v_ax.axvspan(t0 * 1e3, t1 * 1e3, color="0.85", alpha=0.4, lw=0, zorder=0,
+        v_ax.axvspan(*e["passage_ms"], color="0.85", alpha=0.4, lw=0, zorder=0,
                      label=f"passage (an impurity bead above {PASSAGE:g} v_in)")
         v_ax.axhline(0, color="0.4", lw=0.7)
         v_ax.set(xlabel="time (ms)", ylabel="velocity / v_in",
                  title=f"impurity beads {at}..{at + S}, δn = {dn:+.1f}")
-        v_ax.text(0.97, 0.95, f"largest spread {spread:.2g} v_in\n|v_out / v_in| = {abs(r['ratio']):.3f}",
+        v_ax.text(0.97, 0.95, f"largest spread {e['spread']:.2g} v_in\n"
+                  f"|v_out / v_in| = {e['ratio']:.3f}",
                   transform=v_ax.transAxes, ha="right", va="top", fontsize=9,
                   bbox={"boxstyle": "round", "fc": "white", "ec": "0.7"})
-        found.append((dn, spread, abs(r["ratio"])))
     handles, labels = axes[0, 1].get_legend_handles_labels()
     fig.legend(handles, labels, loc="outside lower center", ncol=3, frameon=False)
-    ctx.save(fig, NAME)
-    described = [f"{spread:.2g} v_in at δn = {dn:+.1f}" + (f" (the {S + 1} beads move as one)"
-                                                         if spread < AS_ONE else "")
-                 for dn, spread, _ in found]
-    ratios = " and ".join(f"{ratio:.3f}" for _, _, ratio in found)
+    return fig
+
+
+def key(data) -> str:
+    examples = data["examples"]
+    described = [f"{e['spread']:.2g} v_in at δn = {e['dn']:+.1f}"
+                 + (f" (the {S + 1} beads move as one)" if e["spread"] < AS_ONE else "")
+                 for e in examples]
+    ratios = " and ".join(f"{e['ratio']:.3f}" for e in examples)
     return (f"impurity-bead velocity spread during the passage: {' vs '.join(described)}; "
             f"|v_out/v_in| = {ratios} (two-body s/(s+2) = {S / (S + 2):.3f})")
-

@@ -5,6 +5,8 @@ from __future__ import annotations
 import matplotlib.ticker as mticker
 import numpy as np
 
+from paper_figures.context import subplots
+
 NAME = "impurity_ratio"
 CAPTION = """|v_out/v_in| of s impurity contacts against δn = n_imp - n (left; dashed: two-body s/(s+2));
 right the mass M = m(1-r)/(1+r) read back from it (dashed: s + 1 beads; open: the detected cluster)."""
@@ -17,14 +19,19 @@ LINES = ("-", ":", "-.")   # from the largest n down
 UNSEEN = 0.01
 
 
-def draw(ctx) -> str:
+def compute(ctx) -> dict:
+    """The study's successful runs by δn, which of them saw no reflection, their n and s."""
     table = ctx.table("impurity")
     ok = table[table["status"] == "success"].sort_values("dn")
     # the study writes v_ratio = 0 when no reflected pulse passed its probe before the run ended
     unseen = (ok["v_ratio"] < UNSEEN) & (ok["dn"] != 0)
-    fig, (ratio_ax, mass_ax) = ctx.figure(1, 2, figsize=(10, 4.8))
-    exponents = sorted(ok["n"].unique())
-    sizes = sorted(ok["s"].unique())
+    return {"rows": ok, "unseen": unseen, "exponents": sorted(ok["n"].unique()),
+            "sizes": sorted(ok["s"].unique())}
+
+
+def plot(data, axes=None):
+    ok, unseen, exponents, sizes = data["rows"], data["unseen"], data["exponents"], data["sizes"]
+    fig, (ratio_ax, mass_ax) = subplots(axes, 1, 2, figsize=(10, 4.8))
     for (n, s), rows in ok[~unseen].groupby(["n", "s"]):
         colour = COLOURS[sizes.index(s) % len(COLOURS)]
         k = exponents.index(n)
@@ -64,7 +71,11 @@ def draw(ctx) -> str:
     more, more_labels = mass_ax.get_legend_handles_labels()
     fig.legend(handles + more, labels + more_labels, loc="outside lower center",
                ncol=min(4, len(labels) + len(more_labels)), frameon=False)
-    ctx.save(fig, NAME)
+    return fig
+
+
+def key(data) -> str:
+    ok, sizes = data["rows"], data["sizes"]
     parts = []
     for s in sizes:
         rows = ok[ok["s"] == s]

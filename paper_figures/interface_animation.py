@@ -9,14 +9,12 @@ from matplotlib.animation import PillowWriter
 from matplotlib.lines import Line2D
 
 import quasiparticle as qp
-import sim
-from paper_figures.context import STYLE
+from paper_figures.context import STYLE, subplots
+from studies.interface import scene_run_with_events
 
 NAME = "interface_animation"
 CAPTION = """Velocity profile of the 3.0 -> 2.5 interface over time (SI), gap and cluster events listed as
 they happen: the GIF beside this PNG, which shows four of its frames (start, first event, mid-events, end)."""
-#: Solver tolerance (the run costs ~5 s).
-RTOL = 1e-10
 #: Frames of the GIF (quick: fewer) and their rate; pixels per inch of a frame.
 FRAMES, QUICK_FRAMES, FPS, GIF_DPI = 96, 48, 12, 80
 #: Beads shown before the interface, and beads on each side whose events are listed.
@@ -37,13 +35,13 @@ def describe(event) -> str:
 
 
 class Frames:
-    """The frames at ``times``: :meth:`setup` draws the static parts on a pair of axes (the
-    profile and the event log) and returns an ``update(k)`` that shows frame ``k``."""
+    """The frames of :func:`compute`'s ``data``: :meth:`setup` draws the static parts on a pair
+    of axes (the profile and the event log) and returns an ``update(k)`` that shows frame ``k``."""
 
-    def __init__(self, run, at, events, clusters, times):
-        self.run, self.at, self.events, self.clusters, self.times = run, at, events, clusters, times
-        self.beads = np.arange(at - BEHIND, run.chain.n_beads)
-        self.v = run.velocities(times)[self.beads] * 1e3           # mm/s, shape (beads, frames)
+    def __init__(self, data):
+        self.at, self.events, self.clusters = data["at"], data["events"], data["clusters"]
+        self.times, self.t_end, self.beads, self.v = (data[k] for k in ("times", "t_end",
+                                                                        "beads", "v"))
         top = float(np.abs(self.v).max())
         self.ylim = (-1.1 * top, 1.1 * top)
 
@@ -85,7 +83,7 @@ class Frames:
             line.set_ydata(self.v[:, k])
             profile.set_title(f"t = {t * 1e3:.3f} ms")
             for c, span in spans:
-                end = c.t_death if np.isfinite(c.t_death) else self.run.t_end
+                end = c.t_death if np.isfinite(c.t_death) else self.t_end
                 span.set_visible(bool(c.t_birth <= t <= end))
             for t_event, mark in marks:
                 mark.set_visible(bool(t_event <= t))
@@ -100,41 +98,55 @@ class Frames:
         return update
 
 
-def draw(ctx) -> str:
-    scene = sim.scene("interface-down")
-    chain, at = scene.chain, scene.interface
-    analysis = qp.Analysis([qp.GapEvents(), qp.CollectiveClusters()])
-    run = sim.simulate(chain, scene.state, rtol=RTOL, stop=scene.stop, observers=[analysis])
-    events = qp.select(analysis.timeline, beads=(at - NEAR, at + NEAR))
-    clusters = analysis["collective_clusters"].clusters
+def compute(ctx) -> dict:
+    """The run of the scene "interface-down", its gap and collective-cluster events near the
+    interface, and the velocity profiles (mm/s) at the frames' times (s; fewer when quick)."""
+    found = scene_run_with_events("interface-down")
+    run, timeline, at = found["run"], found["timeline"], found["scene"].interface
+    timeline = timeline[timeline["source"].isin(["gaps", "collective_clusters"])]
+    events = qp.select(timeline, beads=(at - NEAR, at + NEAR))
+    clusters = found["clusters"]
     arrival = float(events["t"].min()) if len(events) else 0.5 * run.t_end
     n_frames = QUICK_FRAMES if ctx.quick else FRAMES
     times = np.linspace(0.8 * arrival, run.t_end, n_frames)
-    frames = Frames(run, at, events, clusters, times)
+    beads = np.arange(at - BEHIND, run.chain.n_beads)
+    # the PNG's frames: before, during and after the events, and the last
+    picks = [0, *np.searchsorted(times, events["t"].quantile([0.0, 0.5])), n_frames - 1] \
+        if len(events) else np.linspace(0, n_frames - 1, 4).astype(int)
+    return {"at": at, "events": events, "t_end": run.t_end, "times": times, "beads": beads,
+            "clusters": clusters[clusters["kind"] == "collective"].reset_index(drop=True),
+            "v": run.velocities(times)[beads] * 1e3,            # mm/s, shape (beads, frames)
+            "picks": [int(min(k, n_frames - 1)) for k in picks]}
 
-    # the GIF
+
+def plot(data, axes=None):
+    """Four frames of the GIF; ``axes``, if given, a 4 x 2 array of them (profile, event log)."""
+    fig, axes = subplots(axes, 4, 2, figsize=(10, 11), gridspec_kw={"width_ratios": (2.3, 1)})
+    frames = Frames(data)
+    for (profile, log), k in zip(axes, data["picks"], strict=True):
+        frames.setup(profile, log)(k)
+    return fig
+
+
+def animate(data, path):
+    """Write the GIF of every frame to ``path``; returns ``path``."""
+    frames = Frames(data)
     with plt.rc_context(STYLE):
         fig, (profile, log) = plt.subplots(1, 2, figsize=(10, 4), dpi=GIF_DPI,
                                            gridspec_kw={"width_ratios": (2.3, 1)})
     update = frames.setup(profile, log)
     fig.canvas.draw()
     fig.set_layout_engine("none")   # lay out once, not on every frame
-    gif = ctx.out / f"{NAME}.gif"
     writer = PillowWriter(fps=FPS)
-    with plt.rc_context(STYLE), writer.saving(fig, gif, dpi=GIF_DPI):
-        for k in range(n_frames):   # one draw per frame (FuncAnimation.save draws twice)
+    with plt.rc_context(STYLE), writer.saving(fig, path, dpi=GIF_DPI):
+        for k in range(len(data["times"])):   # one draw per frame (FuncAnimation.save draws twice)
             update(k)
             writer.grab_frame()
     plt.close(fig)
+    return path
 
-    # the PNG: four frames of it, before, during and after the events, and the last
-    picks = [0, *np.searchsorted(times, events["t"].quantile([0.0, 0.5])), n_frames - 1] \
-        if len(events) else np.linspace(0, n_frames - 1, 4).astype(int)
-    fig, axes = ctx.figure(4, 2, figsize=(10, 11), gridspec_kw={"width_ratios": (2.3, 1)})
-    for (profile, log), k in zip(axes, picks, strict=True):
-        frames.setup(profile, log)(int(min(k, n_frames - 1)))
-    ctx.save(fig, NAME)
-    size = gif.stat().st_size / 1e6
-    return (f"{n_frames} frames ({times[0] * 1e3:.2f}-{times[-1] * 1e3:.2f} ms, {FPS} fps, "
-            f"{size:.1f} MB GIF), {len(events)} events shown at the interface")
 
+def key(data) -> str:
+    times = data["times"]
+    return (f"{len(times)} frames ({times[0] * 1e3:.2f}-{times[-1] * 1e3:.2f} ms, {FPS} fps), "
+            f"{len(data['events'])} events shown at the interface")

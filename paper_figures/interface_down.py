@@ -8,46 +8,73 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import quasiparticle as qp
-import sim
 from paper_figures.context import STYLE
 from quasiparticle.waves import reflection_ratio
+from studies.interface import scene_run_with_events
 
 NAME = "interface_down"
 CAPTION = """Exponent interface 3.0 -> 2.5 at bead 50 (SI): beads behind the interface move together (the
 cluster detected, purple); this heavy quasi-particle reflects the wave, the rest splits into a multipulse."""
-#: Solver tolerance in both modes (the run costs ~5 s).
-RTOL = 1e-10
 #: Beads right of the interface whose velocities are drawn over time.
 WATCHED = 8
 #: Snapshots after the cluster's life (the multipulse forming).
 LATER = 5
 
 
-def draw(ctx) -> str:
-    scene = sim.scene("interface-down")
+def compute(ctx) -> dict:
+    """The run of the scene "interface-down", its collective clusters, the velocities of the
+    beads behind the interface over the largest one's life and the snapshot sequence (SI)."""
+    found = scene_run_with_events("interface-down")
+    scene, run, timeline = found["scene"], found["run"], found["timeline"]
     chain, at = scene.chain, scene.interface
-    m = float(chain.masses[at])
-    detector = qp.CollectiveClusters()
-    run = sim.simulate(chain, scene.state, rtol=RTOL, stop=scene.stop,
-                       observers=[detector])
-    clusters = detector.clusters
+    clusters = found["clusters"]
+    clusters = clusters[clusters["kind"] == "collective"]
     if clusters.empty:
         raise RuntimeError("no collectively moving cluster was detected at the 3.0 -> 2.5 interface")
     big = clusters.sort_values(["max_mass", "t_birth"], ascending=[False, True]).iloc[0]
     t_birth = float(big["t_birth"])
     t_death = float(big["t_death"]) if np.isfinite(big["t_death"]) else run.t_end
-    first, last = int(big["first"]), int(big["last"])
-    ms, purple = 1e3, "tab:purple"
+    life = t_death - t_birth
 
-    with plt.rc_context(STYLE):
-        fig = plt.figure(figsize=(11, 8.4))
-        grid = fig.add_gridspec(2, 2, height_ratios=(1, 1.15))
-        spacetime, motion, sequence = (fig.add_subplot(grid[0, 0]), fig.add_subplot(grid[0, 1]),
-                                       fig.add_subplot(grid[1, :]))
+    # (b) the beads behind the interface over time: they move as one while the cluster lives
+    t = np.linspace(t_birth - 0.6 * life, t_death + 3 * life, 600)
+    t = t[(t >= 0) & (t <= run.t_end)]
+    # (c) the snapshot sequence from the near-rectangular pulse to the multipulse
+    times = np.r_[t_birth + life * np.array([0.0, 0.5, 1.0]),
+                  np.linspace(t_death, run.t_end, LATER + 1)[1:]]
+    beads = np.arange(at, chain.n_beads)
+
+    m = float(chain.masses[at])
+    reflection = reflection_ratio(run, at - 5)
+    return {"run": run, "at": at, "n_beads": chain.n_beads, "clusters": clusters,
+            "events": timeline[timeline["source"] == "collective_clusters"].reset_index(drop=True),
+            "t_birth": t_birth, "t_death": t_death, "first": int(big["first"]),
+            "last": int(big["last"]), "n_cluster_beads": int(big["n_beads"]),
+            "max_beads": int(big["max_beads"]), "contact_times": life / float(big["contact_time"]),
+            "t": t, "v": run.velocities(t), "times": times, "beads": beads,
+            "profiles": run.velocities(times)[beads],
+            "m_eff": qp.effective_mass(m, reflection["ratio"]) / m}
+
+
+def plot(data, axes=None):
+    """The space-time diagram, the beads' motion and the snapshot sequence; ``axes``, if
+    given, those three axes (the figure is the first one's)."""
+    run, at, clusters = data["run"], data["at"], data["clusters"]
+    t_birth, t_death, first, last = data["t_birth"], data["t_death"], data["first"], data["last"]
+    ms, purple = 1e3, "tab:purple"
+    if axes is None:
+        with plt.rc_context(STYLE):
+            fig = plt.figure(figsize=(11, 8.4))
+            grid = fig.add_gridspec(2, 2, height_ratios=(1, 1.15))
+            axes = (fig.add_subplot(grid[0, 0]), fig.add_subplot(grid[0, 1]),
+                    fig.add_subplot(grid[1, :]))
+    else:
+        fig = axes[0].figure
+    spacetime, motion, sequence = axes
 
     # (a) space-time around the interface with the cluster's life as a box
     axis = qp.plots.run_time_axis(run)
-    qp.plot_timeline(run, detector.events, ax=spacetime,
+    qp.plot_timeline(run, data["events"], ax=spacetime,
                      kinds=("cluster_birth", "cluster_merge", "cluster_split", "cluster_death"))
     for row in clusters.itertuples():
         end = row.t_death if np.isfinite(row.t_death) else run.t_end
@@ -58,13 +85,11 @@ def draw(ctx) -> str:
                        xytext=(last + 12, 0.93 * axis(t_birth)), fontsize=8, color=purple,
                        arrowprops={"arrowstyle": "->", "color": purple})
     spacetime.axvline(at - 0.5, color="k", ls="--", lw=0.8)
-    spacetime.set(xlim=(at - 15, chain.n_beads - 1), ylim=(0.85 * axis(t_birth), axis(run.t_end)),
+    spacetime.set(xlim=(at - 15, data["n_beads"] - 1), ylim=(0.85 * axis(t_birth), axis(run.t_end)),
                   title="space-time: reflection left, multipulse right")
 
     # (b) the beads behind the interface over time: they move as one while the cluster lives
-    t = np.linspace(t_birth - 0.6 * (t_death - t_birth), t_death + 3 * (t_death - t_birth), 600)
-    t = t[(t >= 0) & (t <= run.t_end)]
-    v = run.velocities(t)
+    t, v = data["t"], data["v"]
     motion.axvspan(t_birth * ms, t_death * ms, color=purple, alpha=0.12,
                    label=f"cluster life, beads {first}-{last}")
     motion.plot(t * ms, v[at - 1] * ms, color="k", lw=1.4, label=f"bead {at - 1} (last of n = 3.0)")
@@ -80,11 +105,7 @@ def draw(ctx) -> str:
     motion.legend(loc="upper right", fontsize=7.5)
 
     # (c) the snapshot sequence from the near-rectangular pulse to the multipulse
-    life = t_death - t_birth
-    times = np.r_[t_birth + life * np.array([0.0, 0.5, 1.0]),
-                  np.linspace(t_death, run.t_end, LATER + 1)[1:]]
-    beads = np.arange(at, chain.n_beads)
-    profiles = run.velocities(times)[beads]
+    times, beads, profiles = data["times"], data["beads"], data["profiles"]
     offset = 1.15 * float(np.abs(profiles).max())
     for k, (tk, profile) in enumerate(zip(times, profiles.T, strict=True)):
         base = -k * offset
@@ -106,12 +127,12 @@ def draw(ctx) -> str:
                  xlim=(beads[0] - 1, beads[-1] + 12), yticks=[],
                  title="snapshots: near-rectangular pulse behind the interface, then the multipulse")
     sequence.legend(loc="lower left")
-    ctx.save(fig, NAME)
+    return fig
 
-    reflection = reflection_ratio(run, at - 5)
-    m_eff = qp.effective_mass(m, reflection["ratio"])
-    contact_times = life / detector.time_scale(first, last, float(big["mean_speed"]))
-    return (f"largest collective cluster: beads {first}-{last} ({int(big['n_beads'])} beads, up to "
-            f"{int(big['max_beads'])}), lifetime {life * ms:.3f} ms = {contact_times:.1f} contact times; "
-            f"the reflection at bead {at - 5} implies M_eff = {m_eff / m:.1f} m")
 
+def key(data) -> str:
+    life, at = data["t_death"] - data["t_birth"], data["at"]
+    return (f"largest collective cluster: beads {data['first']}-{data['last']} "
+            f"({data['n_cluster_beads']} beads, up to {data['max_beads']}), lifetime "
+            f"{life * 1e3:.3f} ms = {data['contact_times']:.1f} contact times; "
+            f"the reflection at bead {at - 5} implies M_eff = {data['m_eff']:.1f} m")

@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import matplotlib.ticker as mticker
 import numpy as np
+from matplotlib.layout_engine import ConstrainedLayoutEngine
 
+from paper_figures.context import subplots
 from studies.interface import collapse_misfit, fit_pivot
 
 NAME = "interface_map"
@@ -12,22 +14,35 @@ CAPTION = """Reflected energy fraction E_refl / E_in of an exponent interface n1
 collapse against (n1 - p)/(n2 - p) at the study's fitted pivot p, and the misfit fit_pivot minimises in p."""
 
 
-def draw(ctx) -> str:
+def compute(ctx) -> dict:
+    """The study's runs, their map over (n1, n2), the fitted pivot and the misfit against p."""
     table = ctx.table("interface")
     ok = table[(table["status"] == "success") & np.isfinite(table["E_refl_frac"])]
     fit = fit_pivot(table)
-    p = fit["p"]
     n1, n2, y = (ok[c].to_numpy(float) for c in ("n1", "n2", "E_refl_frac"))
-
-    fig, (mapping, collapse, misfit) = ctx.figure(1, 3, figsize=(14, 4.4),
-                                                   gridspec_kw={"width_ratios": [1.15, 1, 0.8]})
-    fig.get_layout_engine().set(wspace=0.06)
     # the map: rows n2, columns n1
     grid = ok.pivot_table(index="n2", columns="n1", values="E_refl_frac")
     # the map's rows and columns are the regular grid's: single extra points (the interfaces
     # described in detail) would add rows of holes
     full = grid.notna()
     grid = grid.loc[full.mean(axis=1) >= 0.5, full.mean(axis=0) >= 0.5]
+    # the criterion fit_pivot minimises, against p
+    upper = min(n1.min(), n2.min()) - 1e-3
+    trial = np.linspace(0.0, upper, 300)
+    values = np.array([collapse_misfit(q, n1, n2, y) for q in trial])
+    flat = np.ptp(values) <= 1e-12 * max(values.max(), 1e-300)   # p is then not determined
+    return {"n1": n1, "n2": n2, "y": y, "fit": fit, "grid": grid,
+            "x": (n1 - fit["p"]) / (n2 - fit["p"]),   # the collapse variable
+            "trial": trial, "misfit": values, "flat": flat}
+
+
+def plot(data, axes=None):
+    n1, y, x, fit, grid = data["n1"], data["y"], data["x"], data["fit"], data["grid"]
+    p = fit["p"]
+    fig, (mapping, collapse, misfit) = subplots(axes, 1, 3, figsize=(14, 4.4),
+                                                gridspec_kw={"width_ratios": [1.15, 1, 0.8]})
+    if isinstance(fig.get_layout_engine(), ConstrainedLayoutEngine):   # given axes may have none
+        fig.get_layout_engine().set(wspace=0.06)
     x1, x2 = grid.columns.to_numpy(float), grid.index.to_numpy(float)
     image = mapping.pcolormesh(x1, x2, grid.to_numpy(), shading="nearest", cmap="viridis",
                                vmin=0.0, vmax=float(np.nanmax(grid.to_numpy())))
@@ -44,7 +59,6 @@ def draw(ctx) -> str:
                              color="w" if value < 0.5 * np.nanmax(y) else "k")
     # straight lines through (p, p): the collapse variable is constant on each
     lo, hi = min(x1.min(), x2.min()), max(x1.max(), x2.max())
-    x = (n1 - p) / (n2 - p)
     for ratio in np.geomspace(x.min(), x.max(), 7)[1:-1]:
         ends = np.array([lo, hi])
         mapping.plot(ends, p + (ends - p) / ratio, color="0.85", ls=":", lw=0.9)
@@ -67,22 +81,27 @@ def draw(ctx) -> str:
                  title="collapse: n1 > n2 reflects")
 
     # the criterion fit_pivot minimises, against p
-    upper = min(n1.min(), n2.min()) - 1e-3
-    trial = np.linspace(0.0, upper, 300)
-    values = np.array([collapse_misfit(q, n1, n2, y) for q in trial])
-    flat = np.ptp(values) <= 1e-12 * max(values.max(), 1e-300)   # p is then not determined
-    misfit.plot(trial, values, color="tab:blue", lw=1.1)
-    interval = f"[{fit['p_low']:.3f}, {fit['p_high']:.3f}]"
+    misfit.plot(data["trial"], data["misfit"], color="tab:blue", lw=1.1)
+    interval = _interval(fit)
     misfit.axvline(p, color="tab:red", lw=1, label=f"p = {p:.3f}, 95% {interval}")
     if np.isfinite(fit["p_low"]) and fit["p_high"] > fit["p_low"]:
         misfit.axvspan(fit["p_low"], fit["p_high"], color="tab:red", alpha=0.15)
     misfit.set(xlabel="pivot p", ylabel="residual of one smooth curve",
                title="collapse misfit (fit_pivot)")
-    if flat:
+    if data["flat"]:
         misfit.text(0.5, 0.22, "flat in p:\nthis grid does not\ndetermine p", ha="center",
                     transform=misfit.transAxes, fontsize=9, color="0.3")
     misfit.legend(loc="best")
-    ctx.save(fig, NAME)
+    return fig
+
+
+def _interval(fit) -> str:
+    return f"[{fit['p_low']:.3f}, {fit['p_high']:.3f}]"
+
+
+def key(data) -> str:
+    fit, y, n1, n2, flat = data["fit"], data["y"], data["n1"], data["n2"], data["flat"]
+    p, interval = fit["p"], _interval(fit)
     return (f"pivot p = {p:.3f}, 95% interval {interval} (bootstrap, {fit['points']} runs"
             + ("; misfit flat in p: undetermined on this grid" if flat else "") + "); "
             f"largest reflection {y.max():.3f} at n1 = {n1[np.argmax(y)]:g}, n2 = {n2[np.argmax(y)]:g}")

@@ -7,15 +7,14 @@ import numpy as np
 
 import quasiparticle as qp
 import sim
+from paper_figures.context import subplots
 from quasiparticle.plots import EVENT_MARKERS
 from quasiparticle.waves import reflection_ratio
-from studies.interface import MARGIN, snapshot_pulses
+from studies.interface import MARGIN, scene_run_with_events, snapshot_pulses
 
 NAME = "interface_up"
 CAPTION = """Exponent interface 3.0 -> 3.5 at bead 50 (SI): velocities, gaps at the interface with their
 detected openings (▼) and closings (▲), snapshots at those events; late closings launch the small pulses."""
-#: Solver tolerance in both modes (the run costs ~5 s).
-RTOL = 1e-10
 #: Contacts watched on each side of the interface contact (which joins beads at-1 and at).
 SIDE = 1
 #: Beads shown on each side of the interface in the event snapshots.
@@ -32,45 +31,71 @@ def _pulse_peaks(chain, state, at):
     return right[:2], reflected
 
 
-def draw(ctx) -> str:
-    scene = sim.scene("interface-up")
+def compute(ctx) -> dict:
+    """The run of the scene "interface-up" and its gap events on the interface contacts, with
+    the snapshots, compressions and peak ratios drawn (SI: s, m, m/s)."""
+    found = scene_run_with_events("interface-up")
+    scene, run, timeline = found["scene"], found["run"], found["timeline"]
     chain, at = scene.chain, scene.interface
-    v0 = float(scene.state.v.max())
-    gaps = qp.GapEvents()
-    run = sim.simulate(chain, scene.state, rtol=RTOL, stop=scene.stop,
-                       observers=[gaps])
     contacts = np.arange(at - 1 - SIDE, at + SIDE)
-    events = gaps.events
+    events = timeline[timeline["source"] == "gaps"]
     events = events[events["contact"].isin(contacts)].reset_index(drop=True)
     events["contact"] = events["contact"].astype(int)
-    ms = 1e3
-
-    fig, axes = ctx.figure(2, 2, figsize=(11, 8.2))
-    (snap, gap), (strobe, spacetime) = axes
 
     # (a) before and after: the incoming pulse, then (when the reflection passes bead at/2)
     # the leading and secondary transmitted pulses and the reflected one
     t_arrive = float(events["t"].iloc[0])
     t_after = reflection_ratio(run, at // 2)["t_out"]
-    beads = np.arange(chain.n_beads)
-    for t, label, colour in ((0.75 * t_arrive, "before", "0.35"), (t_after, "after", "tab:red")):
-        snap.plot(beads, run.velocities(t) * ms, color=colour, lw=1.2,
-                  label=f"{label}: t = {t * ms:.1f} ms")
     after = sim.State(run.displacements(t_after), run.velocities(t_after))
     (lead, *second), reflected = _pulse_peaks(chain, after, at)
     named = [(lead, "leading"), *((p, "secondary") for p in second), (reflected, "reflected")]
-    for p, label in named:
-        if p is not None:
-            snap.annotate(label, (p["peak"], p["v_peak"] * ms), ha="center", fontsize=8,
-                          xytext=(0, 6 if p["v_peak"] > 0 else -16), textcoords="offset points")
     # amplitudes from the peak velocities of single beads (refined on the dense output)
     probe_right, probe_left = at + 10, at // 2
     _, v_lead = qp.peak(run, probe_right)
     t_passed = qp.peak(run, probe_right + 10)[0]
     _, v_second = qp.peak(run, probe_right, after=t_passed)
-    reflection = reflection_ratio(run, probe_left)
-    snap.text(0.02, 0.97, f"bead {probe_right}: secondary / leading peak = {v_second / v_lead:.3f}\n"
-              f"bead {probe_left}: reflected / incoming peak = {reflection['ratio']:.3f}",
+
+    # (b) the signed compression of the interface contacts
+    times = np.linspace(0.6 * t_arrive, run.t_end, 1500)
+    compression = run.compressions(times)
+
+    # (c) the chain near the interface at each event (one row per event)
+    shown = np.arange(at - ZOOM, at + ZOOM)
+    v0 = float(scene.state.v.max())
+    interface = events[events["contact"] == at - 1]
+    t_open = float(interface.loc[interface["kind"] == "gap_open", "t"].iloc[0])
+    t_close = float(interface.loc[(interface["kind"] == "gap_close") & (interface["t"] > t_open),
+                                  "t"].iloc[0])
+    return {"run": run, "at": at, "n_beads": chain.n_beads, "contacts": contacts,
+            "exponents": chain.exponents[contacts], "events": events,
+            "snapshots": [(t, label, colour, run.velocities(t)) for t, label, colour in
+                          ((0.75 * t_arrive, "before", "0.35"), (t_after, "after", "tab:red"))],
+            "named": [(p["peak"], p["v_peak"], label) for p, label in named if p is not None],
+            "probe_right": probe_right, "probe_left": probe_left,
+            "peak_ratio": v_second / v_lead, "reflection": reflection_ratio(run, probe_left)["ratio"],
+            "times": times, "compression": {c: compression[c] for c in contacts},
+            "shown": shown, "v_events": run.velocities(events["t"].to_numpy())[shown].T / v0,
+            "t_open": t_open, "t_close": t_close}
+
+
+def plot(data, axes=None):
+    """The four panels; ``axes``, if given, a 2 x 2 array of them."""
+    run, at, events, contacts = data["run"], data["at"], data["events"], data["contacts"]
+    ms = 1e3
+    fig, axes = subplots(axes, 2, 2, figsize=(11, 8.2))
+    (snap, gap), (strobe, spacetime) = axes
+
+    # (a) before and after: the incoming pulse, then the leading and secondary transmitted
+    # pulses and the reflected one
+    beads = np.arange(data["n_beads"])
+    for t, label, colour, v in data["snapshots"]:
+        snap.plot(beads, v * ms, color=colour, lw=1.2, label=f"{label}: t = {t * ms:.1f} ms")
+    for peak, v_peak, label in data["named"]:
+        snap.annotate(label, (peak, v_peak * ms), ha="center", fontsize=8,
+                      xytext=(0, 6 if v_peak > 0 else -16), textcoords="offset points")
+    snap.text(0.02, 0.97, f"bead {data['probe_right']}: secondary / leading peak = "
+              f"{data['peak_ratio']:.3f}\n"
+              f"bead {data['probe_left']}: reflected / incoming peak = {data['reflection']:.3f}",
               transform=snap.transAxes, va="top", fontsize=8,
               bbox={"boxstyle": "round", "fc": "white", "ec": "0.7"})
     snap.axvline(at - 0.5, color="k", ls="--", lw=0.8)
@@ -80,12 +105,11 @@ def draw(ctx) -> str:
     snap.legend(loc="lower right")
 
     # (b) the signed compression of the interface contacts, with the detected events
-    times = np.linspace(0.6 * t_arrive, run.t_end, 1500)
-    compression = run.compressions(times)
+    times = data["times"]
     colours = dict(zip(contacts, ("tab:blue", "k", "tab:orange"), strict=True))
-    for c in contacts:
-        gap.plot(times * ms, compression[c] * 1e6, color=colours[c], lw=1.1,
-                 label=f"contact {c} (beads {c}|{c + 1}, n = {chain.exponents[c]:g})")
+    for c, n in zip(contacts, data["exponents"], strict=True):
+        gap.plot(times * ms, data["compression"][c] * 1e6, color=colours[c], lw=1.1,
+                 label=f"contact {c} (beads {c}|{c + 1}, n = {n:g})")
     for kind in ("gap_open", "gap_close"):
         rows = events[events["kind"] == kind]
         marker, colour = EVENT_MARKERS[kind]
@@ -98,10 +122,9 @@ def draw(ctx) -> str:
     gap.legend(loc="upper right", fontsize=7.5)
 
     # (c) the chain near the interface at each event (one row per event)
-    shown = np.arange(at - ZOOM, at + ZOOM)
-    v_events = run.velocities(events["t"].to_numpy())[shown].T / v0
-    image = strobe.pcolormesh(shown, np.arange(len(events)), v_events, shading="nearest",
-                              cmap="RdBu_r", norm=mcolors.SymLogNorm(linthresh=1e-4, vmin=-0.3, vmax=0.3))
+    image = strobe.pcolormesh(data["shown"], np.arange(len(events)), data["v_events"],
+                              shading="nearest", cmap="RdBu_r",
+                              norm=mcolors.SymLogNorm(linthresh=1e-4, vmin=-0.3, vmax=0.3))
     for k, row in events.iterrows():
         marker, _ = EVENT_MARKERS[row["kind"]]
         strobe.scatter(row["contact"] + 0.5, k, marker=marker, s=30, color="k", zorder=3)
@@ -119,15 +142,15 @@ def draw(ctx) -> str:
     spacetime.axvline(at - 0.5, color="k", ls="--", lw=0.8)
     spacetime.set_xlim(at - 25, at + 40)
     spacetime.set_title("space-time: secondary pulse and reflection leave as gaps close")
-    ctx.save(fig, NAME)
+    return fig
 
-    interface = events[events["contact"] == at - 1]
-    t_open = float(interface.loc[interface["kind"] == "gap_open", "t"].iloc[0])
-    t_close = float(interface.loc[(interface["kind"] == "gap_close") & (interface["t"] > t_open),
-                                  "t"].iloc[0])
+
+def key(data) -> str:
+    at, contacts, ms = data["at"], data["contacts"], 1e3
+    t_open, t_close = data["t_open"], data["t_close"]
     parts = [f"interface gap (beads {at - 1}|{at}) open {(t_close - t_open) * ms:.2f} ms "
              f"({t_open * ms:.2f} -> {t_close * ms:.2f} ms)"]
-    parts.append(f"secondary/leading peak {v_second / v_lead:.3f} (bead {probe_right}), "
-                 f"reflected/incoming {reflection['ratio']:.3f} (bead {probe_left})")
-    return "; ".join(parts) + f"; {len(events)} gap events on contacts {contacts[0]}..{contacts[-1]}"
-
+    parts.append(f"secondary/leading peak {data['peak_ratio']:.3f} (bead {data['probe_right']}), "
+                 f"reflected/incoming {data['reflection']:.3f} (bead {data['probe_left']})")
+    return "; ".join(parts) + (f"; {len(data['events'])} gap events on contacts "
+                               f"{contacts[0]}..{contacts[-1]}")

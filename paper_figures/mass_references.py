@@ -6,31 +6,17 @@ import numpy as np
 import scipy.signal
 
 import sim
+from paper_figures.context import subplots
 from quasiparticle.plots import run_time_axis, space_time
 from studies.interface import incoming_and_reflected, snapshot_pulses
+from studies.mass import colliding_run, container_run, mass_interface_run
 
 NAME = "mass_references"
 CAPTION = """Hertz chains (n = 2.5, SI, 0.11 m/s strikers): mass interfaces of ratio 8 and 1/8 (dashed),
 light beads inside heavy ones (a granular container), colliding solitary waves; colour = v / striker speed."""
-EXPONENT = 2.5
 MASS_RATIO = 8.0
 #: Snapshots searched for the incoming and the reflected pulse.
 SNAPSHOTS = 400
-#: Run lengths in units of the time the pulse takes to reach the interface: light -> heavy
-#: until the reflected pulse is back near the struck end, heavy -> light until the delayed
-#: second train has left the interface.
-DURATION = {MASS_RATIO: 2.2, 1.0 / MASS_RATIO: 3.2}
-
-
-def _reach(chain, state, bead):
-    """Time at which the pulse reaches ``bead`` (a run that keeps nothing)."""
-    return sim.simulate(chain, state, method="DOP853", rtol=1e-9, keep="none",
-                        stop=sim.PulseReaches(bead)).t_end
-
-
-def _dense(chain, state, t_end):
-    """A run to ``t_end`` that keeps its dense output (for the space-time diagram)."""
-    return sim.simulate(chain, state, t_end, method="DOP853", rtol=1e-9)
 
 
 def _reflected_fraction(run, at, t_at):
@@ -41,15 +27,6 @@ def _reflected_fraction(run, at, t_at):
     pulses = {t: snapshot_pulses(run.chain, sim.State(u[:, k], v[:, k])) for k, t in enumerate(times)}
     (_, incoming), (_, reflected) = incoming_and_reflected(pulses, at, t_at)
     return 0.0 if reflected is None else reflected["energy"] / incoming["energy"]
-
-
-def _interface(ratio, at, n_beads):
-    conv = sim.DISSERTATION_SI
-    chain, state = conv.scene("mass_interface", exponent=EXPONENT, mass_ratio=ratio, at=at,
-                              n_beads=n_beads)
-    t_at = _reach(chain, state, at)
-    run = _dense(chain, state, DURATION[ratio] * t_at)
-    return run, _reflected_fraction(run, at, t_at)
 
 
 def _trains(run, bead):
@@ -66,49 +43,59 @@ def _ratio(ratio):
     return f"{ratio:g}" if ratio >= 1 else f"1/{1 / ratio:g}"
 
 
-def draw(ctx) -> str:
-    conv = sim.DISSERTATION_SI
+def compute(ctx) -> dict:
+    """The four dense runs (n = 2.5, SI; shorter chains when quick), the reflected energy
+    fractions of the two mass interfaces and the pulse trains heavy -> light transmits."""
     n_beads, at = (100, 30) if ctx.quick else (150, 50)
-    fig, axes = ctx.figure(2, 2, figsize=(11, 8.4))
-    fractions = {}
-    for ax, ratio, label in ((axes[0, 0], MASS_RATIO, "light → heavy"),
-                             (axes[0, 1], 1.0 / MASS_RATIO, "heavy → light")):
-        run, fractions[label] = _interface(ratio, at, n_beads)
-        space_time(run, ax=ax)
-        ax.axvline(at + 0.5, color="k", ls="--", lw=1)
-        ax.set_title(f"{label}: m2/m1 = {_ratio(ratio)}, reflected energy "
-                     f"{fractions[label]:.1%}")
-        if ratio < 1:
-            t_trains, _ = _trains(run, at + 1)
-            delay = t_trains[1] - t_trains[0] if t_trains.size > 1 else np.nan
-            if t_trains.size > 1:
-                second = run_time_axis(run)(t_trains[1])   # where the map draws it
-                ax.annotate("delayed second train", xy=(at + 3, second),
-                            xytext=(at + 0.25 * (n_beads - at), second * 1.12),
-                            arrowprops={"arrowstyle": "->", "color": "k"}, fontsize=9,
-                            bbox={"boxstyle": "round", "fc": "white", "ec": "0.6"})
-
+    interfaces = []
+    for ratio, label in ((MASS_RATIO, "light → heavy"), (1.0 / MASS_RATIO, "heavy → light")):
+        run, t_at = mass_interface_run(ratio, at=at, n_beads=n_beads)
+        interfaces.append({"label": label, "ratio": ratio, "run": run,
+                           "fraction": _reflected_fraction(run, at, t_at),
+                           "trains": _trains(run, at + 1)[0] if ratio < 1 else None})
+    t_trains = interfaces[1]["trains"]
     # a granular container: light beads between heavy walls of beads
     inside = (at, at + (n_beads - at) // 2)
-    chain, state = conv.scene("container", n_beads=n_beads, exponent=EXPONENT, inside=inside,
-                              mass_ratio=1.0 / MASS_RATIO)
-    run = _dense(chain, state, 3.0 * _reach(chain, state, inside[0]))
-    space_time(run, ax=axes[1, 0])
+    return {"n_beads": n_beads, "at": at, "interfaces": interfaces, "inside": inside,
+            "delay": t_trains[1] - t_trains[0] if t_trains.size > 1 else np.nan,
+            "container": container_run(inside=inside, mass_ratio=1.0 / MASS_RATIO,
+                                       n_beads=n_beads),
+            "colliding": colliding_run(n_beads=n_beads)}
+
+
+def plot(data, axes=None):
+    """The four space-time maps; ``axes``, if given, a 2 x 2 array of them."""
+    n_beads, at, inside = data["n_beads"], data["at"], data["inside"]
+    fig, axes = subplots(axes, 2, 2, figsize=(11, 8.4))
+    for ax, found in zip((axes[0, 0], axes[0, 1]), data["interfaces"], strict=True):
+        run, ratio = found["run"], found["ratio"]
+        space_time(run, ax=ax)
+        ax.axvline(at + 0.5, color="k", ls="--", lw=1)
+        ax.set_title(f"{found['label']}: m2/m1 = {_ratio(ratio)}, reflected energy "
+                     f"{found['fraction']:.1%}")
+        if ratio < 1 and found["trains"].size > 1:
+            second = run_time_axis(run)(found["trains"][1])   # where the map draws it
+            ax.annotate("delayed second train", xy=(at + 3, second),
+                        xytext=(at + 0.25 * (n_beads - at), second * 1.12),
+                        arrowprops={"arrowstyle": "->", "color": "k"}, fontsize=9,
+                        bbox={"boxstyle": "round", "fc": "white", "ec": "0.6"})
+
+    # a granular container: light beads between heavy walls of beads
+    space_time(data["container"], ax=axes[1, 0])
     for edge in inside:
         axes[1, 0].axvline(edge - 0.5, color="k", ls="--", lw=1)
     axes[1, 0].set_title(f"container: beads {inside[0]}-{inside[1] - 1} are "
                          f"{MASS_RATIO:g}x lighter")
 
     # two solitary waves meet in the middle
-    chain = conv.chain("uniform", exponent=EXPONENT, n_beads=n_beads)
-    t_half = _reach(chain, conv.striker(chain), n_beads // 2)
-    run = _dense(chain, sim.two_strikers(chain, conv.striker_velocity), 1.9 * t_half)
-    space_time(run, ax=axes[1, 1])
+    space_time(data["colliding"], ax=axes[1, 1])
     axes[1, 1].set_title("colliding solitary waves (strikers at both ends)")
     for ax in axes.flat:
         ax.grid(False)
-    ctx.save(fig, NAME)
-    return ("reflected energy fraction at a mass interface (ratio 8, n = 2.5): "
-            + ", ".join(f"{k} {f:.3f}" for k, f in fractions.items())
-            + f"; heavy → light second train {delay * 1e3:.2f} ms after the first")
+    return fig
 
+
+def key(data) -> str:
+    return ("reflected energy fraction at a mass interface (ratio 8, n = 2.5): "
+            + ", ".join(f"{f['label']} {f['fraction']:.3f}" for f in data["interfaces"])
+            + f"; heavy → light second train {data['delay'] * 1e3:.2f} ms after the first")

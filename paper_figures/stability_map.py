@@ -37,18 +37,26 @@ def cell_text(cell) -> str:
     return f"{e:.0e}" if e >= 1e-99 else "0"
 
 
-def draw(ctx) -> str:
+def compute(ctx) -> dict:
+    """The stability study's table, its outcome counts and its unflagged failures."""
     table = ctx.table("stability")
-    ctx.save(plot_map(table), NAME)
-    counts = table["outcome"].value_counts()
-    flagged = len(stability.inconsistent(table))
+    return {"table": table, "counts": table["outcome"].value_counts(),
+            "flagged": len(stability.inconsistent(table))}
+
+
+def plot(data, axes=None):
+    return plot_map(data["table"], ax=axes)
+
+
+def key(data) -> str:
+    counts = data["counts"]
     return (f"{counts.get('ok', 0)} ok, {counts.get('inaccurate', 0)} inaccurate, "
-            f"{counts.get('failed', 0)} failed cells; {flagged} failures returned unflagged")
+            f"{counts.get('failed', 0)} failed cells; {data['flagged']} failures returned unflagged")
 
 
-def plot_map(table: pd.DataFrame):
+def plot_map(table: pd.DataFrame, ax=None):
     """The categorical stability map (green ok, amber inaccurate, red failed) of the study's
-    ``table`` (:func:`studies.stability.run`); returns the Figure.
+    ``table`` (:func:`studies.stability.run`), on a new figure or on ``ax``; returns the Figure.
     """
     rows, cases, cells = stability.outcome_matrix(table)
     code = np.full((len(rows), len(cases)), np.nan)
@@ -59,7 +67,10 @@ def plot_map(table: pd.DataFrame):
     cmap = ListedColormap([COLOURS[o] for o in stability.OUTCOMES]).with_extremes(bad="#dddddd")
     height = 1.6 + 0.3 * len(rows)
     width = 3.2 + 1.15 * len(cases)
-    fig, ax = plt.subplots(figsize=(width, height), layout="constrained")
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(width, height), layout="constrained")
+    else:
+        fig = ax.figure
     ax.imshow(np.ma.masked_invalid(code), cmap=cmap, vmin=-0.5, vmax=2.5, aspect="auto",
               interpolation="nearest")
     for i, line in enumerate(cells):

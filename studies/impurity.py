@@ -140,6 +140,46 @@ def run_point(*, n, n_imp, s, at=60, n_beads=None, rtol=1e-9, v0=None) -> dict:
             "wall_time": time.perf_counter() - started}
 
 
+#: The passage run stops when the pulse is this many beads before the far end.
+PASSAGE_MARGIN = 8
+
+
+def passage_run(*, n, n_imp, s, at=60, n_beads=120) -> sim.Run:
+    """The struck chain with ``s`` impurity contacts while its pulse passes them, dense output.
+
+    The chain of exponent ``n`` whose contacts ``at .. at+s-1`` have exponent ``n_imp`` (the
+    scene of :func:`run_point`, SI convention, 0.11 m/s striker), run by DOP853 (rtol 1e-9)
+    until the transmitted pulse reaches bead ``n_beads - PASSAGE_MARGIN``: the incoming pulse
+    at the probe bead ``at - PROBE_BACK``, the impurity beads' motion and, where the
+    impurity reflects early enough, the reflected pulse are all on its dense output.
+
+    Parameters
+    ----------
+    n, n_imp : float
+        Exponents of the chain and of the impurity contacts (> 2).
+    s : int
+        Number of impurity contacts (>= 1).
+    at : int
+        First impurity bead.
+    n_beads : int
+        Chain length.
+
+    Returns
+    -------
+    sim.Run
+        The run (times in s, velocities in m/s), its dense output kept.
+    """
+    for name, value in (("n", n), ("n_imp", n_imp)):
+        if not value > 2:
+            raise ValueError(f"{name} must be > 2 (a solitary wave needs n > 2); got {value}")
+    if not PROBE_BACK < at < n_beads - PASSAGE_MARGIN - s:
+        raise ValueError(f"at must leave room for the probe and the transmitted pulse; got "
+                         f"at={at}, n_beads={n_beads}")
+    chain, state = sim.DISSERTATION_SI.scene("impurity", n=n, n_imp=n_imp, at=at, s=s,
+                                             n_beads=n_beads)
+    return sim.simulate(chain, state, method="DOP853", rtol=1e-9,
+                        stop=sim.PulseReaches(n_beads - PASSAGE_MARGIN))
+
 class PulsesMeasured(sim.StopRule):
     """Fires once the transmitted pulse has reached bead ``far`` and a reflected pulse has
     passed bead ``probe``: its backward speed rose above ``floor`` (m/s) and has fallen back

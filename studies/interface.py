@@ -45,6 +45,7 @@ import pandas as pd
 import scipy.optimize
 import scipy.stats
 
+import quasiparticle as qp
 import sim
 from quasiparticle.pulses import segment_pulses
 from studies.claims import claim_row, claims_frame, not_measured, successful
@@ -541,6 +542,68 @@ def _claim_raised(ok) -> dict:
     else:
         verdict, why = "not measured", "the interval holds 0: this grid does not resolve the sign"
     return claim_row("C6.4", quantity, fit.slope, low, high, "< 0", verdict, f"{why}; {method}")
+
+
+# ------------------------------------------------------------ the described interfaces in detail
+#: The named scenes of the two interfaces the dissertation describes (:func:`sim.scene`):
+#: 3.0 -> 3.5 and 3.0 -> 2.5 at bead 50 of 150.
+SCENES = ("interface-up", "interface-down")
+#: Relative tolerance (DOP853) of their runs: at 1e-9 the contact clusters of interface-up
+#: fragment differently (24 lives, not 13).
+SCENE_RTOL = 1e-10
+
+
+def scene_run_with_events(name, *, rtol=SCENE_RTOL) -> dict:
+    """A named interface scene run to its stop rule, with the events its detectors found.
+
+    The scene (SI convention: steel beads, a 0.11 m/s striker at bead 0) is run by DOP853
+    until its leading pulse reaches the last tenth of the chain (the scene's stop rule),
+    watched by the gap detector and both cluster detectors (:class:`quasiparticle.GapEvents`,
+    :class:`quasiparticle.ContactClusters`, :class:`quasiparticle.CollectiveClusters`, with
+    their default settings). The detectors only watch: the run is the one without them.
+
+    Parameters
+    ----------
+    name : str
+        One of :data:`SCENES`.
+    rtol : float
+        Relative tolerance of the run.
+
+    Returns
+    -------
+    dict
+        ``scene`` : sim.Scene
+            The chain, the initial state, the stop rule and ``interface`` (its first bead of
+            the second medium).
+        ``run`` : sim.Run
+            The run, its dense output kept (times in s, displacements in m, velocities in m/s).
+        ``timeline`` : pandas.DataFrame
+            Every event of the three detectors, time-ordered (``t`` in s; schema of
+            :mod:`quasiparticle.detector`), the gap detector's first; ``source`` names the
+            detector ("gaps", "contact_clusters", "collective_clusters").
+        ``clusters`` : pandas.DataFrame
+            One row per cluster life, the contact clusters' then the collective ones'
+            (``kind``: "contact" or "collective"; :data:`quasiparticle.clusters.CLUSTER_COLUMNS`:
+            times in s, masses in kg, ``mean_speed`` in m/s), and ``contact_time``: the
+            two-body contact time (s) of the life's beads at its mean speed, the time scale
+            a collective cluster's life is measured in
+            (:meth:`quasiparticle.CollectiveClusters.time_scale`; NaN at no speed).
+        ``genealogy`` : networkx.DiGraph
+            The cluster lives of both kinds (nodes, with the columns of ``clusters``) and
+            their ``merge`` and ``split`` edges (``kind``, ``t`` in s).
+    """
+    if name not in SCENES:
+        raise ValueError(f"name must be one of {SCENES}; got {name!r}")
+    scene = sim.scene(name)
+    collective = qp.CollectiveClusters()
+    analysis = qp.Analysis([qp.GapEvents(), qp.ContactClusters(), collective])
+    run = sim.simulate(scene.chain, scene.state, rtol=rtol, stop=scene.stop, observers=[analysis])
+    clusters = analysis.clusters
+    clusters["contact_time"] = [
+        collective.time_scale(int(c.first), int(c.last), float(c.mean_speed))
+        if c.mean_speed > 0 else math.nan for c in clusters.itertuples()]
+    return {"scene": scene, "run": run, "timeline": analysis.timeline, "clusters": clusters,
+            "genealogy": analysis.genealogy}
 
 
 #: The study's contract (:class:`studies.study.Study`); ``STUDY.run`` makes its table.

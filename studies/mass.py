@@ -302,6 +302,126 @@ def _mass_dimer(*, eps, n, n_beads, **_):
 _MEASURE = {"interface": _interface, "container": _container, "tapered": _tapered,
             "mass_disorder": _mass_disorder, "colliding": _colliding, "mass_dimer": _mass_dimer}
 
+# ------------------------------------------------------------ the reference scenes, whole
+#: Dense runs of the reference scenes (:func:`mass_interface_run`, :func:`container_run`,
+#: :func:`colliding_run`): DOP853 at this relative tolerance.
+REFERENCE_RTOL = 1e-9
+#: Length of a mass interface's dense run, in units of the time the pulse takes to reach the
+#: interface: light -> heavy until the reflected pulse is back near the struck end, heavy ->
+#: light until the delayed second train has left the interface.
+INTERFACE_DURATION = {"light_to_heavy": 2.2, "heavy_to_light": 3.2}
+#: Length of a container's dense run, in units of the time the pulse takes to reach it, and
+#: of the colliding waves' run, in units of the time one pulse takes to the middle.
+CONTAINER_DURATION = 3.0
+COLLIDING_DURATION = 1.9
+
+
+def _arrival(chain, state, bead):
+    """Time (s) at which the pulse reaches ``bead`` (half the fastest bead's speed), from a
+    run that keeps nothing."""
+    return sim.simulate(chain, state, method="DOP853", rtol=REFERENCE_RTOL, keep="none",
+                        stop=sim.PulseReaches(bead)).t_end
+
+
+def _dense(chain, state, t_end):
+    """A run to ``t_end`` (s) that keeps its dense output."""
+    return sim.simulate(chain, state, t_end, method="DOP853", rtol=REFERENCE_RTOL)
+
+
+def mass_interface_run(mass_ratio, *, at=50, n_beads=150, n=EXPONENT) -> tuple[sim.Run, float]:
+    """A struck mass interface, whole: the run with its dense output, and when the pulse
+    reaches the interface.
+
+    The scene of :func:`run_point` (kind ``interface``; SI convention, a 0.11 m/s striker at
+    bead 0), run by DOP853 (rtol :data:`REFERENCE_RTOL`) for :data:`INTERFACE_DURATION` times
+    the time its pulse takes to reach bead ``at``.
+
+    Parameters
+    ----------
+    mass_ratio : float
+        Mass of beads ``at + 1 ..`` over the bead mass (> 0; > 1: light -> heavy).
+    at : int
+        Last bead of the struck medium (:meth:`sim.Chain.mass_interface`).
+    n_beads : int
+        Chain length.
+    n : float
+        Contact exponent (> 2).
+
+    Returns
+    -------
+    (sim.Run, float)
+        The run (times in s, velocities in m/s) and the time (s) at which the pulse reached
+        bead ``at`` (half the fastest bead's speed).
+    """
+    ratio = _positive("mass_ratio", mass_ratio)
+    chain, state = sim.DISSERTATION_SI.scene("mass_interface", exponent=n, mass_ratio=ratio,
+                                             at=at, n_beads=n_beads)
+    t_at = _arrival(chain, state, at)
+    duration = INTERFACE_DURATION["light_to_heavy" if ratio > 1 else "heavy_to_light"]
+    return _dense(chain, state, duration * t_at), t_at
+
+
+def container_run(*, inside, mass_ratio, n_beads=CONTAINER_BEADS, n=EXPONENT) -> sim.Run:
+    """A struck granular container, whole: the run with its dense output.
+
+    Beads ``inside[0] .. inside[1] - 1`` have ``mass_ratio`` times the mass (the scene of
+    :func:`run_point`'s ``container``, with its section given; SI convention, a 0.11 m/s
+    striker at bead 0), run by DOP853 (rtol :data:`REFERENCE_RTOL`) for
+    :data:`CONTAINER_DURATION` times the time the pulse takes to reach the container.
+
+    Parameters
+    ----------
+    inside : (int, int)
+        First bead of the container and the bead after its last.
+    mass_ratio : float
+        Mass of the beads inside over the bead mass (> 0; < 1: light beads inside heavy ones).
+    n_beads : int
+        Chain length.
+    n : float
+        Contact exponent (> 2).
+
+    Returns
+    -------
+    sim.Run
+        The run (times in s, velocities in m/s).
+    """
+    ratio = _positive("mass_ratio", mass_ratio)
+    first, stop = (int(b) for b in inside)
+    if not 0 < first < stop < n_beads:
+        raise ValueError(f"inside must be (first, stop) with 0 < first < stop < n_beads; "
+                         f"got {inside} in {n_beads} beads")
+    chain, state = sim.DISSERTATION_SI.scene("container", n_beads=n_beads, exponent=n,
+                                             inside=(first, stop), mass_ratio=ratio)
+    return _dense(chain, state, CONTAINER_DURATION * _arrival(chain, state, first))
+
+
+def colliding_run(*, n_beads=100, n=EXPONENT) -> sim.Run:
+    """Two solitary waves that meet in the middle, whole: the run with its dense output.
+
+    A uniform chain struck at both ends by equal strikers (0.11 m/s, SI convention; the scene
+    of :func:`run_point`'s ``colliding``), run by DOP853 (rtol :data:`REFERENCE_RTOL`) for
+    :data:`COLLIDING_DURATION` times the time the pulse of one striker takes to reach the
+    middle bead: the waves meet, pass through each other and travel on.
+
+    Parameters
+    ----------
+    n_beads : int
+        Chain length.
+    n : float
+        Contact exponent (> 2).
+
+    Returns
+    -------
+    sim.Run
+        The run (times in s, velocities in m/s).
+    """
+    conv = sim.DISSERTATION_SI
+    chain = conv.chain("uniform", exponent=n, n_beads=n_beads)
+    t_half = _arrival(chain, conv.striker(chain), n_beads // 2)
+    return _dense(chain, sim.two_strikers(chain, conv.striker_velocity),
+                  COLLIDING_DURATION * t_half)
+
+
 #: The full grid's ranges.
 GRID_RATIOS = (1 / 8, 1 / 4, 1 / 2, 2.0, 4.0, 8.0)
 GRID_Q = (0.0, 0.01, 0.02, 0.03, 0.05)

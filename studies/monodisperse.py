@@ -57,29 +57,62 @@ def default_beads(n) -> int:
     return 400 if n < 2.5 else 200
 
 
-def run_point(*, n, n_beads=None) -> dict:
-    """One exponent: the formed wave's speed, shape and length against the continuum; one row."""
+def _validated(n, n_beads) -> int:
+    """The chain length of exponent ``n`` (default :func:`default_beads`), checked."""
     if not n > 2:
         raise ValueError(f"n must be > 2 (a solitary wave needs n > 2); got {n}")
     n_beads = default_beads(n) if n_beads is None else int(n_beads)
     if n_beads < 60:
         raise ValueError(f"n_beads must be at least 60 for the wave to form; got {n_beads}")
-    conv = sim.DISSERTATION_SI
-    chain, state = conv.scene("uniform", exponent=float(n), n_beads=n_beads)
-    started = time.perf_counter()
+    return n_beads
+
+
+def _sampled_run(chain, state, *, snapshot, raise_on_failure=True):
+    """The study's sampled run of the struck chain: ``(probe, run)``.
+
+    A DOP853 run finds when the pulse reaches bead ``N - 20``; a Blanes-Moan run with
+    ``PER_BEAD`` steps per bead transit to that time samples the beads ``[N/2, N - 20)`` at
+    every step end (``probe.t``, ``probe.v``) and, with ``snapshot``, keeps the whole chain
+    once the peak is mid-way (the fixed step is shortened once to land on that time).
+    """
+    n_beads = chain.n_beads
     last = n_beads - 20
     arrival = sim.simulate(chain, state, method="DOP853", rtol=1e-9, keep="none",
                            stop=sim.PulseReaches(last))
     first = n_beads // 2
-    beads = np.arange(first, last)
-    probe = sim.Probe(beads=beads, times=[arrival.t_end * (first + last) / 2 / last])
+    times = [arrival.t_end * (first + last) / 2 / last] if snapshot else []
+    probe = sim.Probe(beads=np.arange(first, last), times=times)
     run = sim.simulate(chain, state, arrival.t_end, method="blanes_moan",
                        dt=arrival.t_end / last / PER_BEAD, keep="none", observers=[probe],
-                       energy_tol=1e-4, raise_on_failure=False)
+                       energy_tol=1e-4, raise_on_failure=raise_on_failure)
+    return probe, run
+
+
+def rebounding_beads(v, v0) -> int:
+    """The beads of the chain's first half moving backwards faster than ``REBOUND v0``.
+
+    Parameters
+    ----------
+    v : array_like, shape (N,)
+        Bead velocities at the end of a run, m/s.
+    v0 : float
+        Striker speed, m/s.
+    """
+    v = np.asarray(v, dtype=float)
+    return int(np.sum(v[:v.size // 2] < -REBOUND * v0))
+
+
+def run_point(*, n, n_beads=None) -> dict:
+    """One exponent: the formed wave's speed, shape and length against the continuum; one row."""
+    n_beads = _validated(n, n_beads)
+    conv = sim.DISSERTATION_SI
+    chain, state = conv.scene("uniform", exponent=float(n), n_beads=n_beads)
+    started = time.perf_counter()
+    probe, run = _sampled_run(chain, state, snapshot=True, raise_on_failure=False)
     d, m, a = float(chain.diameters[0]), float(chain.masses[0]), float(chain.prefactors[0])
     t, v = probe.t, probe.v
     peak_t, peak_v = sampled_peaks(t, v)
-    x = beads.astype(float)                       # positions in bead diameters
+    x = probe.beads.astype(float)                 # positions in bead diameters
     ok = np.isfinite(peak_t)
     slope = np.polyfit(peak_t[ok], x[ok], 1)[0]   # beads per second
     v_max = float(np.median(peak_v[ok]))
@@ -94,9 +127,69 @@ def run_point(*, n, n_beads=None) -> dict:
             "v_max_over_v0": v_max / v0, "L_fit": collapse["wavelength"],
             "L_excited": int(excited_beads(overlaps).sum()),
             "L_continuum": float(nesterenko_wavelength(n)), "misfit": collapse["misfit"],
-            "rebounding": int(np.sum(run.final_state.v[:n_beads // 2] < -REBOUND * v0)),
+            "rebounding": rebounding_beads(run.final_state.v, v0),
             "energy_error": float(abs(run.energy_error_max)), "status": run.status.value,
             "wall_time": time.perf_counter() - started}
+
+
+def formed_wave_samples(n, n_beads=None) -> dict:
+    """The formed wave's velocity samples: the sampled run of :func:`run_point`.
+
+    The same two runs (DOP853 to the pulse at bead ``N - 20``, then Blanes-Moan with
+    ``PER_BEAD`` steps per bead transit sampling the beads ``[N/2, N - 20)`` at every step
+    end), without the mid-way snapshot, which would shorten one step.
+
+    Parameters
+    ----------
+    n : float
+        Contact exponent (> 2).
+    n_beads : int, optional
+        Chain length (at least 60; default :func:`default_beads`).
+
+    Returns
+    -------
+    dict
+        ``t`` (K,): the step-end times, s; ``v`` (K, B): the sampled beads' velocities,
+        m/s; ``x`` (B,): their positions, bead diameters; ``chain``: the struck
+        :class:`sim.Chain` (SI convention); ``energy_error``: the sampled run's largest
+        relative energy error.
+    """
+    n_beads = _validated(n, n_beads)
+    chain, state = sim.DISSERTATION_SI.scene("uniform", exponent=float(n), n_beads=n_beads)
+    probe, run = _sampled_run(chain, state, snapshot=False)
+    return {"t": probe.t, "v": probe.v, "x": probe.beads.astype(float), "chain": chain,
+            "energy_error": float(abs(run.energy_error_max))}
+
+
+#: The formation run stops when the pulse is this many beads before the far end.
+FORMATION_MARGIN = 8
+
+
+def formation_run(n, n_beads) -> sim.Run:
+    """The struck chain of exponent ``n`` while its solitary wave forms, with dense output.
+
+    The uniform chain of the SI convention (steel, 0.11 m/s striker at bead 0), run by
+    DOP853 (rtol 1e-9) until the pulse reaches bead ``n_beads - FORMATION_MARGIN``.
+
+    Parameters
+    ----------
+    n : float
+        Contact exponent (> 2).
+    n_beads : int
+        Chain length (more than ``FORMATION_MARGIN``).
+
+    Returns
+    -------
+    sim.Run
+        The run (times in s, velocities in m/s), its dense output kept.
+    """
+    if not n > 2:
+        raise ValueError(f"n must be > 2 (a solitary wave needs n > 2); got {n}")
+    if not int(n_beads) > FORMATION_MARGIN:
+        raise ValueError(f"n_beads must exceed {FORMATION_MARGIN}; got {n_beads}")
+    chain, state = sim.DISSERTATION_SI.scene("uniform", exponent=n, n_beads=int(n_beads))
+    return sim.simulate(chain, state, method="DOP853", rtol=1e-9,
+                        stop=sim.PulseReaches(int(n_beads) - FORMATION_MARGIN))
 
 
 def default_grid(*, quick=False) -> list[dict]:

@@ -81,6 +81,61 @@ def run_point(*, dn, sigma, seed, background=False) -> dict:
             "background": bool(background), **row}
 
 
+
+def noisy_interface_chain(*, dn, sigma, seed, at=50, n_beads=150):
+    """The chain and striker state of one noisy interface, as :func:`run_point` runs it.
+
+    Parameters
+    ----------
+    dn : float
+        Exponent step of the interface 3.0 -> 3.0 + dn at bead ``at``.
+    sigma : float
+        Noise relative to ``|dn|``: every contact exponent gets Gaussian noise of standard
+        deviation ``sigma |dn|`` (:func:`studies.interface.noisy_chain`, kept above its floor).
+    seed : int
+        Seed of the noise.
+    at, n_beads : int
+        First bead of the second medium, and chain length.
+
+    Returns
+    -------
+    (sim.Chain, sim.State)
+        The noisy chain (SI convention) and the struck state (0.11 m/s at bead 0).
+    """
+    chain, state = sim.DISSERTATION_SI.scene("interface", n1=N1, n2=N1 + dn, at=at,
+                                             n_beads=n_beads)
+    return interface.noisy_chain(chain, sigma * abs(dn), seed), state
+
+
+#: An example run lasts the time the striker's pulse takes over this many times ``at`` beads
+#: of the first medium: it reaches the interface, and what the noise scatters travels on.
+EXAMPLE_TRANSITS = 2.3
+
+
+def noisy_interface_run(*, dn, sigma, seed, at=50, n_beads=150,
+                        transits=EXAMPLE_TRANSITS) -> sim.Run:
+    """One noisy interface (:func:`noisy_interface_chain`) run with its dense output kept.
+
+    DOP853 (rtol 1e-8, at most 2 000 000 steps) for ``transits * at`` bead transits of the
+    first medium (``sim.DISSERTATION_SI.transit(3.0)`` each, s).
+
+    Parameters
+    ----------
+    dn, sigma, seed, at, n_beads
+        The interface and its noise, as in :func:`noisy_interface_chain`.
+    transits : float
+        Length of the run, in units of the time the pulse takes over ``at`` beads of the first
+        medium.
+
+    Returns
+    -------
+    sim.Run
+        The run (times in s, velocities in m/s).
+    """
+    chain, state = noisy_interface_chain(dn=dn, sigma=sigma, seed=seed, at=at, n_beads=n_beads)
+    t_end = transits * sim.DISSERTATION_SI.transit(N1) * at
+    return sim.simulate(chain, state, t_end, method="DOP853", rtol=1e-8, max_steps=2_000_000)
+
 # ------------------------------------------------------------------------ the search
 def sigma_of(x: float) -> float:
     """The noise ``sigma / |dn|`` at ``x = log10(sigma)``, to :data:`SIGMA_DIGITS` digits."""

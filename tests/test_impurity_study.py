@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from quasiparticle.waves import reflection_ratio
 from studies import impurity
 
 
@@ -58,3 +59,15 @@ def test_amplitude_runs_the_impurity_at_each_striker_speed():
         amplitude.run_point(kind="granite", v0=0.1)
     with pytest.raises(ValueError, match="velocity must be > 0"):
         impurity.run_point(n=4.0, n_imp=2.5, s=1, v0=-1.0)
+
+
+def test_a_passage_run_reflects_a_soft_impurity_as_a_two_bead_body():
+    at, n_beads = 20, 60
+    run = impurity.passage_run(n=4.0, n_imp=2.5, s=1, at=at, n_beads=n_beads)
+    assert run.status.value == "success" and abs(run.energy_error_max) < 1e-6
+    assert np.argmax(run.final_state.v) >= n_beads - impurity.PASSAGE_MARGIN - 1
+    r = reflection_ratio(run, at - impurity.PROBE_BACK)
+    assert r["v_out"] < 0 < r["v_in"]
+    assert abs(r["ratio"]) == pytest.approx(1 / 3, rel=0.03)   # s / (s + 2), s = 1
+    with pytest.raises(ValueError, match="room"):
+        impurity.passage_run(n=4.0, n_imp=2.5, s=1, at=55, n_beads=n_beads)

@@ -7,6 +7,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+import sim
 from qp.cli import main as qp_main
 from studies import interface
 from studies.tables import read_table, write_table
@@ -144,3 +145,24 @@ def test_noise_perturbs_the_exponents_reproducibly():
     assert a["E_refl_frac"] == b["E_refl_frac"] > 0     # noise alone reflects
     with pytest.raises(ValueError, match="noise must be"):
         interface.run_point(n1=3.0, n2=3.0, noise=-0.1)
+
+
+def test_a_named_interface_scene_runs_to_its_stop_bead_and_its_detectors_find_the_cluster():
+    found = interface.scene_run_with_events("interface-down")
+    run, scene = found["run"], found["scene"]
+    assert run.status == sim.Status.SUCCESS and run.stop_reason == sim.StopReason.PULSE_REACHED
+    assert abs(run.energy_error_max) < 1e-8
+    # the stop rule fired on its crossing: the stop bead at half the fastest bead's speed
+    v = np.abs(run.velocities(run.t_end))
+    assert v[scene.stop.bead] == pytest.approx(0.5 * v.max(), rel=1e-6)
+    assert set(found["timeline"]["source"]) == {"gaps", "contact_clusters", "collective_clusters"}
+    # 3.0 -> 2.5: beads just behind the interface move as one for longer than their contact time
+    clusters = found["clusters"]
+    collective = clusters[clusters["kind"] == "collective"]
+    big = collective.sort_values("max_mass").iloc[-1]
+    assert scene.interface - 1 <= big["first"] <= scene.interface + 1 < big["last"]
+    end = big["t_death"] if np.isfinite(big["t_death"]) else run.t_end
+    assert end - big["t_birth"] >= big["contact_time"] > 0
+    assert found["genealogy"].number_of_nodes() == len(clusters)
+    with pytest.raises(ValueError, match="name must be one of"):
+        interface.scene_run_with_events("hertz")

@@ -6,6 +6,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
+import sim
 from studies import mass
 
 
@@ -104,3 +105,25 @@ def test_every_column_is_present_and_unused_parameters_are_nan():
     row = mass.run_point(kind="colliding", n_beads=70)
     assert list(row) == list(mass.COLUMNS)
     assert math.isnan(row["eps"]) and math.isnan(row["gamma"])
+
+
+def test_the_reference_runs_conserve_energy_and_show_the_mass_effects():
+    v0 = sim.DISSERTATION_SI.striker_velocity
+    up, t_at = mass.mass_interface_run(8.0, at=30, n_beads=60)
+    assert up.t_end == pytest.approx(mass.INTERFACE_DURATION["light_to_heavy"] * t_at, rel=1e-12)
+    assert 0 < t_at and abs(up.energy_error_max) < 1e-6
+    # light -> heavy: a strong pulse comes back on the struck side
+    assert up.velocities(up.t_end)[:30].min() < -0.3 * v0
+    # light beads inside heavy ones: thrown faster than the striker, the heavy walls never are
+    container = mass.container_run(inside=(20, 40), mass_ratio=1 / 8, n_beads=60)
+    v = np.abs(container.velocities(np.linspace(0.0, container.t_end, 200)))
+    assert abs(container.energy_error_max) < 1e-6
+    assert v[20:40].max() > 1.2 * v0 and v[40:].max() < v0 * (1 + 1e-9)
+    # equal strikers at both ends: the motion stays mirrored (v_i = -v_(N-1-i)), and after
+    # the collision each wave has passed into the other half
+    colliding = mass.colliding_run(n_beads=60)
+    v = colliding.velocities(colliding.t_end)
+    assert abs(colliding.energy_error_max) < 1e-6
+    assert np.abs(v + v[::-1]).max() < 1e-6 * v0 and v[:30].min() < -0.5 * v0
+    with pytest.raises(ValueError, match="inside must be"):
+        mass.container_run(inside=(40, 20), mass_ratio=0.5, n_beads=60)

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 import sim
-from quasiparticle.waves import continuum_shape, shape_collapse, wave_speed
+from quasiparticle.theory import nesterenko_speed
+from quasiparticle.waves import continuum_shape, sampled_peaks, shape_collapse, wave_speed
 from studies import monodisperse
 
 
@@ -40,6 +41,32 @@ def test_the_claims_of_two_exponents_come_from_their_rows(rows):
     # two exponents: no trend of the misfit, no end intervals of the wavelengths
     assert (claims.loc[["C5.2", "C5.3"], "verdict"] == "not measured").all()
 
+
+
+def test_the_formed_wave_samples_are_the_study_run_and_near_the_continuum(rows):
+    samples = monodisperse.formed_wave_samples(2.5, 200)
+    t, v, x, chain = samples["t"], samples["v"], samples["x"], samples["chain"]
+    assert samples["energy_error"] < 1e-4 and v.shape == (t.size, x.size) and x[0] == 100
+    peak_t, peak_v = sampled_peaks(t, v)
+    ok = np.isfinite(peak_t)
+    speed = shape_collapse(t, v, x, 2.5, np.polyfit(peak_t[ok], x[ok], 1)[0])["speed"]
+    d = float(chain.diameters[0])
+    # the study's run (which only adds a snapshot), and the continuum's speed within 2%
+    assert speed * d == pytest.approx(rows.loc[2.5, "V_fit"], rel=1e-5)
+    v_c = nesterenko_speed(2.5, float(chain.prefactors[0]), float(chain.masses[0]), d,
+                           float(np.median(peak_v[ok])))
+    assert speed * d == pytest.approx(v_c, rel=0.02)
+
+
+def test_the_formation_run_carries_the_pulse_to_its_bead_and_the_struck_end_rebounds():
+    n_beads = 60
+    run = monodisperse.formation_run(2.5, n_beads)
+    assert run.status.value == "success" and abs(run.energy_error_max) < 1e-6
+    v = run.final_state.v
+    assert np.argmax(v) >= n_beads - monodisperse.FORMATION_MARGIN - 1
+    # the struck end moves back, ever slower along the chain (fragmentation)
+    assert (np.diff(-v[:6]) < 0).all() and v[0] < -monodisperse.REBOUND * 0.11
+    assert monodisperse.rebounding_beads(v, 0.11) == int(np.sum(v[:30] < -1.1e-4))
 
 def test_shape_collapse_recovers_a_synthetic_wave():
     x = np.arange(20, 40, dtype=float)

@@ -5,6 +5,7 @@ The point functions here are cheap stand-ins with a crossing at a known place; t
 of the real points is tested in test_interface_study.py and test_impurity_study.py.
 """
 
+import dataclasses
 import math
 
 import numpy as np
@@ -143,7 +144,8 @@ def test_a_reflection_under_the_noise_at_the_smallest_sigma_stands_out_nowhere()
 
 
 def test_the_perturbation_search_brackets_the_threshold_to_its_resolution(monkeypatch):
-    monkeypatch.setattr(perturbation, "run_point", noisy_interface)
+    monkeypatch.setattr(perturbation, "STUDY",
+                        dataclasses.replace(perturbation.STUDY, run_point=noisy_interface))
     monkeypatch.setattr(perturbation, "SEEDS", (1, 2, 3))
     table = perturbation.STUDY.run(workers=1)
     assert {"coarse", "refined"} <= set(table["stage"])
@@ -158,7 +160,7 @@ def test_the_perturbation_search_brackets_the_threshold_to_its_resolution(monkey
 
 
 def test_a_perturbation_study_whose_points_fail_answers_not_measured(monkeypatch):
-    monkeypatch.setattr(perturbation, "run_point", failing)
+    monkeypatch.setattr(perturbation, "STUDY", dataclasses.replace(perturbation.STUDY, run_point=failing))
     table = perturbation.STUDY.run(quick=True, workers=1)
     assert (table["status"] == "exception").all()
     assert perturbation.thresholds(table).empty
@@ -167,6 +169,32 @@ def test_a_perturbation_study_whose_points_fail_answers_not_measured(monkeypatch
     assert (claims["verdict"] == "not measured").all() and len(claims) == 2
     assert "did not succeed" in perturbation.summarize(table)
 
+
+
+def test_a_noisy_interface_chain_draws_noise_of_sigma_dn_above_the_floor():
+    from studies.interface import NOISE_FLOOR
+
+    clean, _ = perturbation.noisy_interface_chain(dn=-0.5, sigma=0.0, seed=1, at=25, n_beads=60)
+    assert list(np.unique(clean.exponents)) == [2.5, 3.0]
+    assert (clean.exponents[:24] == 3.0).all() and (clean.exponents[25:] == 2.5).all()
+    # noise 0.2 |dn| = 0.1 on a long chain: its spread, and no exponent below the floor
+    chain, state = perturbation.noisy_interface_chain(dn=-0.5, sigma=0.2, seed=3, at=500,
+                                                      n_beads=2000)
+    drawn = chain.exponents - np.where(np.arange(chain.n_contacts) < 500, 3.0, 2.5)
+    assert np.std(drawn) == pytest.approx(0.1, rel=0.1) and abs(np.mean(drawn)) < 0.01
+    assert chain.exponents.min() >= NOISE_FLOOR and state.v[0] > 0 == state.v[1:].max()
+
+
+def test_a_noisy_interface_run_conserves_energy_and_passes_the_interface():
+    at, n_beads = 25, 60
+    run = perturbation.noisy_interface_run(dn=0.5, sigma=0.01, seed=1, at=at, n_beads=n_beads)
+    assert run.status.value == "success" and abs(run.energy_error_max) < 1e-6
+    v = run.final_state.v
+    assert at < np.argmax(v) < n_beads - 1    # the transmitted pulse, in the second medium
+    # the pulse reached the interface after about one of the run's EXAMPLE_TRANSITS
+    t = np.linspace(0.0, run.t_end, 400)
+    arrival = t[np.argmax(run.velocities(t)[at])]
+    assert arrival / run.t_end == pytest.approx(1 / perturbation.EXAMPLE_TRANSITS, rel=0.25)
 
 # --------------------------------------------------------------------------------- combined
 def test_the_balance_brackets_a_known_onset_and_reads_the_equal_mass_prediction():
@@ -210,7 +238,7 @@ def test_the_transition_claim_reads_below_grid_not_the_note():
 
 
 def test_the_combined_search_brackets_the_onset_to_its_resolution(monkeypatch):
-    monkeypatch.setattr(combined, "run_point", combined_interface)
+    monkeypatch.setattr(combined, "STUDY", dataclasses.replace(combined.STUDY, run_point=combined_interface))
     monkeypatch.setattr(combined, "GRID_DN", tuple(ONSET_AT))
     table = combined.STUDY.run(workers=1)
     assert set(table["stage"]) == {"coarse", "refined"}
@@ -223,7 +251,7 @@ def test_the_combined_search_brackets_the_onset_to_its_resolution(monkeypatch):
 
 
 def test_a_combined_study_whose_points_fail_answers_not_measured(monkeypatch):
-    monkeypatch.setattr(combined, "run_point", failing)
+    monkeypatch.setattr(combined, "STUDY", dataclasses.replace(combined.STUDY, run_point=failing))
     table = combined.STUDY.run(quick=True, workers=1)
     assert combined.balance(table).empty
     claims = combined.claims(table)
@@ -305,7 +333,7 @@ def test_collectivity_says_when_the_beads_never_or_always_move_as_one():
 
 
 def test_the_impurity_search_brackets_the_threshold_to_its_resolution(monkeypatch):
-    monkeypatch.setattr(impurity, "run_point", impurity_point)
+    monkeypatch.setattr(impurity, "STUDY", dataclasses.replace(impurity.STUDY, run_point=impurity_point))
     monkeypatch.setattr(impurity, "GRID_S", (1,))
     table = impurity.STUDY.run(workers=1)
     assert (table["dn"] > 0).sum() == 2 * sum(dn > 0 for dn in impurity.GRID_DN)
@@ -318,7 +346,7 @@ def test_the_impurity_search_brackets_the_threshold_to_its_resolution(monkeypatc
 
 
 def test_an_impurity_study_whose_points_fail_answers_not_measured(monkeypatch):
-    monkeypatch.setattr(impurity, "run_point", failing)
+    monkeypatch.setattr(impurity, "STUDY", dataclasses.replace(impurity.STUDY, run_point=failing))
     table = impurity.STUDY.run(quick=True, workers=1)
     assert impurity.collectivity(table).empty
     claims = impurity.claims(table)
