@@ -51,10 +51,14 @@ def tolerance(text) -> float:
     return _checked(float, text, lambda v: 0 < v < 1, "a relative tolerance between 0 and 1, such as 1e-9")
 
 
-def _writable(folder: Path, text):
+def _writable(folder: Path, text, not_a_folder: str) -> str:
+    """``text``, once ``folder`` is a folder one may write in (else ``not_a_folder``, the error)."""
+    if not folder.is_dir():
+        raise argparse.ArgumentTypeError(not_a_folder)
     if not os.access(folder, os.W_OK | os.X_OK):
         raise argparse.ArgumentTypeError(f"cannot write to {text}: the folder {folder} is not writable; "
                                          f"give a path in a folder you may write to")
+    return text
 
 
 def output_file(text) -> str:
@@ -63,12 +67,8 @@ def output_file(text) -> str:
     path = Path(text)
     if path.is_dir():
         raise argparse.ArgumentTypeError(f"{text} is a folder: give the path of a file")
-    folder = path.parent
-    if not folder.is_dir():
-        raise argparse.ArgumentTypeError(f"cannot write to {text}: the folder {folder} does not exist; "
-                                         f"create it or give a path in an existing folder")
-    _writable(folder, text)
-    return text
+    return _writable(path.parent, text, f"cannot write to {text}: the folder {path.parent} does not "
+                                        f"exist; create it or give a path in an existing folder")
 
 
 def output_folder(text) -> str:
@@ -77,8 +77,12 @@ def output_folder(text) -> str:
     existing = Path(text).absolute()
     while not existing.exists():
         existing = existing.parent
-    if not existing.is_dir():
-        raise argparse.ArgumentTypeError(f"cannot write into {text}: {existing} is a file, not a "
-                                         f"folder; give another folder")
-    _writable(existing, text)
-    return text
+    return _writable(existing, text, f"cannot write into {text}: {existing} is a file, not a "
+                                     f"folder; give another folder")
+
+
+def add_quick_and_out(parser: argparse.ArgumentParser, quick: str, out: str, where: str) -> None:
+    """The two options of every command that computes a study: ``--quick`` (what it makes
+    smaller, ``quick``) and ``--out`` (the folder it writes to, default ``out``: ``where``)."""
+    parser.add_argument("--quick", action="store_true", help=quick)
+    parser.add_argument("--out", type=output_folder, default=out, help=where)

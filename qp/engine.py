@@ -20,7 +20,7 @@ import sim
 from paper_figures.context import save_png
 from paper_figures.stability_map import plot_map
 from paper_figures.work_precision import plot_scene
-from qp.arguments import output_folder, positive_float, positive_int
+from qp.arguments import add_quick_and_out, output_folder, positive_float, positive_int
 from studies import convergence, kernel_floor, run_cost, stability, window_cost
 from studies import work_precision as wp
 from studies.tables import write_table
@@ -31,10 +31,9 @@ def register(sub):
     bench = sub.add_parser("bench", help="speed against accuracy of every method",
                            description="Speed against accuracy of every integrator on standard "
                                        "granular-chain scenes.")
-    bench.add_argument("--quick", action="store_true",
-                       help=f"short chains {wp.QUICK_N_BEADS} and few tolerance points")
-    bench.add_argument("--out", type=output_folder, default="paper_figures/out",
-                       help="directory for the PNGs and the CSV (default: %(default)s)")
+    add_quick_and_out(bench, f"short chains {wp.QUICK_N_BEADS} and few tolerance points",
+                      "paper_figures/out", "directory for the PNGs and the CSV (default: "
+                                           "%(default)s)")
     bench.add_argument("--scenes", nargs="+", choices=wp.SCENES, default=list(wp.SCENES),
                        help="a subset of the scenes")
     bench.add_argument("--methods", nargs="+", choices=sorted(sim.METHODS), default=None,
@@ -75,11 +74,10 @@ def register(sub):
     stable = sub.add_parser("stability", help="where every method fails, as a map",
                             description="Where each integrator fails: ok / inaccurate / failed "
                                         "over hard cases.")
-    stable.add_argument("--quick", action="store_true",
-                        help=f"chains of {stability.QUICK_N_BEADS} beads and three settings "
-                             f"per method")
-    stable.add_argument("--out", type=output_folder, default="paper_figures/out",
-                        help="directory for the PNG and the CSV (default: %(default)s)")
+    add_quick_and_out(stable, f"chains of {stability.QUICK_N_BEADS} beads and three settings "
+                              f"per method",
+                      "paper_figures/out", "directory for the PNG and the CSV (default: "
+                                           "%(default)s)")
     stable.add_argument("--cases", nargs="+", choices=stability.CASES,
                         default=list(stability.CASES), help="a subset of the cases")
     stable.add_argument("--methods", nargs="+", choices=list(sim.METHODS), default=None,

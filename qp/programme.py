@@ -11,7 +11,7 @@ from pathlib import Path
 from paper_figures import FIGURES
 from paper_figures.build import build, write_index
 from paper_figures.context import FigureContext
-from qp.arguments import output_folder, positive_int
+from qp.arguments import add_quick_and_out, output_folder, positive_int
 from studies import claims as claim_tables
 from studies import programme
 from studies.sweep import cache_info, clear_cache, code_revision
@@ -34,9 +34,8 @@ def register(sub):
                            formatter_class=argparse.RawDescriptionHelpFormatter)
     study.add_argument("name", choices=sorted(programme.STUDIES), metavar="NAME",
                        help="the study, one of those listed below")
-    study.add_argument("--quick", action="store_true", help="the small grid (under a minute)")
-    study.add_argument("--out", type=output_folder, default="studies_out",
-                       help="folder for the table and cache")
+    add_quick_and_out(study, "the small grid (under a minute)", "studies_out",
+                      "folder for the table and cache")
     study.add_argument("--workers", type=positive_int, default=None,
                        help="processes of the local pool (default: all cores)")
     study.add_argument("--scheduler", default=None,
@@ -78,10 +77,8 @@ def register(sub):
     figures = sub.add_parser("figures", help="regenerate every figure and its index",
                              description="Regenerate every figure and write index.html beside "
                                          "them.")
-    figures.add_argument("--quick", action="store_true",
-                         help="quick study grids and short runs (minutes instead of an hour)")
-    figures.add_argument("--out", type=output_folder, default="paper_figures/out",
-                         help="folder of the PNGs")
+    add_quick_and_out(figures, "quick study grids and short runs (minutes instead of an hour)",
+                      "paper_figures/out", "folder of the PNGs")
     figures.add_argument("--tables", type=output_folder, default="studies_out",
                          help="folder of the study tables (read if present, else computed)")
     figures.add_argument("--workers", type=positive_int, default=None,

@@ -14,6 +14,20 @@ from quasiparticle.waves import peak, wave_speed
 from studies import detector_cost, method_comparison
 
 
+def run_rows(run) -> list[tuple[str, str]]:
+    """How ``run`` went, as (quantity, value) rows: the method, why and when it stopped, the
+    work, the wall time and the energy error."""
+    axis = sim.time_axis(run.chain.units, run.t_end)
+    setting = f"rtol {run.rtol:g}" if run.rtol is not None else f"dt {run.dt:g}"
+    rejected = f" ({run.stats.n_rejected})" if run.stats.n_rejected is not None else ""
+    return [("method", f"{run.method}, {setting}"),
+            ("stopped", f"{run.message} at t = {float(axis(run.t_end)):.4f} {axis.unit}".rstrip()),
+            ("steps (rejected) / force evaluations",
+             f"{run.stats.n_steps}{rejected} / {run.stats.n_fev}"),
+            ("wall time", f"{run.stats.wall_time:.2f} s"),
+            ("energy error (end / worst)", f"{run.energy_error:.2e} / {run.energy_error_max:.2e}")]
+
+
 def print_table(rows):
     """Print (quantity, value) rows as two aligned columns."""
     width = max(len(q) for q, _ in rows)
@@ -48,12 +62,7 @@ def cmd_demo(args):
     e_right = kinetic[args.at + 1:].sum() + potential[args.at + 1:].sum()
     rows = [
         ("chain", f"{args.beads} steel beads, n = 3.0 | 2.5 at bead {args.at} ({chain.units})"),
-        ("method / rtol", f"{run.method} / {run.rtol:g}"),
-        ("stopped", f"{run.message} at t = {run.t_end * 1e3:.4f} ms"),
-        ("steps (rejected) / force evaluations",
-         f"{run.stats.n_steps} ({run.stats.n_rejected}) / {run.stats.n_fev}"),
-        ("wall time", f"{run.stats.wall_time:.2f} s"),
-        ("energy error (end / worst)", f"{run.energy_error:.2e} / {run.energy_error_max:.2e}"),
+        *run_rows(run),
         (f"reflected energy (beads {first}..{args.at}) / input", f"{e_left / e_in:.4f}"),
         (f"transmitted energy (beads {args.at + 1}..) / input", f"{e_right / e_in:.4f}"),
         ("fastest reflected bead / striker", f"{-v_end[left].min() / conv.striker_velocity:.4f}"),
@@ -89,18 +98,11 @@ def cmd_wave(args):
     _, v_peak = peak(run, args.last)
     theory = nesterenko_speed(2.5, chain.prefactors[0], chain.masses[0], chain.diameters[0],
                               v_peak)
-    rows = [
-        ("energy error (end)", f"{run.energy_error:.3e}"),
-        ("energy error (worst)", f"{run.energy_error_max:.3e}"),
-        (f"peak velocity at bead {args.last} / striker speed", f"{v_peak / v0:.6f}"),
-        (f"wave speed, beads {args.first} -> {args.last}", f"{w['speed']:.3f} m/s"),
-        ("continuum (Nesterenko) speed at that peak", f"{theory:.3f} m/s"),
-        ("steps / force evaluations / wall time",
-         f"{run.stats.n_steps} / {run.stats.n_fev} / {run.stats.wall_time:.2f} s"),
-    ]
-    print(f"steel Hertz chain, N = {args.beads}, striker {v0} m/s, {run.method}, "
-          f"rtol = {run.rtol:g}")
-    print_table(rows)
+    print(f"steel Hertz chain, N = {args.beads}, a striker at {v0} m/s:")
+    print_table([*run_rows(run),
+                 (f"peak velocity at bead {args.last} / striker speed", f"{v_peak / v0:.6f}"),
+                 (f"wave speed, beads {args.first} -> {args.last}", f"{w['speed']:.3f} m/s"),
+                 ("continuum (Nesterenko) speed at that peak", f"{theory:.3f} m/s")])
     return 0
 
 

@@ -427,7 +427,7 @@ def window_energy(z, lo, hi, delta, nm1, na, law, wall, masses, exponents, force
     return kinetic, potential, evaluations
 
 
-@numba.njit(cache=True, _nrt=False, inline="always")
+@numba.njit(cache=True, _nrt=False)   # not inlined: four calls would compile the power four times
 def _contact_motion(d, rate, law, nm1, na):
     """Force of a contact at overlap ``d`` (0 if open) and its rate of change at the
     compression rate ``rate``: ``dF/dt = (n - 1) F / d * rate``."""

@@ -518,6 +518,12 @@ def force_free_overlap(kernel: Kernel) -> float:
     return float(np.min((FORCE_FREE / na) ** (1.0 / (n - 1.0))))
 
 
+def _reading(state, index, kind, doc):
+    """A read-only property: entry ``index`` of the loop's ``state`` array ("fs" or "ist") as
+    ``kind``."""
+    return property(lambda self: kind(getattr(self, state)[index]), doc=doc)
+
+
 class WindowedStepper:
     """The state of the compiled step loop: the chain, the window and the counters.
 
@@ -606,55 +612,24 @@ class WindowedStepper:
         self.params[1:4] = (e0, e_in, blow_up)
 
     @property
-    def t(self) -> float:
-        return float(self.fs[_T])
-
-    @property
     def bounds(self) -> tuple[int, int]:
         """The window ``[lo, hi)``."""
         return int(self.ist[_LO]), int(self.ist[_HI])
 
-    @property
-    def worst_deviation(self) -> float:
-        return float(self.fs[_WORST])
-
-    @property
-    def last_deviation(self) -> float:
-        return float(self.fs[_LAST])
-
-    @property
-    def kinetic_peak(self) -> float:
-        return float(self.fs[_KE_PEAK])
-
-    @property
-    def bead_steps(self) -> float:
-        return float(self.fs[_BEAD_STEPS])
-
-    @property
-    def refined_bead_steps(self) -> float:
-        """Bead-steps retaken in sub-steps (each sub-step of a part counts its beads)."""
-        return float(self.fs[_REFINED_BEAD_STEPS])
-
-    @property
-    def widest(self) -> int:
-        return int(self.ist[_WIDEST])
-
-    @property
-    def bounces(self) -> int:
-        """Gentle collisions between coasting beads taken as instantaneous (:func:`_bounce`)."""
-        return int(self.ist[_BOUNCES])
-
-    @property
-    def n_fev(self) -> int:
-        return int(self.ist[_N_FEV])
-
-    @property
-    def n_fev_output(self) -> int:
-        return int(self.ist[_N_FEV_OUT])
-
-    @property
-    def n_refined(self) -> int:
-        return int(self.ist[_N_REFINED])
+    t = _reading("fs", _T, float, "The time (scaled).")
+    worst_deviation = _reading("fs", _WORST, float, "The largest energy deviation so far.")
+    last_deviation = _reading("fs", _LAST, float, "The energy deviation after the last step.")
+    kinetic_peak = _reading("fs", _KE_PEAK, float, "The largest kinetic energy so far.")
+    bead_steps = _reading("fs", _BEAD_STEPS, float, "Beads stepped, summed over the steps.")
+    refined_bead_steps = _reading("fs", _REFINED_BEAD_STEPS, float,
+                                  "Bead-steps retaken in sub-steps (each sub-step of a part "
+                                  "counts its beads).")
+    widest = _reading("ist", _WIDEST, int, "The widest the window has been (beads).")
+    bounces = _reading("ist", _BOUNCES, int, "Gentle collisions between coasting beads taken as "
+                                             "instantaneous (:func:`_bounce`).")
+    n_fev = _reading("ist", _N_FEV, int, "Force evaluations of the steps.")
+    n_fev_output = _reading("ist", _N_FEV_OUT, int, "Force evaluations for the energy check.")
+    n_refined = _reading("ist", _N_REFINED, int, "Steps retaken in sub-steps at a contact.")
 
     def advance(self, t_stop, max_steps, h, kinds, coefs, substeps, probe_beads, probe_out):
         """Run :func:`advance`; returns ``(steps taken, flag)``."""

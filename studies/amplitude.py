@@ -73,17 +73,8 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
     range by at most twice the largest of those. The measurement itself (segmenting the
     pulses, locating the peaks) adds an error the table does not hold; the criterion, a range
     above :data:`DEPENDS` of the mean, is meant to be far above both. Only rows with
-    ``status == "success"`` count; fewer than two speeds give "not measured".
-
-    Parameters
-    ----------
-    table : pandas.DataFrame
-        The study's table (:func:`run`).
-
-    Returns
-    -------
-    pandas.DataFrame
-        Two rows of claim A.1, columns :data:`studies.claims.COLUMNS`.
+    ``status == "success"`` count; fewer than two speeds give "not measured". Returns the two
+    rows of claim A.1 (columns :data:`studies.claims.COLUMNS`) of the study's ``table``.
     """
     # a table of failed rows lacks the measured columns: they are NaN here
     ok = successful(table, COLUMNS)
@@ -123,5 +114,7 @@ def _claim_speed_dependence(ok, kind, column) -> dict:
                      f"{trend}; {method}")
 
 
-#: The study's contract (:class:`studies.study.Study`); ``STUDY.run`` makes its table.
+#: The study's contract (:class:`studies.study.Study`).
 STUDY = Study("amplitude", run_point, COLUMNS, CONVENTION, default_grid, summarize, claims)
+#: The study's table: one row per point (:meth:`studies.study.Study.run`).
+run = STUDY.run

@@ -113,6 +113,13 @@ def successful(table: pd.DataFrame, columns) -> pd.DataFrame:
     return table[table["status"] == "success"]
 
 
+def unsucceeded(table: pd.DataFrame, ok: pd.DataFrame) -> list[str]:
+    """The line a summary ends with when some of ``table``'s points did not succeed (``ok``
+    the rows that did), or none."""
+    failed = len(table) - len(ok)
+    return [f"{failed} point(s) did not succeed"] if failed else []
+
+
 def claims_frame(rows) -> pd.DataFrame:
     """The claims table of a study: its rows in :data:`COLUMNS` order."""
     return pd.DataFrame(list(rows), columns=list(COLUMNS))

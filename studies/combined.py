@@ -29,7 +29,7 @@ import pandas as pd
 
 import sim
 from studies import interface
-from studies.claims import claim_row, claims_frame, not_measured, successful
+from studies.claims import claim_row, claims_frame, not_measured, successful, unsucceeded
 from studies.search import Crossing, Scan, coarse_points
 from studies.study import Study
 
@@ -277,13 +277,11 @@ def summarize(table: pd.DataFrame) -> str:
                          f"(between {2.0 ** r.log2_low:.3f} and {2.0 ** r.log2_high:.3f}): the "
                          f"right-hand quasi-particle holds {r.m_qp:.2f} beads (at m2 = m1: "
                          f"{r.m_qp_equal:.2f})")
-    failed = len(table) - len(ok)
-    if failed:
-        lines.append(f"{failed} point(s) did not succeed")
-    return "\n".join(lines)
+    return "\n".join(lines + unsucceeded(table, ok))
 
 
-#: The study's contract (:class:`studies.study.Study`); ``STUDY.run`` makes its table.
+#: The study's contract (:class:`studies.study.Study`).
 STUDY = Study("combined", run_point, COLUMNS, CONVENTION, default_grid, summarize, claims,
-              scans=scans,
-              quick_rounds=QUICK_ROUNDS)
+              scans=scans, quick_rounds=QUICK_ROUNDS)
+#: The study's table: one row per point (:meth:`studies.study.Study.run`).
+run = STUDY.run

@@ -28,7 +28,7 @@ import numpy as np
 import pandas as pd
 
 import sim
-from studies.sweep import progress
+from studies.sweep import map_points
 
 CASES = ("smooth", "two-body", "striker")
 #: The order each case must show, (low, high), per scheme's nominal order p.
@@ -93,13 +93,8 @@ def run(grid=None, *, quick=False, executor=None, cache_dir=None) -> pd.DataFram
     points = grid if grid is not None else [{"case": c, "method": m} for c in CASES
                                             for m in sim.FIXED_STEP_METHODS]
     points = [{**p, "quick": quick} for p in points]
-    mapper = executor.map if executor is not None else map
-    rows = list(progress(mapper(_run_params, points), len(points), "convergence"))
+    rows = map_points(run_point, points, "convergence", executor)
     return pd.DataFrame(rows, columns=list(COLUMNS))
-
-
-def _run_params(params):
-    return run_point(**params)
 
 
 def format_table(table: pd.DataFrame) -> str:

@@ -275,6 +275,7 @@ def summarize(table: pd.DataFrame) -> str:
     return "\n".join(lines)
 
 
-#: The study's contract (:class:`studies.study.Study`); ``STUDY.run`` makes its table.
-STUDY = Study("dimer", run_point, COLUMNS, CONVENTION, default_grid, summarize, claims,
-              scans=scans)
+#: The study's contract (:class:`studies.study.Study`).
+STUDY = Study("dimer", run_point, COLUMNS, CONVENTION, default_grid, summarize, claims, scans=scans)
+#: The study's table: one row per point (:meth:`studies.study.Study.run`).
+run = STUDY.run

@@ -369,5 +369,7 @@ def summarize(table: pd.DataFrame) -> str:
     return "\n".join(lines)
 
 
-#: The study's contract (:class:`studies.study.Study`); ``STUDY.run`` makes its table.
+#: The study's contract (:class:`studies.study.Study`).
 STUDY = Study("disorder", run_point, COLUMNS, CONVENTION, default_grid, summarize, claims)
+#: The study's table: one row per point (:meth:`studies.study.Study.run`).
+run = STUDY.run

@@ -36,7 +36,7 @@ import sim
 from quasiparticle.clusters import CollectiveClusters
 from quasiparticle.mass import effective_mass
 from quasiparticle.waves import reflection_ratio
-from studies.claims import claim_row, claims_frame, not_measured, successful
+from studies.claims import claim_row, claims_frame, not_measured, successful, unsucceeded
 from studies.search import Crossing, Scan, coarse_points
 from studies.study import Study
 
@@ -151,23 +151,9 @@ def passage_run(*, n, n_imp, s, at=60, n_beads=120) -> sim.Run:
     scene of :func:`run_point`, SI convention, 0.11 m/s striker), run by DOP853 (rtol 1e-9)
     until the transmitted pulse reaches bead ``n_beads - PASSAGE_MARGIN``: the incoming pulse
     at the probe bead ``at - PROBE_BACK``, the impurity beads' motion and, where the
-    impurity reflects early enough, the reflected pulse are all on its dense output.
-
-    Parameters
-    ----------
-    n, n_imp : float
-        Exponents of the chain and of the impurity contacts (> 2).
-    s : int
-        Number of impurity contacts (>= 1).
-    at : int
-        First impurity bead.
-    n_beads : int
-        Chain length.
-
-    Returns
-    -------
-    sim.Run
-        The run (times in s, velocities in m/s), its dense output kept.
+    impurity reflects early enough, the reflected pulse are all on its dense output. The
+    parameters are those of :func:`run_point` (``n_beads`` the chain's length); returns the
+    run (times in s, velocities in m/s), its dense output kept.
     """
     for name, value in (("n", n), ("n_imp", n_imp)):
         if not value > 2:
@@ -456,14 +442,11 @@ def summarize(table: pd.DataFrame) -> str:
         else:
             lines.append(f"{head} nowhere: {r.ratio_most_negative:.3f} at dn = "
                          f"{r.dn_most_negative:+.2f}")
-    failed = len(table) - len(ok)
-    if failed:
-        lines.append(f"{failed} point(s) did not succeed")
-    return "\n".join(lines)
+    return "\n".join(lines + unsucceeded(table, ok))
 
 
-#: The study's contract (:class:`studies.study.Study`); ``STUDY.run`` makes its table.
+#: The study's contract (:class:`studies.study.Study`).
 STUDY = Study("impurity", run_point, COLUMNS, CONVENTION, default_grid, summarize, claims,
-              scans=scans,
-              extra=positive_points,
-              quick_rounds=QUICK_ROUNDS)
+              scans=scans, extra=positive_points, quick_rounds=QUICK_ROUNDS)
+#: The study's table: one row per point (:meth:`studies.study.Study.run`).
+run = STUDY.run

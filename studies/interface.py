@@ -445,14 +445,12 @@ def _claim_increasing(ok) -> dict:
     # without a measured transmitted share, what the reflection leaves (energy is conserved)
     transmitted = (row["E_trans_frac"] if np.isfinite(row["E_trans_frac"])
                    else 1.0 - row["E_refl_frac"])
-    if not transmitted > 0.5:
-        verdict, why = "refuted", "most of the energy is not transmitted"
-    elif band[0] <= ratio <= band[1]:
-        verdict, why = "reproduced", "most energy transmitted, the reflection ~10x weaker"
-    else:
-        verdict = "differs"
-        why = (f"most energy transmitted, but the reflection is {1 / ratio:.3g}x weaker in peak "
-               "velocity, outside the band")
+    verdict, why = (
+        ("refuted", "most of the energy is not transmitted") if not transmitted > 0.5 else
+        ("reproduced", "most energy transmitted, the reflection ~10x weaker")
+        if band[0] <= ratio <= band[1] else
+        ("differs", f"most energy transmitted, but the reflection is {1 / ratio:.3g}x weaker in "
+                    f"peak velocity, outside the band"))
     return claim_row("C6.1", quantity, ratio, math.nan, math.nan, expected, verdict,
                      f"{why}; {parts}; {caveat}")
 
@@ -606,5 +604,7 @@ def scene_run_with_events(name, *, rtol=SCENE_RTOL) -> dict:
             "genealogy": analysis.genealogy}
 
 
-#: The study's contract (:class:`studies.study.Study`); ``STUDY.run`` makes its table.
+#: The study's contract (:class:`studies.study.Study`).
 STUDY = Study("interface", run_point, COLUMNS, CONVENTION, default_grid, summarize, claims)
+#: The study's table: one row per point (:meth:`studies.study.Study.run`).
+run = STUDY.run

@@ -275,6 +275,7 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
     return claims_frame(answers)
 
 
-#: The study's contract (:class:`studies.study.Study`); ``STUDY.run`` makes its table.
-STUDY = Study("lammps_check", run_point, COLUMNS, CONVENTION, default_grid, summarize, claims,
-              workers=1)
+#: The study's contract (:class:`studies.study.Study`).
+STUDY = Study("lammps_check", run_point, COLUMNS, CONVENTION, default_grid, summarize, claims, workers=1)
+#: The study's table: one row per point (:meth:`studies.study.Study.run`).
+run = STUDY.run

@@ -375,10 +375,8 @@ def container_run(*, inside, mass_ratio, n_beads=CONTAINER_BEADS, n=EXPONENT) ->
         First bead of the container and the bead after its last.
     mass_ratio : float
         Mass of the beads inside over the bead mass (> 0; < 1: light beads inside heavy ones).
-    n_beads : int
-        Chain length.
-    n : float
-        Contact exponent (> 2).
+    n_beads, n : int, float
+        As in :func:`mass_interface_run`.
 
     Returns
     -------
@@ -401,19 +399,9 @@ def colliding_run(*, n_beads=100, n=EXPONENT) -> sim.Run:
     A uniform chain struck at both ends by equal strikers (0.11 m/s, SI convention; the scene
     of :func:`run_point`'s ``colliding``), run by DOP853 (rtol :data:`REFERENCE_RTOL`) for
     :data:`COLLIDING_DURATION` times the time the pulse of one striker takes to reach the
-    middle bead: the waves meet, pass through each other and travel on.
-
-    Parameters
-    ----------
-    n_beads : int
-        Chain length.
-    n : float
-        Contact exponent (> 2).
-
-    Returns
-    -------
-    sim.Run
-        The run (times in s, velocities in m/s).
+    middle bead: the waves meet, pass through each other and travel on. ``n_beads`` and the
+    contact exponent ``n`` are as in :func:`mass_interface_run`; returns the run (times in s,
+    velocities in m/s).
     """
     conv = sim.DISSERTATION_SI
     chain = conv.chain("uniform", exponent=n, n_beads=n_beads)
@@ -680,7 +668,8 @@ def summarize(table: pd.DataFrame) -> str:
     return "\n".join(lines)
 
 
-#: The study's contract (:class:`studies.study.Study`); ``STUDY.run`` makes its table.
+#: The study's contract (:class:`studies.study.Study`).
 STUDY = Study("mass", run_point, COLUMNS, CONVENTION, default_grid, summarize, claims,
-              scans=dimer_scans,
-              extra=other_points)
+              scans=dimer_scans, extra=other_points)
+#: The study's table: one row per point (:meth:`studies.study.Study.run`).
+run = STUDY.run

@@ -365,5 +365,7 @@ def _claim_speed(ok) -> dict:
                      f"|.| < {SPEED_AGREES:g}", verdict, note)
 
 
-#: The study's contract (:class:`studies.study.Study`); ``STUDY.run`` makes its table.
+#: The study's contract (:class:`studies.study.Study`).
 STUDY = Study("monodisperse", run_point, COLUMNS, CONVENTION, default_grid, summarize, claims)
+#: The study's table: one row per point (:meth:`studies.study.Study.run`).
+run = STUDY.run

@@ -35,7 +35,7 @@ import scipy.stats
 
 import sim
 from studies import interface
-from studies.claims import claim_row, claims_frame, not_measured, successful
+from studies.claims import claim_row, claims_frame, not_measured, successful, unsucceeded
 from studies.search import Crossing, Scan, coarse_points
 from studies.study import Study
 
@@ -447,14 +447,11 @@ def summarize(table: pd.DataFrame) -> str:
                          f"{r.sigma_high:.3g}){boot}")
     if found.empty:
         lines.append("no threshold: no interface with its background measured")
-    failed = len(table) - len(ok)
-    if failed:
-        lines.append(f"{failed} point(s) did not succeed")
-    return "\n".join(lines)
+    return "\n".join(lines + unsucceeded(table, ok))
 
 
-#: The study's contract (:class:`studies.study.Study`); ``STUDY.run`` makes its table.
+#: The study's contract (:class:`studies.study.Study`).
 STUDY = Study("perturbation", run_point, COLUMNS, CONVENTION, default_grid, summarize, claims,
-              scans=scans,
-              extra=reference_points,
-              quick_rounds=QUICK_ROUNDS)
+              scans=scans, extra=reference_points, quick_rounds=QUICK_ROUNDS)
+#: The study's table: one row per point (:meth:`studies.study.Study.run`).
+run = STUDY.run

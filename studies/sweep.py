@@ -60,6 +60,31 @@ def progress(iterable, total, desc):
     return tqdm(iterable, total=total, desc=desc, leave=False)
 
 
+def subset(name: str, given, allowed) -> tuple:
+    """``given`` (names, a subset of ``allowed``) as a tuple, or all of ``allowed`` for None;
+    ValueError naming ``name`` and the choices for one that is not allowed."""
+    chosen = tuple(allowed) if given is None else tuple(given)
+    for value in chosen:
+        if value not in allowed:
+            raise ValueError(f"{name} must be among {sorted(allowed)}; got {value!r}")
+    return chosen
+
+
+def map_points(run_point, points, desc, executor=None) -> list[dict]:
+    """``run_point(**p)`` for every point ``p``, in order, with a progress bar: in this process,
+    or through ``executor.map`` (no cache; the studies that time their runs use it).
+
+    ``run_point`` must be a module-level function when an ``executor`` pickles it.
+    """
+    call = functools.partial(_call, run_point)
+    mapped = map(call, points) if executor is None else executor.map(call, points)
+    return list(progress(mapped, len(points), desc))
+
+
+def _call(run_point, params: dict) -> dict:
+    return run_point(**params)
+
+
 def point_key(study: str, params: dict) -> str:
     """The name of one point's cache record: a hash of the study and its parameters.
 

@@ -19,7 +19,7 @@ def test_energy_decay_recovers_a_known_rate_with_its_error():
 
 
 def test_a_uniform_dimer_does_not_decay_and_a_near_uniform_one_does():
-    rows = dimer.STUDY.run([{"n_a": 2.5, "n_b": 2.5}, {"n_a": 2.5, "n_b": 2.55}], workers=1)
+    rows = dimer.run([{"n_a": 2.5, "n_b": 2.5}, {"n_a": 2.5, "n_b": 2.55}], workers=1)
     uniform, near = rows.iloc[0], rows.iloc[1]
     assert (rows["status"] == "success").all() and (rows["energy_error"] < 1e-5).all()
     assert abs(uniform["gamma"]) < 1e-6 and uniform["points"] > 100
@@ -30,7 +30,7 @@ def test_a_uniform_dimer_does_not_decay_and_a_near_uniform_one_does():
 def test_disorder_decays_and_the_law_fit_recovers_known_coefficients():
     from studies import disorder
 
-    rows = disorder.STUDY.run([{"n_mean": 2.5, "eps": 0.08, "seed": 1, "n_beads": 300}], workers=1)
+    rows = disorder.run([{"n_mean": 2.5, "eps": 0.08, "seed": 1, "n_beads": 300}], workers=1)
     row = rows.iloc[0]
     assert row["status"] == "success" and row["gamma"] > 3 * row["gamma_err"] > 0
     assert row["E_last"] < row["E_first"]

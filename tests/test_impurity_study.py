@@ -12,7 +12,7 @@ from studies import impurity
 @pytest.fixture(scope="module")
 def rows():
     points = [{"n": 4.0, "n_imp": 2.5, "s": 2}, {"n": 4.0, "n_imp": 4.0, "s": 1}]
-    return impurity.STUDY.run(points, workers=1)
+    return impurity.run(points, workers=1)
 
 
 def test_soft_impurity_beads_reflect_as_one_body_of_s_plus_one_masses(rows):
@@ -50,7 +50,7 @@ def test_the_grid_keeps_exponents_above_two():
 def test_amplitude_runs_the_impurity_at_each_striker_speed():
     from studies import amplitude
 
-    rows = amplitude.STUDY.run([{"kind": "impurity", "v0": 0.01}, {"kind": "impurity", "v0": 1.0}],
+    rows = amplitude.run([{"kind": "impurity", "v0": 0.01}, {"kind": "impurity", "v0": 1.0}],
                          workers=1)
     assert list(rows["v0"]) == [0.01, 1.0] and (rows["status"] == "success").all()
     # a soft impurity reflects as one two-bead body at any amplitude

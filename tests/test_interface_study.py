@@ -16,7 +16,7 @@ from studies.tables import read_table, write_table
 @pytest.fixture(scope="module")
 def rows():
     points = [{"n1": 3.0, "n2": 2.5}, {"n1": 3.0, "n2": 3.5}, {"n1": 3.0, "n2": 3.0}]
-    return interface.STUDY.run(points, workers=1).set_index(["n1", "n2"])
+    return interface.run(points, workers=1).set_index(["n1", "n2"])
 
 
 def test_a_decreasing_exponent_reflects_and_an_increasing_one_hardly(rows):
@@ -98,7 +98,7 @@ def test_qp_study_writes_the_table_and_prints_the_summary(tmp_path, monkeypatch,
 def test_a_heavier_right_side_reflects_and_reads_back_a_heavier_mass():
     from studies import combined
 
-    row = combined.STUDY.run([{"dn": 0.0, "mass_ratio": 2.0}], workers=1).iloc[0]
+    row = combined.run([{"dn": 0.0, "mass_ratio": 2.0}], workers=1).iloc[0]
     assert row["status"] == "success" and row["E_refl_frac"] > 0.05
     # a pure mass interface: light -> heavy reflects; the mass read back lies between
     assert 1.0 < row["m_eff"] < 2.0 and row["n2"] == row["n1"] == combined.N1

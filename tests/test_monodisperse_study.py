@@ -11,7 +11,7 @@ from studies import monodisperse
 
 @pytest.fixture(scope="module")
 def rows():
-    return monodisperse.STUDY.run([{"n": 2.5}, {"n": 4.0}], workers=1).set_index("n")
+    return monodisperse.run([{"n": 2.5}, {"n": 4.0}], workers=1).set_index("n")
 
 
 def test_the_collapse_speed_agrees_with_peak_arrivals_on_a_dense_run(rows):

@@ -12,13 +12,13 @@ from studies.search import Extrema, Scan, coarse_points, local_extrema
 from studies.study import Study
 
 
-def test_every_study_of_the_programme_declares_its_contract_and_no_run_of_its_own():
+def test_every_study_of_the_programme_declares_its_contract_and_runs_by_it():
     for name, path in STUDIES.items():
         module = importlib.import_module(path)
         study = module.STUDY
         assert isinstance(study, Study) and study.name == name
         assert study.convention == module.CONVENTION and study.columns == module.COLUMNS
-        assert not hasattr(module, "run"), f"{path} defines run: the contract supplies it"
+        assert module.run == study.run, f"{path}.run is not its contract's"
         # the row's parameters are the grid's: every point of the quick grid is a call
         signature = inspect.signature(study.run_point)
         for point in study.default_grid(quick=True):

@@ -13,7 +13,7 @@ import pandas as pd
 
 import sim
 from studies.stability.cases import CASES, N_BEADS, QUICK_N_BEADS, V0, Case, build_case, energy
-from studies.sweep import progress
+from studies.sweep import map_points, subset
 
 #: Energy error above which a finished run is "inaccurate".
 ENERGY_BOUND = 1e-4
@@ -253,11 +253,6 @@ def run_point(*, case, method, rtol=None, dt=None, dt_over_tc=None, n_beads=None
     return {k: row[k] for k in COLUMNS}
 
 
-def _run_params(params: dict) -> dict:
-    """``run_point(**params)``, a module-level function for process pools."""
-    return run_point(**params)
-
-
 # --------------------------------------------------------------------------- the study
 def default_grid(*, quick=False, cases=None, methods=None, n_beads=None) -> list[dict]:
     """The study's cells: every method at every setting on every case.
@@ -276,14 +271,7 @@ def default_grid(*, quick=False, cases=None, methods=None, n_beads=None) -> list
     list of dict
         Points for :func:`run`, case by case, methods in :data:`sim.METHODS` order.
     """
-    cases = CASES if cases is None else tuple(cases)
-    methods = tuple(sim.METHODS) if methods is None else tuple(methods)
-    for c in cases:
-        if c not in CASES:
-            raise ValueError(f"cases must be among {CASES}; got {c!r}")
-    for m in methods:
-        if m not in sim.METHODS:
-            raise ValueError(f"methods must be among {sorted(sim.METHODS)}; got {m!r}")
+    cases, methods = subset("cases", cases, CASES), subset("methods", methods, sim.METHODS)
     rtols, steps = (QUICK_RTOLS, QUICK_DT_OVER_TC) if quick else (RTOLS, DT_OVER_TC)
     n = n_beads if n_beads is not None else (QUICK_N_BEADS if quick else N_BEADS)
     grid = []
@@ -339,10 +327,7 @@ def run(grid=None, *, quick=False, executor=None, cache_dir=None, energy_bound=E
             refs[key] = reference(*key)
         params.append({**p, "energy_bound": energy_bound, "max_steps": max_steps,
                        "ref": refs[key]})
-    if executor is not None:
-        rows = list(progress(executor.map(_run_params, params), len(params), "stability"))
-    else:
-        rows = [_run_params(p) for p in progress(params, len(params), "stability")]
+    rows = map_points(run_point, params, "stability", executor)
     table = pd.DataFrame(rows, columns=list(COLUMNS))
     table.attrs["cases"] = {}
     for (name, n), ref in refs.items():

@@ -102,16 +102,8 @@ def inconsistent(table: pd.DataFrame) -> pd.DataFrame:
     """The cells whose status disagrees with their outcome; empty when the guarantee holds.
 
     Such a cell is a run that was silently wrong (status "success" with an out-of-bound or
-    non-finite result), or a failure reported without a remedy.
-
-    Parameters
-    ----------
-    table : pandas.DataFrame
-        The study's table (from :func:`run`).
-
-    Returns
-    -------
-    pandas.DataFrame
+    non-finite result), or a failure reported without a remedy. ``table`` is the study's
+    (:func:`studies.stability.run`); the cells are its rows.
     """
     return table[~table["consistent"].astype(bool)]
 

@@ -14,7 +14,7 @@ import scipy.optimize
 
 import sim
 from studies import dissertation_solver
-from studies.sweep import progress
+from studies.sweep import map_points, subset
 from studies.work_precision.scenes import N_BEADS, QUICK_N_BEADS, SCENES, Setup, build_scene
 
 #: The reference of every scene.
@@ -376,10 +376,9 @@ def run_point(*, scene, method, rtol=None, dt=None, per_bead=None, contact_subst
     ----------
     scene : str
         One of :data:`SCENES`.
-    method : str
-        One of :data:`sim.METHODS`.
-    rtol : float, optional
-        Relative tolerance (adaptive schemes; ``atol`` is the engine's default).
+    method, rtol : str, float
+        The integrator (:data:`sim.METHODS`) and an adaptive one's relative tolerance (its
+        ``atol`` the engine's default).
     dt : float, optional
         Step in seconds (fixed-step schemes), or instead
     per_bead : float, optional
@@ -429,11 +428,6 @@ def run_point(*, scene, method, rtol=None, dt=None, per_bead=None, contact_subst
                 pace=pace)
 
 
-def _run_params(params: dict) -> dict:
-    """``run_point(**params)``, a module-level function for process pools."""
-    return run_point(**params)
-
-
 # --------------------------------------------------------------------------- the study
 def default_grid(*, quick=False, scenes=None, methods=None, n_beads=None) -> list[dict]:
     """The study's grid points: every method at its tolerances or steps, on every scene.
@@ -452,14 +446,7 @@ def default_grid(*, quick=False, scenes=None, methods=None, n_beads=None) -> lis
     list of dict
         Points for :func:`run`; the baseline's point comes first in each scene.
     """
-    scenes = SCENES if scenes is None else tuple(scenes)
-    methods = tuple(sim.METHODS) if methods is None else tuple(methods)
-    for s in scenes:
-        if s not in SCENES:
-            raise ValueError(f"scenes must be among {SCENES}; got {s!r}")
-    for m in methods:
-        if m not in sim.METHODS:
-            raise ValueError(f"methods must be among {sorted(sim.METHODS)}; got {m!r}")
+    scenes, methods = subset("scenes", scenes, SCENES), subset("methods", methods, sim.METHODS)
     rtols, per_beads, refined, paced = (
         (QUICK_RTOLS, QUICK_PER_BEAD, QUICK_REFINED_PER_BEAD, QUICK_PACED_PER_BEAD) if quick
         else (RTOLS, PER_BEAD, REFINED_PER_BEAD, PACED_PER_BEAD))
@@ -528,10 +515,7 @@ def run(grid=None, *, quick=False, executor=None, cache_dir=None, repeat=1) -> p
         if key not in contexts:
             contexts[key] = scene_context(*key, repeat=repeat)
         p["context"] = contexts[key]
-    if executor is not None:
-        rows = list(progress(executor.map(_run_params, params), len(params), "work-precision"))
-    else:
-        rows = [_run_params(p) for p in progress(params, len(params), "work-precision")]
+    rows = map_points(run_point, params, "work-precision", executor)
     table = pd.DataFrame(rows, columns=list(COLUMNS))
     table.attrs["references"] = {
         ctx.scene: {**ctx.reference, "t_ref": ctx.t_ref, "t_arrival": ctx.t_arrival,
