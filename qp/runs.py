@@ -98,7 +98,7 @@ def cmd_wave(args):
     _, v_peak = peak(run, args.last)
     theory = nesterenko_speed(2.5, chain.prefactors[0], chain.masses[0], chain.diameters[0],
                               v_peak)
-    print(f"steel Hertz chain, N = {args.beads}, a striker at {v0} m/s:")
+    print(f"steel Hertz chain, N = {args.beads}, struck at {v0} m/s (the SI convention)")
     print_table([*run_rows(run),
                  (f"peak velocity at bead {args.last} / striker speed", f"{v_peak / v0:.6f}"),
                  (f"wave speed, beads {args.first} -> {args.last}", f"{w['speed']:.3f} m/s"),

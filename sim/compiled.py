@@ -1,4 +1,4 @@
-"""Compiled kernels (numba) for the fixed-step schemes: forces and whole splitting steps.
+"""Compiled kernels (numba): the contact forces, and whole steps of the fixed-step schemes.
 
 The contact law's one implementation: the fixed-step schemes, the window and the adaptive
 solvers' right-hand side (:class:`sim.model.ChainODE`) all evaluate forces here, checked in the

@@ -1,4 +1,4 @@
-"""What the study modules share: sweeps over many points, progress, figures.
+"""What the study modules share: sweeps over many points, cached and resumable, with progress.
 
 A sweep runs a study's ``run_point(**params)`` for every point of a grid: on a local pool of
 processes that survives its points (:class:`LocalPool`, the default), on a Dask cluster
@@ -15,7 +15,8 @@ the code that measured it (:func:`code_revision`: the source of the packages, th
 of NumPy, SciPy and Numba, and for a point function defined outside the packages its
 module's source, :func:`point_source`); a record of another revision is stale and measured
 again, over the old one. A failed point is retried by the next sweep unless the cache keeps failures.
-:func:`cache_info` and :func:`clear_cache` (``qp cache``) inspect and prune the cache.
+:func:`cache_info` and :func:`clear_cache` (``qp cache``) inspect and prune the cache. The
+studies that time their runs map their points without a cache (:func:`map_points`).
 """
 
 from __future__ import annotations
@@ -76,12 +77,12 @@ def map_points(run_point, points, desc, executor=None) -> list[dict]:
 
     ``run_point`` must be a module-level function when an ``executor`` pickles it.
     """
-    call = functools.partial(_call, run_point)
+    call = functools.partial(_call_unguarded, run_point)
     mapped = map(call, points) if executor is None else executor.map(call, points)
     return list(progress(mapped, len(points), desc))
 
 
-def _call(run_point, params: dict) -> dict:
+def _call_unguarded(run_point, params: dict) -> dict:
     return run_point(**params)
 
 
