@@ -116,6 +116,11 @@ def contact_forces(z, lo, hi, delta, nm1, na, law, wall, force, wall_force):
     _wall_forces(z, lo, hi, wall, wall_force)
 
 
+@numba.njit(cache=True, _nrt=False)   # not inlined: the power would swell every step's pass
+def _wall_power(d, p):
+    return power(d, p)
+
+
 @numba.njit(cache=True, _nrt=False)
 def _wall_forces(z, lo, hi, wall, wall_force):
     n_beads = (z.shape[0] - 1) // 2
@@ -124,11 +129,11 @@ def _wall_forces(z, lo, hi, wall, wall_force):
     if wall[0] != 0.0 and lo == 0:
         d = wall[3] - z[0]
         if d > 0.0:
-            wall_force[0] = wall[2] * power(d, wall[1])
+            wall_force[0] = wall[2] * _wall_power(d, wall[1])
     if wall[4] != 0.0 and hi == n_beads:
         d = wall[7] + z[2 * n_beads]
         if d > 0.0:
-            wall_force[1] = wall[6] * power(d, wall[5])
+            wall_force[1] = wall[6] * _wall_power(d, wall[5])
 
 
 @numba.njit(cache=True, _nrt=False)
