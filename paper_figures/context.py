@@ -75,15 +75,9 @@ class FigureContext:
         name = self._name(study, quick)
         if not self.has_table(study, quick):
             module = importlib.import_module(modules[study])
-            if study in STUDIES:
-                contract = module.STUDY
-                table = contract.run(quick=quick, cache_dir=self.tables / "cache",
-                                     workers=self.workers)
-                convention = contract.convention
-            else:   # the engine's studies, outside the programme
-                table = module.run(quick=quick, cache_dir=self.tables / "cache")
-                convention = module.CONVENTION
-            write_table(table, self.tables, name, convention=convention,
+            kwargs = {"workers": self.workers} if study in STUDIES else {}
+            table = module.run(quick=quick, cache_dir=self.tables / "cache", **kwargs)
+            write_table(table, self.tables, name, convention=module.CONVENTION,
                         parameters={"quick": quick, "from": "qp figures"})
         table, meta = read_table(self.tables, name)
         table.attrs = meta.get("attrs", {})

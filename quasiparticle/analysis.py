@@ -70,9 +70,13 @@ class Analysis(Observer):
     def results(self) -> Results:
         """The bundle's tables (``timeline``, ``clusters``, ``genealogy``, ``pulses``) and each
         detector's own results under its name."""
-        return Results({"timeline": self.timeline, "clusters": self.clusters,
-                        "genealogy": self.genealogy, "pulses": self.pulses,
-                        **{d.name: d.results for d in self.detectors}})
+        own = {d.name: d.results for d in self.detectors}   # each detector's tables, once
+        lives = [own[d.name] for d in self._cluster_detectors()]
+        tracker = next((own[d.name] for d in self.detectors if isinstance(d, PulseTracker)), None)
+        return Results({"timeline": self.timeline,
+                        "clusters": self._clusters([r.clusters for r in lives]),
+                        "genealogy": self._genealogy([r.genealogy for r in lives]),
+                        "pulses": pd.DataFrame() if tracker is None else tracker.table, **own})
 
     @property
     def timeline(self) -> pd.DataFrame:
@@ -85,7 +89,10 @@ class Analysis(Observer):
     @property
     def clusters(self) -> pd.DataFrame:
         """One row per cluster life of every cluster detector."""
-        tables = [d.clusters for d in self._cluster_detectors()]
+        return self._clusters([d.clusters for d in self._cluster_detectors()])
+
+    @staticmethod
+    def _clusters(tables):
         if not tables:
             return pd.DataFrame(columns=list(CLUSTER_COLUMNS))
         return pd.concat(tables, ignore_index=True)
@@ -93,7 +100,11 @@ class Analysis(Observer):
     @property
     def genealogy(self) -> nx.DiGraph:
         """The cluster lives of every cluster detector and their merge/split edges."""
-        return nx.compose_all([d.genealogy for d in self._cluster_detectors()] or [nx.DiGraph()])
+        return self._genealogy([d.genealogy for d in self._cluster_detectors()])
+
+    @staticmethod
+    def _genealogy(graphs):
+        return nx.compose_all(graphs or [nx.DiGraph()])
 
     def save(self, folder):
         """Keep the timeline, clusters, pulses and genealogy in ``folder``

@@ -96,22 +96,18 @@ class ChainODE:
     # ------------------------------------------------------------------ forces
     def _forces(self, z):
         """Compressions, contact forces and the wall forces (each 0 without a wall)."""
-        force = self.kernel.forces(np.ascontiguousarray(z, dtype=float)).copy()
+        self.kernel.forces(np.ascontiguousarray(z, dtype=float))
+        return self._kept_forces(z)
+
+    def _kept_forces(self, z):
+        """The forces the kernel last evaluated (at ``z``), as :meth:`_forces` gives them."""
         f_left, f_right = (float(f) for f in self.kernel.wall_force)
-        return self.compressions(z), force, f_left, f_right
+        return (self.compressions(z), self.kernel.force[:self.n_beads - 1].copy(), f_left,
+                f_right)
 
     def accelerations(self, z) -> np.ndarray:
         """Bead accelerations, shape (N,)."""
         return self.kernel.accelerations(np.ascontiguousarray(z, dtype=float))
-
-    def _accelerations(self, force, f_left, f_right):
-        acc = self.w_ext.copy() if self.has_external else np.zeros(self.n_beads)
-        acc[:-1] -= force
-        acc[1:] += force
-        acc[0] += f_left
-        acc[-1] -= f_right
-        acc /= self.m
-        return acc
 
     def rhs(self, t, z) -> np.ndarray:
         """``dz/dt``, shape (2N+1,)."""
@@ -183,8 +179,8 @@ class ChainODE:
         Counted in ``n_fev_output``, apart from the solver's own evaluations.
         """
         self.n_fev_output += 1
-        forces = self._forces(z)
-        acc = self._accelerations(*forces[1:])
+        acc = self.accelerations(z)
+        forces = self._kept_forces(z)
         return acc, self.jerk(z, forces), self.total_energy(z, forces)
 
     # --------------------------------------------------------------- energies

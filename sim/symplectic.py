@@ -71,6 +71,8 @@ class Splitting(Integrator):
             raise ValueError("the active window and paced steps run in the compiled kernel: "
                              "pass compiled=True")
         if compiled:
+            # a kernel of its own: the loop keeps its forces in the kernel's buffers between
+            # calls, which the system's kernel (energies, step-end records) would overwrite
             self.stepper = WindowedStepper(Kernel(system.chain), self.z, self.t, window=window)
             self._kinds = np.array([0 if kind == "kick" else 1 for kind, _ in self._stages])
             self._coefs = np.array([c for _, c in self._stages])
