@@ -218,8 +218,11 @@ def time_axis(system: str, span: float) -> TimeAxis:
     >>> time_axis("user", 40.0).label
     'time (user units)'
     """
+    if not isinstance(system, str):
+        raise ValueError(f"system must be a unit system's name (a chain's units); got {system!r}")
+    span = as_float("span", span)
     if system in SECOND_SYSTEMS:
-        span = abs(float(span))
+        span = abs(span)
         factor, unit = next(((f, u) for f, u in _SECOND_PREFIXES if span >= f),
                             _SECOND_PREFIXES[-1])
         return TimeAxis(1.0 / factor, f"time ({unit})", unit)

@@ -364,3 +364,10 @@ def test_time_axis_takes_the_unit_from_the_chain_unit_system():
     assert sim.time_axis(other.chain("uniform", exponent=2.5, n_beads=5).units, 0.01).unit == "ms"
     axis = sim.time_axis(sim.Chain.uniform(5, 2.5).units, 0.01)
     assert (axis.factor, axis.label, axis.unit) == (1.0, "time (user units)", "")
+
+
+def test_time_axis_refuses_a_span_that_is_not_a_time_and_a_system_that_is_not_a_name():
+    with pytest.raises(ValueError, match="span must be finite"):
+        sim.time_axis("user", float("nan"))
+    with pytest.raises(ValueError, match="system must be a unit system's name"):
+        sim.time_axis(sim.DISSERTATION_SI, 1.0)
