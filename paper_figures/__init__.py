@@ -18,6 +18,7 @@ the studies compute, these modules draw.
 
 #: The figure modules in the order of the index (docs/model.md §7 order, then the comparisons).
 FIGURES = (
+    "model_schematic",
     "force_law",
     "monodisperse_emergence",
     "monodisperse_shape",
@@ -26,16 +27,43 @@ FIGURES = (
     "interface_up",
     "interface_down",
     "interface_map",
+    "interface_budget",
     "impurity_examples",
     "impurity_ratio",
+    "qp_statistics",
     "perturbation",
     "combined_map",
     "disorder_decay",
     "disorder_law",
     "dimer_motion",
     "dimer_gamma",
+    "dimer_map",
+    "amplitude",
     "work_precision",
     "stability_map",
+    "validation",
     "genealogy",
     "interface_animation",
 )
+
+#: The dissertation's claims each study figure answers (ids of :data:`studies.claims.CLAIMS`);
+#: the index shows them with their verdicts, from the study tables the figures read.
+FIGURE_CLAIMS = {
+    "monodisperse_emergence": ("C5.1",),
+    "monodisperse_shape": ("C5.2",),
+    "monodisperse_scaling": ("C5.3", "C5.4"),
+    "mass_references": ("M.1", "M.4"),
+    "interface_up": ("C6.1",),
+    "interface_down": ("C6.2",),
+    "interface_map": ("C6.3", "C6.4"),
+    "interface_budget": ("C6.1", "C6.2"),
+    "impurity_examples": ("C6.5",),
+    "impurity_ratio": ("C6.5",),
+    "perturbation": ("C6.6",),
+    "combined_map": ("C6.7",),
+    "disorder_decay": ("C7.1", "C7.4"),
+    "disorder_law": ("C7.2", "C7.3"),
+    "dimer_motion": ("C7.5",),
+    "dimer_gamma": ("C7.6",),
+    "amplitude": ("A.1",),
+}

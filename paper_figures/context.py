@@ -19,17 +19,15 @@ matplotlib.use("Agg")   # figures are only written to files
 import matplotlib.pyplot as plt
 import pandas as pd
 
+from paper_figures.style import DPI, TEXT, figure_size
 from studies.programme import STUDIES
 from studies.tables import read_table, write_table
 
-#: Resolution of every PNG (dots per inch).
-DPI = 130
-#: Shared look: readable at a glance, grids light, no chart junk.
-STYLE = {"figure.dpi": DPI, "savefig.dpi": DPI, "font.size": 10, "axes.titlesize": 11,
-         "axes.labelsize": 10, "legend.fontsize": 8.5, "axes.grid": True, "grid.alpha": 0.3,
-         "axes.spines.top": False, "axes.spines.right": False, "figure.constrained_layout.use": True}
-#: The studies a figure can ask for beyond the programme's (speed and stability).
-EXTRA_STUDIES = {"work_precision": "studies.work_precision", "stability": "studies.stability"}
+#: The studies a figure can ask for beyond the programme's: speed and stability, the
+#: quasi-particle statistics, the dimer map and the engine's validation.
+EXTRA_STUDIES = {"work_precision": "studies.work_precision", "stability": "studies.stability",
+                 "clusters": "studies.clusters", "dimer_map": "studies.dimer_map",
+                 "validation": "studies.validation"}
 
 
 @dataclasses.dataclass
@@ -39,7 +37,7 @@ class FigureContext:
     Attributes
     ----------
     out : Path
-        Folder of the PNGs (created).
+        Folder of the figures, each a PDF and a PNG (created).
     quick : bool
         Use the quick study grids and short runs (the whole set in minutes).
     tables : Path
@@ -87,26 +85,29 @@ class FigureContext:
         return f"{study}_quick" if (self.quick if quick is None else quick) else study
 
     def save(self, fig, name: str) -> Path:
-        """Write ``fig`` as ``out/name.png``, close it, return the path."""
-        return save_png(fig, self.out / f"{name}.png")
+        """Write ``fig`` as ``out/name.pdf`` and ``out/name.png``, close it, return the PNG's
+        path."""
+        return save_figure(fig, self.out / name)
 
 
-def subplots(axes=None, *args, **kwargs):
+def subplots(axes=None, nrows=1, ncols=1, *, width=TEXT, aspect=0.62, **kwargs):
     """``(figure, axes)`` for a figure's ``plot``: the figure of the ``axes`` given, or new
-    ones from ``plt.subplots(*args, **kwargs)`` in the shared style."""
+    ones from ``plt.subplots(nrows, ncols, **kwargs)`` in the house style,
+    ``width`` wide (:data:`paper_figures.style.COLUMN` or :data:`~paper_figures.style.TEXT`)
+    and ``aspect`` times as high."""
     if axes is not None:
         first = axes.flat[0] if hasattr(axes, "flat") else axes
         return first.figure, axes
-    with plt.rc_context(STYLE):
-        return plt.subplots(*args, **kwargs)
+    return plt.subplots(nrows, ncols, figsize=figure_size(width, aspect), **kwargs)
 
 
-def save_png(fig, path) -> Path:
-    """Write ``fig`` as a PNG at ``path`` in the shared style (creating its folder), close it,
-    return the path."""
+def save_figure(fig, path) -> Path:
+    """Write ``fig`` as a PDF (vector) and a PNG (:data:`paper_figures.style.DPI`) at ``path``
+    with those suffixes (creating its folder), close it, return the PNG's path."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    with plt.rc_context(STYLE):
-        fig.savefig(path, dpi=DPI)
+    png = path.with_suffix(".png")
+    fig.savefig(path.with_suffix(".pdf"))
+    fig.savefig(png, dpi=DPI)
     plt.close(fig)
-    return path
+    return png

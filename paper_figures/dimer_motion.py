@@ -12,20 +12,28 @@ decays exponentially (:func:`studies.dimer.run_dimer`, the measurement of
 
 from __future__ import annotations
 
+import matplotlib.patheffects
 import numpy as np
 
 import sim
 from paper_figures.context import subplots
+from paper_figures.style import MARKERS, SYMBOLS, TEXT, colour
 from quasiparticle.plots import velocity_map
 from studies.decay import fit_scatter
 from studies.dimer import N_BEADS, run_dimer
 
 NAME = "dimer_motion"
-CAPTION = ("Exponent dimers (contacts alternate n_a, n_b; SI convention): top, velocities of four "
-           "consecutive beads for large |dn| (dn = +0.5 and -1.0); bottom, the leading-pulse energy for "
-           "intermediate dn with fits E0 exp(-gamma x), and a space-time diagram.\n"
-           "Top: the two beads of a pair (same colour, solid and dashed) joined by the smaller, stiffer "
-           "exponent move as one; bottom: straight lines on the log scale are exponential decay.")
+CAPTION = ("Exponent dimers (contacts alternate n_a, n_b; SI convention): (a, b) velocities of "
+           "four consecutive beads for large |dn| (dn = +0.5 and −1.0); (c) the leading-pulse "
+           "energy for intermediate dn with fits E0 exp(−γ x); (d) the space-time diagram of the "
+           "middle one.\n"
+           "(a, b): the two beads of a pair (same colour, broad line and dashed) joined by the "
+           "smaller, stiffer exponent move as one; (c): straight lines on the log scale are "
+           "exponential decay.")
+GAMMA, DN = SYMBOLS["decay_rate"], SYMBOLS["dimer_step"]
+#: A white edge under the fitted lines, so that they show over the points.
+HALO = [matplotlib.patheffects.Stroke(linewidth=2.4, foreground="white"),
+        matplotlib.patheffects.Normal()]
 #: Large |dn|: (n_a, n_b) of the pair panels, and the first bead of the four shown.
 PAIRS = ((2.5, 3.0), (4.0, 3.0))
 PAIR_FIRST = 30
@@ -84,35 +92,51 @@ def compute(ctx) -> dict:
             "decays": decays, "space_time": space_time}
 
 
+def _draw_pair(ax, pair, letter):
+    """The velocities of four consecutive beads of a large-|dn| dimer: two pairs (panel
+    ``letter``)."""
+    n_a, n_b, first = pair["n_a"], pair["n_b"], pair["first"]
+    for k, bead in enumerate(range(first, first + 4)):
+        # the partner dashed over its bead's broad, lighter line: both show where they agree
+        partner = k % 2 == 1
+        ax.plot(pair["t"] * 1e3, pair["v"][k], color=colour(k // 2), ls="--" if partner else "-",
+                lw=1.1 if partner else 2.6, alpha=1.0 if partner else 0.45,
+                label=f"bead {bead}" + (" (pair)" if partner else ""))
+    ax.set(xlabel="time (ms)", ylabel="velocity (m/s)",
+           title=f"({letter}) $n_a$ = {n_a:g}, $n_b$ = {n_b:g} ({DN} = {n_b - n_a:+g})\n"
+                 f"pairs joined by $n$ = {min(n_a, n_b):g}".replace("-", "−"))
+    ax.set_ylim(top=1.75 * max(np.max(v) for v in pair["v"]))   # room for the legend
+    ax.legend(loc="upper left", ncol=2, title=_mismatch(pair), handlelength=1.6,
+              columnspacing=1.0)
+
+
+def _mismatch(pair) -> str:
+    """How far neighbours' velocities differ, within and across pairs (the legend's title)."""
+    return (r"max $|v_i - v_{i+1}|$ / peak:" f"\n{pair['within']:.1%} within pairs, "
+            f"{pair['across']:.0%} across")
+
+
 def plot(data, axes=None):
-    fig, axes = subplots(axes, 2, 2, figsize=(11, 8))
-    for ax, pair in zip(axes[0], data["pairs"], strict=True):
-        n_a, n_b, first = pair["n_a"], pair["n_b"], pair["first"]
-        for k, (bead, color, ls) in enumerate(zip(range(first, first + 4), ("C0", "C0", "C1", "C1"),
-                                                  ("-", "--", "-", "--"), strict=True)):
-            ax.plot(pair["t"] * 1e3, pair["v"][k], color=color, ls=ls,
-                    lw=1.6 if ls == "-" else 1.3, label=f"bead {bead}" + (" (pair)" if k % 2 else ""))
-        within, across = pair["within"], pair["across"]
-        dn = n_b - n_a
-        ax.set(xlabel="time (ms)", ylabel="velocity (m/s)",
-               title=f"n_a = {n_a:g}, n_b = {n_b:g} (dn = {dn:+g}): pairs joined by n = {min(n_a, n_b):g}\n"
-                     f"max |v_i - v_(i+1)| / peak: {within:.1%} within pairs, {across:.0%} across")
-        ax.legend(loc="upper left", fontsize=8)
+    fig, axes = subplots(axes, 2, 2, width=TEXT, aspect=0.8)
+    for ax, pair, letter in zip(axes[0], data["pairs"], "ab", strict=True):
+        _draw_pair(ax, pair, letter)
     dec, st = axes[1]
     for k, d in enumerate(data["decays"]):
-        fit, dn = d["fit"], d["dn"]
-        dec.semilogy(d["x"], d["e"], ".", ms=3, color=f"C{k}", alpha=0.6)
+        fit, dn, c, marker = d["fit"], d["dn"], colour(k), MARKERS[k % len(MARKERS)]
+        dec.semilogy(d["x"], d["e"], marker, ms=1.8, color=c, alpha=0.6, ls="none", mew=0)
         xs = np.array([d["x"].min(), d["x"].max()])
-        dec.semilogy(xs, fit["E0"] * np.exp(-fit["gamma"] * xs), "-", color=f"C{k}", lw=1.5,
-                     label=rf"dn = {dn:+g}: $\gamma$ = ({fit['gamma'] * 1e3:.2f} ± "
-                           rf"{fit['gamma_err'] * 1e3:.2f})·10⁻³, rms {d['scatter']:.2f}")
+        dec.semilogy(xs, fit["E0"] * np.exp(-fit["gamma"] * xs), "-", color=c, lw=1.2,
+                     path_effects=HALO)
+        dec.plot([], [], color=c, lw=1.2, marker=marker, ms=4,
+                 label=f"{DN} = {dn:+g}: {GAMMA} = ({fit['gamma'] * 1e3:.2f} ± "
+                       f"{fit['gamma_err'] * 1e3:.2f})" r"$\cdot 10^{-3}$"
+                       f", rms {d['scatter']:.2f}")
     shown = data["space_time"]
     velocity_map(st, shown["times"], shown["v"], data["v0"], shown["axis"])
-    st.set_title(f"space-time, n_a = {DECAY_NA:g}, dn = {shown['dn']:+g} (N = {data['n_beads']})")
-    dec.set(xlabel="leading-pulse position x (beads)", ylabel="leading-pulse energy (J)",
-            title=rf"intermediate dn (n_a = {DECAY_NA:g}): fits $E_0\,e^{{-\gamma x}}$, $\gamma$ per bead"
-                  "\n(rms: scatter of ln E about the fit)")
-    dec.legend(fontsize=8, loc="lower left")
+    st.set_title(f"(d) $n_a$ = {DECAY_NA:g}, {DN} = {shown['dn']:+g}, $N$ = {data['n_beads']}")
+    dec.set(xlabel="leading-pulse position $x$ (beads)", ylabel="leading-pulse energy $E$ (J)",
+            title=rf"(c) $n_a$ = {DECAY_NA:g}: fits $E_0\,e^{{-\gamma x}}$ ($\gamma$ per bead)")
+    dec.legend(loc="upper center", bbox_to_anchor=(0.5, -0.22))
     return fig
 
 
@@ -121,5 +145,5 @@ def key(data) -> str:
             f"{p['within']:.1%} within pairs, {p['across']:.1%} across" for p in data["pairs"]]
     gammas = [f"{d['fit']['gamma']:.3g} ± {d['fit']['gamma_err']:.2g} (dn = {d['dn']:+g}, "
               f"rms {d['scatter']:.2f})" for d in data["decays"]]
-    return ("; ".join(keys) + f"; gamma per bead (n_a = {DECAY_NA:g}, N = {data['n_beads']}; rms: "
+    return ("; ".join(keys) + f"; γ per bead (n_a = {DECAY_NA:g}, N = {data['n_beads']}; rms: "
             "scatter of ln E about the fit): " + ", ".join(gammas))

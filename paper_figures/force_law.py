@@ -1,4 +1,4 @@
-"""The contact law F(δ) = n a δ^(n-1) for several exponents, dimensionless and in SI."""
+"""The contact law F(δ) = n a δ^(n-1) (a in N/m^(n-1)) for several exponents, dimensionless and in SI."""
 
 from __future__ import annotations
 
@@ -26,17 +26,18 @@ def compute(ctx) -> dict:
 
 
 def plot(data, axes=None):
-    fig, (unit, si) = subplots(axes, 1, 2, figsize=(10, 4))
+    fig, (unit, si) = subplots(axes, 1, 2, aspect=0.42)
     for n in EXPONENTS:
-        unit.plot(data["delta"], data["unit"][n], label=f"n = {n:g}")
-        si.loglog(data["overlap"] * 1e6, data["si"][n], label=f"n = {n:g}")
-    unit.set(xlabel="overlap δ (dimensionless)", ylabel="force F / a", ylim=(0, 8),
-             title="a = 1: the exponent shapes the law")
+        unit.plot(data["delta"], data["unit"][n], label=f"$n = {n:g}$")
+        si.loglog(data["overlap"] * 1e6, data["si"][n], label=f"$n = {n:g}$")
+    unit.set(xlabel=r"overlap $\delta$ (dimensionless)", ylabel=r"force $F/a$", ylim=(0, 8),
+             title=r"$a = 1$: the exponent shapes the law")
     natural = data["natural"] * 1e6
     si.axvline(natural, color="0.5", ls=":", lw=1)
-    si.text(natural * 1.1, 1e-18, "Hertz striker overlap\nat 0.11 m/s", fontsize=8, color="0.3")
-    si.set(xlabel="overlap δ (µm)", ylabel="contact force F (N)",
-           title=f"SI: a = {data['a']:.3g} N/m^n on every contact")
+    si.text(natural * 0.85, 1e-18, "Hertz striker\noverlap at\n0.11 m/s", color="0.3", ha="right")
+    mantissa, exponent = f"{data['a']:.2e}".split("e")
+    si.set(xlabel=r"overlap $\delta$ (µm)", ylabel=r"contact force $F$ (N)",
+           title=rf"SI: $a = {mantissa}\times10^{{{int(exponent)}}}$ N m$^{{1-n}}$ on every contact")
     unit.legend()
     return fig
 

@@ -1,24 +1,30 @@
-"""The increasing exponent interface 3.0 -> 3.5 (docs/model.md §7.2): gaps open, beads fly, gaps close."""
+"""The increasing exponent interface 3.0 -> 3.5 (docs/model.md §7.2): gaps open, beads fly, gaps
+close."""
 
 from __future__ import annotations
 
-import matplotlib.colors as mcolors
 import numpy as np
 
 import quasiparticle as qp
 import sim
 from paper_figures.context import subplots
-from quasiparticle.plots import EVENT_MARKERS
+from paper_figures.style import PALETTE, TEXT
+from quasiparticle.plots import EVENT_MARKERS, VELOCITY_COLOURS, velocity_colorbar, velocity_norm
 from quasiparticle.waves import reflection_ratio
 from studies.interface import MARGIN, scene_run_with_events, snapshot_pulses
 
 NAME = "interface_up"
-CAPTION = """Exponent interface 3.0 -> 3.5 at bead 50 (SI): velocities, gaps at the interface with their
-detected openings (▼) and closings (▲), snapshots at those events; late closings launch the small pulses."""
+CAPTION = """Interface 3.0 → 3.5 at bead 50 (SI, dotted): (a) velocities, (b) contact compressions,
+(c) the chain at each gap opening ▼, closing ▲, (d) space-time; late closings send small pulses."""
 #: Contacts watched on each side of the interface contact (which joins beads at-1 and at).
 SIDE = 1
 #: Beads shown on each side of the interface in the event snapshots.
 ZOOM = 8
+#: Line colours and styles of the watched contacts (left of, at, right of the interface):
+#: none of them an event's colour.
+CONTACT_LINES = ((PALETTE[0], "-"), (PALETTE[3], "-"), ("0.4", "--"))
+#: Area (points squared) of the event markers.
+MARKER_AREA = 30
 
 
 def _pulse_peaks(chain, state, at):
@@ -68,11 +74,12 @@ def compute(ctx) -> dict:
                                   "t"].iloc[0])
     return {"run": run, "at": at, "n_beads": chain.n_beads, "contacts": contacts,
             "exponents": chain.exponents[contacts], "events": events,
-            "snapshots": [(t, label, colour, run.velocities(t)) for t, label, colour in
-                          ((0.75 * t_arrive, "before", "0.35"), (t_after, "after", "tab:red"))],
+            "snapshots": [(t, label, run.velocities(t))
+                          for t, label in ((0.75 * t_arrive, "before"), (t_after, "after"))],
             "named": [(p["peak"], p["v_peak"], label) for p, label in named if p is not None],
             "probe_right": probe_right, "probe_left": probe_left,
-            "peak_ratio": v_second / v_lead, "reflection": reflection_ratio(run, probe_left)["ratio"],
+            "peak_ratio": v_second / v_lead,
+            "reflection": reflection_ratio(run, probe_left)["ratio"],
             "times": times, "compression": {c: compression[c] for c in contacts},
             "shown": shown, "v_events": run.velocities(events["t"].to_numpy())[shown].T / v0,
             "t_open": t_open, "t_close": t_close}
@@ -82,66 +89,68 @@ def plot(data, axes=None):
     """The four panels; ``axes``, if given, a 2 x 2 array of them."""
     run, at, events, contacts = data["run"], data["at"], data["events"], data["contacts"]
     ms = 1e3
-    fig, axes = subplots(axes, 2, 2, figsize=(11, 8.2))
+    fig, axes = subplots(axes, 2, 2, width=TEXT, aspect=0.9)
     (snap, gap), (strobe, spacetime) = axes
 
     # (a) before and after: the incoming pulse, then the leading and secondary transmitted
     # pulses and the reflected one
     beads = np.arange(data["n_beads"])
-    for t, label, colour, v in data["snapshots"]:
-        snap.plot(beads, v * ms, color=colour, lw=1.2, label=f"{label}: t = {t * ms:.1f} ms")
+    for (t, label, v), colour in zip(data["snapshots"], (PALETTE[0], PALETTE[3]), strict=True):
+        snap.plot(beads, v * ms, color=colour, label=f"{label}: $t$ = {t * ms:.1f} ms")
     for peak, v_peak, label in data["named"]:
-        snap.annotate(label, (peak, v_peak * ms), ha="center", fontsize=8,
-                      xytext=(0, 6 if v_peak > 0 else -16), textcoords="offset points")
-    snap.text(0.02, 0.97, f"bead {data['probe_right']}: secondary / leading peak = "
-              f"{data['peak_ratio']:.3f}\n"
-              f"bead {data['probe_left']}: reflected / incoming peak = {data['reflection']:.3f}",
-              transform=snap.transAxes, va="top", fontsize=8,
-              bbox={"boxstyle": "round", "fc": "white", "ec": "0.7"})
-    snap.axvline(at - 0.5, color="k", ls="--", lw=0.8)
+        snap.annotate(label, (peak, v_peak * ms), xytext=(4, 0), textcoords="offset points",
+                      va="bottom" if v_peak > 0 else "center")
+    snap.text(0.02, 0.98, f"peak ratios (beads {data['probe_right']}, {data['probe_left']}):\n"
+              f"secondary/leading {data['peak_ratio']:.3f}\n"
+              f"reflected/incoming {data['reflection']:.3f}", transform=snap.transAxes, va="top")
+    snap.axvline(at - 0.5, color="k", ls=":", lw=0.8)
     snap.set_yscale("symlog", linthresh=0.1)
-    snap.set(xlabel="bead index", ylabel="velocity (mm/s, symlog)", ylim=(-30, 2000),
-             title=f"velocities before and after (interface at bead {at}, dashed)")
-    snap.legend(loc="lower right")
+    snap.set(xlabel="bead index", ylabel="velocity (mm/s, symlog)", ylim=(-200, 1e5),
+             title="(a) velocities before and after")
+    snap.legend(loc="lower right").set_in_layout(False)
 
     # (b) the signed compression of the interface contacts, with the detected events
     times = data["times"]
-    colours = dict(zip(contacts, ("tab:blue", "k", "tab:orange"), strict=True))
-    for c, n in zip(contacts, data["exponents"], strict=True):
-        gap.plot(times * ms, data["compression"][c] * 1e6, color=colours[c], lw=1.1,
-                 label=f"contact {c} (beads {c}|{c + 1}, n = {n:g})")
+    for c, n, (colour, style) in zip(contacts, data["exponents"], CONTACT_LINES, strict=True):
+        gap.plot(times * ms, data["compression"][c] * 1e6, color=colour, ls=style,
+                 label=f"beads {c}|{c + 1}, $n = {n:g}$")
     for kind in ("gap_open", "gap_close"):
         rows = events[events["kind"] == kind]
         marker, colour = EVENT_MARKERS[kind]
-        gap.scatter(rows["t"] * ms, np.zeros(len(rows)), marker=marker, s=40, color=colour,
-                    edgecolor="k", linewidths=0.5, zorder=4, label=kind.replace("_", " "))
+        gap.scatter(rows["t"] * ms, np.zeros(len(rows)), marker=marker, s=MARKER_AREA, color=colour,
+                    edgecolor="k", linewidths=0.6, zorder=4, label=kind.replace("_", " "))
     gap.axhline(0, color="0.5", lw=0.6)
     gap.set_yscale("symlog", linthresh=0.1)
-    gap.set(xlabel="time (ms)", ylabel="signed compression (µm, symlog)", ylim=(-3e3, 3e3),
-            title="interface contacts: compression > 0 in contact, < 0 a gap")
-    gap.legend(loc="upper right", fontsize=7.5)
+    gap.set(xlabel="time (ms)", ylabel="signed compression (µm, symlog)", ylim=(-3e3, 1e6),
+            title="(b) the interface contacts")
+    gap.legend(loc="upper right").set_in_layout(False)
 
     # (c) the chain near the interface at each event (one row per event)
     image = strobe.pcolormesh(data["shown"], np.arange(len(events)), data["v_events"],
-                              shading="nearest", cmap="RdBu_r",
-                              norm=mcolors.SymLogNorm(linthresh=1e-4, vmin=-0.3, vmax=0.3))
+                              shading="nearest", cmap=VELOCITY_COLOURS, norm=velocity_norm(),
+                              rasterized=True)
     for k, row in events.iterrows():
-        marker, _ = EVENT_MARKERS[row["kind"]]
-        strobe.scatter(row["contact"] + 0.5, k, marker=marker, s=30, color="k", zorder=3)
+        marker, colour = EVENT_MARKERS[row["kind"]]
+        strobe.scatter(row["contact"] + 0.5, k, marker=marker, s=MARKER_AREA, color=colour,
+                       edgecolors="k", linewidths=0.6, zorder=3)
     strobe.set_yticks(np.arange(len(events)),
-                      [f"{r.t * ms:.2f} ms  {r.kind.replace('gap_', '')} {r.contact}"
-                       for r in events.itertuples()], fontsize=7.5)
+                      [f"{r.t * ms:.2f}, {r.kind.replace('gap_', '')} {r.contact}"
+                       for r in events.itertuples()])
     strobe.invert_yaxis()
-    strobe.axvline(at - 0.5, color="k", ls="--", lw=0.8)
+    strobe.axvline(at - 0.5, color="k", ls=":", lw=0.8)
     strobe.grid(False)
-    strobe.set(xlabel="bead index", title="snapshots at the gap events (▼ open, ▲ close)")
-    fig.colorbar(image, ax=strobe, label="velocity / striker speed")
+    strobe.set(xlabel="bead index", ylabel="gap event: time (ms), kind, contact",
+               title="(c) the chain at each gap event")
+    velocity_colorbar(image, strobe)
 
     # (d) the space-time diagram around the interface with the same events
     qp.plot_timeline(run, events, ax=spacetime, kinds=("gap_open", "gap_close"))
-    spacetime.axvline(at - 0.5, color="k", ls="--", lw=0.8)
+    for marks in spacetime.collections[1:]:   # the events, larger than the library's
+        marks.set(sizes=[MARKER_AREA], linewidth=0.6, zorder=5)
+    spacetime.axvline(at - 0.5, color="k", ls=":", lw=0.8)
     spacetime.set_xlim(at - 25, at + 40)
-    spacetime.set_title("space-time: secondary pulse and reflection leave as gaps close")
+    spacetime.set_title("(d) space-time")
+    spacetime.legend(loc="lower right").set_in_layout(False)
     return fig
 
 

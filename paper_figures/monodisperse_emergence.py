@@ -7,18 +7,22 @@ import numpy as np
 
 import sim
 from paper_figures.context import subplots
-from quasiparticle.plots import space_time
+from paper_figures.style import MARKERS, colour
+from quasiparticle.plots import run_time_axis, space_time
 from studies.monodisperse import FORMATION_MARGIN, REBOUND, formation_run, rebounding_beads
 
 NAME = "monodisperse_emergence"
-CAPTION = """A steel chain (SI convention, 0.11 m/s striker at bead 0), n = 2.5 and 3: velocity snapshots,
-the struck end's beads moving back at the end (fragmentation), peak velocity per bead, space-time diagrams."""
+CAPTION = ("A steel chain struck at bead 0 (SI convention, v₀ = 0.11 m/s), n = 2.5 and 3: velocity "
+           "snapshots, the struck end's backward speeds at the last time T, the peak velocity of "
+           "each bead and the space-time diagrams.\n"
+           "Snapshots at fractions of T (the pulse reaching bead N-8); beads above the dashed 10⁻³ "
+           "rebound (the struck end fragments); dotted: the formed wave's peak; velocities over "
+           "v₀.")
 EXPONENTS = (2.5, 3.0)
 #: Snapshot times as fractions of the time the pulse takes to reach bead ``N - 8``.
 FRACTIONS = (0.01, 0.03, 0.08, 0.2, 0.5, 1.0)
 #: Beads of the struck end shown in the rebound panel.
 END_BEADS = 12
-COLOURS = {2.5: "tab:blue", 3.0: "tab:red"}
 
 
 def compute(ctx) -> dict:
@@ -45,47 +49,48 @@ def compute(ctx) -> dict:
 def plot(data, axes=None):
     """The figure; ``axes``, if given, is a 2 x 3 array (rows: the exponents; columns:
     snapshots, the struck end and peak velocities (top and bottom), space-time diagram)."""
-    fig, axes = subplots(axes, 2, 3, figsize=(14, 7.6),
-                         gridspec_kw={"width_ratios": (1.25, 0.85, 1.15)})
+    fig, axes = subplots(axes, 2, 3, aspect=0.8,
+                         gridspec_kw={"width_ratios": (1.15, 0.95, 1.2)})
     beads = np.arange(data["n_beads"])
     ends, peaks = axes[:, 1]
     cmap = matplotlib.colormaps["viridis"]
     for row, (n, r) in enumerate(data["runs"].items()):
         snaps, diagram = axes[row, 0], axes[row, 2]
-        for k, (t, v) in enumerate(zip(r["times"], r["snapshots"], strict=True)):
-            snaps.plot(beads, v, lw=1.2, marker=".", ms=3,
-                       color=cmap(k / (len(FRACTIONS) - 1) * 0.9), label=f"t = {t * 1e3:.3g} ms")
-        snaps.axhline(0, color="0.5", lw=0.8)
-        snaps.set(xlabel="bead index", ylabel="velocity v / v0",
-                  title=f"n = {n:g}: velocity snapshots")
-        snaps.legend(ncol=2, loc="upper right", frameon=False)
-        snaps.set_ylim(-0.15, 1.05)
+        axis = run_time_axis(r["run"])
+        for k, (fraction, v) in enumerate(zip(FRACTIONS, r["snapshots"], strict=True)):
+            snaps.plot(beads, v, lw=0.7, marker="o", ms=1.8,
+                       color=cmap(k / (len(FRACTIONS) - 1) * 0.9), label=f"{fraction:g} $T$")
+        snaps.axhline(0, color="0.5", lw=0.6)
+        snaps.set(xlabel="bead index", ylabel=r"velocity $v/v_0$", ylim=(-0.15, 1.3),
+                  title=f"$n = {n:g}$: velocity snapshots")
+        snaps.legend(ncol=2, loc="upper right", columnspacing=0.8, handlelength=1.2,
+                     title=f"time $t$ ($T$ = {float(axis(r['run'].t_end)):.3g} {axis.unit})")
 
         space_time(r["run"], ax=diagram, n_times=500)
-        diagram.grid(False)
-        diagram.set_title(f"n = {n:g}: space-time diagram")
+        diagram.set_title(f"$n = {n:g}$: space-time diagram")
 
         # fragmentation: beads of the struck end moving backwards once the wave has left
+        style = {"color": colour(3 * row), "marker": MARKERS[row], "lw": 0.8}
         v_end = r["v_end"][:END_BEADS]
-        back = v_end < 0
-        ends.semilogy(np.arange(END_BEADS)[back], -v_end[back], "o-", color=COLOURS[n],
-                      label=f"n = {n:g}")
-        peaks.plot(beads[:-FORMATION_MARGIN], r["v_peak"][:-FORMATION_MARGIN], ".-",
-                   color=COLOURS[n], label=f"n = {n:g}")
-        peaks.axhline(r["formed"], color=COLOURS[n], ls=":", lw=1)
+        backward = np.where(v_end < 0, -v_end, np.nan)    # a bead moving forward breaks the line
+        ends.semilogy(np.arange(END_BEADS), backward, label=f"$n = {n:g}$", **style)
+        peaks.plot(beads[:-FORMATION_MARGIN], r["v_peak"][:-FORMATION_MARGIN], ms=2,
+                   label=f"$n = {n:g}$", **style)
+        peaks.axhline(r["formed"], color=style["color"], ls=":", lw=1)
     ends.axhline(REBOUND, color="0.4", ls="--", lw=0.8)
-    ends.text(END_BEADS - 1, REBOUND * 1.3, f"{REBOUND:g} v0", ha="right",
-              fontsize=8, color="0.3")
-    ends.set(xlabel="bead index", ylabel="backward speed -v / v0",
-             title="struck end at the last time: rebound")
+    exponent = int(np.round(np.log10(REBOUND)))
+    ends.text(END_BEADS - 1, REBOUND * 1.4, f"$10^{{{exponent}}}$", ha="right", color="0.3")
+    ends.set(xlabel="bead index", ylabel=r"backward speed $-v/v_0$",
+             title="struck end at $t = T$")
     ends.xaxis.get_major_locator().set_params(integer=True)
-    ends.legend(frameon=False)
-    peaks.set(xlabel="bead index", ylabel="peak velocity max_t v_i / v0",
-              title="peak velocity per bead (dotted: formed)", ylim=(0.6, 1.02))
-    peaks.legend(frameon=False)
+    ends.legend(loc="lower left")
+    peaks.plot([], [], color="0.4", ls=":", lw=1, label="formed wave")
+    peaks.set(xlabel="bead index", ylabel=r"peak velocity $\mathrm{max}_t\, v_i/v_0$",
+              title="peak velocity per bead", ylim=(0.6, 1.02))
+    peaks.legend(loc="upper right")
     return fig
 
 
 def key(data) -> str:
-    return "; ".join(f"n = {n:g}: {r['rebounding']} beads rebound (v < -{REBOUND:g} v0), "
-                     f"formed peak v/v0 = {r['formed']:.3f}" for n, r in data["runs"].items())
+    return "; ".join(f"n = {n:g}: {r['rebounding']} beads rebound (v < -{REBOUND:g} v₀), "
+                     f"formed peak v/v₀ = {r['formed']:.3f}" for n, r in data["runs"].items())

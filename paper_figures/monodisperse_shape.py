@@ -5,13 +5,16 @@ from __future__ import annotations
 import numpy as np
 
 from paper_figures.context import subplots
+from paper_figures.style import colour
 from quasiparticle.theory import nesterenko_speed, nesterenko_wavelength
 from quasiparticle.waves import continuum_shape, sampled_peaks, shape_collapse
 from studies.monodisperse import default_beads, formed_wave_samples
 
 NAME = "monodisperse_shape"
-CAPTION = """The formed wave's velocity samples (beads N/2 .. N-20) in the co-moving frame τ = x - V t at the
-fitted speed, n = 2.1 and 5.0 (SI), against the continuum shape: top linear, bottom log scale."""
+CAPTION = ("The formed wave's velocity samples (beads N/2 .. N-20), n = 2.1 and 5 (SI), in the "
+           "co-moving frame τ = x - Vt at the fitted speed V, against the continuum shape.\n"
+           "Top linear, bottom log scale; solid: the continuum shape fitted above half maximum "
+           "(wavelength λ); dashed: Nesterenko's shape; titles: V against the continuum speed.")
 EXPONENTS = (2.1, 5.0)
 #: Quick chains: long enough for the wave to form and be sampled over tens of beads.
 QUICK_BEADS = {2.1: 150, 5.0: 60}
@@ -62,33 +65,30 @@ def plot(data, axes=None):
     """The figure; ``axes``, if given, is a 2 x (exponents) array (columns: the exponents;
     top linear, bottom log scale; each column sharing its x axis)."""
     shapes = data["shapes"]
-    fig, axes = subplots(axes, 2, len(shapes), figsize=(10, 7.2), sharex="col")
+    fig, axes = subplots(axes, 2, len(shapes), aspect=0.78, sharex="col")
     for col, c in enumerate(shapes):
         n, half, rel = c["n"], c["half"], c["rel"]
+        drawn = f"simulation, {c['beads']} beads" + (f" (1 step in {c['step']})"
+                                                    if c["step"] > 1 else "")
         for row, ax in enumerate(axes[:, col]):
-            drawn = f"simulation: {c['beads']} beads" + (f", 1 step in {c['step']}"
-                                                        if c["step"] > 1 else "")
             ax.plot(c["tau"], c["v"], ".", ms=1.5, color="0.35", alpha=0.5,
                     rasterized=True, label=drawn)
-            ax.plot(c["grid"], c["fitted"], "-", color="tab:blue", lw=1.5,
-                    label=f"continuum shape fitted above half max, "
-                          f"λ = {c['fitted_wavelength']:.2f} beads")
-            ax.plot(c["grid"], c["continuum"], "--", color="tab:red", lw=1.5,
-                    label=f"Nesterenko shape, λ = {c['continuum_wavelength']:.2f} beads")
+            ax.plot(c["grid"], c["fitted"], "-", color=colour(0), lw=1.3,
+                    label=rf"fit, $\lambda$ = {c['fitted_wavelength']:.2f} beads")
+            ax.plot(c["grid"], c["continuum"], "--", color=colour(3), lw=1.3,
+                    label=rf"Nesterenko, $\lambda$ = {c['continuum_wavelength']:.2f} beads")
+            ax.set(ylabel=r"velocity $v/v_\mathrm{max}$", xlim=(-half, half))
             if row == 1:
-                ax.set_yscale("log")
-                ax.set_ylim(FLOOR, 3.0)
-                ax.set_xlabel("co-moving position τ = x - V t (beads)")
+                ax.set(yscale="log", ylim=(FLOOR, 3.0),
+                       xlabel=r"co-moving position $\tau = x - Vt$ (beads)")
             else:
-                ax.set_ylim(-0.03, 1.42)
-                ax.set_title(f"n = {n:g}: V = {c['V_fit']:.4g} m/s, {abs(rel):.2%} "
+                ax.set_ylim(-0.03, 1.45)
+                ax.set_title(f"$n = {n:g}$: $V$ = {c['V_fit']:.4g} m/s, {abs(rel):.2%} "
                              f"{'below' if rel < 0 else 'above'} continuum")
-                ax.legend(loc="upper left", frameon=False, fontsize=7.5)
-            ax.set_ylabel("velocity / peak velocity")
-            ax.set_xlim(-half, half)
+                ax.legend(loc="upper left", markerscale=4)
     return fig
 
 
 def key(data) -> str:
-    return "; ".join(f"n = {c['n']:g}: V_fit = {c['V_fit']:.4g} m/s vs continuum "
+    return "; ".join(f"n = {c['n']:g}: fitted V = {c['V_fit']:.4g} m/s vs continuum "
                      f"{c['V_continuum']:.4g} m/s ({c['rel']:+.2%})" for c in data["shapes"])

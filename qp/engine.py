@@ -17,7 +17,7 @@ import time
 from pathlib import Path
 
 import sim
-from paper_figures.context import save_png
+from paper_figures.context import save_figure
 from paper_figures.stability_map import plot_map
 from paper_figures.work_precision import plot_scene
 from qp.arguments import add_quick_and_out, output_folder, positive_float, positive_int
@@ -113,7 +113,7 @@ def cmd_bench(args) -> int:
     out = Path(args.out)
     for scene in args.scenes:
         print(wp.format_scene(table, scene))
-        path = save_png(plot_scene(table, scene), out / f"work_precision_{scene}.png")
+        path = save_figure(plot_scene(table, scene), out / f"work_precision_{scene}.png")
         print(f"wrote {path}\n")
     csv = out / "work_precision.csv"
     table.to_csv(csv, index=False)
@@ -172,7 +172,7 @@ def cmd_stability(args) -> int:
     print(stability.format_map(table))
     print()
     print(stability.format_findings(table))
-    path = save_png(plot_map(table), out / "stability_map.png")
+    path = save_figure(plot_map(table), out / "stability_map.png")
     csv = out / "stability.csv"
     table.to_csv(csv, index=False)
     print(f"wrote {path}")

@@ -138,7 +138,11 @@ def cmd_figures(args) -> int:
     index = write_index(records, ctx)
     for r in records:
         print(f"{r['name']:24s} {r['seconds']:6.1f} s  {r['key']}")
+        for problem in r["look"]:
+            print(f"{'':24s} look: {problem}")
     failed = [r["name"] for r in records if not r["ok"]]
+    flawed = [r["name"] for r in records if r["look"]]
     print(f"{len(records) - len(failed)} figures in {time.perf_counter() - started:.0f} s; "
-          f"wrote {index}" + (f"; failed: {', '.join(failed)}" if failed else ""))
+          f"wrote {index}" + (f"; failed: {', '.join(failed)}" if failed else "")
+          + (f"; the look found problems in: {', '.join(flawed)}" if flawed else ""))
     return 1 if failed else 0

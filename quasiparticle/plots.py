@@ -38,25 +38,50 @@ def run_time_axis(run) -> sim.TimeAxis:
     return sim.time_axis(run.chain.units, run.t_end)
 
 
+#: The one colour scale of every velocity map: ``v / unit`` from -1 to 1 (beyond is drawn at
+#: the ends), logarithmic in size down to the threshold and linear within it, so that a trail
+#: a thousand times weaker than the pulse still shows, in the same colours on every diagram.
+VELOCITY_LIMIT = 1.0
+VELOCITY_THRESHOLD = 1e-3
+VELOCITY_COLOURS = "RdBu_r"   # diverging, and distinct under colour-vision deficiencies
+VELOCITY_LABEL = r"$v/v_0$ (log scale, linear within $\pm 10^{-3}$)"
+
+
+def velocity_norm():
+    """The colour normalisation of :func:`velocity_map` (a symmetric logarithmic one)."""
+    import matplotlib.colors as mcolors
+
+    return mcolors.SymLogNorm(linthresh=VELOCITY_THRESHOLD, linscale=0.5, vmin=-VELOCITY_LIMIT,
+                              vmax=VELOCITY_LIMIT, base=10)
+
+
 def velocity_map(ax, times, v, unit, time_axis, *, colorbar=True):
-    """Bead index against time coloured by ``v / unit`` on a symmetric log scale, from
-    velocities sampled at ``times`` (K,, the chain's time unit): ``v`` has shape (K, N), and
-    ``time_axis`` (:func:`sim.time_axis`) says how times are drawn.
+    """Bead index against time coloured by ``v / unit`` on the one velocity scale
+    (:data:`VELOCITY_LIMIT`, :data:`VELOCITY_THRESHOLD`), from velocities sampled at ``times``
+    (K,, the chain's time unit): ``v`` has shape (K, N), and ``time_axis``
+    (:func:`sim.time_axis`) says how times are drawn.
 
     The image of :func:`space_time`, for velocities kept without a dense run (snapshots).
     Returns the image.
     """
-    import matplotlib.colors as mcolors
-
     v = np.asarray(v)
     image = ax.pcolormesh(np.arange(v.shape[1]), time_axis(times), v / unit,
-                          shading="nearest", cmap="RdBu_r", rasterized=True,
-                          norm=mcolors.SymLogNorm(linthresh=1e-2, vmin=-1, vmax=1))
+                          shading="nearest", cmap=VELOCITY_COLOURS, rasterized=True,
+                          norm=velocity_norm())
     ax.set(xlabel="bead index", ylabel=time_axis.label)
     ax.grid(False)
     if colorbar:
-        ax.figure.colorbar(image, ax=ax, label="velocity / striker speed", pad=0.01)
+        velocity_colorbar(image, ax)
     return image
+
+
+def velocity_colorbar(image, ax):
+    """The colour bar of a velocity map ``image`` beside ``ax``, its scale stated in its label."""
+    bar = ax.figure.colorbar(image, ax=ax, pad=0.01, extend="both")
+    bar.set_label(VELOCITY_LABEL)
+    bar.set_ticks([-1, -1e-1, -1e-2, -1e-3, 0, 1e-3, 1e-2, 1e-1, 1],
+                  labels=["$-1$", "", "", r"$-10^{-3}$", "0", r"$10^{-3}$", "", "", "1"])
+    return bar
 
 
 def plot_demo(run, timeline, at, path):
@@ -98,9 +123,11 @@ def plot_events(run, timeline, path, title=""):
 
 
 #: Marker and colour of each event kind in the plots.
-EVENT_MARKERS = {"gap_open": ("v", "tab:orange"), "gap_close": ("^", "tab:green"),
-                 "cluster_birth": ("o", "tab:purple"), "cluster_merge": ("s", "tab:brown"),
-                 "cluster_split": ("D", "tab:pink"), "cluster_death": ("x", "tab:purple")}
+#: (Colours from a set that stays distinct under colour-vision deficiencies, each marker edged
+#: in black so that it shows on any colour of the velocity map.)
+EVENT_MARKERS = {"gap_open": ("v", "#E69F00"), "gap_close": ("^", "#009E73"),
+                 "cluster_birth": ("o", "#CC79A7"), "cluster_merge": ("s", "#56B4E9"),
+                 "cluster_split": ("D", "#F0E442"), "cluster_death": ("X", "#000000")}
 
 
 def plot_timeline(run, timeline, ax=None, kinds=("gap_open", "gap_close", "cluster_birth",
@@ -121,6 +148,6 @@ def plot_timeline(run, timeline, ax=None, kinds=("gap_open", "gap_close", "clust
         marker, colour = EVENT_MARKERS.get(kind, ("o", "k"))
         x = rows["bead"].to_numpy(dtype=float) + (0.5 if kind.startswith("gap") else 0.0)
         ax.scatter(x, axis(rows["t"].to_numpy()), marker=marker, s=14, color=colour,
-                   label=kind.replace("_", " "), zorder=3, linewidths=0.8)
-    ax.legend(loc="lower right", fontsize=8, frameon=True)
+                   edgecolors="k", label=kind.replace("_", " "), zorder=3, linewidths=0.4)
+    ax.legend(loc="lower right", frameon=True)
     return ax

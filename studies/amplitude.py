@@ -1,30 +1,36 @@
-"""Amplitude: the interface reflection and the impurity ratio
+"""Amplitude: the interface reflection, the impurity ratio and the speed of a solitary wave
 against the striker speed, over several decades.
 
 With power laws of different exponents on one prefactor, which contact is the stiffer
 depends on how far it is compressed, so the amplitude is part of the physics: a chain of
 n = 3.0 then 2.5 reflects differently when struck harder. Each point runs
 :func:`studies.interface.run_point` (3.0 -> 2.5) or :func:`studies.impurity.run_point`
-(n = 4, n_imp = 2.5, s = 1) with the striker at ``v0``, in the dissertation's SI convention
-otherwise. :func:`claims` answers claim A.1 (:mod:`studies.claims`) from the table.
+(n = 4, n_imp = 2.5, s = 1) or :func:`studies.monodisperse.run_point` (a uniform chain of
+:data:`WAVE_EXPONENT`: the formed wave's speed and peak velocity) with the striker at ``v0``,
+in the dissertation's SI convention otherwise. :func:`claims` answers claim A.1
+(:mod:`studies.claims`) from the table; :func:`fit_speed_law` fits the wave's speed against
+its peak velocity, whose continuum exponent is ``(n - 2)/n`` (docs/model.md §6).
 """
 
 from __future__ import annotations
 
 import numpy as np
 import pandas as pd
+import scipy.stats
 
 import sim
-from studies import impurity, interface
+from studies import impurity, interface, monodisperse
 from studies.claims import claim_row, claims_frame, not_measured, successful
 from studies.study import Study
 
 #: Striker speeds, m/s: four decades around the dissertation's 0.11 m/s.
 SPEEDS = tuple(float(v) for v in np.round(np.logspace(-3, 1, 9), 6))
 QUICK_SPEEDS = (0.01, 0.11, 1.0)
-KINDS = ("interface", "impurity")
-COLUMNS = ("kind", "v0", "convention", "E_refl_frac", "v_ratio", "two_body", "m_eff",
-           "energy_error", "status", "wall_time")
+KINDS = ("interface", "impurity", "wave")
+#: The exponent of the uniform chain whose wave speed is measured (Hertz).
+WAVE_EXPONENT = 2.5
+COLUMNS = ("kind", "v0", "convention", "E_refl_frac", "v_ratio", "two_body", "m_eff", "n",
+           "V_peak", "v_max", "V_continuum", "energy_error", "status", "wall_time")
 #: The unit convention of every row (docs/model.md §2), with the striker speed varied.
 CONVENTION = sim.DISSERTATION_SI.name + ", striker speed varied"
 
@@ -35,6 +41,8 @@ def run_point(*, kind, v0) -> dict:
         row = interface.run_point(n1=3.0, n2=2.5, v0=v0)
     elif kind == "impurity":
         row = impurity.run_point(n=4.0, n_imp=2.5, s=1, v0=v0)
+    elif kind == "wave":
+        row = monodisperse.run_point(n=WAVE_EXPONENT, v0=v0)
     else:
         raise ValueError(f"kind must be one of {KINDS}; got {kind!r}")
     return {"kind": kind, "v0": float(v0), **row}
@@ -42,6 +50,30 @@ def run_point(*, kind, v0) -> dict:
 
 def default_grid(*, quick=False) -> list[dict]:
     return [{"kind": k, "v0": v} for k in KINDS for v in (QUICK_SPEEDS if quick else SPEEDS)]
+
+
+def fit_speed_law(table: pd.DataFrame, *, level=0.95) -> dict:
+    """The wave's speed against its peak velocity, ``V = c v_max^k``, fitted on log-log axes.
+
+    Returns
+    -------
+    dict
+        ``k`` with its ``level`` interval (``low``, ``high``; Student's t on the least-squares
+        slope), ``expected`` the continuum's ``(n - 2)/n``, ``points`` the successful wave
+        rows used, ``ok`` (at least three speeds), ``note`` what was fitted or why not.
+    """
+    ok = successful(table, COLUMNS)
+    rows = ok[(ok["kind"] == "wave") & (ok["V_peak"] > 0) & (ok["v_max"] > 0)]
+    expected = (WAVE_EXPONENT - 2.0) / WAVE_EXPONENT
+    result = {"k": np.nan, "low": np.nan, "high": np.nan, "expected": expected,
+              "points": len(rows), "ok": False}
+    if rows["v_max"].nunique() < 3:
+        return {**result, "note": f"{rows['v_max'].nunique()} peak velocities; the law needs 3"}
+    fit = scipy.stats.linregress(np.log(rows["v_max"]), np.log(rows["V_peak"]))
+    half = scipy.stats.t.ppf(0.5 + level / 2, len(rows) - 2) * fit.stderr
+    return {**result, "k": fit.slope, "low": fit.slope - half, "high": fit.slope + half,
+            "ok": True, "note": f"least squares over {len(rows)} striker speeds, "
+                                f"{level:.0%} interval"}
 
 
 def summarize(table: pd.DataFrame) -> str:
@@ -56,6 +88,12 @@ def summarize(table: pd.DataFrame) -> str:
         if len(finite) > 1:
             lines.append(f"  varies by {finite.max() - finite.min():.4f} over "
                          f"{rows['v0'].min():g} .. {rows['v0'].max():g} m/s")
+    law = fit_speed_law(table)
+    if law["ok"]:
+        lines.append(f"wave speed ~ v_max^k, n = {WAVE_EXPONENT:g}: k = {law['k']:.4f} "
+                     f"[{law['low']:.4f}, {law['high']:.4f}] (continuum {law['expected']:.4f})")
+    elif law["points"]:
+        lines.append(f"wave speed law not fitted: {law['note']}")
     return "\n".join(lines)
 
 

@@ -42,9 +42,10 @@ GRID_RATIO = tuple(float(r) for r in 2.0 ** np.arange(-3, 4))
 RESOLUTION = 0.05
 #: Significant digits of a refined mass ratio (stable cache keys, readable tables).
 RATIO_DIGITS = 6
-#: The quick search: one dn whose onset lies inside the range, three ratios, two rounds.
-QUICK_DN = (-0.2,)
-QUICK_RATIO = (0.125, 0.5, 1.0)
+#: The quick search: three dn whose onsets lie inside the range (a 3 x 4 map and its onset
+#: line), four ratios with m2 = m1 among them, two rounds.
+QUICK_DN = (-0.2, -0.1, 0.0)
+QUICK_RATIO = (0.125, 0.5, 1.0, 2.0)
 QUICK_ROUNDS = 2
 #: How far (in log2(mass_ratio), half an octave) the onset may lie from the balance
 #: ``m_qp m2 = m1`` predicted from the equal-mass interface for the claim to hold (C6.7).
@@ -93,7 +94,7 @@ def _measured(table: pd.DataFrame) -> pd.DataFrame:
 
 
 def scans(*, quick=False) -> list[Scan]:
-    """One onset search along ``log2(mass_ratio)`` per dn (quick: dn = -0.2, three ratios)."""
+    """One onset search along ``log2(mass_ratio)`` per dn (quick: three dn, four ratios)."""
     dns, ratios = (QUICK_DN, QUICK_RATIO) if quick else (GRID_DN, GRID_RATIO)
     return [Scan(fixed={"dn": float(dn)}, axis="log2_ratio", coarse=np.log2(ratios),
                  goal=Crossing(ONSET, RESOLUTION), points=functools.partial(_points, float(dn)),

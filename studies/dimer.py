@@ -148,7 +148,7 @@ def minima(table: pd.DataFrame, *, significance=SIGNIFICANCE) -> pd.DataFrame:
     """
     columns = ["n_a", "dn_min", "dn_low", "dn_high", "gamma_min", "gamma_err", "gamma_upper",
                "resolved"]
-    ok = _trusted(table)
+    ok = trusted_fits(table)
     ok = ok[ok["dn"] != 0]
     goal = Extrema("minimum", RESOLUTION, significance)
     rows = []
@@ -161,7 +161,7 @@ def minima(table: pd.DataFrame, *, significance=SIGNIFICANCE) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=columns).sort_values(["n_a", "dn_min"], ignore_index=True)
 
 
-def _trusted(table):
+def trusted_fits(table):
     """The successful points with a trusted fit (a table written before the flags counts its
     fits as kept)."""
     ok = successful(table, COLUMNS)
@@ -179,7 +179,7 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
     its minimum is resolved to ``RESOLUTION``.
     """
     rows = []
-    ok = _trusted(table)
+    ok = trusted_fits(table)
     ok = ok[ok["dn"] != 0]
     # C7.5: near dn = 0 the dimer behaves as the uniform chain (no measurable decay)
     if ok.empty or ok["dn"].abs().min() > max(NEAR_UNIFORM):

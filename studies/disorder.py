@@ -49,10 +49,12 @@ TRANSFER_BEADS = 200
 TRANSFER_FIRST, TRANSFER_LAST = 25, 175
 TRANSFER_GRID = [{"n_mean": n, "eps": 0.04, "seed": s, "measure": "transfer"}
                  for n in (2.5, 3.0) for s in (1, 2)]
-#: The quick grid: a reduced problem (300 beads) that still fits the law (2 n_mean x 3 eps).
-QUICK = [{"n_mean": n, "eps": e, "seed": 1, "n_beads": 300} for n in (2.5, 3.0)
-         for e in (0.014, 0.026, 0.04)] + [{"n_mean": 2.5, "eps": 0.04, "seed": 1,
-                                           "measure": "transfer"}]
+#: The quick grid: a reduced problem (300 beads) that still fits the law (2 n_mean x 3 eps,
+#: two seeds each, so that the seed means carry a seed-to-seed error).
+QUICK_SEEDS = (1, 2)
+QUICK = ([{"n_mean": n, "eps": e, "seed": s, "n_beads": 300} for n in (2.5, 3.0)
+          for e in (0.014, 0.026, 0.04) for s in QUICK_SEEDS]
+         + [{"n_mean": 2.5, "eps": 0.04, "seed": 1, "measure": "transfer"}])
 COLUMNS = ("n_mean", "eps", "seed", "n_beads", "measure", "convention", "gamma", "gamma_err",
            "E0", "points", "x_overtake", "fit_ok", "fit_note", "E_first", "E_last",
            "transfer_slope", "transfer_low", "transfer_high", "transfer_r", "transfer_points",

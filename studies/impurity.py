@@ -58,11 +58,12 @@ N_IMP_MIN = 2.05
 COLLECTIVE = 0.9
 #: Resolution of the collectivity search, in dn.
 RESOLUTION = 0.02
-#: The quick search: n = 4 with s = 1 and 2, three dn <= 0 each, and one dn > 0.
+#: The quick search: n = 4 with s = 1 and 2, three dn <= 0 each, and three dn > 0 each.
 QUICK_N = (4.0,)
 QUICK_S = (1, 2)
 QUICK_DN = (-1.5, -0.5, 0.0)
-QUICK_POSITIVE = ({"n": 4.0, "n_imp": 5.0, "s": 1},)
+QUICK_POSITIVE = tuple({"n": 4.0, "n_imp": 4.0 + dn, "s": s} for s in QUICK_S
+                       for dn in (0.5, 1.0, 1.5))
 QUICK_ROUNDS = 6
 #: Below this ``|v_out/v_in|`` no reflected pulse counts as seen (the study writes 0 when none
 #: passed its probe).

@@ -15,7 +15,10 @@ every contact, a 0.11 m/s striker at bead 0) and measures, on the run's dense ou
   leading pulse and the train behind it) at the same time; ``n_trans`` counts those carrying
   at least ``TRAIN_SHARE`` (1%) of ``E_in`` (a multipulse has several); both NaN when nothing
   reflects;
-- ``E_refl_frac = E_refl / E_in``, ``E_trans_frac = E_trans / E_in``;
+- ``E_refl_frac = E_refl / E_in``, ``E_trans_frac = E_trans / E_in``; what neither holds stays
+  near the interface (trapped, or in pulses too weak to segment);
+- ``peak_trans_1`` .. ``peak_trans_3``: the peak velocities of the first three transmitted
+  pulses (front first) over ``v_in``, NaN where the train has fewer;
 - ``v_in``, ``v_refl``: the crest speeds of the incoming and the reflected pulse, the largest
   peak speed of each over the snapshots in which it qualifies (:func:`crest_speeds`).
 
@@ -79,8 +82,8 @@ QUICK_EXPONENTS = (2.5, 3.0, 3.5, 4.0)   # 16 points: enough for the pivot fit
 #: The interfaces the dissertation describes in detail: 3.0 -> 3.5 and 3.0 -> 2.5.
 DESCRIBED = ((3.0, 3.5), (3.0, 2.5))
 COLUMNS = ("n1", "n2", "at", "n_beads", "noise", "seed", "convention", "E_in", "E_refl", "E_trans",
-           "E_refl_frac", "E_trans_frac", "n_trans", "t_in", "t_refl", "v_in", "v_refl", "energy_error",
-           "status", "wall_time")
+           "E_refl_frac", "E_trans_frac", "n_trans", "peak_trans_1", "peak_trans_2", "peak_trans_3",
+           "t_in", "t_refl", "v_in", "v_refl", "energy_error", "status", "wall_time")
 
 
 def run_point(*, n1, n2, at=50, n_beads=150, method="blanes_moan", v0=None, mass_ratio=1.0,
@@ -164,11 +167,14 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="blanes_moan", v0=None, mass
     e_trans = math.nan if not transmitted else sum(p["energy"] for p in transmitted)
     n_trans = sum(p["energy"] >= TRAIN_SHARE * e_in for p in transmitted) if transmitted \
         else math.nan
+    train = sorted(transmitted, key=lambda p: -p["first"])[:3]
+    peaks = [abs(p["v_peak"]) / v_in for p in train] + [math.nan] * (3 - len(train))
     return {"n1": float(n1), "n2": float(n2), "at": int(at), "n_beads": int(n_beads),
             "noise": float(noise), "seed": int(seed),
             "convention": conv.name, "E_in": e_in, "E_refl": e_refl,
             "E_trans": e_trans, "E_refl_frac": e_refl / e_in, "E_trans_frac": e_trans / e_in,
-            "n_trans": n_trans, "t_in": t_in, "t_refl": t_refl, "v_in": v_in, "v_refl": v_refl,
+            "n_trans": n_trans, **{f"peak_trans_{k}": v for k, v in enumerate(peaks, 1)},
+            "t_in": t_in, "t_refl": t_refl, "v_in": v_in, "v_refl": v_refl,
             "energy_error": float(abs(run.energy_error_max)), "status": run.status.value,
             "wall_time": time.perf_counter() - started}
 

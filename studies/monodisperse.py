@@ -102,10 +102,13 @@ def rebounding_beads(v, v0) -> int:
     return int(np.sum(v[:v.size // 2] < -REBOUND * v0))
 
 
-def run_point(*, n, n_beads=None) -> dict:
-    """One exponent: the formed wave's speed, shape and length against the continuum; one row."""
+def run_point(*, n, n_beads=None, v0=None) -> dict:
+    """One exponent: the formed wave's speed, shape and length against the continuum; one row.
+
+    ``v0`` (m/s) is the striker speed, by default the convention's (0.11 m/s).
+    """
     n_beads = _validated(n, n_beads)
-    conv = sim.DISSERTATION_SI
+    conv = sim.DISSERTATION_SI if v0 is None else sim.DISSERTATION_SI.with_striker(v0)
     chain, state = conv.scene("uniform", exponent=float(n), n_beads=n_beads)
     started = time.perf_counter()
     probe, run = _sampled_run(chain, state, snapshot=True, raise_on_failure=False)

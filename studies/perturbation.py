@@ -50,8 +50,9 @@ LEVEL = 2.0
 RESOLUTION = 0.05
 #: Significant digits of a refined sigma (stable cache keys, readable tables).
 SIGMA_DIGITS = 4
-#: The quick search: dn = +0.5 only, three sigmas around its threshold, one refinement round.
-QUICK_DNS = (0.5,)
+#: The quick search: both signs of dn, three sigmas around the dn = +0.5 threshold (dn = -0.5
+#: stands out at all three: a lower bound), three seeds (error bars), one refinement round.
+QUICK_DNS = (0.5, -0.5)
 QUICK_SIGMAS = (0.0025, 0.005, 0.01)
 QUICK_SEEDS = (1, 2, 3)
 QUICK_ROUNDS = 1
@@ -206,7 +207,7 @@ def z_of(rows: pd.DataFrame) -> tuple[float, float]:
 
 
 def scans(*, quick=False) -> list[Scan]:
-    """One crossing search along ``log10(sigma)`` per dn (quick: dn = +0.5, three sigmas)."""
+    """One crossing search along ``log10(sigma)`` per dn (quick: dn = +-0.5, three sigmas)."""
     dns, sigmas, seeds = (QUICK_DNS, QUICK_SIGMAS, QUICK_SEEDS) if quick else (DNS, SIGMAS, SEEDS)
     return [Scan(fixed={"dn": dn}, axis="log10_sigma", coarse=np.log10(sigmas),
                  goal=Crossing(LEVEL, RESOLUTION), points=functools.partial(_points, dn, seeds),

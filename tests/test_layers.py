@@ -90,8 +90,10 @@ def test_the_rule_sees_an_import_inside_a_function_and_a_module_named_in_a_strin
 
 def test_no_figure_imports_another_figure():
     """Figures share what they measure through the studies; only the figures' common frame
-    (:mod:`paper_figures.context`) and the index that builds them all are shared."""
-    shared = {"paper_figures", "paper_figures.context"}
+    (:mod:`paper_figures.context`), their house style and its automated look, and the index
+    that builds them all are shared."""
+    shared = {"paper_figures", "paper_figures.context", "paper_figures.style",
+              "paper_figures.look"}
     crossing = [f"{path.stem}:{line}: {name}" for path in modules("paper_figures")
                 if path.stem not in ("build", "__init__")
                 for line, name in named_modules(path)
