@@ -164,7 +164,7 @@ def run_point(*, kind, n_in, n_out, s=None, at=None, n_beads=None) -> dict:
 
 
 def near_lives(clusters: pd.DataFrame, lo: int, hi: int) -> pd.DataFrame:
-    """The cluster lives born within :data:`NEAR` beads of the defect's beads ``lo .. hi``.
+    """The cluster lives born within :data:`NEAR` beads of the defect's beads, ``lo`` to ``hi``.
 
     Parameters
     ----------
