@@ -37,9 +37,9 @@ def test_the_grid_is_the_product_of_n_a_and_dn_with_n_b_kept_valid(quick):
     assert len({a for a, _ in pairs}) >= 3
     assert all(sum(a == v for v, _ in pairs) >= 3 for a in {a for a, _ in pairs})
     if not quick:
-        # n_a = 2.5 starts where n_b = 2.05; the stiffer exponents reach dn = -1.0
+        # n_a = 2.5 starts where n_b = 2.05; the stiffer exponents reach dn = -0.5
         assert min(d for a, d in pairs if a == 2.5) == pytest.approx(-0.45)
-        assert min(d for a, d in pairs if a == 3.25) == pytest.approx(-1.0)
+        assert min(d for a, d in pairs if a == 3.5) == pytest.approx(-0.5)
         assert (2.5, -0.5) not in set(pairs)
 
 
