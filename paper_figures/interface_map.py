@@ -48,12 +48,12 @@ def plot(data, axes=None):
     x1, x2 = grid.columns.to_numpy(float), grid.index.to_numpy(float)
     image = mapping.pcolormesh(x1, x2, grid.to_numpy(), shading="nearest", cmap="viridis",
                                vmin=0.0, vmax=float(np.nanmax(grid.to_numpy())))
-    fig.colorbar(image, ax=mapping, pad=0.02, label=FRACTION)
+    bar = fig.colorbar(image, ax=mapping, pad=0.02, label=FRACTION)
     if min(grid.shape) >= 5:   # contours of a coarse grid would only show the interpolation
         levels = [level for level in (0.05, 0.1, 0.2, 0.4, 0.6, 0.8) if level < np.nanmax(y)]
         lines = mapping.contour(x1, x2, grid.to_numpy(), levels=levels, colors="w",
                                 linewidths=0.8)
-        mapping.clabel(lines, fmt="%.2g")
+        bar.add_lines(lines)   # the levels read off the colour bar, not crowded on the map
     if grid.size <= 16:   # a coarse (quick) grid: print the values
         for (b, a), value in np.ndenumerate(grid.to_numpy()):
             if np.isfinite(value):
@@ -65,7 +65,7 @@ def plot(data, axes=None):
         ends = np.array([lo, hi])
         mapping.plot(ends, p + (ends - p) / ratio, color="0.85", ls=":", lw=0.9)
     mapping.set(xlim=(x1.min() - 0.25, x1.max() + 0.25), ylim=(x2.min() - 0.25, x2.max() + 0.25),
-                xticks=x1, yticks=x2,
+                xticks=x1[::_tick_stride(x1)], yticks=x2[::_tick_stride(x2)],
                 xlabel=r"$n_1$ (before the interface)", ylabel=r"$n_2$ (after it)",
                 title=f"(a) reflected fraction, {len(y)} runs")
     mapping.grid(False)
@@ -94,6 +94,11 @@ def plot(data, axes=None):
                     transform=misfit.transAxes, color="0.3")
     misfit.legend(loc="upper center")
     return fig
+
+
+def _tick_stride(values) -> int:
+    """Every how many grid values to tick, so that at most six labels share an axis."""
+    return max(1, -(-len(values) // 6))
 
 
 def _interval(fit) -> str:
