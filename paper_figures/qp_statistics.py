@@ -89,12 +89,12 @@ def draw_masses(ax, masses, unclustered):
                 color=tint, mec="k", mew=0.4, ms=5,
                 label=f"$s$ = {s}: {len(rows)} {'row' if len(rows) == 1 else 'rows'}")
     ax.plot([], [], color="0.4", ls=":", lw=0.9, label=r"$s + 1$ impurity beads")
+    if unclustered:   # said in the legend, where no data lie under it
+        ax.plot([], [], ls="none", label=f"not drawn: {unclustered} reflecting\nrows without a cluster")
     ax.set(xlim=limits, ylim=limits)
-    ax.xaxis.set_major_locator(mticker.MultipleLocator(1))
-    ax.yaxis.set_major_locator(mticker.MultipleLocator(1))
-    if unclustered:
-        ax.text(0.97, 0.03, f"{unclustered} reflecting rows\nwithout a cluster: not drawn",
-                transform=ax.transAxes, ha="right", va="bottom", color="0.3")
+    step = max(1, round((limits[1] - limits[0]) / 6))   # at most about six ticks
+    ax.xaxis.set_major_locator(mticker.MultipleLocator(step))
+    ax.yaxis.set_major_locator(mticker.MultipleLocator(step))
 
 
 def plot(data, axes=None):
