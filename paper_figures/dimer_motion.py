@@ -1,4 +1,4 @@
-"""Exponent dimers (docs/model.md §7.8): pairs move as one for large |dn|; at intermediate dn
+"""Exponent dimers (docs/model.md §7.8): pairs move as one for large ``|dn|``; at intermediate dn
 the pulse decays.
 
 A dimer alternates the contact exponents ``n_a, n_b, n_a, ...`` (contact 0 has ``n_a``,
@@ -34,7 +34,7 @@ GAMMA, DN = SYMBOLS["decay_rate"], SYMBOLS["dimer_step"]
 #: A white edge under the fitted lines, so that they show over the points.
 HALO = [matplotlib.patheffects.Stroke(linewidth=2.4, foreground="white"),
         matplotlib.patheffects.Normal()]
-#: Large |dn|: (n_a, n_b) of the pair panels, and the first bead of the four shown.
+#: Large ``|dn|``: (n_a, n_b) of the pair panels, and the first bead of the four shown.
 PAIRS = ((2.5, 3.0), (4.0, 3.0))
 PAIR_FIRST = 30
 PAIR_BEADS = 80

@@ -15,7 +15,7 @@ CAPTION = ("|v_out/v_in| of s impurity contacts (exponent n_imp in a chain of n)
            "Dashed: a bead hitting s + 1 beads as one, s/(s+2) and M = (s + 1) m; large open "
            "markers: the detected cluster's mass; a marker inside a larger one: two s that "
            "reflect alike; δn = 0 is the uniform chain (no impurity, no reflection).")
-#: Below this |v_out/v_in| no reflected pulse was seen at the study's probe (the study writes 0
+#: Below this ``|v_out/v_in|`` no reflected pulse was seen at the study's probe (the study writes 0
 #: when none passed it before the run ended).
 UNSEEN = 0.01
 DN_LABEL = rf"impurity step {SYMBOLS['impurity_step']} = $n_{{\mathrm{{imp}}}} - n$"

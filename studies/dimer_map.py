@@ -31,7 +31,7 @@ N_A = (2.5, 3.0, 3.5, 4.0)
 QUICK_N_A = (2.5, 3.0, 4.0)
 #: The steps of the full map: -0.5 to +0.5 by 0.05 (dn = 0, the uniform chain, included). A
 #: point's cost grows with the contrast of its two contacts' time scales (measured: 5-20 s a
-#: point within |dn| <= 0.5, 160 s at n_a = 2.5, dn = +1.5); the minima beyond, such as
+#: point within ``|dn| <= 0.5``, 160 s at n_a = 2.5, dn = +1.5); the minima beyond, such as
 #: n_a = 4.0's near n_b = 5.0, are the dimer study's, whose refined minima the map marks.
 DN = tuple(float(d) + 0.0 for d in np.round(np.arange(-0.5, 0.5 + 1e-9, 0.05), 4))
 #: The quick steps: dn = 0 to 0.3, which holds the first minima of n_a = 2.5 (near 0.14 and
