@@ -12,7 +12,7 @@ from matplotlib.lines import Line2D
 import quasiparticle as qp
 from paper_figures.context import subplots
 from paper_figures.style import PALETTE, TEXT
-from quasiparticle.plots import EVENT_MARKERS, run_time_axis
+from quasiparticle.plots import EVENT_MARKER_SIZE, EVENT_MARKERS, run_time_axis
 from studies.interface import scene_run_with_events
 
 NAME = "genealogy"
@@ -24,8 +24,8 @@ NEAR = 3
 KIND_COLOURS = {"contact": "0.6", "collective": PALETTE[0]}
 ARROW_COLOUR = "0.25"
 CLUSTER_KINDS = ("cluster_birth", "cluster_merge", "cluster_split", "cluster_death")
-#: Marker area (points squared) of the events in both panels.
-SIZE = 30
+#: Marker area (points squared) of the events in both panels: the space-time diagram's.
+SIZE = EVENT_MARKER_SIZE
 
 
 def interface_lives(graph: nx.DiGraph, at: int) -> nx.DiGraph:
@@ -159,8 +159,6 @@ def plot(data, axes=None):
     # the same lives' events in space-time, each life's start numbered as its lane
     axis = run_time_axis(run)
     qp.plot_timeline(run, events, ax=spacetime, kinds=CLUSTER_KINDS)
-    for marks in spacetime.collections[1:]:   # the events, as large as in the genealogy
-        marks.set(sizes=[SIZE], linewidth=0.6, zorder=5)
     spacetime.get_legend().remove()   # the genealogy's legend names the same markers
     ends = life_ends(graph)
     for c, k in lane.items():

@@ -78,9 +78,7 @@ def plot(data, axes=None):
 
     # (a) space-time near the interface, zoomed on the cluster, its life as a box
     axis = run_time_axis(run)
-    qp.plot_timeline(run, data["events"], ax=spacetime, kinds=CLUSTER_KINDS)
-    for marks in spacetime.collections[1:]:   # the events, larger than the library's
-        marks.set(sizes=[36], linewidth=0.6, zorder=5)
+    qp.plot_timeline(run, data["events"], ax=spacetime, kinds=CLUSTER_KINDS, marker_size=36)
     for row in clusters.itertuples():
         end = row.t_death if np.isfinite(row.t_death) else run.t_end
         spacetime.add_patch(mpatches.Rectangle((row.first - 0.5, axis(row.t_birth)),

@@ -9,7 +9,13 @@ import quasiparticle as qp
 import sim
 from paper_figures.context import subplots
 from paper_figures.style import PALETTE, TEXT
-from quasiparticle.plots import EVENT_MARKERS, VELOCITY_COLOURS, velocity_colorbar, velocity_norm
+from quasiparticle.plots import (
+    EVENT_MARKER_SIZE,
+    EVENT_MARKERS,
+    VELOCITY_COLOURS,
+    velocity_colorbar,
+    velocity_norm,
+)
 from quasiparticle.waves import reflection_ratio
 from studies.interface import MARGIN, scene_run_with_events, snapshot_pulses
 
@@ -23,8 +29,8 @@ ZOOM = 8
 #: Line colours and styles of the watched contacts (left of, at, right of the interface):
 #: none of them an event's colour.
 CONTACT_LINES = ((PALETTE[0], "-"), (PALETTE[3], "-"), ("0.4", "--"))
-#: Area (points squared) of the event markers.
-MARKER_AREA = 30
+#: Area (points squared) of the event markers: the space-time diagram's.
+MARKER_AREA = EVENT_MARKER_SIZE
 
 
 def _pulse_peaks(chain, state, at):
@@ -145,8 +151,6 @@ def plot(data, axes=None):
 
     # (d) the space-time diagram around the interface with the same events
     qp.plot_timeline(run, events, ax=spacetime, kinds=("gap_open", "gap_close"))
-    for marks in spacetime.collections[1:]:   # the events, larger than the library's
-        marks.set(sizes=[MARKER_AREA], linewidth=0.6, zorder=5)
     spacetime.axvline(at - 0.5, color="k", ls=":", lw=0.8)
     spacetime.set_xlim(at - 25, at + 40)
     spacetime.set_title("(d) space-time")

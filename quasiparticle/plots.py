@@ -130,11 +130,18 @@ EVENT_MARKERS = {"gap_open": ("v", "#E69F00"), "gap_close": ("^", "#009E73"),
                  "cluster_split": ("D", "#F0E442"), "cluster_death": ("X", "#000000")}
 
 
+#: Area (points squared) of an event marker on a space-time diagram: large enough to read
+#: over the velocity map at a printed size.
+EVENT_MARKER_SIZE = 30
+
+
 def plot_timeline(run, timeline, ax=None, kinds=("gap_open", "gap_close", "cluster_birth",
-                                                 "cluster_merge", "cluster_split")):
+                                                 "cluster_merge", "cluster_split"),
+                  marker_size=EVENT_MARKER_SIZE):
     """Space-time diagram of ``run`` with the events of ``timeline`` overlaid; returns the Axes.
 
-    Gap events sit between their two beads; cluster events at the cluster's first bead.
+    Gap events sit between their two beads; cluster events at the cluster's first bead. The
+    markers (area ``marker_size``, points squared) are edged in black and drawn above the map.
     """
     import matplotlib.pyplot as plt
 
@@ -147,7 +154,7 @@ def plot_timeline(run, timeline, ax=None, kinds=("gap_open", "gap_close", "clust
             continue
         marker, colour = EVENT_MARKERS.get(kind, ("o", "k"))
         x = rows["bead"].to_numpy(dtype=float) + (0.5 if kind.startswith("gap") else 0.0)
-        ax.scatter(x, axis(rows["t"].to_numpy()), marker=marker, s=14, color=colour,
-                   edgecolors="k", label=kind.replace("_", " "), zorder=3, linewidths=0.4)
+        ax.scatter(x, axis(rows["t"].to_numpy()), marker=marker, s=marker_size, color=colour,
+                   edgecolors="k", label=kind.replace("_", " "), zorder=5, linewidths=0.6)
     ax.legend(loc="lower right", frameon=True)
     return ax
