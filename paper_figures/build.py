@@ -36,7 +36,7 @@ def build(ctx: FigureContext, names=FIGURES, progress=True) -> list[dict]:
         (the problems the automated look found, a list of sentences), ``claims`` (the rows
         of :func:`answered_claims`), ``seconds``.
     """
-    records = []
+    records, answers = [], {}   # each study's claims, answered once for all its figures
     bar = tqdm(names, desc="figures", unit="fig", disable=not progress)
     for name in bar:
         bar.set_postfix_str(name)
@@ -51,7 +51,7 @@ def build(ctx: FigureContext, names=FIGURES, progress=True) -> list[dict]:
             if hasattr(module, "animate"):
                 module.animate(data, ctx.out / f"{module.NAME}.gif")
             key, ok = module.key(data), True
-            claims = answered_claims(ctx, FIGURE_CLAIMS.get(name, ()))
+            claims = answered_claims(ctx, FIGURE_CLAIMS.get(name, ()), answers)
         except Exception as error:   # one broken figure must not cost the others
             key, ok = f"failed: {type(error).__name__}: {error}", False
             traceback.print_exc()
@@ -60,17 +60,21 @@ def build(ctx: FigureContext, names=FIGURES, progress=True) -> list[dict]:
     return records
 
 
-def answered_claims(ctx: FigureContext, ids) -> list[dict]:
+def answered_claims(ctx: FigureContext, ids, answers=None) -> list[dict]:
     """The claims ``ids`` as their studies answer them from ``ctx``'s tables (computed there
     if missing), one row of :data:`studies.claims.COLUMNS` each; a quick table's rows say so
-    in their note."""
+    in their note. ``answers`` (study name -> its claims table), if given, keeps each study's
+    answers for the next call: the interface study's take seconds (a bootstrap)."""
+    answers = {} if answers is None else answers
     wanted = {}
     for claim in ids:
         wanted.setdefault(CLAIMS[claim][0], []).append(claim)
     rows = []
     for study, claims in wanted.items():
-        answers = importlib.import_module(STUDIES[study]).STUDY.claims(ctx.table(study))
-        for row in answers[answers["claim"].isin(claims)].to_dict("records"):
+        if study not in answers:
+            answers[study] = importlib.import_module(STUDIES[study]).STUDY.claims(ctx.table(study))
+        table = answers[study]
+        for row in table[table["claim"].isin(claims)].to_dict("records"):
             if ctx.quick:
                 row["note"] = f"quick grid; {row['note']}" if row["note"] else "quick grid"
             rows.append(row)
