@@ -32,15 +32,18 @@ def _interface(n2, n_beads=150, at=50):
     return chain, state, at
 
 
+def near_end(n_beads: int) -> PulseReaches:
+    """The scenes' stop rule: the leading pulse well inside the last tenth of ``n_beads``."""
+    return PulseReaches(n_beads - 1 - n_beads // 10)
+
+
 def scene(name: str, n_beads: int | None = None) -> Scene:
     """The scene called ``name`` (see :data:`SCENES`), optionally with another length."""
     if name not in SCENES:
         raise ValueError(f"name must be one of {sorted(SCENES)}; got {name!r}")
     description, build = SCENES[name]
     chain, state, at = build() if n_beads is None else build(n_beads=n_beads)
-    # stop once the leading pulse is well inside the last tenth of the chain
-    return Scene(name, description, chain, state, PulseReaches(chain.n_beads - 1 - chain.n_beads // 10),
-                 interface=at)
+    return Scene(name, description, chain, state, near_end(chain.n_beads), interface=at)
 
 
 #: The named scenes: ``name -> (description, builder)``; :func:`scene` builds one.

@@ -49,6 +49,7 @@ import pandas as pd
 
 import sim
 from quasiparticle.clusters import CollectiveClusters
+from sim.scenes import near_end
 from studies import impurity, interface
 from studies.claims import claims_frame
 from studies.study import Study
@@ -123,37 +124,26 @@ def run_point(*, kind, n_in, n_out, s=None, at=None, n_beads=None) -> dict:
     conv = sim.DISSERTATION_SI
     at = DEFAULT_AT[kind] if at is None else int(at)
     started = time.perf_counter()
+    detector = CollectiveClusters()
     if kind == "interface":
         if s is not None:
             raise ValueError(f"s counts impurity contacts; an interface has none (got s={s!r})")
         n_beads = 150 if n_beads is None else int(n_beads)
-        if not 0 < at < n_beads - 1 - n_beads // 10:
+        stop = near_end(n_beads)   # the stop rule of the scenes of sim.scenes
+        if not 0 < at < stop.bead:
             raise ValueError(f"at must lie before the stop bead; got at={at}, n_beads={n_beads}")
         chain, state = conv.scene("interface", n1=float(n_in), n2=float(n_out), at=at,
                                   n_beads=n_beads)
-        # the stop rule of the scenes of sim.scenes; their tolerance (studies.interface)
-        stop, rtol = sim.PulseReaches(n_beads - 1 - n_beads // 10), interface.SCENE_RTOL
+        t_bound = BOUND * max(conv.transit(n_in), conv.transit(n_out)) * n_beads
+        run = sim.simulate(chain, state, t_bound, method="DOP853", rtol=interface.SCENE_RTOL,
+                           stop=stop, observers=[detector], keep="none", raise_on_failure=False)
         defect = (at, at)
-    else:
-        if isinstance(s, bool) or s is None or int(s) != s or s < 1:
-            raise ValueError(f"s must be a positive integer number of contacts; got {s!r}")
-        s = int(s)
-        n_beads = at + impurity.PAST + 20 if n_beads is None else int(n_beads)
-        if not impurity.PROBE_BACK < at < n_beads - impurity.PAST - s:
-            raise ValueError(f"at must leave room for the probe and the transmitted pulse; got "
-                             f"at={at}, n_beads={n_beads}")
-        chain, state = conv.scene("impurity", n=float(n_in), n_imp=float(n_out), at=at, s=s,
-                                  n_beads=n_beads)
-        # the stop rule and tolerance of studies.impurity.run_point
-        stop = impurity.PulsesMeasured(at + s + impurity.PAST, at - impurity.PROBE_BACK,
-                                       impurity.REFLECTED * conv.striker_velocity)
-        rtol = 1e-9
+    else:   # the impurity study's own run (studies.impurity.measured_run)
+        run = impurity.measured_run(n=n_in, n_imp=n_out, s=s, at=at, n_beads=n_beads,
+                                    observers=[detector])
+        s, n_beads = int(s), run.chain.n_beads
         defect = (at, at + s)
     transit = conv.transit(n_in)
-    t_bound = BOUND * max(transit, conv.transit(n_out)) * n_beads
-    detector = CollectiveClusters()
-    run = sim.simulate(chain, state, t_bound, method="DOP853", rtol=rtol, stop=stop,
-                       observers=[detector], keep="none", raise_on_failure=False)
     lives = near_lives(detector.clusters, *defect)
     return {"kind": kind, "n_in": float(n_in), "n_out": float(n_out),
             "step": float(n_out) - float(n_in), "s": math.nan if s is None else s, "at": at,

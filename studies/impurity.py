@@ -100,29 +100,12 @@ def run_point(*, n, n_imp, s, at=60, n_beads=None, rtol=1e-9, v0=None) -> dict:
     v0 : float, optional
         Striker speed, m/s (default the convention's 0.11 m/s).
     """
-    for name, value in (("n", n), ("n_imp", n_imp)):
-        if not value > 2:
-            raise ValueError(f"{name} must be > 2 (a solitary wave needs n > 2); got {value}")
-    if isinstance(s, bool) or int(s) != s or s < 1:
-        raise ValueError(f"s must be a positive integer number of contacts; got {s!r}")
-    s = int(s)
-    n_beads = at + PAST + 20 if n_beads is None else int(n_beads)
-    if not PROBE_BACK < at < n_beads - PAST - s:
-        raise ValueError(f"at must leave room for the probe and the transmitted pulse; got "
-                         f"at={at}, n_beads={n_beads}")
-    conv = sim.DISSERTATION_SI if v0 is None else sim.DISSERTATION_SI.with_striker(v0)
-    chain, state = conv.scene("impurity", n=float(n), n_imp=float(n_imp), at=int(at), s=s,
-                              n_beads=n_beads)
     started = time.perf_counter()
     clusters = CollectiveClusters()
-    # until the transmitted pulse is PAST beads on and a reflected pulse has passed the
-    # probe, or, if either never shows (PulseReaches compares with the fastest bead), a
-    # bounded time
-    t_bound = BOUND * max(conv.transit(n), conv.transit(n_imp)) * n_beads
-    probe = at - PROBE_BACK
-    stop = PulsesMeasured(at + s + PAST, probe, REFLECTED * conv.striker_velocity)
-    run = sim.simulate(chain, state, t_bound, method="DOP853", rtol=rtol, observers=[clusters],
-                       stop=stop, raise_on_failure=False)
+    run = measured_run(n=n, n_imp=n_imp, s=s, at=at, n_beads=n_beads, rtol=rtol, v0=v0,
+                       observers=[clusters])
+    chain, s, n_beads, probe = run.chain, int(s), run.chain.n_beads, at - PROBE_BACK
+    conv = sim.DISSERTATION_SI if v0 is None else sim.DISSERTATION_SI.with_striker(v0)
     try:
         r = reflection_ratio(run, probe)
         v_in, v_out = r["v_in"], r["v_out"]
@@ -139,6 +122,31 @@ def run_point(*, n, n_imp, s, at=60, n_beads=None, rtol=1e-9, v0=None) -> dict:
             "m_cluster": float(holding["mass"].max()) / m if len(holding) else math.nan,
             "energy_error": float(abs(run.energy_error_max)), "status": run.status.value,
             "wall_time": time.perf_counter() - started}
+
+
+def measured_run(*, n, n_imp, s, at=60, n_beads=None, rtol=1e-9, v0=None, observers=()):
+    """The run :func:`run_point` measures, watched by ``observers``: its parameters checked,
+    the scene built, run by DOP853 until the transmitted pulse is :data:`PAST` beads on and a
+    reflected pulse has passed the probe bead ``at - PROBE_BACK``, or, if either never shows
+    (``PulseReaches`` compares with the fastest bead), for a bounded time. The parameters are
+    :func:`run_point`'s; returns the run (``keep`` the default: dense output kept)."""
+    for name, value in (("n", n), ("n_imp", n_imp)):
+        if not value > 2:
+            raise ValueError(f"{name} must be > 2 (a solitary wave needs n > 2); got {value}")
+    if isinstance(s, bool) or s is None or int(s) != s or s < 1:
+        raise ValueError(f"s must be a positive integer number of contacts; got {s!r}")
+    s = int(s)
+    n_beads = at + PAST + 20 if n_beads is None else int(n_beads)
+    if not PROBE_BACK < at < n_beads - PAST - s:
+        raise ValueError(f"at must leave room for the probe and the transmitted pulse; got "
+                         f"at={at}, n_beads={n_beads}")
+    conv = sim.DISSERTATION_SI if v0 is None else sim.DISSERTATION_SI.with_striker(v0)
+    chain, state = conv.scene("impurity", n=float(n), n_imp=float(n_imp), at=int(at), s=s,
+                              n_beads=n_beads)
+    t_bound = BOUND * max(conv.transit(n), conv.transit(n_imp)) * n_beads
+    stop = PulsesMeasured(at + s + PAST, at - PROBE_BACK, REFLECTED * conv.striker_velocity)
+    return sim.simulate(chain, state, t_bound, method="DOP853", rtol=rtol, observers=observers,
+                        stop=stop, raise_on_failure=False)
 
 
 #: The passage run stops when the pulse is this many beads before the far end.
