@@ -8,20 +8,22 @@ import numpy as np
 
 from paper_figures.context import subplots
 from paper_figures.style import MARKERS, TEXT, colour
+from studies.interface import transmitted
 
 NAME = "interface_budget"
 CAPTION = """Energy budget of an exponent interface n1 -> n2 (SI) against Δn = n2 - n1: reflected and
-transmitted shares (left), what neither holds (middle, log scale), the train's peak velocities over v_in."""
+transmitted shares (left), what neither holds (middle, log scale), the train's peak velocities over v_in;
+interfaces whose train reached the chain's end before it was measured are left out."""
 #: The transmitted pulses whose peaks are drawn (front first).
 TRAIN = (1, 2, 3)
 
 
 def compute(ctx) -> dict:
-    """The study's successful rows with a reflection measured (Δn ≠ 0), by n1."""
+    """The study's successful rows with the train measured inside the chain, by n1."""
     table = ctx.table("interface")
     ok = table[(table["status"] == "success") & (table["noise"] == 0)].copy()
     ok["dn"] = ok["n2"] - ok["n1"]
-    ok = ok[np.isfinite(ok["E_trans_frac"])].sort_values(["n1", "dn"])
+    ok = ok[np.isfinite(ok["E_trans_frac"]) & transmitted(ok)].sort_values(["n1", "dn"])
     ok["rest"] = 1.0 - ok["E_refl_frac"] - ok["E_trans_frac"]
     return {"rows": ok, "sides": sorted(ok["n1"].unique())}
 

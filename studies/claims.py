@@ -23,69 +23,190 @@ table with every claim of :data:`CLAIMS`, which ``qp claims`` prints.
 from __future__ import annotations
 
 import math
+import typing
 from pathlib import Path
 
 import pandas as pd
 
 VERDICTS = ("reproduced", "differs", "refuted", "not measured")
-COLUMNS = ("claim", "study", "statement", "quantity", "value", "low", "high", "expected",
-           "verdict", "note")
+COLUMNS = ("claim", "study", "section", "statement", "quantity", "definition", "value", "low",
+           "high", "expected", "verdict", "note")
 
-#: Claim id -> (the study that answers it, the claim in brief).
+
+class Claim(typing.NamedTuple):
+    """One claim of :data:`CLAIMS`: the study that answers it, where the dissertation makes
+    it (its section, figure or table; the literature, or this project, for the others) and
+    the claim in brief."""
+
+    study: str
+    section: str
+    statement: str
+
+
+#: The chapters the claims are grouped by (``qp claims``), by the prefix of their ids.
+CHAPTERS = {"C5": "Chapter 5: monodisperse chains",
+            "C6": "Chapter 6: interfaces and impurities",
+            "C7": "Chapter 7: disorder and dimers",
+            "M": "Beyond the dissertation: mass effects in the literature",
+            "A": "Beyond the dissertation: this project's checks",
+            "V": "Beyond the dissertation: this project's checks"}
+
+
+def chapter(claim: str) -> str:
+    """The chapter of :data:`CHAPTERS` that the claim id ``claim`` belongs to."""
+    return CHAPTERS[claim.split(".")[0]]
+
+
+#: Claim id -> :class:`Claim`.
 CLAIMS = {
-    "C5.1": ("monodisperse", "n = 2.5: a wave of constant shape forms within ~10 beads; the first "
-             "~5 beads rebound; rebound speeds decay exponentially with bead number"),
-    "C5.2": ("monodisperse", "the wave's shape is close to the continuum's for small n (2.1) and "
-             "departs from it for large n (5.0), where it spans under two bead diameters"),
-    "C5.3": ("monodisperse", "the fitted wavelength agrees with the continuum's L_n for small n and "
-             "is shorter for large n; the excited-bead count is below L_n for small n and above "
-             "it for large n"),
-    "C5.4": ("monodisperse", "the wave speed from the peak's travel and from the shape fit agree "
-             "with the continuum prediction"),
-    "C6.1": ("interface", "dn > 0 (3.0 -> 3.5): most energy is transmitted; a reflected pulse and a "
-             "delayed secondary pulse, each about ten times weaker in peak velocity"),
-    "C6.2": ("interface", "dn < 0 (3.0 -> 2.5): a significant reflection as one solitary wave; the "
-             "transmitted energy forms a multipulse train"),
-    "C6.3": ("interface", "the reflected energy over (n1, n2) collapses onto one curve of "
-             "(n1 - p)/(n2 - p) with the pivot p near 1.65"),
-    "C6.4": ("interface", "the reflection falls when n is raised on both sides at a fixed step"),
-    "C6.5": ("impurity", "both signs of the impurity's dn reflect; for large negative dn the s + 1 "
-             "impurity beads move as one and |v_out/v_in| approaches s/(s + 2), falling short of "
-             "it for small n"),
-    "C6.6": ("perturbation", "noise on the exponents: the dn > 0 phenomena survive up to "
-             "sigma/|dn| ~ 1%, the dn < 0 reflection beyond 5%"),
-    "C6.7": ("combined", "dn < 0 with lighter right-hand beads: a transition between reflection "
-             "and none, where the right-hand quasi-particle's mass equals m1"),
-    "C7.1": ("disorder", "in exponent disorder (eps 0.002 to 0.04, n_mean from 2.4) the leading "
-             "pulse's energy decays exponentially"),
-    "C7.2": ("disorder", "log gamma = alpha log eps + B n_mean + C with alpha = 2.0845 +- 0.0079, "
-             "B = -3.5108, C = 10.9446"),
-    "C7.3": ("disorder", "the largest decay is at n_mean = 2.4, eps = 0.04 with gamma ~ 0.02 (the "
-             "energy halved every ~15 beads); the dissertation's own law gives 0.015 there"),
-    "C7.4": ("disorder", "the energy passed from bead to bead depends on n_right - n_left"),
-    "C7.5": ("dimer", "dimers: dn ~ 0 behaves as a uniform chain, large |dn| moves in pairs, and "
-             "intermediate dn decays like disorder"),
-    "C7.6": ("dimer", "gamma(dn) has local minima besides dn = 0: for n_a = 2.5 the first positive "
-             "one at n_b = 2.635 and one at negative dn; for n_a = 4.0 one more at each end, the "
-             "second at n_b = 5.0"),
-    "M.1": ("mass", "mass interfaces of ratio 1/8 both ways: light -> heavy reflects and "
-            "transmits; heavy -> light transmits a multipulse train"),
-    "M.2": ("mass", "tapered chains (shrinking radii) raise the peak speed and lower the peak "
-            "force"),
-    "M.3": ("mass", "mass disorder: gamma grows as sigma^2 for small sigma"),
-    "M.4": ("mass", "colliding solitary waves pass through each other, radiating small secondary "
-            "waves"),
-    "M.5": ("mass", "mass dimers (masses 1, eps): anti-resonances where a solitary wave travels "
-            "without a radiated tail, and resonances of strongest attenuation between them"),
-    "A.1": ("amplitude", "in the dissertation's SI convention (one prefactor for every exponent) "
-            "the interface reflection and the impurity ratio depend on the striker speed"),
-    "V.1": ("lammps_check", "an independent code (LAMMPS, granular Hertz contacts) gives the same "
-            "steel chain: peak velocity ratio and wave speed"),
+    "C5.1": Claim("monodisperse", "§5.2, Fig. 5.1",
+                  "n = 2.5: a wave of constant shape forms within ~10 beads; the first ~5 beads "
+                  "rebound; rebound speeds decay exponentially with bead number"),
+    "C5.2": Claim("monodisperse", "§5.2.1, Fig. 5.3",
+                  "the wave's shape is close to the continuum's for small n (2.1) and departs "
+                  "from it for large n (5.0), where it spans under two bead diameters"),
+    "C5.3": Claim("monodisperse", "§5.2.1, Fig. 5.2(b)",
+                  "the fitted wavelength agrees with the continuum's L_n for small n and is "
+                  "shorter for large n; the excited-bead count is below L_n for small n and "
+                  "above it for large n"),
+    "C5.4": Claim("monodisperse", "§5.2.2, Fig. 5.4",
+                  "the wave speed from the peak's travel and from the shape fit agree with the "
+                  "continuum prediction"),
+    "C5.5": Claim("monodisperse", "§5.2",
+                  "the formed wave does not disperse: its shape and speed hold over up to 2000 "
+                  "beads"),
+    "C5.6": Claim("monodisperse", "§4",
+                  "the energy error falls with the solver's tolerance down to near machine "
+                  "precision"),
+    "C6.1": Claim("interface", "§6.1, Fig. 6.2(a)",
+                  "dn > 0 (3.0 -> 3.5): most energy is transmitted; a reflected pulse and a "
+                  "delayed secondary transmitted pulse, each about ten times weaker in peak "
+                  "velocity"),
+    "C6.2": Claim("interface", "§6.2, Fig. 6.4",
+                  "dn < 0 (3.0 -> 2.5): a significant reflection as one solitary wave; the "
+                  "transmitted energy forms a multipulse train"),
+    "C6.3": Claim("interface", "§6.2, Figs. 6.5-6.6, eq. (6.2)",
+                  "the reflected energy over (n1, n2) collapses onto one curve of "
+                  "(n1 - p)/(n2 - p) with the pivot p near 1.65"),
+    "C6.4": Claim("interface", "§6.3 (last paragraph), Fig. 6.5",
+                  "the reflection falls when n is raised on both sides at a fixed step"),
+    "C6.5": Claim("impurity", "§6.4, Figs. 6.9-6.10",
+                  "both signs of the impurity's dn reflect; for large negative dn the s + 1 "
+                  "impurity beads move as one and |v_out/v_in| approaches s/(s + 2), falling "
+                  "short of it for small n"),
+    "C6.6": Claim("perturbation", "§6.5, Figs. 6.11-6.12",
+                  "noise on the exponents: the dn > 0 phenomena survive up to sigma/|dn| ~ 1%, "
+                  "the dn < 0 reflection beyond 5%"),
+    "C6.7": Claim("combined", "§6.6, Fig. 6.14",
+                  "dn < 0 with lighter right-hand beads: a transition between reflection and "
+                  "none, where the right-hand quasi-particle's mass equals m1"),
+    "C6.8": Claim("interface", "§6.2",
+                  "dn < 0: neither the transmitted nor the reflected part is delayed"),
+    "C6.9": Claim("interface", "§6.1, Figs. 6.2(b), 6.3",
+                  "dn > 0: gaps open at the interface, the beads there freeze, beads 49 and 50 "
+                  "exchange momenta in a two-body collision, the state freezes again, and bead "
+                  "50 closes the gap to its right as the striker of the secondary pulse"),
+    "C6.10": Claim("impurity", "§6.4, Fig. 6.8",
+                   "impurities of both signs of dn reflect and give multipulse trains"),
+    "C6.11": Claim("impurity", "§6.4, Fig. 6.9",
+                   "the impurity beads' velocities synchronise as dn becomes more negative"),
+    "C6.12": Claim("perturbation", "§6.5, Fig. 6.11",
+                   "under noise, small waves appear in the monodisperse part too, and the gaps "
+                   "at the interface close sooner"),
+    "C6.13": Claim("combined", "§6.6, Fig. 6.14",
+                   "the combined map's quadrants: dn > 0 and m2 > m1 reflect at every dn; "
+                   "m2 < m1 with dn >= 0 reflects almost nothing"),
+    "C7.1": Claim("disorder", "§7.1.1, Figs. 7.2-7.3",
+                  "in exponent disorder (eps 0.002 to 0.04, n_mean from 2.4) the leading "
+                  "pulse's energy decays exponentially"),
+    "C7.2": Claim("disorder", "§7.1.1, eq. (7.6), Table 7.1",
+                  "log gamma = alpha log eps + B n_mean + C with alpha = 2.0845 +- 0.0079, "
+                  "B = -3.5108, C = 10.9446"),
+    "C7.3": Claim("disorder", "§7.1.1, eq. (7.7)",
+                  "the largest decay is at n_mean = 2.4, eps = 0.04 with gamma ~ 0.02 (the "
+                  "energy halved every ~15 beads)"),
+    "C7.4": Claim("disorder", "§7.1.1, Fig. 7.5",
+                  "the energy passed from bead to bead depends on n_right - n_left"),
+    "C7.5": Claim("dimer", "§7.2.1, Figs. 7.7-7.8",
+                  "dimers: dn ~ 0 behaves as a uniform chain, large |dn| moves in pairs, and "
+                  "intermediate dn decays like disorder"),
+    "C7.6": Claim("dimer", "§7.2.1, Figs. 7.9-7.10",
+                  "gamma(dn) has local minima besides dn = 0: for n_a = 2.5 the first "
+                  "positive one at n_b = 2.635 and one at negative dn; for n_a = 4.0 one more "
+                  "at each end, the second positive one at n_b = 5.0"),
+    "C7.7": Claim("disorder", "§7.1.1, Fig. 7.2(b)",
+                  "in disorder the leading pulse is overtaken by its trail at some bead (the "
+                  "jump in its energy)"),
+    "C7.8": Claim("mass", "§7.1.1 (last paragraph)",
+                  "the decay rate under mass disorder does not depend on the mean mass"),
+    "C7.9": Claim("dimer", "§7.2.1",
+                  "starting a dimer with n_a or n_b changes only the fragmentation; the rebound "
+                  "is larger when the chain starts with the smaller exponent"),
+    "C7.10": Claim("dimer", "§7.2.1, Figs. 7.7, 7.10",
+                   "dimer waves form within about 15 (n_a = 2.5) and 25 (n_a = 4.0) beads"),
+    "C7.11": Claim("dimer", "§7.2.1, Fig. 7.10",
+                   "at a minimum of gamma the odd beads (and the even ones) follow one "
+                   "time-shifted velocity profile, and the pairs show a mirror symmetry"),
+    "M.1": Claim("mass", "the literature (docs/model.md §7.9)",
+                 "mass interfaces of ratio 1/8 both ways: light -> heavy reflects and "
+                 "transmits; heavy -> light transmits a multipulse train"),
+    "M.2": Claim("mass", "the literature (docs/model.md §7.9)",
+                 "tapered chains (shrinking radii) raise the peak speed and lower the peak "
+                 "force"),
+    "M.3": Claim("mass", "the literature (docs/model.md §7.9)",
+                 "mass disorder: gamma grows as sigma^2 for small sigma"),
+    "M.4": Claim("mass", "the literature (docs/model.md §7.9)",
+                 "colliding solitary waves pass through each other, radiating small secondary "
+                 "waves"),
+    "M.5": Claim("mass", "Jayaprakash, Starosvetsky & Vakakis 2011",
+                 "mass dimers (masses 1, eps): anti-resonances where a solitary wave travels "
+                 "without a radiated tail, and resonances of strongest attenuation between "
+                 "them"),
+    "A.1": Claim("amplitude", "this project (the SI convention of §4)",
+                 "in the dissertation's SI convention (one prefactor for every exponent) the "
+                 "interface reflection and the impurity ratio depend on the striker speed"),
+    "V.1": Claim("lammps_check", "this project (an independent code)",
+                 "an independent code (LAMMPS, granular Hertz contacts) gives the same steel "
+                 "chain: peak velocity ratio and wave speed"),
 }
 
 
-def claim_row(claim, quantity, value, low, high, expected, verdict, note="") -> dict:
-    """One answered claim (module docstring); ``value``, ``low`` and ``high`` may be NaN."""
+#: The claims no study measures yet, and what their measurement needs; each study's claims
+#: table answers its own as "not measured" with that reason (:func:`pending`).
+PENDING = {
+    "C5.5": "needs a run over 2000 beads measuring the wave's shape and speed along it; the "
+            "study's chains are shorter",
+    "C5.6": "the energy error against the tolerance is drawn by the validation figure "
+            "(paper_figures/validation.py), not judged from this table yet",
+    "C6.8": "needs the departure times of the reflected and transmitted parts against the "
+            "arrival; the table records the gap sequence at 3.0 -> 2.5 (contact 49 opens once "
+            "and closes once, no freeze), not the departures",
+    "C6.10": "the table records the reflection of both signs (C6.5), not the transmitted train",
+    "C6.11": "needs the impurity beads' velocity difference over the collision against dn; "
+             "the table records the collective cluster's mass, not the synchrony",
+    "C6.12": "needs the noise waves' amplitude in the uniform part and the gap-closing times "
+             "against sigma; the table records the reflection only",
+    "C7.8": "needs mass-disorder runs at several mean masses (an exact scaling of time, "
+            "docs/model.md §2); the table has one mean mass",
+    "C7.9": "needs dimers started with n_b as well as n_a and their rebound speeds",
+    "C7.10": "needs the bead where each dimer wave's shape settles",
+    "C7.11": "needs the velocity profiles of the odd and even beads at a minimum of gamma",
+}
+
+
+def pending(study: str) -> list[dict]:
+    """The "not measured" rows of the claims of ``study`` that no study measures yet
+    (:data:`PENDING`)."""
+    return [not_measured(claim, CLAIMS[claim].statement, f"not measured yet: {why}")
+            for claim, why in PENDING.items() if CLAIMS[claim].study == study]
+
+
+def claim_row(claim, quantity, value, low, high, expected, verdict, note="", *,
+              definition="") -> dict:
+    """One answered claim (module docstring); ``value``, ``low`` and ``high`` may be NaN.
+
+    ``definition`` says how the quantity was measured: which beads, at which moment, by which
+    criterion, over which fitted range (docs/model.md); ``note`` why the verdict follows."""
     if claim not in CLAIMS:
         raise ValueError(f"claim must be one of {sorted(CLAIMS)}; got {claim!r}")
     if verdict not in VERDICTS:
@@ -94,15 +215,17 @@ def claim_row(claim, quantity, value, low, high, expected, verdict, note="") -> 
     if all(math.isfinite(v) for v in (value, low, high)) and not low <= value <= high:
         raise ValueError(f"{claim}: the value {value:g} lies outside its interval "
                          f"[{low:g}, {high:g}]")
-    study, statement = CLAIMS[claim]
-    return {"claim": claim, "study": study, "statement": statement, "quantity": quantity,
-            "value": value, "low": low, "high": high,
+    study, section, statement = CLAIMS[claim]
+    return {"claim": claim, "study": study, "section": section, "statement": statement,
+            "quantity": quantity, "definition": definition, "value": value, "low": low,
+            "high": high,
             "expected": str(expected), "verdict": verdict, "note": note}
 
 
-def not_measured(claim, quantity, why) -> dict:
+def not_measured(claim, quantity, why, *, definition="") -> dict:
     """The row of a claim the table cannot decide, saying why."""
-    return claim_row(claim, quantity, math.nan, math.nan, math.nan, "", "not measured", why)
+    return claim_row(claim, quantity, math.nan, math.nan, math.nan, "", "not measured", why,
+                     definition=definition)
 
 
 def successful(table: pd.DataFrame, columns) -> pd.DataFrame:
@@ -133,15 +256,26 @@ def _number(value) -> float:
 
 
 def summarize_claims(claims: pd.DataFrame) -> str:
-    """The claims table as text: one line per claim and its note."""
+    """The claims table as text, grouped by chapter (:data:`CHAPTERS`): per claim its verdict,
+    the measured value with its interval beside the dissertation's number, then the quantity,
+    its definition and the note."""
     lines = ["claims:"]
-    for r in claims.itertuples():
+    order = list(dict.fromkeys(CHAPTERS.values()))
+    grouped = sorted(claims.itertuples(), key=lambda r: order.index(chapter(r.claim)))
+    heading = None
+    for r in grouped:
+        if chapter(r.claim) != heading:
+            heading = chapter(r.claim)
+            lines.append(f"{heading}")
         interval = "" if math.isnan(r.low) else f" [{r.low:.4g}, {r.high:.4g}]"
-        value = "" if math.isnan(r.value) else f" = {r.value:.4g}{interval}"
-        expected = f" (claimed: {r.expected})" if r.expected else ""
-        lines.append(f"  {r.claim} {r.verdict}: {r.quantity}{value}{expected}")
-        if r.note:
-            lines.append(f"      {r.note}")
+        measured = "-" if math.isnan(r.value) else f"{r.value:.4g}{interval}"
+        claimed = r.expected or "-"
+        lines.append(f"  {r.claim:<6} {r.verdict:<13} measured {measured:<28} "
+                     f"dissertation {claimed}   ({r.section})")
+        lines.append(f"         {r.quantity or r.statement}")
+        for label, text in (("definition", r.definition), ("note", r.note)):
+            if text:
+                lines.append(f"         {label}: {text}")
     return "\n".join(lines)
 
 
@@ -155,7 +289,7 @@ def gather(folder) -> pd.DataFrame:
 
     folder = Path(folder)
     found, studied = {}, set()
-    for study in sorted({s for s, _ in CLAIMS.values()}):
+    for study in sorted({c.study for c in CLAIMS.values()}):
         for name, label in ((f"{study}_claims", ""), (f"{study}_quick_claims", "quick grid")):
             if (folder / f"{name}.parquet").exists():
                 table, _ = read_table(folder, name)
@@ -166,7 +300,7 @@ def gather(folder) -> pd.DataFrame:
                     found.setdefault(row["claim"], []).append(row)
                 break
     rows = []
-    for claim, (study, _) in CLAIMS.items():
+    for claim, (study, *_) in CLAIMS.items():
         why = (f"the {study} study's claims table does not answer it" if study in studied else
                f"no claims table of the {study} study in {folder} (run: qp study {study})")
         rows.extend(found.get(claim) or [not_measured(claim, "", why)])

@@ -53,7 +53,7 @@ BALANCE_TOLERANCE = 0.5
 #: The dn of the dissertation's example (C6.7).
 CLAIMED_DN = -0.5
 COLUMNS = ("dn", "mass_ratio", "n1", "n2", "convention", "E_refl_frac", "E_trans_frac",
-           "m_eff", "energy_error", "status", "wall_time")
+           "end_reached", "m_eff", "energy_error", "status", "wall_time")
 #: The unit convention of every row (docs/model.md §2).
 CONVENTION = sim.DISSERTATION_SI.name
 
@@ -166,8 +166,9 @@ def _ratio(value) -> str:
 
 
 def claims(table: pd.DataFrame) -> pd.DataFrame:
-    """C6.7 (:mod:`studies.claims`): for dn < 0 and m2 < m1 a transition between reflection
-    and none, where the right-hand quasi-particle's mass equals m1.
+    """C6.7 and C6.13 (:mod:`studies.claims`): for dn < 0 and m2 < m1 a transition between
+    reflection and none, where the right-hand quasi-particle's mass equals m1; and the
+    reflection of the map's quadrants (:func:`_claim_quadrants`).
 
     One row for the transition: is there an onset at m2 < m1 inside the range scanned, for
     some dn < 0? Without one it is "not measured" if some dn < 0 reflects at every ratio
@@ -186,7 +187,8 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
             not_measured("C6.7", "onset of reflection at m2 < m1, dn < 0",
                          "no successful dn < 0 interface in the table"),
             not_measured("C6.7", f"onset m2/m1 of reflection, dn = {CLAIMED_DN:+.2f}",
-                         f"no successful dn = {CLAIMED_DN:+.2f} interface in the table")])
+                         f"no successful dn = {CLAIMED_DN:+.2f} interface in the table"),
+            *_claim_quadrants(ok)])
     found = balance(table).set_index("dn")
     ratios = ok["mass_ratio"].astype(float)
     span = f"m2/m1 = {_ratio(ratios.min())} .. {_ratio(ratios.max())}"
@@ -227,7 +229,37 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
     rows = [transition]
     for dn in sorted(set(negative) | {CLAIMED_DN}):
         rows.append(_onset_claim(dn, found, states, span))
-    return claims_frame(rows)
+    return claims_frame(rows + _claim_quadrants(ok))
+
+
+def _claim_quadrants(ok) -> list[dict]:
+    """C6.13: the reflection of two quadrants of the map, each by its extreme row: the least
+    reflection at dn > 0, m2 > m1 (claimed: reflection everywhere) and the most at m2 < m1,
+    dn >= 0 (claimed: almost none); "reflection" is ``E_refl_frac`` above :data:`ONSET`."""
+    definition = (f"E_refl_frac of every successful point in the quadrant (its extreme "
+                  f"row), reflection counted above {ONSET:g} as for the onsets")
+    quadrants = (
+        ("the least E_refl_frac at dn > 0, m2 > m1", (ok["dn"] > 0) & (ok["mass_ratio"] > 1),
+         "min", f"> {ONSET:g} everywhere (reflection at every dn)"),
+        ("the largest E_refl_frac at dn >= 0, m2 < m1", (ok["dn"] >= 0) & (ok["mass_ratio"] < 1),
+         "max", f"<= {ONSET:g} everywhere (almost none)"))
+    rows = []
+    for quantity, inside, extreme, expected in quadrants:
+        part = ok[inside] if not ok.empty else ok
+        if part.empty:
+            rows.append(not_measured("C6.13", quantity, "no successful point in the quadrant",
+                                     definition=definition))
+            continue
+        value = float(part["E_refl_frac"].agg(extreme))
+        holds = value > ONSET if extreme == "min" else value <= ONSET
+        where = part.loc[part["E_refl_frac"].idxmin() if extreme == "min"
+                         else part["E_refl_frac"].idxmax()]
+        rows.append(claim_row(
+            "C6.13", quantity, value, math.nan, math.nan, expected,
+            "reproduced" if holds else "refuted",
+            f"{len(part)} points; the extreme at dn = {where['dn']:+.2f}, m2/m1 = "
+            f"{_ratio(where['mass_ratio'])}", definition=definition))
+    return rows
 
 
 def _onset_claim(dn, found, states, span) -> dict:

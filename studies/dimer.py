@@ -23,7 +23,7 @@ import numpy as np
 import pandas as pd
 
 import sim
-from studies.claims import claim_row, claims_frame, not_measured, successful
+from studies.claims import claim_row, claims_frame, not_measured, pending, successful
 from studies.decay import MARGIN, TRANSITS, measure_decay, tracked_decay
 from studies.search import Extrema, Scan, coarse_points
 from studies.study import Study
@@ -173,9 +173,9 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
     """C7.5 and C7.6 (:mod:`studies.claims`).
 
     C7.6 is answered by four rows: for n_a = 2.5 the first minimum at dn > 0 against
-    n_b = 2.635, and whether there is one at dn < 0; for n_a = 4.0 the minimum at dn > 0
-    nearest n_b = 5.0 (the dissertation's second; the note gives its rank here, where a finer
-    scan finds more), and whether there are minima at dn < 0. A location is judged only when
+    n_b = 2.635, and whether there is one at dn < 0; for n_a = 4.0 the second minimum at
+    dn > 0 against n_b = 5.0 (the dissertation's claim: the note names the minimum nearest
+    5.0 and its rank too), and whether there are minima at dn < 0. A location is judged only when
     its minimum is resolved to ``RESOLUTION``.
     """
     rows = []
@@ -199,13 +199,13 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
     found = minima(table)
     for n_a, claimed, first in ((2.5, CLAIMED_MINIMA[2.5], True), (4.0, CLAIMED_MINIMA[4.0], False)):
         rows.extend(_claim_minima(ok, found, n_a, claimed, first))
-    return claims_frame(rows)
+    return claims_frame(rows + pending("dimer"))
 
 
 def _claim_minima(ok, found, n_a, claimed, first) -> list[dict]:
-    """The C7.6 rows of one n_a: the first minimum at dn > 0 (``first``) or the one nearest
-    ``claimed`` (n_b), against ``claimed``; and the minima on the negative side."""
-    which = "the first minimum at dn > 0" if first else f"the minimum at dn > 0 nearest {claimed}"
+    """The C7.6 rows of one n_a: the first minimum at dn > 0 (``first``) or the second,
+    against ``claimed`` (n_b); and the minima on the negative side."""
+    which = "the first minimum at dn > 0" if first else "the second minimum at dn > 0"
     where = f"{which}, n_a = {n_a:g}"
     sides = f"minima at dn < 0, n_a = {n_a:g}"
     scanned = ok[ok["n_a"] == n_a]
@@ -222,11 +222,15 @@ def _claim_minima(ok, found, n_a, claimed, first) -> list[dict]:
     if scanned["n_b"].max() < claimed:
         rows.append(not_measured("C7.6", f"n_b of {where}", f"n_b = {claimed} lies beyond the "
                                  f"scanned range (up to {scanned['n_b'].max():g})"))
-    elif positive.empty:
+    elif len(positive) < (1 if first else 2):
         rows.append(claim_row("C7.6", f"n_b of {where}", math.nan, math.nan, math.nan,
-                              f"{claimed}", "refuted", "no minimum at dn > 0; " + note))
+                              f"{claimed}", "refuted",
+                              f"{len(positive)} minima at dn > 0; " + note))
     else:
-        rank = 0 if first else int((positive["dn_min"] + n_a - claimed).abs().idxmin())
+        rank = 0 if first else 1
+        nearest = int((positive["dn_min"] + n_a - claimed).abs().idxmin())
+        if nearest != rank:
+            note += f"; the minimum nearest {claimed} is number {nearest + 1} at dn > 0"
         m = positive.iloc[rank]
         low, high = n_a + m["dn_low"], n_a + m["dn_high"]
         if not m["resolved"]:

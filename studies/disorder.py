@@ -62,6 +62,11 @@ COLUMNS = ("n_mean", "eps", "seed", "n_beads", "measure", "convention", "gamma",
 #: The dissertation's law (its Table 7.1) and the decay rate it quotes at n_mean 2.4, eps 0.04.
 CLAIMED_LAW = {"alpha": 2.0845, "alpha_err": 0.0079, "B": -3.5108, "C": 10.9446}
 CLAIMED_MAX_GAMMA = 0.02
+#: The dissertation's cut: the law is fitted where log gamma > -10 (natural logs), its fits of
+#: smaller rates being unreliable.
+LOG_GAMMA_CUT = -10.0
+#: The n_mean ranges B is refitted over (how the law's B depends on the range fitted).
+N_RANGES = ((2.4, 3.0), (2.6, 3.6), (3.0, 4.0), (2.4, 4.0))
 #: The unit convention of every row (docs/model.md §2).
 CONVENTION = sim.DISSERTATION_SI.name
 
@@ -156,20 +161,29 @@ def _decays(table):
     return ok.assign(fit_ok=ok["fit_ok"].astype(bool))   # NaN (no flag column) counts as kept
 
 
-def fit_law(table: pd.DataFrame, *, level=0.95) -> dict:
+def fit_law(table: pd.DataFrame, *, level=0.95, cut=None, n_range=None) -> dict:
     """Ordinary least squares ``log gamma = alpha log eps + B n_mean + C`` (natural logs) over
     :func:`law_rows`, each seed a point.
+
+    ``cut`` keeps the rows with ``log gamma > cut`` (the dissertation's is
+    :data:`LOG_GAMMA_CUT`); ``n_range = (low, high)`` the rows with n_mean in it.
 
     Returns
     -------
     dict
         ``alpha``, ``B``, ``C``; their standard errors ``*_err`` and ``level`` confidence
         intervals ``*_low``, ``*_high`` (Student t with ``points - 3`` degrees of freedom);
-        ``points``, ``residual`` (RMS of log gamma), ``flagged`` (decay rows of the range left
+        ``cov`` (the covariance of (alpha, B, C), a 3 x 3 array), ``dof``,
+        ``points``, ``residual`` (RMS of log gamma), ``design`` and ``log_gamma`` (the
+        rows fitted), ``flagged`` (decay rows of the range left
         out for an untrusted fit), ``nonpositive`` (trusted rows left out for gamma <= 0,
         which has no logarithm) and ``eps_range``.
     """
     ok = law_rows(table)
+    if cut is not None:
+        ok = ok[np.log(ok["gamma"]) > cut]
+    if n_range is not None:
+        ok = ok[ok["n_mean"].between(n_range[0] - 1e-9, n_range[1] + 1e-9)]
     if len(ok) < 5 or ok["n_mean"].nunique() < 2 or ok["eps"].nunique() < 2:
         raise ValueError(f"fit_law needs gamma > 0 from trusted fits at two n_mean and two eps "
                          f"at least (5 rows); got {len(ok)} rows")
@@ -184,6 +198,7 @@ def fit_law(table: pd.DataFrame, *, level=0.95) -> dict:
     decays = _decays(table)
     in_range = decays[decays["eps"] <= LAW_EPS]
     out = {"points": len(y), "residual": float(np.sqrt(np.mean(residual**2))),
+           "cov": cov, "dof": dof, "design": design, "log_gamma": y,
            "flagged": int((~in_range["fit_ok"]).sum()),
            "nonpositive": int((in_range["fit_ok"] & ~(in_range["gamma"] > 0)).sum()),
            "eps_range": (float(ok["eps"].min()), float(ok["eps"].max()))}
@@ -263,53 +278,13 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
             "reproduced" if share >= 0.9 else "differs",
             f"{int(resolved.sum())} of {len(resolved)} runs; interval: Wilson 95%"))
     try:
-        law = fit_law(table)
+        law = fit_law(table, cut=LOG_GAMMA_CUT)
     except ValueError as err:
         law = None
-        for claim, quantity in (("C7.2", "alpha of the law"), ("C7.3", "gamma at n_mean 2.4, eps 0.04")):
-            rows.append(not_measured(claim, quantity, str(err)))
+        rows.append(not_measured("C7.2", "the law (alpha, B, C)", str(err)))
     if law is not None:
-        claimed = CLAIMED_LAW["alpha"]
-        inside = law["alpha_low"] <= claimed <= law["alpha_high"]
-        rows.append(claim_row(
-            "C7.2", "alpha of log gamma = alpha log eps + B n_mean + C", law["alpha"],
-            law["alpha_low"], law["alpha_high"], f"{claimed} +- {CLAIMED_LAW['alpha_err']}",
-            "reproduced" if inside else "differs",
-            f"{law['points']} runs, RMS residual {law['residual']:.2f} in log gamma; 95% OLS "
-            f"interval; {law['flagged']} flagged fits and {law['nonpositive']} with gamma <= 0 "
-            "left out"))
-        for name in ("B", "C"):
-            inside = law[f"{name}_low"] <= CLAIMED_LAW[name] <= law[f"{name}_high"]
-            rows.append(claim_row("C7.2", f"{name} of the law", law[name], law[f"{name}_low"],
-                                  law[f"{name}_high"], f"{CLAIMED_LAW[name]}",
-                                  "reproduced" if inside else "differs", "95% OLS interval"))
-    # C7.3: the largest decay, at n_mean 2.4 and eps 0.04
-    at = _at(table, 2.4, 0.04)
-    if len(at) < 2:
-        rows.append(not_measured("C7.3", "gamma at n_mean 2.4, eps 0.04",
-                                 "fewer than two trusted runs at n_mean 2.4, eps 0.04"))
-    else:
-        gamma = at["gamma"].to_numpy(float)
-        mean = float(gamma.mean())
-        half = scipy.stats.t.ppf(0.975, len(gamma) - 1) * gamma.std(ddof=1) / math.sqrt(len(gamma))
-        own = math.exp(CLAIMED_LAW["alpha"] * math.log(0.04) + CLAIMED_LAW["B"] * 2.4
-                       + CLAIMED_LAW["C"])
-        low, high = mean - half, mean + half
-        claimed_in = low <= CLAIMED_MAX_GAMMA <= high
-        own_in = low <= own <= high
-        trusted = law_rows(table)
-        largest = trusted.groupby(["n_mean", "eps"])["gamma"].mean().idxmax()
-        at_largest = np.allclose(largest, (2.4, 0.04))
-        # the location is a claim too: where the range's largest decay is
-        verdict = "reproduced" if claimed_in and at_largest else "differs"
-        rows.append(claim_row(
-            "C7.3", "gamma at n_mean 2.4, eps 0.04 (seed mean)", mean, low, high,
-            f"{CLAIMED_MAX_GAMMA} (halving every 15 beads), the range's largest; the law's own "
-            f"{own:.4f}", verdict,
-            f"energy halved every {math.log(2) / mean:.0f} beads; the law of C7.2 gives "
-            f"{own:.4f} ({'inside' if own_in else 'outside'} the interval); the largest mean "
-            f"gamma of the range is at n_mean {largest[0]:g}, eps {largest[1]:g}; interval: "
-            f"t 95% over {len(gamma)} seeds"))
+        rows.extend(_claim_law(table, law))
+    rows.extend(_claim_largest(table, law))
     transfer = energy_transfer(table)
     if transfer.empty:
         rows.append(not_measured("C7.4", "slope of log(E_i/E_(i-1)) against n_right - n_left",
@@ -325,7 +300,136 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
             "reproduced" if depends else "not measured",
             f"{len(transfer)} runs at eps 0.04, median slope, interval spanning every run's 95% "
             f"interval; correlation r = {transfer['transfer_r'].median():.2f}"))
+    rows.append(_claim_overtaken(table))
     return claims_frame(rows)
+
+
+def _claim_overtaken(table) -> dict:
+    """C7.7: the share of runs at the dissertation's example (n_mean 2.5, eps 0.04, its Fig.
+    7.2) whose leading pulse is overtaken by the trail within the chain (``x_overtake``)."""
+    quantity = "share of runs at n_mean 2.5, eps 0.04 whose leading pulse is overtaken"
+    definition = ("x_overtake: where a two-line fit of log E(x) beats one line, the second "
+                  "falling slower, after the pulse lost at least 10% in log E "
+                  "(studies/decay.py)")
+    runs = _decays(table)
+    runs = runs[np.isclose(runs["n_mean"], 2.5) & np.isclose(runs["eps"], 0.04)]
+    if runs.empty:
+        return not_measured("C7.7", quantity, "no decay runs at n_mean 2.5, eps 0.04",
+                            definition=definition)
+    overtaken = np.isfinite(runs["x_overtake"].astype(float))
+    low, high = _binomial_interval(int(overtaken.sum()), len(runs))
+    where = runs.loc[overtaken, "x_overtake"].astype(float)
+    return claim_row(
+        "C7.7", quantity, float(overtaken.mean()), low, high, "overtaken at some bead",
+        "reproduced" if overtaken.any() else "refuted",
+        f"{int(overtaken.sum())} of {len(runs)} runs; "
+        + (f"at beads {', '.join(f'{x:.0f}' for x in where)}; " if len(where) else "")
+        + f"interval: Wilson 95%; chains of {runs['n_beads'].max():g} beads",
+        definition=definition)
+
+
+def _claimed_vector():
+    return np.array([CLAIMED_LAW["alpha"], CLAIMED_LAW["B"], CLAIMED_LAW["C"]])
+
+
+def _law_definition(law) -> str:
+    return (f"OLS of log gamma = alpha log eps + B n_mean + C (natural logs) over the trusted "
+            f"decay fits with eps <= {LAW_EPS:g} and log gamma > {LOG_GAMMA_CUT:g} (the "
+            f"dissertation's cut), each seed a point: {law['points']} runs")
+
+
+def _claim_law(table, law) -> list[dict]:
+    """C7.2: alpha alone, (B, C) jointly (they are strongly correlated), and the claimed law's
+    predictions against the measurements; the note says how B moves with the n_mean range."""
+    definition = _law_definition(law)
+    cov, dof = law["cov"], law["dof"]
+    claimed = _claimed_vector()
+    fitted = np.array([law["alpha"], law["B"], law["C"]])
+    rows = []
+    inside = law["alpha_low"] <= CLAIMED_LAW["alpha"] <= law["alpha_high"]
+    rows.append(claim_row(
+        "C7.2", "alpha of log gamma = alpha log eps + B n_mean + C", law["alpha"],
+        law["alpha_low"], law["alpha_high"],
+        f"{CLAIMED_LAW['alpha']} +- {CLAIMED_LAW['alpha_err']}",
+        "reproduced" if inside else "differs",
+        f"RMS residual {law['residual']:.2f} in log gamma; 95% OLS interval; {law['flagged']} "
+        f"flagged fits and {law['nonpositive']} with gamma <= 0 left out", definition=definition))
+    # (B, C) jointly: the claimed pair against the fit's 95% confidence ellipse
+    sub = cov[1:, 1:]
+    delta = claimed[1:] - fitted[1:]
+    distance = float(delta @ np.linalg.solve(sub, delta))
+    limit = 2 * float(scipy.stats.f.ppf(0.95, 2, dof))
+    correlation = float(cov[1, 2] / math.sqrt(cov[1, 1] * cov[2, 2]))
+    ranges = []
+    for n_range in N_RANGES:
+        try:
+            part = fit_law(table, cut=LOG_GAMMA_CUT, n_range=n_range)
+        except ValueError:
+            continue
+        ranges.append(f"n_mean {n_range[0]:g}..{n_range[1]:g}: B = {part['B']:.3f} "
+                      f"[{part['B_low']:.3f}, {part['B_high']:.3f}], C = {part['C']:.3f}")
+    rows.append(claim_row(
+        "C7.2", "(B, C) jointly: the claimed pair's squared Mahalanobis distance from the fit",
+        distance, math.nan, math.nan,
+        f"B = {CLAIMED_LAW['B']}, C = {CLAIMED_LAW['C']}: inside the 95% region "
+        f"(distance <= {limit:.3g})", "reproduced" if distance <= limit else "differs",
+        f"fit B = {law['B']:.3f}, C = {law['C']:.3f}, correlation {correlation:.3f}; the 95% "
+        f"region is 2 F(0.95; 2, {dof}) = {limit:.3g}; how B moves with the range fitted: "
+        + ("; ".join(ranges) or "no sub-range fits"), definition=definition))
+    # the claimed law's predictions against the measurements, within the law's own misfit
+    misfit = float(np.sqrt(np.mean((law["log_gamma"] - law["design"] @ claimed) ** 2)))
+    rows.append(claim_row(
+        "C7.2", "RMS of log gamma measured - log gamma of the claimed law", misfit, math.nan,
+        math.nan, f"within twice the fit's own RMS residual ({2 * law['residual']:.3g})",
+        "reproduced" if misfit <= 2 * law["residual"] else "differs",
+        f"the fitted law's RMS residual is {law['residual']:.3g}; twice it is one run's "
+        "scatter about a law (as breakdown() reads it)", definition=definition))
+    return rows
+
+
+def _claim_largest(table, law) -> list[dict]:
+    """C7.3: law with law at (2.4, 0.04), and the measured gamma there on its own."""
+    rows = []
+    x0 = np.array([math.log(0.04), 2.4, 1.0])
+    claimed_gamma = math.exp(float(x0 @ _claimed_vector()))
+    sentence = (f"the sentence's gamma ~ {CLAIMED_MAX_GAMMA} disagrees with its own law, which "
+                f"gives {claimed_gamma:.4f} there, and with its 'halved every 15 beads' "
+                f"(which needs gamma = ln 2 / 15 = {math.log(2) / 15:.3f}; gamma = "
+                f"{CLAIMED_MAX_GAMMA} halves every {math.log(2) / CLAIMED_MAX_GAMMA:.0f} beads)")
+    if law is None:
+        rows.append(not_measured("C7.3", "the law's gamma at n_mean 2.4, eps 0.04",
+                                 "no law fit", definition=sentence))
+    else:
+        centre = float(x0 @ np.array([law["alpha"], law["B"], law["C"]]))
+        half = scipy.stats.t.ppf(0.975, law["dof"]) * math.sqrt(float(x0 @ law["cov"] @ x0))
+        low, high = math.exp(centre - half), math.exp(centre + half)
+        verdict = "reproduced" if low <= claimed_gamma <= high else "differs"
+        rows.append(claim_row(
+            "C7.3", "the fitted law's gamma at n_mean 2.4, eps 0.04", math.exp(centre), low,
+            high, f"{claimed_gamma:.4f} (the dissertation's law, eq. (7.7), there)", verdict,
+            f"law against law: the 95% interval of the fitted law's mean there; {sentence}",
+            definition=_law_definition(law)))
+    at = _at(table, 2.4, 0.04)
+    if len(at) < 2:
+        rows.append(not_measured("C7.3", "measured gamma at n_mean 2.4, eps 0.04",
+                                 "fewer than two trusted runs at n_mean 2.4, eps 0.04"))
+        return rows
+    gamma = at["gamma"].to_numpy(float)
+    mean = float(gamma.mean())
+    half = scipy.stats.t.ppf(0.975, len(gamma) - 1) * gamma.std(ddof=1) / math.sqrt(len(gamma))
+    trusted = law_rows(table)
+    largest = trusted.groupby(["n_mean", "eps"])["gamma"].mean().idxmax()
+    at_largest = bool(np.allclose(largest, (2.4, 0.04)))
+    rows.append(claim_row(
+        "C7.3", "measured gamma at n_mean 2.4, eps 0.04 (seed mean), and where the largest is",
+        mean, mean - half, mean + half,
+        "the range's largest decay at n_mean 2.4, eps 0.04",
+        "reproduced" if at_largest else "refuted",
+        f"energy halved every {math.log(2) / mean:.0f} beads; the largest mean gamma of the "
+        f"range is at n_mean {largest[0]:g}, eps {largest[1]:g}; interval: t 95% over "
+        f"{len(gamma)} seeds; the number is judged law against law in the row above",
+        definition="leading pulse's energy decay per bead, fitted E0 exp(-gamma x) per seed"))
+    return rows
 
 
 def _binomial_interval(successes, trials):

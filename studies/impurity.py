@@ -36,7 +36,7 @@ import sim
 from quasiparticle.clusters import CollectiveClusters
 from quasiparticle.mass import effective_mass
 from quasiparticle.waves import reflection_ratio
-from studies.claims import claim_row, claims_frame, not_measured, successful, unsucceeded
+from studies.claims import claim_row, claims_frame, not_measured, pending, successful, unsucceeded
 from studies.search import Crossing, Scan, coarse_points
 from studies.study import Study
 
@@ -316,9 +316,9 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
     ok = _measured(table)
     if ok.empty:
         why = "no successful impurity point in the table"
-        return claims_frame([not_measured("C6.5", q, why) for q in (
+        return claims_frame([*(not_measured("C6.5", q, why) for q in (
             "largest |v_out/v_in| of the weaker sign of dn", "|v_out/v_in| / (s/(s+2)) at the "
-            "most negative dn", "collectivity threshold dn")])
+            "most negative dn", "collectivity threshold dn")), *pending("impurity")])
     rows = [_both_signs(ok)]
     found = collectivity(table)
     largest, smallest = max(found["n"], default=math.nan), min(found["n"], default=math.nan)
@@ -327,7 +327,7 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
         rows.append(_shortfall_claim(ok, smallest, largest, s))
     for r in found.itertuples():
         rows.append(_collectivity_claim(r, largest))
-    return claims_frame(rows)
+    return claims_frame(rows + pending("impurity"))
 
 
 def _two_body_claim(here: pd.DataFrame, n: float, s: int) -> dict:

@@ -11,14 +11,25 @@ every contact, a 0.11 m/s striker at bead 0) and measures, on the run's dense ou
   the struck end and the interface (its beads at least ``MARGIN`` beads from both, its peak
   within ``at / 4`` of bead ``at // 2``) over the snapshots; 0 when none forms before
   ``t_end``;
-- ``E_trans``: the energy of the transmitted pulses (moving right beyond the interface: the
-  leading pulse and the train behind it) at the same time; ``n_trans`` counts those carrying
-  at least ``TRAIN_SHARE`` (1%) of ``E_in`` (a multipulse has several); both NaN when nothing
-  reflects;
+- ``E_trans``: the energy of the transmitted train (the pulses moving right beyond the
+  interface: the leading pulse and the train behind it) at its own moment ``t_trans``, when
+  the leading pulse's front is ``TRAIN_DISTANCE`` (60) beads past the interface: the train
+  has split by then (a 3.0 -> 2.5 train's pulses change their energies by under 3% from
+  there on) and, on the default chain, is still 40 beads from the free end; ``n_trans``
+  counts the pulses carrying at least ``TRAIN_SHARE`` (1%) of ``E_in`` (a multipulse has
+  several). The reflected pulse is measured at its own moment: in the SI convention the
+  n = 2.5 medium is some nine times faster per bead than n = 3.0, so by ``t_refl`` a
+  3.0 -> 2.5 train has run into the free end, whose beads fly off as one block;
+- ``end_reached``: whether energy had reached the chain's last ``END_BEADS`` beads (their
+  kinetic energy above ``END_SHARE`` of ``E_in``) by ``t_trans``; the transmitted
+  quantities of such a row describe a train that was leaving the chain and are not used
+  (:func:`transmitted`); a chain too short for the train's moment has ``t_trans`` NaN and
+  ``end_reached`` True;
 - ``E_refl_frac = E_refl / E_in``, ``E_trans_frac = E_trans / E_in``; what neither holds stays
   near the interface (trapped, or in pulses too weak to segment);
 - ``peak_trans_1`` .. ``peak_trans_3``: the peak velocities of the first three transmitted
-  pulses (front first) over ``v_in``, NaN where the train has fewer;
+  pulses (front first) at ``t_trans`` over ``v_in``, NaN where the train has fewer; for
+  dn > 0 the second is the delayed secondary pulse;
 - ``v_in``, ``v_refl``: the crest speeds of the incoming and the reflected pulse, the largest
   peak speed of each over the snapshots in which it qualifies (:func:`crest_speeds`).
 
@@ -51,7 +62,7 @@ import scipy.stats
 import quasiparticle as qp
 import sim
 from quasiparticle.pulses import segment_pulses
-from studies.claims import claim_row, claims_frame, not_measured, successful
+from studies.claims import claim_row, claims_frame, not_measured, pending, successful
 from studies.study import Study
 
 #: Beads a measured pulse keeps from the struck end and from the interface.
@@ -74,20 +85,35 @@ BOOTSTRAP = 199
 CONFIDENCE = 0.95
 #: Share of the incoming energy a transmitted pulse must carry to count in ``n_trans``.
 TRAIN_SHARE = 0.01
+#: The transmitted train's moment: its leading pulse's front this many beads past the interface
+#: (sampled every bead transit of the second medium, for up to ``TRAIN_SAMPLES`` transits).
+TRAIN_DISTANCE = 60
+TRAIN_SAMPLES = 4 * TRAIN_DISTANCE
+#: The chain's last beads, and the share of ``E_in`` in their kinetic energy by ``t_trans``
+#: beyond which energy has reached the free end (``end_reached``).
+END_BEADS = MARGIN
+END_SHARE = 1e-6
 #: Perturbed exponents stay above this (a solitary wave needs n > 2).
 NOISE_FLOOR = 2.05
 #: The full grid: n1 and n2 from 2.2 to 4.0 in steps of 0.2 (the dissertation's range).
 EXPONENTS = tuple(np.round(np.arange(2.2, 4.01, 0.2), 2))
 QUICK_EXPONENTS = (2.5, 3.0, 3.5, 4.0)   # 16 points: enough for the pivot fit
-#: The interfaces the dissertation describes in detail: 3.0 -> 3.5 and 3.0 -> 2.5.
+#: The interfaces the dissertation describes in detail: 3.0 -> 3.5 and 3.0 -> 2.5. Their points
+#: also read the gap events at the interface (``events=True``, :func:`gap_sequence`).
 DESCRIBED = ((3.0, 3.5), (3.0, 2.5))
+#: The columns of the gap sequence at the interface (:func:`gap_sequence`; NaN on the points
+#: that do not read it).
+SEQUENCE_COLUMNS = ("t_open", "t_settled", "t_collide", "t_part", "t_strike", "t_reflect",
+                    "v_left_before", "v_right_before", "v_left_after", "v_right_after",
+                    "exchange_error", "isolated", "striker_velocity")
 COLUMNS = ("n1", "n2", "at", "n_beads", "noise", "seed", "convention", "E_in", "E_refl", "E_trans",
            "E_refl_frac", "E_trans_frac", "n_trans", "peak_trans_1", "peak_trans_2", "peak_trans_3",
-           "t_in", "t_refl", "v_in", "v_refl", "energy_error", "status", "wall_time")
+           "t_in", "t_refl", "t_trans", "end_reached", "v_in", "v_refl", *SEQUENCE_COLUMNS,
+           "energy_error", "status", "wall_time")
 
 
 def run_point(*, n1, n2, at=50, n_beads=150, method="blanes_moan", v0=None, mass_ratio=1.0,
-              noise=0.0, seed=0) -> dict:
+              noise=0.0, seed=0, events=False) -> dict:
     """One interface: the incoming, reflected and transmitted pulse energies; one row.
 
     Parameters
@@ -97,7 +123,8 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="blanes_moan", v0=None, mass
     at : int
         First bead of the second medium.
     n_beads : int
-        Chain length; the pulse must be able to travel back to ``at // 2``.
+        Chain length; the pulse must be able to travel back to ``at // 2``, and the train
+        :data:`TRAIN_DISTANCE` beads past ``at`` with room to spare (else ``end_reached``).
     v0 : float, optional
         Striker speed, m/s (default the convention's 0.11 m/s).
     mass_ratio : float
@@ -106,6 +133,10 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="blanes_moan", v0=None, mass
     noise, seed : float, int
         Gaussian noise of standard deviation ``noise`` added to every exponent (drawn from
         ``seed``; exponents kept above ``NOISE_FLOOR``), docs/model.md §7.5.
+    events : bool
+        Also read the gap events at the interface (:func:`gap_sequence`, on a DOP853 run at
+        rtol :data:`SCENE_RTOL` watched by :class:`quasiparticle.GapEvents` until ``t_refl``);
+        else its columns are NaN.
     method : str
         "blanes_moan" (default: windowed and paced, ``sim.simulate(pace=True)``: ``PER_BEAD``
         steps per transit of the struck medium, each medium then stepped at its own time
@@ -151,30 +182,45 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="blanes_moan", v0=None, mass
     reach = sim.simulate(chain, state, t_end, method=scheme, keep="none", energy_tol=1e-4,
                          max_steps=MAX_STEPS, raise_on_failure=False,
                          stop=sim.PulseReaches(at, fraction=REACH_FRACTION))
+    # the train is sampled every bead transit of the second medium (at its mass: the transit
+    # time of a power-law chain scales as mass**(1/n) at a fixed striker speed)
+    train_times = reach.t_end + transit_times[1] * mass_ratio ** (1 / n2) * np.arange(
+        1, TRAIN_SAMPLES + 1)
     times = np.unique(np.r_[np.linspace(0.0, reach.t_end, SNAPSHOTS // 4 + 1)[1:],
-                            np.linspace(reach.t_end, t_end, SNAPSHOTS)])
+                            np.linspace(reach.t_end, t_end, SNAPSHOTS),
+                            train_times[train_times < t_end]])
     probe = sim.Probe(times=times)
     run = sim.simulate(chain, state, t_end, method=scheme, observers=[probe], keep="none",
                        energy_tol=1e-4, max_steps=MAX_STEPS, raise_on_failure=False)
-    # every snapshot is segmented once; the three pulses are picked from the same lists
-    pulses = {t: snapshot_pulses(chain, probe.snapshots[t]) for t in times if t in probe.snapshots}
+    # every snapshot is segmented once; the pulses are picked from the same lists
+    kept = [t for t in times if t in probe.snapshots]
+    pulses = {t: snapshot_pulses(chain, probe.snapshots[t]) for t in kept}
     (t_in, pulse_in), (t_refl, pulse_refl) = incoming_and_reflected(pulses, at, reach.t_end)
     v_in, v_refl = crest_speeds(pulses, at, reach.t_end)
-    transmitted = [] if pulse_refl is None else [
-        p for p in pulses[t_refl] if p["direction"] > 0 and p["first"] >= at]
     e_in = pulse_in["energy"]
     e_refl = 0.0 if pulse_refl is None else pulse_refl["energy"]
-    e_trans = math.nan if not transmitted else sum(p["energy"] for p in transmitted)
-    n_trans = sum(p["energy"] >= TRAIN_SHARE * e_in for p in transmitted) if transmitted \
-        else math.nan
-    train = sorted(transmitted, key=lambda p: -p["first"])[:3]
-    peaks = [abs(p["v_peak"]) / v_in for p in train] + [math.nan] * (3 - len(train))
+    t_trans, train = train_moment(pulses, at, reach.t_end)
+    last = slice(-END_BEADS, None)
+    end_energy = [0.5 * float(np.sum(chain.masses[last] * probe.snapshots[t].v[last] ** 2))
+                  for t in kept if not t > t_trans]
+    end_reached = bool(not np.isfinite(t_trans) or max(end_energy, default=0.0) > END_SHARE * e_in)
+    e_trans = sum(p["energy"] for p in train) if train else math.nan
+    n_trans = sum(p["energy"] >= TRAIN_SHARE * e_in for p in train) if train else math.nan
+    front = sorted(train, key=lambda p: -p["first"])[:3]
+    peaks = [abs(p["v_peak"]) / v_in for p in front] + [math.nan] * (3 - len(front))
+    sequence = dict.fromkeys(SEQUENCE_COLUMNS, math.nan)
+    if events:
+        gaps = qp.GapEvents()
+        watched = sim.simulate(chain, state, t_refl if np.isfinite(t_refl) else t_end,
+                               rtol=SCENE_RTOL, observers=[gaps], max_steps=MAX_STEPS)
+        sequence = gap_sequence(gaps.results.events, watched.velocities, at)
     return {"n1": float(n1), "n2": float(n2), "at": int(at), "n_beads": int(n_beads),
             "noise": float(noise), "seed": int(seed),
             "convention": conv.name, "E_in": e_in, "E_refl": e_refl,
             "E_trans": e_trans, "E_refl_frac": e_refl / e_in, "E_trans_frac": e_trans / e_in,
             "n_trans": n_trans, **{f"peak_trans_{k}": v for k, v in enumerate(peaks, 1)},
-            "t_in": t_in, "t_refl": t_refl, "v_in": v_in, "v_refl": v_refl,
+            "t_in": t_in, "t_refl": t_refl, "t_trans": t_trans,
+            "end_reached": end_reached, "v_in": v_in, "v_refl": v_refl, **sequence,
             "energy_error": float(abs(run.energy_error_max)), "status": run.status.value,
             "wall_time": time.perf_counter() - started}
 
@@ -257,13 +303,104 @@ def strongest_pulse(pulses, accept):
     return best
 
 
+def train_moment(pulses, at, t_reach):
+    """``(t_trans, train)``: the first snapshot after ``t_reach`` at which the leading
+    transmitted pulse's front is :data:`TRAIN_DISTANCE` beads past the interface at bead
+    ``at``, and the pulses moving right beyond the interface then (module docstring);
+    ``(nan, [])`` when the front never gets there within the snapshots ``{t: [pulse, ...]}``."""
+    for t in sorted(pulses):
+        if not t > t_reach:
+            continue
+        train = [p for p in pulses[t] if p["direction"] > 0 and p["first"] >= at]
+        if train and max(p["last"] for p in train) >= at + TRAIN_DISTANCE:
+            return t, train
+    return math.nan, []
+
+
+def gap_sequence(timeline, velocities, at) -> dict:
+    """The gap events at an interface read as the dissertation's sequence t1 .. t5 (§6.1).
+
+    With ``c = at - 1`` the contact between the last bead of the first medium (``at - 1``,
+    "left") and the first of the second (``at``, "right"):
+
+    - ``t_open`` (t1): contact c opens as the pulse passes;
+    - ``t_settled`` (t2): the last gap event of contacts ``c - 1 .. c + 1`` before
+      ``t_collide``: from there the beads at the interface fly freely (frozen) until
+    - ``t_collide`` (t3): contact c closes again, the left and right beads colliding, and
+    - ``t_part``: it opens again, the collision over; the state is frozen again until
+    - ``t_strike`` (t4): contact ``c + 1`` closes, the right bead striking the second medium
+      (``striker_velocity``: its velocity then), and
+    - ``t_reflect`` (t5): contact ``c - 1`` closes, the left bead reaching its left neighbour.
+
+    ``v_left_before`` .. ``v_right_after``: the two beads' velocities at ``t_collide`` and at
+    ``t_part`` (where contact c carries no force); ``exchange_error``: how far the collision
+    is from the exchange of velocities of an elastic collision of equal masses,
+    ``(|v_left_after - v_right_before| + |v_right_after - v_left_before|) / (|v_left_before|
+    + |v_right_before|)``; ``isolated``: 1.0 when contacts ``c - 1`` and ``c + 1`` have no gap
+    event between ``t_collide`` and ``t_part`` and are open then (a two-body collision), else
+    0.0. Times NaN where an event does not happen (then the later ones are NaN too).
+
+    Parameters
+    ----------
+    timeline : pandas.DataFrame
+        Gap events (:class:`quasiparticle.GapEvents`; ``t`` in s).
+    velocities : callable
+        ``velocities(t) -> (N,)`` bead velocities of the run, m/s (:meth:`sim.Run.velocities`).
+    at : int
+        First bead of the second medium.
+
+    Returns
+    -------
+    dict
+        Keys :data:`SEQUENCE_COLUMNS` (times in s, velocities in m/s).
+    """
+    found = dict.fromkeys(SEQUENCE_COLUMNS, math.nan)
+    c = at - 1
+    gaps = timeline[timeline["kind"].isin(["gap_open", "gap_close"])]
+
+    def first(contact, kind, after):
+        t = gaps.loc[(gaps["contact"] == contact) & (gaps["kind"] == kind)
+                     & (gaps["t"] > after), "t"]
+        return float(t.min()) if len(t) else math.nan
+
+    found["t_open"] = first(c, "gap_open", -math.inf)
+    found["t_collide"] = first(c, "gap_close", found["t_open"])
+    found["t_part"] = first(c, "gap_open", found["t_collide"])
+    if not np.isfinite(found["t_part"]):
+        return found
+    near = gaps[gaps["contact"].between(c - 1, c + 1)]
+    before = near.loc[(near["t"] > found["t_open"]) & (near["t"] < found["t_collide"]), "t"]
+    found["t_settled"] = float(before.max()) if len(before) else found["t_open"]
+    found["t_strike"] = first(c + 1, "gap_close", found["t_part"])
+    found["t_reflect"] = first(c - 1, "gap_close", found["t_part"])
+    v_before, v_after = velocities(found["t_collide"]), velocities(found["t_part"])
+    found.update(v_left_before=float(v_before[c]), v_right_before=float(v_before[c + 1]),
+                 v_left_after=float(v_after[c]), v_right_after=float(v_after[c + 1]))
+    found["exchange_error"] = (
+        (abs(found["v_left_after"] - found["v_right_before"])
+         + abs(found["v_right_after"] - found["v_left_before"]))
+        / (abs(found["v_left_before"]) + abs(found["v_right_before"])))
+    during = near[(near["contact"] != c) & (near["t"] >= found["t_collide"])
+                  & (near["t"] <= found["t_part"])]
+    # a neighbouring contact is open then when its last event before the collision opened it
+    kinds = [near.loc[(near["contact"] == k) & (near["t"] < found["t_collide"]), "kind"]
+             for k in (c - 1, c + 1)]
+    open_then = all(len(k) and k.iloc[-1] == "gap_open" for k in kinds)
+    found["isolated"] = float(during.empty and open_then)
+    if np.isfinite(found["t_strike"]):
+        found["striker_velocity"] = float(velocities(found["t_strike"])[c + 1])
+    return found
+
+
 def default_grid(*, quick=False) -> list[dict]:
     """Every (n1, n2) pair of :data:`EXPONENTS` (or :data:`QUICK_EXPONENTS`), and the two
-    interfaces the dissertation describes (:data:`DESCRIBED`, claims C6.1 and C6.2)."""
+    interfaces the dissertation describes (:data:`DESCRIBED`, claims C6.1, C6.2 and C6.9), which
+    also read their gap sequence."""
     exponents = QUICK_EXPONENTS if quick else EXPONENTS
     pairs = [(float(a), float(b)) for a in exponents for b in exponents]
     pairs += [pair for pair in DESCRIBED if pair not in pairs]
-    return [{"n1": a, "n2": b} for a, b in pairs]
+    return [{"n1": a, "n2": b, **({"events": True} if (a, b) in DESCRIBED else {})}
+            for a, b in pairs]
 
 
 def collapse_misfit(p, n1, n2, y):
@@ -399,30 +536,56 @@ PIVOT_CLAIMED = 1.65
 WEAKER = 0.1
 WEAKER_FACTOR = 3.0
 SIGNIFICANT = 0.01
+#: The domains of the (n1, n2) map the pivot is fitted over (C6.3): the dissertation read it
+#: from the dn < 0 contours of a plot whose domain it does not state; the first is the headline.
+PIVOT_DOMAINS = {
+    "dn < 0": lambda t: t["n2"] < t["n1"],
+    "all rows": lambda t: np.isfinite(t["n1"]),
+    "dn <= 0": lambda t: t["n2"] <= t["n1"],
+    "dn < 0, n >= 2.4": lambda t: (t["n2"] < t["n1"]) & (t["n2"] >= 2.4 - 1e-9),
+    "dn < 0, n >= 2.6": lambda t: (t["n2"] < t["n1"]) & (t["n2"] >= 2.6 - 1e-9),
+    "dn < 0, n <= 3.6": lambda t: (t["n2"] < t["n1"]) & (t["n1"] <= 3.6 + 1e-9),
+}
+#: An elastic collision of equal masses exchanges their velocities: the largest relative
+#: departure from that exchange that still reads as the two-body collision of C6.9 (the dense
+#: output resolves it to about 1e-9).
+EXCHANGE_TOLERANCE = 1e-3
 
 
 def claims(table: pd.DataFrame, *, bootstrap=BOOTSTRAP) -> pd.DataFrame:
-    """The answers to claims C6.1 to C6.4 (:mod:`studies.claims`) from the study's table.
+    """The answers to claims C6.1 to C6.4, C6.8 and C6.9 (:mod:`studies.claims`) from the
+    study's table.
 
-    Only rows with ``status == "success"`` count; a claim whose points are missing or failed
-    is "not measured", so a quick grid or a table of failed rows gives a table too.
+    Only rows with ``status == "success"`` count, and transmitted quantities only from rows
+    whose train was measured inside the chain (:func:`transmitted`); a claim whose points are
+    missing or failed is "not measured", so a quick grid or a table of failed rows gives a
+    table too.
 
     Parameters
     ----------
     table : pandas.DataFrame
         The study's table (:func:`run`).
     bootstrap : int
-        Resamples of the pivot fit (:func:`fit_pivot`).
+        Resamples of each pivot fit (:func:`fit_pivot`).
 
     Returns
     -------
     pandas.DataFrame
-        One row per claim, columns :data:`studies.claims.COLUMNS`.
+        One row per claim (two for C6.1: the reflected and the secondary pulse), columns
+        :data:`studies.claims.COLUMNS`.
     """
     # a table of failed rows lacks the measured columns: they are NaN here
     ok = successful(table, COLUMNS)
-    return claims_frame([_claim_increasing(ok), _claim_decreasing(ok),
-                         _claim_pivot(ok, bootstrap), _claim_raised(ok)])
+    return claims_frame([*_claim_increasing(ok), _claim_decreasing(ok),
+                         _claim_pivot(ok, bootstrap), _claim_raised(ok), _claim_sequence(ok),
+                         *pending("interface")])
+
+
+def transmitted(rows: pd.DataFrame) -> pd.Series:
+    """Which ``rows`` carry transmitted quantities measured inside the chain: ``end_reached``
+    False (a row without the flag, from before it was recorded, is not trusted)."""
+    flag = rows["end_reached"] if "end_reached" in rows else pd.Series(np.nan, index=rows.index)
+    return flag.map(lambda f: f is False or f == 0).astype(bool)
 
 
 def _point(ok, n1, n2):
@@ -432,86 +595,186 @@ def _point(ok, n1, n2):
     return None if found.empty else found.iloc[0]
 
 
-def _claim_increasing(ok) -> dict:
-    quantity = "|v_refl / v_in| at n1 = 3.0 -> n2 = 3.5"
+def _claim_increasing(ok) -> list[dict]:
+    """C6.1: the reflected and the secondary transmitted pulse, each judged by its peak
+    velocity over the incoming pulse's."""
+    reflected_q = "|v_refl / v_in| at n1 = 3.0 -> n2 = 3.5 (the reflected pulse)"
+    secondary_q = "peak_trans_2 = |v_2 / v_in| at n1 = 3.0 -> n2 = 3.5 (the secondary pulse)"
+    reflected_d = ("largest peak speed of the most energetic left-moving pulse between the "
+                   "struck end and the interface, over the incoming pulse's (beads moving "
+                   "faster than 0.1% of the fastest, docs/model.md §7.2)")
+    secondary_d = (f"peak speed of the second transmitted pulse from the front when the "
+                   f"leading one's front is {TRAIN_DISTANCE} beads past the interface, over "
+                   "the incoming pulse's peak speed; only if no energy reached the chain's end")
     row = _point(ok, 3.0, 3.5)
     if row is None:
-        return not_measured("C6.1", quantity, "no successful point (3.0, 3.5) in the table")
+        why = "no successful point (3.0, 3.5) in the table"
+        return [not_measured("C6.1", reflected_q, why, definition=reflected_d),
+                not_measured("C6.1", secondary_q, why, definition=secondary_d)]
     band = (WEAKER / WEAKER_FACTOR, WEAKER * WEAKER_FACTOR)
     expected = f"~{WEAKER:g} (an order of magnitude: {band[0]:.3g} .. {band[1]:.3g})"
-    parts = (f"E_refl_frac = {row['E_refl_frac']:.3g}, E_trans_frac = {row['E_trans_frac']:.3g}, "
-             f"n_trans = {row['n_trans']:g}")
+    inside = bool(transmitted(row.to_frame().T).iloc[0])
+    share = row["E_trans_frac"] if inside else math.nan
+    parts = f"E_refl_frac = {row['E_refl_frac']:.3g}, E_trans_frac = {share:.3g}"
     caveat = ("no interval: one run, whose peak velocities have no resolution estimate; "
-              f"'an order of magnitude' read as {WEAKER:g} within a factor of {WEAKER_FACTOR:g}; "
-              "the delayed secondary pulse is not separated by the table")
-    if not row["E_refl"] > 0 or not np.isfinite(row["v_refl"]):
-        return claim_row("C6.1", quantity, 0.0, math.nan, math.nan, expected, "refuted",
-                         f"no reflected pulse formed before the run's end; {parts}")
-    ratio = abs(row["v_refl"] / row["v_in"])
+              f"'an order of magnitude' read as {WEAKER:g} within a factor of {WEAKER_FACTOR:g}")
     # without a measured transmitted share, what the reflection leaves (energy is conserved)
-    transmitted = (row["E_trans_frac"] if np.isfinite(row["E_trans_frac"])
-                   else 1.0 - row["E_refl_frac"])
-    verdict, why = (
-        ("refuted", "most of the energy is not transmitted") if not transmitted > 0.5 else
-        ("reproduced", "most energy transmitted, the reflection ~10x weaker")
-        if band[0] <= ratio <= band[1] else
-        ("differs", f"most energy transmitted, but the reflection is {1 / ratio:.3g}x weaker in "
-                    f"peak velocity, outside the band"))
-    return claim_row("C6.1", quantity, ratio, math.nan, math.nan, expected, verdict,
-                     f"{why}; {parts}; {caveat}")
+    most = (share if np.isfinite(share) else 1.0 - row["E_refl_frac"]) > 0.5
+
+    def judge(quantity, definition, ratio, name):
+        if not np.isfinite(ratio) or not ratio > 0:
+            return claim_row("C6.1", quantity, 0.0, math.nan, math.nan, expected, "refuted",
+                             f"no {name} pulse formed; {parts}", definition=definition)
+        verdict, why = (
+            ("refuted", "most of the energy is not transmitted") if not most else
+            ("reproduced", f"most energy transmitted, the {name} pulse ~10x weaker")
+            if band[0] <= ratio <= band[1] else
+            ("differs", f"most energy transmitted, but the {name} pulse is {1 / ratio:.3g}x "
+                        "weaker in peak velocity, outside the band"))
+        return claim_row("C6.1", quantity, ratio, math.nan, math.nan, expected, verdict,
+                         f"{why}; {parts}; {caveat}", definition=definition)
+
+    reflected = abs(row["v_refl"] / row["v_in"]) if row["E_refl"] > 0 else math.nan
+    rows = [judge(reflected_q, reflected_d, reflected, "reflected")]
+    if not inside:
+        rows.append(not_measured("C6.1", secondary_q, "energy had reached the chain's end "
+                                 "before the train's moment (end_reached)", definition=secondary_d))
+    else:
+        rows.append(judge(secondary_q, secondary_d, row["peak_trans_2"], "secondary"))
+    return rows
 
 
 def _claim_decreasing(ok) -> dict:
-    quantity = "E_refl_frac at n1 = 3.0 -> n2 = 2.5"
+    quantity = "E_refl_frac at n1 = 3.0 -> n2 = 2.5, and n_trans"
+    definition = (f"the reflected pulse's energy (kinetic and contact, eq. (6.1)) over the "
+                  f"incoming pulse's; n_trans: transmitted pulses carrying >= {TRAIN_SHARE:.0%} "
+                  f"of E_in when the leading one's front is {TRAIN_DISTANCE} beads past the "
+                  "interface, only if no energy reached the chain's end by then")
     row = _point(ok, 3.0, 2.5)
     if row is None:
-        return not_measured("C6.2", quantity, "no successful point (3.0, 2.5) in the table")
+        return not_measured("C6.2", quantity, "no successful point (3.0, 2.5) in the table",
+                            definition=definition)
     frac, n_trans = float(row["E_refl_frac"]), row["n_trans"]
     expected = f"> {SIGNIFICANT:g}, with n_trans >= 2 (a multipulse)"
-    caveat = ("no interval: one run; criterion: E_refl_frac > 1% and at least two transmitted "
-              "pulses carrying 1% of E_in each when the reflection is measured; the reflection "
-              "being one solitary wave and the rectangular pulse are not measured by the table")
+    caveat = ("no interval: one run; the reflection being one solitary wave and the "
+              "rectangular block are not measured by the table")
     if not frac > SIGNIFICANT:
         verdict, why = "refuted", f"no significant reflection (E_refl_frac <= {SIGNIFICANT:g})"
+    elif not transmitted(row.to_frame().T).iloc[0] or not np.isfinite(n_trans):
+        verdict, why = "not measured", ("a significant reflection, but the train was not "
+                                        "measured inside the chain (end_reached)")
     elif n_trans >= 2:
         verdict, why = "reproduced", f"a significant reflection and a train of {n_trans:g} pulses"
     else:
-        verdict = "differs"
-        why = (f"a significant reflection, but n_trans = {n_trans:g}: no multipulse by the time "
-               "the reflected pulse is measured (the train may split later)")
+        verdict, why = "differs", f"a significant reflection, but n_trans = {n_trans:g}"
     return claim_row("C6.2", quantity, frac, math.nan, math.nan, expected, verdict,
-                     f"{why}; {caveat}")
+                     f"{why}; {caveat}", definition=definition)
+
+
+def pivot_domains(table: pd.DataFrame, *, bootstrap=BOOTSTRAP) -> pd.DataFrame:
+    """The pivot fitted over each domain of :data:`PIVOT_DOMAINS` (C6.3).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per domain: ``domain``, ``points``, ``p``, ``p_low``, ``p_high``, ``at_edge``
+        and ``error`` (why there is no fit, else "").
+    """
+    rows = []
+    for name, rule in PIVOT_DOMAINS.items():
+        part = table[rule(table)] if len(table) else table
+        try:
+            fit = fit_pivot(part, bootstrap=bootstrap)
+        except ValueError as err:
+            rows.append({"domain": name, "points": len(part), "p": math.nan, "p_low": math.nan,
+                         "p_high": math.nan, "at_edge": False, "error": str(err)})
+            continue
+        rows.append({"domain": name, "points": fit["points"], "p": fit["p"],
+                     "p_low": fit["p_low"], "p_high": fit["p_high"], "at_edge": fit["at_edge"],
+                     "error": ""})
+    return pd.DataFrame(rows)
 
 
 def _claim_pivot(ok, bootstrap) -> dict:
-    quantity = "pivot p of the collapse E_refl ~ f((n1 - p) / (n2 - p))"
-    try:
-        fit = fit_pivot(ok, bootstrap=bootstrap)
-    except ValueError as err:
-        return not_measured("C6.3", quantity, f"no pivot fit: {err}")
-    p, low, high = fit["p"], fit["p_low"], fit["p_high"]
-    method = (f"{fit['confidence']:.0%} percentile bootstrap over the rows "
-              f"(scipy.stats.bootstrap, {fit['resamples']} of {bootstrap} resamples with a fit; "
-              f"{fit['points']} points)")
-    expected = f"~{PIVOT_CLAIMED:g}"
-    if fit["at_edge"]:
-        return claim_row("C6.3", quantity, p, math.nan, math.nan, expected, "not measured",
-                         f"the misfit is least at an end of the range searched (p = {p:.3g} of "
-                         f"0 .. {fit['p_max']:.3g}): no minimum inside it; {method}")
-    if not (math.isfinite(low) and math.isfinite(high)):
+    quantity = "pivot p of the collapse E_refl ~ f((n1 - p) / (n2 - p)) over the dn < 0 rows"
+    definition = ("p minimising the misfit of one smooth curve through E_refl_frac against "
+                  "log((n1 - p)/(n2 - p)); interval: the union of the 95% bootstrap intervals "
+                  f"over the domains {', '.join(PIVOT_DOMAINS)} (the dissertation's domain is "
+                  "not stated)")
+    ok = ok[np.isfinite(ok["E_refl_frac"])]
+    domains = pivot_domains(ok, bootstrap=bootstrap)
+    fitted = domains[(domains["error"] == "") & ~domains["at_edge"].astype(bool)
+                     & np.isfinite(domains["p_low"]) & np.isfinite(domains["p_high"])]
+    table_note = "; ".join(
+        f"{d.domain}: " + (f"p = {d.p:.3f} [{d.p_low:.3f}, {d.p_high:.3f}], {d.points} points"
+                           if not d.error and not d.at_edge and np.isfinite(d.p_low) else
+                           "at an end of the range searched" if d.at_edge else
+                           d.error or "no interval")
+        for d in domains.itertuples())
+    expected = f"~{PIVOT_CLAIMED:g} (by eye, dn < 0 contours)"
+    head = fitted[fitted["domain"] == next(iter(PIVOT_DOMAINS))]
+    if head.empty:
+        return claim_row("C6.3", quantity, math.nan, math.nan, math.nan, expected,
+                         "not measured", f"no pivot fit with an interval over the dn < 0 "
+                         f"rows; {table_note}", definition=definition)
+    p = float(head["p"].iloc[0])
+    low, high = float(fitted["p_low"].min()), float(fitted["p_high"].max())
+    low, high = min(low, p), max(high, p)
+    span = min(ok["n1"].min(), ok["n2"].min())
+    if high - low > span / 2:
         return claim_row("C6.3", quantity, p, low, high, expected, "not measured",
-                         f"too few resamples with a fit for an interval; {method}")
-    if high - low > fit["p_max"] / 2:
-        # an interval over half the searched range says the grid does not determine p
-        return claim_row("C6.3", quantity, p, low, high, expected, "not measured",
-                         f"p is not determined by this grid (the interval spans over half of "
-                         f"0 .. {fit['p_max']:.3g}, the range searched); {method}")
+                         "p is not determined by this grid (its domains' intervals span over "
+                         f"half of 0 .. {span:.3g}); {table_note}", definition=definition)
     if low <= PIVOT_CLAIMED <= high:
-        return claim_row("C6.3", quantity, p, low, high, expected, "reproduced", method)
+        return claim_row("C6.3", quantity, p, low, high, expected, "reproduced",
+                         f"{PIVOT_CLAIMED:g} lies within the domains' intervals; {table_note}",
+                         definition=definition)
     distance = PIVOT_CLAIMED - (high if PIVOT_CLAIMED > high else low)
     return claim_row("C6.3", quantity, p, low, high, expected, "differs",
-                     f"{PIVOT_CLAIMED:g} lies {abs(distance):.3g} {'above' if distance > 0 else 'below'} "
-                     f"the interval (p - {PIVOT_CLAIMED:g} = {p - PIVOT_CLAIMED:+.3g}); {method}")
+                     f"{PIVOT_CLAIMED:g} lies {abs(distance):.3g} "
+                     f"{'above' if distance > 0 else 'below'} every domain's interval; "
+                     f"{table_note}", definition=definition)
+
+
+def _claim_sequence(ok) -> dict:
+    quantity = "the gap sequence t1 .. t5 at n1 = 3.0 -> n2 = 3.5, bead 50 the interface"
+    definition = ("read from the gap events of contacts 48, 49, 50 (beads 48|49, 49|50, "
+                  "50|51) on a DOP853 run at rtol 1e-10: t1 contact 49 opens; t2 the last "
+                  "event there before t3 (frozen from t2); t3 contact 49 closes and opens "
+                  "again, an isolated collision of beads 49 and 50; frozen until t4, contact 50 "
+                  "closes (bead 50 the striker); t5 contact 48 closes; value: the collision's "
+                  "relative departure from an exchange of velocities")
+    expected = (f"the order t1 < t2 < t3 < t4 < t5, bead 50 moving backwards before t3, an "
+                f"exchange of velocities (departure < {EXCHANGE_TOLERANCE:g}), bead 50 moving "
+                "right at t4")
+    row = _point(ok, 3.0, 3.5)
+    if row is None or not np.isfinite(row.get("t_open", math.nan)):
+        return not_measured("C6.9", quantity, "no point (3.0, 3.5) with its gap sequence "
+                            "(events=True) in the table", definition=definition)
+    times = [row[k] for k in ("t_open", "t_settled", "t_collide", "t_part", "t_strike",
+                              "t_reflect")]
+    transit = sim.DISSERTATION_SI.transit(3.0)
+    steps = ", ".join(f"{k} = {(t - times[0]) / transit:.1f}" for k, t in
+                      zip(("t1", "t2", "t3", "t3'", "t4", "t5"), times, strict=True)
+                      if np.isfinite(t))
+    checks = {
+        "every event happens": all(np.isfinite(times)),
+        "in order": all(np.isfinite(times)) and all(np.diff(times) > 0),
+        "bead 50 moves backwards and bead 49 forwards before the collision":
+            row["v_right_before"] < 0 < row["v_left_before"],
+        "an isolated two-body collision": row["isolated"] == 1.0,
+        "the velocities exchanged": row["exchange_error"] < EXCHANGE_TOLERANCE,
+        "bead 50 strikes the second medium": row["striker_velocity"] > 0,
+    }
+    failed = [name for name, held in checks.items() if not held]
+    note = (f"times after t1 in bead transits of n = 3.0: {steps}; collision of "
+            f"v49 = {row['v_left_before']:.4g}, v50 = {row['v_right_before']:.4g} m/s -> "
+            f"{row['v_left_after']:.4g}, {row['v_right_after']:.4g} m/s")
+    verdict = "reproduced" if not failed else "refuted"
+    why = ("every step of the sequence holds" if not failed else
+           "does not hold: " + ", ".join(failed))
+    return claim_row("C6.9", quantity, row["exchange_error"], math.nan, math.nan, expected,
+                     verdict, f"{why}; {note}", definition=definition)
 
 
 def _claim_raised(ok) -> dict:

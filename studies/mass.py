@@ -48,7 +48,7 @@ import pandas as pd
 import sim
 from quasiparticle.waves import bead_energies
 from studies import interface
-from studies.claims import claim_row, claims_frame, not_measured, successful
+from studies.claims import claim_row, claims_frame, not_measured, pending, successful
 from studies.decay import measure_decay
 from studies.interface import snapshot_pulses
 from studies.search import Extrema, Scan, coarse_points
@@ -603,7 +603,7 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
             "reproduced" if holds else "differs",
             f"|v_out / v_in| = {c['v_ratio']:.4f}; criterion: a share in [0.9, 1)"))
     rows.append(_claim_mass_dimers(resonances(ok)))
-    return claims_frame(rows)
+    return claims_frame(rows + pending("mass"))
 
 
 def _claim_mass_dimers(found) -> dict:

@@ -36,7 +36,7 @@ import sim
 from quasiparticle.excitation import excited_beads
 from quasiparticle.theory import nesterenko_speed, nesterenko_wavelength
 from quasiparticle.waves import sampled_peaks, shape_collapse
-from studies.claims import claim_row, claims_frame, not_measured, successful
+from studies.claims import claim_row, claims_frame, not_measured, pending, successful
 from studies.study import Study
 
 #: Steps per bead transit of the sampled run.
@@ -241,7 +241,7 @@ def claims(table: pd.DataFrame, *, bootstrap=BOOTSTRAP, seed=0) -> pd.DataFrame:
     ok = successful(table, COLUMNS)
     ok = ok[np.isfinite(ok["n"])].sort_values("n")
     return claims_frame([_claim_rebound(ok), _claim_shape(ok, bootstrap, seed),
-                         *_claims_wavelength(ok), _claim_speed(ok)])
+                         *_claims_wavelength(ok), _claim_speed(ok), *pending("monodisperse")])
 
 
 def _claim_rebound(ok) -> dict:

@@ -35,7 +35,7 @@ import scipy.stats
 
 import sim
 from studies import interface
-from studies.claims import claim_row, claims_frame, not_measured, successful, unsucceeded
+from studies.claims import claim_row, claims_frame, not_measured, pending, successful, unsucceeded
 from studies.search import Crossing, Scan, coarse_points
 from studies.study import Study
 
@@ -66,7 +66,7 @@ Z_CAP = 1e6
 CLAIMED_UP = 0.01
 CLAIMED_DOWN = 0.05
 COLUMNS = ("dn", "sigma", "seed", "background", "noise", "E_refl_frac", "E_trans_frac",
-           "energy_error", "status", "wall_time")
+           "end_reached", "energy_error", "status", "wall_time")
 #: The unit convention of every row (docs/model.md §2).
 CONVENTION = sim.DISSERTATION_SI.name
 
@@ -407,7 +407,7 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
             else:
                 verdict = "refuted" if high < claimed else "not measured"
             rows.append(claim_row("C6.6", quantity, r.sigma_max, low, high, expected, verdict, basis))
-    return claims_frame(rows)
+    return claims_frame(rows + pending("perturbation"))
 
 
 def _below_scan(quantity, r, claimed, expected, sign) -> dict:

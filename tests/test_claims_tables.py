@@ -40,10 +40,13 @@ def collapse_table(pivot, exponents=MAP, noise=0.01):
                          "status": "success"})
 
 
-def interface_point(n1, n2, *, refl, ratio, n_trans, status="success"):
+def interface_point(n1, n2, *, refl, ratio, n_trans, secondary=None, end_reached=False,
+                    status="success"):
     return {"n1": n1, "n2": n2, "E_in": 1.0, "E_refl": refl, "E_refl_frac": refl,
             "E_trans_frac": 1.0 - refl, "n_trans": n_trans, "v_in": 1.0,
-            "v_refl": -ratio if refl > 0 else np.nan, "status": status}
+            "peak_trans_2": ratio if secondary is None else secondary,
+            "end_reached": end_reached, "v_refl": -ratio if refl > 0 else np.nan,
+            "status": status}
 
 
 def test_the_pivot_claim_follows_the_fitted_pivot():
@@ -84,9 +87,44 @@ def test_a_reflection_rising_with_n_refutes_c6_4():
 def test_the_two_interfaces_answer_by_their_rows(up, down, expected):
     table = pd.DataFrame([interface_point(3.0, 3.5, **up), interface_point(3.0, 2.5, **down)])
     found = verdicts(interface.claims(table))
-    assert (found["C6.1"][0], found["C6.2"][0]) == expected
+    # C6.1 judges the reflected and the secondary transmitted pulse, one row each
+    assert found["C6.1"] == [expected[0]] * 2 and found["C6.2"] == [expected[1]]
     # two points decide neither the pivot nor the slope
     assert found["C6.3"] == found["C6.4"] == ["not measured"]
+
+
+def test_c6_1_judges_the_secondary_pulse_as_well_as_the_reflected_one():
+    down = interface_point(3.0, 2.5, refl=0.3, ratio=0.5, n_trans=3)
+    weak = interface_point(3.0, 3.5, refl=0.01, ratio=0.1, n_trans=2, secondary=0.005)
+    rows = interface.claims(pd.DataFrame([weak, down])).query("claim == 'C6.1'")
+    assert list(rows["verdict"]) == ["reproduced", "differs"]
+    assert rows["value"].iloc[1] == pytest.approx(0.005)
+
+
+def test_a_train_that_reached_the_end_is_never_used():
+    up = interface_point(3.0, 3.5, refl=0.01, ratio=0.1, n_trans=2, end_reached=True)
+    down = interface_point(3.0, 2.5, refl=0.3, ratio=0.5, n_trans=3, end_reached=True)
+    claims = interface.claims(pd.DataFrame([up, down]))
+    found = verdicts(claims)
+    # the reflected pulse is measured at its own moment and still counts
+    assert found["C6.1"] == ["reproduced", "not measured"]
+    assert found["C6.2"] == ["not measured"]
+    assert "end_reached" in claims.set_index("claim").loc["C6.2", "note"]
+    # a table from before the flag was recorded is not trusted either
+    old = pd.DataFrame([down]).drop(columns="end_reached")
+    assert verdicts(interface.claims(old))["C6.2"] == ["not measured"]
+
+
+def test_the_pivot_interval_carries_its_domains():
+    table = collapse_table(1.65, exponents=np.round(np.arange(2.2, 4.01, 0.2), 2))
+    domains = interface.pivot_domains(table, bootstrap=FEW)
+    assert list(domains["domain"]) == list(interface.PIVOT_DOMAINS)
+    assert (domains["error"] == "").all()
+    row = interface.claims(table, bootstrap=FEW).set_index("claim").loc["C6.3"]
+    fitted = domains[np.isfinite(domains["p_low"])]
+    assert row["low"] == pytest.approx(fitted["p_low"].min())
+    assert row["high"] == pytest.approx(fitted["p_high"].max())
+    assert row["verdict"] == "reproduced" and all(d in row["note"] for d in interface.PIVOT_DOMAINS)
 
 
 def test_the_pivot_fit_gives_a_bootstrap_interval_on_a_quick_sized_grid():
@@ -114,15 +152,20 @@ def mono_table(*, misfit_slope=0.002, l_fit=(1.0, 0.7), l_excited=(0.8, 1.4), sp
         "rebounding": np.where(np.isclose(n, 2.5), rebounding, 2), "status": "success"})
 
 
+#: The monodisperse claims no table answers yet (studies.claims.PENDING).
+PENDING_MONODISPERSE = {"C5.5": ["not measured"], "C5.6": ["not measured"]}
+
+
 def test_monodisperse_claims_follow_the_data():
     good = verdicts(monodisperse.claims(mono_table()))
     assert good == {"C5.1": ["reproduced"], "C5.2": ["reproduced"],
-                    "C5.3": ["reproduced", "reproduced"], "C5.4": ["reproduced"]}
+                    "C5.3": ["reproduced", "reproduced"], "C5.4": ["reproduced"],
+                    **PENDING_MONODISPERSE}
     bad = verdicts(monodisperse.claims(mono_table(misfit_slope=-0.002, l_fit=(0.8, 1.2),
                                                   l_excited=(1.3, 0.8), speed_error=0.1,
                                                   rebounding=20)))
     assert bad == {"C5.1": ["differs"], "C5.2": ["refuted"], "C5.3": ["refuted", "refuted"],
-                   "C5.4": ["differs"]}
+                   "C5.4": ["differs"], **PENDING_MONODISPERSE}
     assert verdicts(monodisperse.claims(mono_table(rebounding=0)))["C5.1"] == ["refuted"]
 
 
@@ -173,14 +216,14 @@ def test_without_lammps_its_claim_is_not_measured_and_says_why():
 
 # --- failed rows ---------------------------------------------------------------------------
 
-@pytest.mark.parametrize("module, points, ids", [
-    (interface, [{"n1": 3.0, "n2": 2.5}, {"n1": 3.0, "n2": 3.5}], {"C6.1", "C6.2", "C6.3", "C6.4"}),
-    (monodisperse, [{"n": n} for n in (2.5, 3.0, 4.0)], {"C5.1", "C5.2", "C5.3", "C5.4"}),
-    (amplitude, [{"kind": k, "v0": v} for k in amplitude.KINDS for v in (0.01, 1.0)], {"A.1"}),
-    (lammps_check, [{"engine": e, "method": m, "n_beads": 100} for e, m in lammps_check.ENGINES],
-     {"V.1"}),
+@pytest.mark.parametrize("module, points", [
+    (interface, [{"n1": 3.0, "n2": 2.5}, {"n1": 3.0, "n2": 3.5}]),
+    (monodisperse, [{"n": n} for n in (2.5, 3.0, 4.0)]),
+    (amplitude, [{"kind": k, "v0": v} for k in amplitude.KINDS for v in (0.01, 1.0)]),
+    (lammps_check, [{"engine": e, "method": m, "n_beads": 100} for e, m in lammps_check.ENGINES]),
 ])
-def test_a_table_of_failed_rows_gives_not_measured_rows(module, points, ids):
+def test_a_table_of_failed_rows_gives_not_measured_rows(module, points):
+    ids = {c for c, claim in CLAIMS.items() if claim.study == module.STUDY.name}
     # the sweep's rows for points whose run raised: the parameters, the status, the error
     table = pd.DataFrame([{**p, "status": "exception", "error": "RuntimeError: boom"}
                           for p in points])
@@ -193,4 +236,4 @@ def test_a_table_of_failed_rows_gives_not_measured_rows(module, points, ids):
 def test_failed_rows_do_not_count_even_with_values():
     table = pd.DataFrame([interface_point(3.0, 3.5, refl=0.01, ratio=0.1, n_trans=2,
                                           status="max_steps")])
-    assert verdicts(interface.claims(table))["C6.1"] == ["not measured"]
+    assert verdicts(interface.claims(table))["C6.1"] == ["not measured"] * 2

@@ -45,17 +45,34 @@ def test_the_disorder_law_with_intervals_answers_c7_2_and_c7_3():
     assert law["alpha_low"] < claimed["alpha"] < law["alpha_high"]
     assert law["B_low"] < law["B"] < law["B_high"] and law["points"] == 36
     verdicts = by_claim(disorder.claims(table))
+    # alpha, (B, C) jointly, the claimed law's predictions
     assert verdicts["C7.2"] == ["reproduced"] * 3
-    # the law's own gamma at (2.4, 0.04) is 0.015, not the quoted 0.02
-    assert verdicts["C7.3"] == ["differs"]
-    quoted = by_claim(disorder.claims(law_table(claimed["alpha"], claimed["B"], claimed["C"],
-                                                gamma_at_max=0.02)))
-    assert quoted["C7.3"] == ["reproduced"]
+    # law against law at (2.4, 0.04), and the measured gamma there the range's largest
+    assert verdicts["C7.3"] == ["reproduced", "reproduced"]
+    rows = disorder.claims(table).query("claim == 'C7.3'")
+    assert rows["value"].iloc[0] == pytest.approx(0.0150, rel=0.05)
+    assert "disagrees with its own law" in rows["definition"].iloc[1] + rows["note"].iloc[0]
     steeper = by_claim(disorder.claims(law_table(1.5, claimed["B"], claimed["C"])))
-    assert steeper["C7.2"][0] == "differs"
+    assert steeper["C7.2"][0] == "differs" and steeper["C7.3"][0] == "differs"
     # at alpha 1.5 the largest decay moves away from eps 0.04 when gamma there is the quoted one
     assert by_claim(disorder.claims(law_table(1.5, claimed["B"], claimed["C"],
-                                              gamma_at_max=0.02)))["C7.3"] == ["differs"]
+                                              gamma_at_max=0.02)))["C7.3"][1] == "refuted"
+
+
+def test_b_and_c_are_judged_jointly_and_the_cut_is_the_dissertations():
+    claimed = disorder.CLAIMED_LAW
+    table = law_table(claimed["alpha"], claimed["B"], claimed["C"])
+    law = disorder.fit_law(table, cut=disorder.LOG_GAMMA_CUT)
+    assert law["points"] < 36 and (law["log_gamma"] > disorder.LOG_GAMMA_CUT).all()
+    # B and C of such a fit are anticorrelated
+    assert law["cov"][1, 2] / np.sqrt(law["cov"][1, 1] * law["cov"][2, 2]) < -0.5
+    # a C off by 0.3, inside C's own interval at this noise, is outside the joint region
+    shifted = law_table(claimed["alpha"], claimed["B"], claimed["C"] + 0.3, noise=0.05)
+    fit = disorder.fit_law(shifted, cut=disorder.LOG_GAMMA_CUT)
+    assert fit["C_low"] - 0.3 < claimed["C"] < fit["C_high"] + 0.3
+    joint = disorder.claims(shifted).query("claim == 'C7.2'").iloc[1]
+    assert joint["verdict"] == "differs" and "n_mean" in joint["note"]
+    assert joint["value"] > float(joint["expected"].split("<= ")[1].rstrip(")"))
 
 
 def test_flagged_fits_and_stronger_disorder_stay_out_of_the_law():
@@ -152,7 +169,7 @@ def test_every_study_answers_its_claims_even_when_every_point_failed(name):
     assert set(claims["verdict"]) == {"not measured"}
     assert {CLAIMS[c][0] for c in claims["claim"]} == {name}
     # every claim of the catalogue is answered by the study it names
-    assert {c for c, (s, _) in CLAIMS.items() if s == name} <= set(claims["claim"])
+    assert {c for c, claim in CLAIMS.items() if claim.study == name} <= set(claims["claim"])
 
 
 def test_qp_claims_gathers_every_claim_and_prefers_the_full_tables(tmp_path):

@@ -70,8 +70,9 @@ def failing(**params):
     raise RuntimeError("the integrator gave up")
 
 
-def _claims_are_valid(table, ids):
-    assert set(table["claim"]) <= set(ids) and set(ids) <= set(CLAIMS)
+def _claims_are_valid(table, study):
+    """The table answers exactly the claims the catalogue gives ``study``."""
+    assert set(table["claim"]) == {c for c, claim in CLAIMS.items() if claim.study == study}
     assert set(table["verdict"]) <= set(VERDICTS)
 
 
@@ -106,8 +107,8 @@ def test_the_thresholds_bracket_a_known_crossing_with_both_intervals():
     # the claims: dn > 0 near 1% (the interval holds 0.01), dn < 0 beyond 5%
     assert found.loc[0.5, "sigma_low"] < 0.01 < found.loc[0.5, "sigma_boot_high"]
     claims = perturbation.claims(table)
-    _claims_are_valid(claims, {"C6.6"})
-    assert list(claims["verdict"]) == ["reproduced", "reproduced"]
+    _claims_are_valid(claims, "perturbation")
+    assert list(claims.query("claim == 'C6.6'")["verdict"]) == ["reproduced", "reproduced"]
 
 
 def test_the_thresholds_say_where_the_reflection_stands_out_everywhere_or_nowhere():
@@ -136,11 +137,12 @@ def test_a_reflection_under_the_noise_at_the_smallest_sigma_stands_out_nowhere()
     assert found["sigma_boot_low"].isna().all()
     # below 0.0025: short of both claims (~1% for dn > 0, beyond 5% for dn < 0)
     claims = perturbation.claims(table)
-    _claims_are_valid(claims, {"C6.6"})
-    assert list(claims["verdict"]) == ["differs", "refuted"]
+    _claims_are_valid(claims, "perturbation")
+    assert list(claims.query("claim == 'C6.6'")["verdict"]) == ["differs", "refuted"]
     assert "stands out at no sigma" in perturbation.summarize(table)
     # a scan that starts above the claimed ~1% cannot place a threshold below it
-    assert list(perturbation.claims(drowned([0.02, 0.05]))["verdict"]) == ["not measured", "refuted"]
+    late = perturbation.claims(drowned([0.02, 0.05])).query("claim == 'C6.6'")
+    assert list(late["verdict"]) == ["not measured", "refuted"]
 
 
 def test_the_perturbation_search_brackets_the_threshold_to_its_resolution(monkeypatch):
@@ -165,8 +167,9 @@ def test_a_perturbation_study_whose_points_fail_answers_not_measured(monkeypatch
     assert (table["status"] == "exception").all()
     assert perturbation.thresholds(table).empty
     claims = perturbation.claims(table)
-    _claims_are_valid(claims, {"C6.6"})
-    assert (claims["verdict"] == "not measured").all() and len(claims) == 2
+    _claims_are_valid(claims, "perturbation")
+    assert (claims["verdict"] == "not measured").all()
+    assert len(claims.query("claim == 'C6.6'")) == 2
     assert "did not succeed" in perturbation.summarize(table)
 
 
@@ -211,7 +214,7 @@ def test_the_balance_brackets_a_known_onset_and_reads_the_equal_mass_prediction(
         assert r["ratio_balance"] == pytest.approx(1 / combined_interface(dn=dn, mass_ratio=1.0)["m_eff"])
     assert found.loc[-0.5, "below_grid"] and found.loc[-0.5, "mass_ratio"] == 0.125
     claims = combined.claims(table)
-    _claims_are_valid(claims, {"C6.7"})
+    _claims_are_valid(claims, "combined")
     rows = claims.set_index("quantity")
     assert claims["verdict"].iloc[0] == "reproduced"   # dn = -0.2 has an onset at m2 < m1
     assert rows.loc["onset m2/m1 of reflection, dn = -0.50", "verdict"] == "not measured"
@@ -228,7 +231,7 @@ def test_the_transition_claim_reads_below_grid_not_the_note():
 
     # every dn < 0 reflects at every ratio: its onset lies below the range, which ends too soon
     below = combined.claims(table({-0.5: -4.0}))
-    _claims_are_valid(below, {"C6.7"})
+    _claims_are_valid(below, "combined")
     assert below["verdict"].iloc[0] == "not measured"
     assert "range ends too soon" in below["note"].iloc[0]
     # one dn's onset below the range, another's above m2 = m1: still undecided
@@ -255,7 +258,7 @@ def test_a_combined_study_whose_points_fail_answers_not_measured(monkeypatch):
     table = combined.STUDY.run(quick=True, workers=1)
     assert combined.balance(table).empty
     claims = combined.claims(table)
-    _claims_are_valid(claims, {"C6.7"})
+    _claims_are_valid(claims, "combined")
     assert (claims["verdict"] == "not measured").all()
     assert "did not succeed" in combined.summarize(table)
 
@@ -281,7 +284,8 @@ def test_collectivity_brackets_a_known_threshold():
         plateau = PLATEAU[r.n] * (1 - math.exp(r.dn_most_negative / WIDTH))
         assert r.ratio_most_negative == pytest.approx(plateau)
     claims = impurity.claims(table)
-    _claims_are_valid(claims, {"C6.5"})
+    _claims_are_valid(claims, "impurity")
+    claims = claims.query("claim == 'C6.5'")
     verdicts = claims.set_index("quantity")["verdict"]
     assert verdicts.iloc[0] == "reproduced"                 # both signs reflect
     assert (claims["verdict"] == "reproduced").all()        # n = 3 falls short of n = 4, too
@@ -308,7 +312,7 @@ def test_an_exponent_and_size_without_successful_rows_answers_not_measured():
     # the rows dropped, or failed (their values do not count)
     for partial in (table[~gone], table.assign(status=np.where(gone, "exception", "success"))):
         claims = impurity.claims(partial)
-        _claims_are_valid(claims, {"C6.5"})
+        _claims_are_valid(claims, "impurity")
         rows = claims.set_index("quantity")
         assert rows.loc["|v_out/v_in| / (s/(s+2)) at the most negative dn (n = 4, s = 2)",
                         "verdict"] == "not measured"
@@ -322,7 +326,7 @@ def test_collectivity_says_when_the_beads_never_or_always_move_as_one():
     table = _impurity_table([-0.25, -0.1, 0.0, 0.5])       # never within 10% of s/(s+2)
     found = impurity.collectivity(table)
     assert (found["state"] == "not reached").all() and found["dn_c"].isna().all()
-    rows = impurity.claims(table).tail(len(found))
+    rows = impurity.claims(table).query("claim == 'C6.5'").tail(len(found))
     # n = 4 refutes; n = 3 is capped at n_imp > 2.05 (and the claim has small n fall short)
     smaller = rows["quantity"].str.contains(r"n = 3, ")
     assert (rows.loc[~smaller, "verdict"] == "refuted").all() and (~smaller).sum() == 2
@@ -350,6 +354,6 @@ def test_an_impurity_study_whose_points_fail_answers_not_measured(monkeypatch):
     table = impurity.STUDY.run(quick=True, workers=1)
     assert impurity.collectivity(table).empty
     claims = impurity.claims(table)
-    _claims_are_valid(claims, {"C6.5"})
+    _claims_are_valid(claims, "impurity")
     assert (claims["verdict"] == "not measured").all()
     assert "did not succeed" in impurity.summarize(table)
