@@ -93,9 +93,9 @@ def test_flagged_fits_and_stronger_disorder_stay_out_of_the_law():
     assert row["eps"] == 0.16 and not row["holds"] and row["ratio"] < 0.5
 
 
-def dimer_table(centres, *, n_a=2.5):
+def dimer_table(centres, *, n_a=2.5, span=(2.51, 3.0)):
     """Dimer rows of a gamma with narrow dips at ``centres`` (n_b), sampled finely there."""
-    n_b = np.unique(np.r_[np.arange(2.51, 3.0, 0.025),
+    n_b = np.unique(np.r_[np.arange(*span, 0.025),
                           *[np.arange(c - 0.006, c + 0.0061, 0.001) for c in centres]])
     gamma = 1e-3 * np.prod([np.minimum(1.0, ((n_b - c) / 0.02) ** 2) for c in centres], axis=0)
     return pd.DataFrame({"n_a": n_a, "n_b": n_b, "dn": n_b - n_a, "gamma": gamma + 1e-8,
@@ -116,6 +116,20 @@ def test_dimer_minima_come_with_intervals_and_answer_c7_6():
     # coarse points only: the dip at 2.64 is seen but not resolved, so not judged
     coarse = table[np.isclose((table["n_b"] - 2.51) / 0.025, np.round((table["n_b"] - 2.51) / 0.025))]
     assert dimer.claims(coarse).set_index("quantity").loc[first, "verdict"] == "not measured"
+
+
+def test_c7_6_judges_the_second_positive_minimum_of_n_a_4():
+    second = "n_b of the second minimum at dn > 0, n_a = 4"
+    table = dimer_table((4.4, 5.0), n_a=4.0, span=(4.01, 5.2))
+    assert dimer.claims(table).set_index("quantity").loc[second, "verdict"] == "reproduced"
+    # a third minimum in between: the second is no longer at 5.0, though one still is
+    more = dimer.claims(dimer_table((4.4, 4.7, 5.0), n_a=4.0, span=(4.01, 5.2)))
+    row = more.set_index("quantity").loc[second]
+    assert row["verdict"] == "differs" and row["value"] == pytest.approx(4.7, abs=0.01)
+    assert "nearest 5.0 is number 3" in row["note"]
+    # one minimum only: there is no second
+    one = dimer.claims(dimer_table((4.4,), n_a=4.0, span=(4.01, 5.2)))
+    assert one.set_index("quantity").loc[second, "verdict"] == "refuted"
 
 
 def test_a_negative_decay_rate_is_never_a_minimum_below_zero():

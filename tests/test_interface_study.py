@@ -2,6 +2,7 @@
 
 import dataclasses
 import json
+import re
 
 import numpy as np
 import pandas as pd
@@ -10,12 +11,14 @@ import pytest
 import sim
 from qp.cli import main as qp_main
 from studies import interface
+from studies.claims import CLAIMS
 from studies.tables import read_table, write_table
 
 
 @pytest.fixture(scope="module")
 def rows():
-    points = [{"n1": 3.0, "n2": 2.5}, {"n1": 3.0, "n2": 3.5}, {"n1": 3.0, "n2": 3.0}]
+    points = [{"n1": 3.0, "n2": 2.5, "events": True}, {"n1": 3.0, "n2": 3.5, "events": True},
+              {"n1": 3.0, "n2": 3.0}]
     return interface.run(points, workers=1).set_index(["n1", "n2"])
 
 
@@ -50,11 +53,61 @@ def test_the_pivot_fit_recovers_a_known_pivot():
 def test_the_claims_of_the_two_interfaces_come_from_their_rows(rows):
     claims = interface.claims(rows.reset_index()).set_index("claim")
     up, down = rows.loc[(3.0, 3.5)], rows.loc[(3.0, 2.5)]
-    assert claims.loc["C6.1", "value"] == pytest.approx(abs(up["v_refl"] / up["v_in"]), rel=1e-12)
+    reflected, secondary = claims.loc["C6.1", "value"]
+    assert reflected == pytest.approx(abs(up["v_refl"] / up["v_in"]), rel=1e-12)
+    assert secondary == pytest.approx(up["peak_trans_2"], rel=1e-12)
     assert claims.loc["C6.2", "value"] == pytest.approx(down["E_refl_frac"], rel=1e-12)
-    assert "not measured" not in set(claims.loc[["C6.1", "C6.2"], "verdict"])
+    assert "not measured" not in set(claims.loc[["C6.1", "C6.2", "C6.9"], "verdict"])
+    # 3.0 -> 2.5 splits into a multipulse train inside the chain (C6.2)
+    assert claims.loc["C6.2", "verdict"] == "reproduced" and down["n_trans"] >= 2
     # three points: neither the pivot nor the slope along the diagonals
     assert claims.loc["C6.3", "verdict"] == claims.loc["C6.4", "verdict"] == "not measured"
+
+
+def test_the_train_is_measured_inside_the_chain_before_any_pulse_reaches_its_end(rows):
+    down = rows.loc[(3.0, 2.5)]
+    # an independent run: when the transmitted front reaches the chain's last beads
+    chain, state = sim.DISSERTATION_SI.scene("interface", n1=3.0, n2=2.5, at=50, n_beads=150)
+    end = sim.simulate(chain, state, method="DOP853", rtol=1e-9, keep="none",
+                       stop=sim.PulseReaches(150 - interface.END_BEADS, fraction=1e-3))
+    assert not down["end_reached"] and down["t_trans"] < end.t_end
+    # the reflected pulse's moment comes after the train has left: its own moment is needed
+    assert down["t_refl"] > end.t_end > down["t_trans"]
+    assert not rows["end_reached"].astype(bool).any()
+
+
+def test_a_chain_too_short_for_the_train_flags_the_row_and_the_claim_ignores_it():
+    at = 50
+    row = interface.run_point(n1=3.0, n2=2.5, at=at, n_beads=at + interface.TRAIN_DISTANCE + 2)
+    assert row["status"] == "success" and row["end_reached"]
+    claims = interface.claims(pd.DataFrame([row])).set_index("claim")
+    assert claims.loc["C6.2", "verdict"] == "not measured"
+
+
+def test_the_increasing_interface_runs_the_dissertations_gap_sequence(rows):
+    up = rows.loc[(3.0, 3.5)]
+    times = [up[k] for k in ("t_open", "t_settled", "t_collide", "t_part", "t_strike",
+                             "t_reflect")]
+    assert np.all(np.isfinite(times)) and np.all(np.diff(times) > 0)
+    # beads 49 and 50 meet head on, alone, and exchange their velocities (equal masses)
+    assert up["v_left_before"] > 0 > up["v_right_before"] and up["isolated"] == 1.0
+    assert up["exchange_error"] < 1e-6
+    # bead 50 flies freely to bead 51 with the velocity bead 49 had: the striker
+    assert up["striker_velocity"] == pytest.approx(up["v_left_before"], rel=1e-6)
+    # a decreasing interface has no such sequence: contact 49 does not open again
+    assert not np.isfinite(rows.loc[(3.0, 2.5), "t_part"])
+
+
+@pytest.mark.parametrize("change", [{"exchange_error": 0.1}, {"isolated": 0.0},
+                                    {"t_strike": np.nan}, {"striker_velocity": -1e-3},
+                                    {"v_right_before": 1e-3}])
+def test_the_sequence_claim_flips_when_a_step_fails(rows, change):
+    table = rows.reset_index()
+    assert interface.claims(table).set_index("claim").loc["C6.9", "verdict"] == "reproduced"
+    up = (table["n1"] == 3.0) & (table["n2"] == 3.5)
+    for column, value in change.items():
+        table.loc[up, column] = value
+    assert interface.claims(table).set_index("claim").loc["C6.9", "verdict"] == "refuted"
 
 
 @pytest.mark.parametrize("params, match", [({"n1": 2.0, "n2": 3.0}, "n1 must be > 2"),
@@ -83,9 +136,9 @@ def test_qp_study_writes_the_table_and_prints_the_summary(tmp_path, monkeypatch,
     assert qp_main(["study", "interface", "--quick", "--out", str(tmp_path), "--workers", "1"]) == 0
     out = capsys.readouterr().out
     assert "reflected energy fraction" in out and "2 points (2 run, 0 cached" in out
-    assert "C6.3 not measured" in out   # two points: no pivot fit, said so
+    assert re.search(r"C6.3 +not measured", out)   # two points: no pivot fit, said so
     claims, _ = read_table(tmp_path, "interface_quick_claims")
-    assert set(claims["claim"]) == {"C6.1", "C6.2", "C6.3", "C6.4"}
+    assert set(claims["claim"]) == {c for c, claim in CLAIMS.items() if claim.study == "interface"}
     table, meta = read_table(tmp_path, "interface_quick")
     assert len(table) == 2 and meta["convention"] == interface.CONVENTION
     assert table.set_index(["n1", "n2"]).loc[(3.0, 2.5), "E_refl_frac"] == pytest.approx(
