@@ -15,7 +15,12 @@ measures on the beads ``[N/2, N - 20)``, sampled at every step end by a :class:`
   and ``V_rel_error = V_fit / V_continuum - 1``;
 - ``rebounding``: the beads of the chain's first half moving backwards at the end faster
   than ``REBOUND`` (0.1%) of the striker speed (the struck end's fragmentation; slower ones
-  are the wave's wake).
+  are the wave's wake); ``rebounding_1pc`` and ``rebounding_001pc`` the same count above 1%
+  and 0.01% of it (the count is set by its threshold);
+- ``rebound_rate``, ``rebound_rate_err``, ``rebound_r2``: the exponential decay of the rebound
+  speeds with bead number, ``|v_i| ~ exp(-rate i)``: a line through ``ln |v_i|`` of beads
+  1 .. ``REBOUND_FIT`` (those moving backwards above 1e-9 of the striker speed, the striker
+  itself left out), its standard error and R².
 
 The continuum model holds for long waves (n near 2); the relative error grows with n.
 :func:`claims` answers the dissertation's claims C5.1 to C5.4 (:mod:`studies.claims`) from
@@ -41,12 +46,18 @@ from studies.study import Study
 
 #: Steps per bead transit of the sampled run.
 PER_BEAD = 40
-#: A bead rebounds when it moves backwards faster than this fraction of the striker speed.
+#: A bead rebounds when it moves backwards faster than this fraction of the striker speed;
+#: the counts at a threshold ten times above and below it are recorded too.
 REBOUND = 1e-3
+#: The last bead of the rebound speeds' exponential fit, and the speed (over the striker's)
+#: below which a bead's rebound is rounding.
+REBOUND_FIT = 12
+REBOUND_FLOOR = 1e-9
 EXPONENTS = tuple(np.round(np.arange(2.1, 5.01, 0.1), 2))
 QUICK_EXPONENTS = (2.5, 3.0, 4.0)
 COLUMNS = ("n", "n_beads", "convention", "V_peak", "V_fit", "V_continuum", "V_rel_error",
            "v_max", "v_max_over_v0", "L_fit", "L_excited", "L_continuum", "misfit", "rebounding",
+           "rebounding_1pc", "rebounding_001pc", "rebound_rate", "rebound_rate_err", "rebound_r2",
            "energy_error", "status", "wall_time")
 #: The unit convention of every row (docs/model.md §2).
 CONVENTION = sim.DISSERTATION_SI.name
@@ -88,8 +99,8 @@ def _sampled_run(chain, state, *, snapshot, raise_on_failure=True):
     return probe, run
 
 
-def rebounding_beads(v, v0) -> int:
-    """The beads of the chain's first half moving backwards faster than ``REBOUND v0``.
+def rebounding_beads(v, v0, threshold=REBOUND) -> int:
+    """The beads of the chain's first half moving backwards faster than ``threshold v0``.
 
     Parameters
     ----------
@@ -99,7 +110,34 @@ def rebounding_beads(v, v0) -> int:
         Striker speed, m/s.
     """
     v = np.asarray(v, dtype=float)
-    return int(np.sum(v[:v.size // 2] < -REBOUND * v0))
+    return int(np.sum(v[:v.size // 2] < -threshold * v0))
+
+
+def rebound_decay(v, v0) -> dict:
+    """The exponential decay of the rebound speeds with bead number (module docstring).
+
+    Parameters
+    ----------
+    v : array_like, shape (N,)
+        Bead velocities at the end of a run, m/s.
+    v0 : float
+        Striker speed, m/s.
+
+    Returns
+    -------
+    dict
+        ``rebound_rate`` (per bead), ``rebound_rate_err``, ``rebound_r2``; NaN with fewer
+        than three beads to fit.
+    """
+    speeds = -np.asarray(v, dtype=float)[1:REBOUND_FIT + 1] / v0
+    moving = speeds > REBOUND_FLOOR
+    # the contiguous run of rebounding beads from bead 1
+    count = int(np.argmin(moving)) if not moving.all() else moving.size
+    if count < 3:
+        return {"rebound_rate": math.nan, "rebound_rate_err": math.nan, "rebound_r2": math.nan}
+    fit = scipy.stats.linregress(np.arange(1, count + 1), np.log(speeds[:count]))
+    return {"rebound_rate": float(-fit.slope), "rebound_rate_err": float(fit.stderr),
+            "rebound_r2": float(fit.rvalue ** 2)}
 
 
 def run_point(*, n, n_beads=None, v0=None) -> dict:
@@ -131,6 +169,9 @@ def run_point(*, n, n_beads=None, v0=None) -> dict:
             "L_excited": int(excited_beads(overlaps).sum()),
             "L_continuum": float(nesterenko_wavelength(n)), "misfit": collapse["misfit"],
             "rebounding": rebounding_beads(run.final_state.v, v0),
+            "rebounding_1pc": rebounding_beads(run.final_state.v, v0, 10 * REBOUND),
+            "rebounding_001pc": rebounding_beads(run.final_state.v, v0, REBOUND / 10),
+            **rebound_decay(run.final_state.v, v0),
             "energy_error": float(abs(run.energy_error_max)), "status": run.status.value,
             "wall_time": time.perf_counter() - started}
 
@@ -207,13 +248,16 @@ def summarize(table: pd.DataFrame) -> str:
             + ok.to_string(index=False, float_format=lambda x: f"{x:.4g}"))
 
 
-#: What the claims expect: the rebounding beads at n = 2.5 (C5.1, "~5"), the largest relative
-#: speed error that still "agrees well" (C5.4).
+#: What the claims expect: the rebounding beads at n = 2.5 (C5.1, "~5"), and an exponential
+#: decay of the rebound speeds (a line through ln |v_i| with R² at least ``EXPONENTIAL_R2``).
 REBOUND_N = 2.5
-REBOUND_RANGE = (3, 8)
-SPEED_AGREES = 0.05
-#: Rows at each end of n whose spread gives the wavelength ratios' intervals there (C5.3).
-END = 3
+REBOUND_CLAIMED = 5
+EXPONENTIAL_R2 = 0.99
+#: The smallest exponents whose wavelength ratio is extrapolated to the long-wave limit n = 2
+#: (a quadratic in n - 2; C5.3), and how close to 1 that limit must lie for the fitted
+#: wavelength to agree with the continuum's at small n (the dissertation gives no number).
+LONG_WAVE_ROWS = 6
+LONG_WAVE_AGREES = 0.01
 #: Bootstrap resamples and the confidence level of the claims' intervals.
 BOOTSTRAP = 999
 CONFIDENCE = 0.95
@@ -240,26 +284,55 @@ def claims(table: pd.DataFrame, *, bootstrap=BOOTSTRAP, seed=0) -> pd.DataFrame:
     # a table of failed rows lacks the measured columns: they are NaN here
     ok = successful(table, COLUMNS)
     ok = ok[np.isfinite(ok["n"])].sort_values("n")
-    return claims_frame([_claim_rebound(ok), _claim_shape(ok, bootstrap, seed),
+    return claims_frame([*_claims_rebound(ok), _claim_shape(ok, bootstrap, seed),
                          *_claims_wavelength(ok), _claim_speed(ok), *pending("monodisperse")])
 
 
-def _claim_rebound(ok) -> dict:
-    quantity = f"rebounding beads at n = {REBOUND_N:g}"
+def _claims_rebound(ok) -> list[dict]:
+    """C5.1: the rebounding beads at n = 2.5 against their threshold, and the exponential
+    decay of their speeds."""
+    count_q = f"rebounding beads at n = {REBOUND_N:g} (threshold 0.1% of the striker speed)"
+    count_d = ("beads of the chain's first half moving backwards at the run's end faster than "
+               "a threshold times the striker speed; interval: the counts at 1% and 0.01%")
+    decay_q = f"decay rate of the rebound speeds with bead number at n = {REBOUND_N:g}"
+    decay_d = (f"a line through ln |v_i| of beads 1 .. {REBOUND_FIT} moving backwards at the "
+               "run's end (the striker left out); rate = -slope, per bead; interval: 95% t")
     rows = ok[np.isclose(ok["n"], REBOUND_N) & np.isfinite(ok["rebounding"])]
     if rows.empty:
-        return not_measured("C5.1", quantity, f"no successful point n = {REBOUND_N:g} in the table")
-    count = int(rows["rebounding"].iloc[0])
-    lo, hi = REBOUND_RANGE
-    if lo <= count <= hi:
-        verdict = "reproduced"
+        why = f"no successful point n = {REBOUND_N:g} in the table"
+        return [not_measured("C5.1", count_q, why, definition=count_d),
+                not_measured("C5.1", decay_q, why, definition=decay_d)]
+    r = rows.iloc[0]
+    count, loose, strict = (float(r[c]) for c in ("rebounding", "rebounding_1pc",
+                                                  "rebounding_001pc"))
+    answers = []
+    if not (np.isfinite(loose) and np.isfinite(strict)):
+        answers.append(not_measured("C5.1", count_q, "the table has the count at one threshold "
+                                    "only", definition=count_d))
     else:
-        verdict = "refuted" if count == 0 else "differs"
-    return claim_row("C5.1", quantity, count, math.nan, math.nan, f"~5 ({lo} .. {hi})", verdict,
-                     f"criterion: {lo} to {hi} beads; no interval: a count from one run, set by "
-                     f"the threshold REBOUND = {REBOUND:g} of the striker speed; the wave forming "
-                     "within ~10 beads and the rebound speeds' exponential decay are not measured "
-                     "by the table")
+        held = loose <= REBOUND_CLAIMED <= strict
+        answers.append(claim_row(
+            "C5.1", count_q, count, loose, strict, f"~{REBOUND_CLAIMED} (read by eye)",
+            "reproduced" if held else ("refuted" if strict == 0 else "differs"),
+            f"{loose:g} beads above 1%, {count:g} above 0.1%, {strict:g} above 0.01% of the "
+            f"striker speed: the count is its threshold's; the claim's ~{REBOUND_CLAIMED} "
+            f"{'lies' if held else 'does not lie'} in that range; the wave forming within ~10 "
+            "beads is not measured by the table", definition=count_d))
+    rate, err, r2 = (float(r.get(c, math.nan)) for c in ("rebound_rate", "rebound_rate_err",
+                                                          "rebound_r2"))
+    if not np.isfinite(rate):
+        answers.append(not_measured("C5.1", decay_q, "no rebound speeds fitted in the table",
+                                    definition=decay_d))
+    else:
+        half = scipy.stats.t.ppf((1 + CONFIDENCE) / 2, REBOUND_FIT - 2) * err
+        exponential = r2 >= EXPONENTIAL_R2 and rate - half > 0
+        answers.append(claim_row(
+            "C5.1", decay_q, rate, rate - half, rate + half,
+            f"> 0, exponential (R² >= {EXPONENTIAL_R2:g})",
+            "reproduced" if exponential else "differs",
+            f"R² = {r2:.5f}; each bead rebounds {math.exp(-rate):.3g} times as fast as the one "
+            "before", definition=decay_d))
+    return answers
 
 
 def _claim_shape(ok, bootstrap, seed) -> dict:
@@ -302,70 +375,92 @@ def _claim_shape(ok, bootstrap, seed) -> dict:
                      verdict, f"{why}; {ends}; {method}")
 
 
-def _end_intervals(n, ratio):
-    """Mean and t-interval of ``ratio`` over the ``END`` rows at each end of ``n``."""
-    t = scipy.stats.t.ppf((1 + CONFIDENCE) / 2, END - 1)
-    out = []
-    for part in (slice(None, END), slice(-END, None)):
-        r = ratio[part]
-        half = t * np.std(r, ddof=1) / math.sqrt(END)
-        out.append((float(np.mean(r)), float(np.mean(r) - half), float(np.mean(r) + half),
-                    f"{n[part][0]:g} .. {n[part][-1]:g}"))
-    return out
+def _long_wave_limit(n, ratio):
+    """The ratio extrapolated to n = 2 from the :data:`LONG_WAVE_ROWS` smallest n (a quadratic
+    in n - 2) with its 95% t-interval: ``(value, low, high)``."""
+    x, y = n[:LONG_WAVE_ROWS] - 2.0, ratio[:LONG_WAVE_ROWS]
+    coef, cov = np.polyfit(x, y, 2, cov=True)
+    half = scipy.stats.t.ppf((1 + CONFIDENCE) / 2, len(x) - 3) * math.sqrt(cov[2, 2])
+    return float(coef[2]), float(coef[2] - half), float(coef[2] + half)
 
 
 def _claims_wavelength(ok) -> list[dict]:
+    """C5.3: each wavelength over the continuum's, judged by its trend over n.
+
+    ``L_fit / L_n``: it tends to 1 in the long-wave limit (extrapolated to n = 2) and falls
+    below 1 at large n; ``L_excited / L_n``: a count of beads, known to one bead, below 1 at
+    the smallest n and above it at the largest."""
     rows = ok[np.isfinite(ok["L_fit"]) & np.isfinite(ok["L_excited"]) & (ok["L_continuum"] > 0)]
     n = rows["n"].to_numpy(float)
-    measures = (("L_fit", "~1 at the smallest n, < 1 at the largest"),
-                ("L_excited", "< 1 at the smallest n, > 1 at the largest"))
-    if len(n) < 2 * END:
-        return [not_measured("C5.3", f"{name} / L_continuum at the largest n",
-                             f"{len(n)} exponent(s) with both wavelengths; each end of n needs "
-                             f"{END} of its own for an interval") for name, _ in measures]
-    method = (f"{CONFIDENCE:.0%} t-interval from the spread over the {END} rows at each end of n")
-    answers = []
-    for name, expected in measures:
-        ratio = rows[name].to_numpy(float) / rows["L_continuum"].to_numpy(float)
-        (s_mean, s_low, s_high, s_span), (mean, low, high, span) = _end_intervals(n, ratio)
-        small = f"at n = {s_span}: {s_mean:.3g} [{s_low:.3g}, {s_high:.3g}]"
-        if name == "L_fit":
-            small_ok, large_ok, opposite = s_low <= 1 <= s_high, high < 1, low > 1
-            parts = ("agrees with L_n at small n" if small_ok else "not L_n at small n",
-                     "shorter at large n" if large_ok else "not shorter at large n")
-        else:
-            small_ok, large_ok, opposite = s_high < 1, low > 1, s_low > 1 and high < 1
-            parts = ("below L_n at small n" if small_ok else "not below L_n at small n",
-                     "above at large n" if large_ok else "not above at large n")
-        if small_ok and large_ok:
-            verdict = "reproduced"
-        else:
-            verdict = "refuted" if opposite else "differs"
-        answers.append(claim_row("C5.3", f"{name} / L_continuum at the largest n (n = {span})",
-                                 mean, low, high, expected, verdict,
-                                 f"{', '.join(parts)}; {small}; {method}"))
+    fit_q, count_q = "L_fit / L_continuum at the largest n", "L_excited / L_continuum at the largest n"
+    fit_d = ("lambda = pi / B of the shape fit (the middle of the wave, above half its peak) "
+             "over L_n; its trend over n and its limit at n = 2 (a quadratic over the "
+             f"{LONG_WAVE_ROWS} smallest n, 95% t)")
+    count_d = ("beads whose overlap exceeds 0.1% of the largest, at a snapshot with the peak "
+               "mid-way, over L_n; interval: the count's resolution of one bead")
+    if len(n) < LONG_WAVE_ROWS + 1:
+        why = (f"{len(n)} exponent(s) with both wavelengths; the trend and the long-wave limit "
+               f"need {LONG_WAVE_ROWS + 1}")
+        return [not_measured("C5.3", fit_q, why, definition=fit_d),
+                not_measured("C5.3", count_q, why, definition=count_d)]
+    continuum = rows["L_continuum"].to_numpy(float)
+    fitted = rows["L_fit"].to_numpy(float) / continuum
+    rho = scipy.stats.spearmanr(n, fitted).statistic
+    limit, low, high = _long_wave_limit(n, fitted)
+    small_ok = 1 - LONG_WAVE_AGREES <= low and high <= 1 + LONG_WAVE_AGREES and rho < 0
+    large_ok = fitted[-1] < 1
+    verdict = "reproduced" if small_ok and large_ok else (
+        "refuted" if not large_ok and fitted[-1] > 1 else "differs")
+    answers = [claim_row(
+        "C5.3", f"{fit_q} (n = {n[-1]:g})", fitted[-1], math.nan, math.nan,
+        f"-> 1 as n -> 2 (agrees at small n: the limit within {LONG_WAVE_AGREES:.0%}), < 1 at "
+        "large n", verdict,
+        f"limit at n = 2: {limit:.3f} [{low:.3f}, {high:.3f}]; {fitted[0]:.3f} at n = {n[0]:g}; "
+        f"Spearman correlation with n {rho:.3f} (it falls with n); no interval at the largest n: "
+        "one fit, whose own uncertainty is not recorded", definition=fit_d)]
+    count = rows["L_excited"].to_numpy(float)
+    ratio = count / continuum
+    bounds = [((count[k] - 1) / continuum[k], (count[k] + 1) / continuum[k]) for k in (0, -1)]
+    below, above = bounds[0][1] < 1, bounds[1][0] > 1
+    crossing = n[np.argmax(ratio > 1)] if (ratio > 1).any() else math.nan
+    verdict = "reproduced" if below and above else (
+        "refuted" if bounds[0][0] > 1 and bounds[1][1] < 1 else "differs")
+    answers.append(claim_row(
+        "C5.3", f"{count_q} (n = {n[-1]:g})", ratio[-1], bounds[1][0], bounds[1][1],
+        "< 1 at the smallest n, > 1 at the largest", verdict,
+        f"{ratio[0]:.3f} [{bounds[0][0]:.3f}, {bounds[0][1]:.3f}] at n = {n[0]:g}; above 1 from "
+        f"n = {crossing:g}", definition=count_d))
     return answers
 
 
 def _claim_speed(ok) -> dict:
-    quantity = "V_fit / V_continuum - 1 of the largest size over n"
-    rows = ok[np.isfinite(ok["V_rel_error"])]
-    if len(rows) < 2:
-        return not_measured("C5.4", quantity, f"{len(rows)} exponent(s) with a speed fit; a range "
-                            "over n needs at least 2")
-    error = rows["V_rel_error"].to_numpy(float)
+    """C5.4: the speed error against n, judged as the statement it is: the dissertation gives
+    no number, so "good agreement" is read against the continuum model's own accuracy, the
+    error of its wavelength at the same n."""
+    quantity = "largest |V_fit / V_continuum - 1| over n"
+    definition = ("V_fit from the shape collapse, V_peak from the peak's travel over the beads "
+                  "N/2 .. N - 20, against the continuum speed at the measured peak velocity; "
+                  "interval: the error's range over n")
+    rows = ok[np.isfinite(ok["V_rel_error"]) & np.isfinite(ok["L_fit"])]
+    if len(rows) < 3:
+        return not_measured("C5.4", quantity, f"{len(rows)} exponent(s) with a speed fit; a "
+                            "trend over n needs at least 3", definition=definition)
+    error = np.abs(rows["V_rel_error"].to_numpy(float))
     n = rows["n"].to_numpy(float)
-    worst = int(np.argmax(np.abs(error)))
-    peak = rows["V_peak"] / rows["V_continuum"] - 1
-    over = n[np.abs(error) >= SPEED_AGREES]
-    verdict = "reproduced" if abs(error[worst]) < SPEED_AGREES else "differs"
-    note = (f"criterion: |V_fit / V_continuum - 1| < {SPEED_AGREES:.0%} over n = {n[0]:g} .. "
-            f"{n[-1]:g}; the interval is its range over the rows; largest at n = {n[worst]:g}"
-            + (f", at least {SPEED_AGREES:.0%} from n = {over.min():g}" if over.size else "")
-            + f"; from the peak's travel: largest |V_peak / V_continuum - 1| = "
-            f"{np.nanmax(np.abs(peak)):.3g}")
-    return claim_row("C5.4", quantity, error[worst], error.min(), error.max(),
-                     f"|.| < {SPEED_AGREES:g}", verdict, note)
+    shape = np.abs(rows["L_fit"].to_numpy(float) / rows["L_continuum"].to_numpy(float) - 1)
+    peak = np.abs(rows["V_peak"] / rows["V_continuum"] - 1).to_numpy(float)
+    rho = scipy.stats.spearmanr(n, error).statistic
+    worst = int(np.argmax(error))
+    # the speed agrees well where its error stays well below the wavelength's at every n
+    better = bool(np.all(error < shape / 2))
+    return claim_row(
+        "C5.4", quantity, error[worst], error.min(), error.max(),
+        "good agreement (no number): the speed's error well below the model's own departure in "
+        "wavelength", "reproduced" if better else "differs",
+        f"|error| grows with n (Spearman {rho:.3f}) from {error[0]:.2g} at n = {n[0]:g} to "
+        f"{error[worst]:.3g} at n = {n[worst]:g}; the wavelength departs by {shape[worst]:.2g} "
+        f"there; from the peak's travel the largest error is {np.nanmax(peak):.3g}",
+        definition=definition)
 
 
 #: The study's contract (:class:`studies.study.Study`).

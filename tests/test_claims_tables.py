@@ -136,20 +136,26 @@ def test_the_pivot_fit_gives_a_bootstrap_interval_on_a_quick_sized_grid():
 
 # --- monodisperse --------------------------------------------------------------------------
 
-def mono_table(*, misfit_slope=0.002, l_fit=(1.0, 0.7), l_excited=(0.8, 1.4), speed_error=0.01,
-               rebounding=5):
-    """Fifteen exponents whose wavelength ratios run linearly between the given ends."""
-    n = np.round(np.arange(2.1, 5.01, 0.2), 2)
+def mono_table(*, misfit_slope=0.002, l_fit=(0.99, 0.7), l_excited=(0.8, 2.0), speed_error=0.01,
+               rebounding=5, rebound_r2=0.9998):
+    """Thirty exponents whose wavelength ratios run linearly between the given ends (the
+    fitted one reaching ``l_fit[0] + (l_fit[0] - l_fit[1]) / 29`` at n = 2)."""
+    n = np.round(np.arange(2.1, 5.01, 0.1), 2)
     s = (n - n[0]) / (n[-1] - n[0])
-    wobble = 0.01 * np.sin(7 * n)   # a spread for the end intervals
+    wobble = 0.01 * np.sin(7 * n)
     l_c = np.pi / (n - 2) * np.sqrt(n * (n - 1) / 6)
+    at = np.isclose(n, 2.5)
     return pd.DataFrame({
         "n": n, "V_peak": 100 * (1 + speed_error * s), "V_fit": 100 * (1 + speed_error * s),
         "V_continuum": 100.0, "V_rel_error": speed_error * s,
-        "L_fit": l_c * (l_fit[0] + (l_fit[1] - l_fit[0]) * s + wobble),
-        "L_excited": l_c * (l_excited[0] + (l_excited[1] - l_excited[0]) * s + wobble),
+        "L_fit": l_c * (l_fit[0] + (l_fit[1] - l_fit[0]) * s),
+        "L_excited": l_c * (l_excited[0] + (l_excited[1] - l_excited[0]) * s),
         "L_continuum": l_c, "misfit": 0.01 + misfit_slope * n + 1e-4 * wobble,
-        "rebounding": np.where(np.isclose(n, 2.5), rebounding, 2), "status": "success"})
+        "rebounding": np.where(at, rebounding, 2),
+        "rebounding_1pc": np.where(at, max(rebounding - 3, 0), 1),
+        "rebounding_001pc": np.where(at, rebounding * 2, 4),
+        "rebound_rate": 0.55, "rebound_rate_err": 0.003, "rebound_r2": rebound_r2,
+        "status": "success"})
 
 
 #: The monodisperse claims no table answers yet (studies.claims.PENDING).
@@ -158,22 +164,25 @@ PENDING_MONODISPERSE = {"C5.5": ["not measured"], "C5.6": ["not measured"]}
 
 def test_monodisperse_claims_follow_the_data():
     good = verdicts(monodisperse.claims(mono_table()))
-    assert good == {"C5.1": ["reproduced"], "C5.2": ["reproduced"],
+    assert good == {"C5.1": ["reproduced"] * 2, "C5.2": ["reproduced"],
                     "C5.3": ["reproduced", "reproduced"], "C5.4": ["reproduced"],
                     **PENDING_MONODISPERSE}
     bad = verdicts(monodisperse.claims(mono_table(misfit_slope=-0.002, l_fit=(0.8, 1.2),
                                                   l_excited=(1.3, 0.8), speed_error=0.1,
-                                                  rebounding=20)))
-    assert bad == {"C5.1": ["differs"], "C5.2": ["refuted"], "C5.3": ["refuted", "refuted"],
+                                                  rebounding=20, rebound_r2=0.9)))
+    # the excited count at n = 5 is known to one bead of its 1.9: not clearly below 1
+    assert bad == {"C5.1": ["differs"] * 2, "C5.2": ["refuted"], "C5.3": ["refuted", "differs"],
                    "C5.4": ["differs"], **PENDING_MONODISPERSE}
-    assert verdicts(monodisperse.claims(mono_table(rebounding=0)))["C5.1"] == ["refuted"]
+    assert verdicts(monodisperse.claims(mono_table(rebounding=0)))["C5.1"][0] == "refuted"
+    # a fitted wavelength whose long-wave limit misses 1 by 3% does not agree at small n
+    assert verdicts(monodisperse.claims(mono_table(l_fit=(0.96, 0.7))))["C5.3"][0] == "differs"
 
 
 def test_a_quick_sized_monodisperse_table_leaves_the_trends_undecided():
-    table = mono_table().iloc[[1, 4, 8]]   # three exponents, as the quick grid
+    table = mono_table().iloc[[4, 9, 19]]   # three exponents, as the quick grid
     found = verdicts(monodisperse.claims(table))
     assert found["C5.2"] == ["not measured"] and found["C5.3"] == ["not measured"] * 2
-    assert found["C5.4"] == ["reproduced"]
+    assert found["C5.4"] == ["reproduced"] and found["C5.1"] == ["reproduced"] * 2
 
 
 # --- amplitude and LAMMPS ------------------------------------------------------------------
