@@ -36,10 +36,24 @@ def test_the_continuum_holds_better_for_longer_waves(rows):
 
 def test_the_claims_of_two_exponents_come_from_their_rows(rows):
     claims = monodisperse.claims(rows.reset_index()).set_index("claim")
-    assert claims.loc["C5.1", "value"] == rows.loc[2.5, "rebounding"]
-    assert claims.loc["C5.4", "value"] == rows.loc[4.0, "V_rel_error"]   # the larger error
-    # two exponents: no trend of the misfit, no end intervals of the wavelengths
-    assert (claims.loc[["C5.2", "C5.3"], "verdict"] == "not measured").all()
+    count, rate = claims.loc["C5.1", "value"]
+    assert count == rows.loc[2.5, "rebounding"] and rate == rows.loc[2.5, "rebound_rate"]
+    # the count is its threshold's: more beads above a lower one
+    assert claims.loc["C5.1", "low"].iloc[0] <= count <= claims.loc["C5.1", "high"].iloc[0]
+    # two exponents: no trend of the misfit, the wavelengths or the speed error
+    assert (claims.loc[["C5.2", "C5.3", "C5.4"], "verdict"] == "not measured").all()
+
+
+def test_the_rebound_speeds_decay_exponentially_and_faster_for_larger_n(rows):
+    for n in (2.5, 4.0):
+        assert rows.loc[n, "rebound_r2"] > 0.999 and rows.loc[n, "rebound_rate"] > 0
+    assert rows.loc[4.0, "rebound_rate"] > 2 * rows.loc[2.5, "rebound_rate"]
+    assert rows.loc[2.5, "rebounding_1pc"] <= rows.loc[2.5, "rebounding"] \
+        <= rows.loc[2.5, "rebounding_001pc"]
+    # an exact exponential is read back exactly
+    v = -0.11 * np.exp(-0.7 * np.arange(40))
+    decay = monodisperse.rebound_decay(v, 0.11)
+    assert decay["rebound_rate"] == pytest.approx(0.7, rel=1e-9) and decay["rebound_r2"] > 1 - 1e-9
 
 
 
