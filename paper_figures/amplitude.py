@@ -13,25 +13,28 @@ from studies import amplitude
 NAME = "amplitude"
 CAPTION = """Left: solitary-wave speed V against its peak bead velocity, uniform n = 2.5 chain (SI), with the
 continuum V ∝ v_max^((n-2)/n) and the fitted exponent; right: reflection against the striker speed v₀."""
-#: What the right panel draws for each kind of scene: the column and its label.
-REFLECTIONS = {
-    "interface": ("E_refl_frac", r"interface $3.0 \to 2.5$: $E_{\mathrm{refl}}/E_{\mathrm{in}}$"),
-    "impurity": ("v_ratio", r"impurity $\delta n = -1.5$: $|v_{\mathrm{out}}/v_{\mathrm{in}}|$"),
-}
+
+
+def _label(series: str) -> str:
+    """The legend label of one series of :func:`studies.amplitude.series`."""
+    if series == "interface":
+        return r"interface $3.0 \to 2.5$: $E_{\mathrm{refl}}/E_{\mathrm{in}}$"
+    dn = series.split("= ")[1]
+    return rf"impurity $\delta n = {dn}$: $|v_{{\mathrm{{out}}}}/v_{{\mathrm{{in}}}}|$"
 
 
 def compute(ctx) -> dict:
-    """The study's successful rows by kind, and the fitted speed law."""
+    """The study's successful wave rows, each reflection series, and the fitted speed law."""
     table = ctx.table("amplitude")
     ok = table[table["status"] == "success"].sort_values("v0")
-    return {"rows": {kind: ok[ok["kind"] == kind] for kind in amplitude.KINDS},
+    return {"wave": ok[ok["kind"] == "wave"], "series": amplitude.series(ok),
             "law": amplitude.fit_speed_law(table)}
 
 
 def plot(data, axes=None):
     """(a) the speed law, (b) the reflections; ``axes``, if given, two of them."""
     fig, (speed, reflection) = subplots(axes, 1, 2, width=TEXT, aspect=0.42)
-    wave, law = data["rows"]["wave"], data["law"]
+    wave, law = data["wave"], data["law"]
     speed.plot(wave["v_max"], wave["V_continuum"], color="0.4", ls="--",
                label=rf"continuum, slope $(n-2)/n = {law['expected']:.2f}$")
     measured = (rf"measured, slope ${law['k']:.3f}$ "
@@ -43,10 +46,9 @@ def plot(data, axes=None):
     speed.set(xscale="log", yscale="log", xlabel=r"peak bead velocity $v_{\max}$ (m/s)",
               ylabel=r"wave speed $V$ (m/s)", title=r"(a) $V \propto v_{\max}^{\,k}$, $n = 2.5$")
     speed.legend(loc="upper left")
-    for k, (kind, (column, label)) in enumerate(REFLECTIONS.items()):
-        rows = data["rows"][kind]
-        reflection.plot(rows["v0"], rows[column], ls="none", marker=MARKERS[k],
-                        color=PALETTE[k + 1], label=label)
+    for k, (name, column, rows) in enumerate(data["series"]):
+        reflection.plot(rows["v0"], rows[column], ls="none", marker=MARKERS[k % len(MARKERS)],
+                        color=PALETTE[(k + 1) % len(PALETTE)], label=_label(name))
     reflection.set(xscale="log", xlabel=r"striker speed $v_0$ (m/s)", ylabel="reflected share",
                    ylim=(0, None), title="(b) reflection against the striker speed")
     reflection.legend(loc="best")
@@ -58,8 +60,7 @@ def key(data) -> str:
     parts = [f"V ~ v_max^k: k = {law['k']:.4f} [{law['low']:.4f}, {law['high']:.4f}] against "
              f"the continuum's {law['expected']:.4f}" if law["ok"] else
              f"speed law not fitted ({law['note']})"]
-    for kind, (column, _) in REFLECTIONS.items():
-        rows = data["rows"][kind]
+    for kind, column, rows in data["series"]:
         if len(rows):
             values = rows[column].to_numpy(float)
             parts.append(f"{kind} {column} {np.nanmin(values):.3f} to {np.nanmax(values):.3f} "

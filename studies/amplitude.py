@@ -5,7 +5,9 @@ With power laws of different exponents on one prefactor, which contact is the st
 depends on how far it is compressed, so the amplitude is part of the physics: a chain of
 n = 3.0 then 2.5 reflects differently when struck harder. Each point runs
 :func:`studies.interface.run_point` (3.0 -> 2.5) or :func:`studies.impurity.run_point`
-(n = 4, n_imp = 2.5, s = 1) or :func:`studies.monodisperse.run_point` (a uniform chain of
+(n = 4, s = 1, n_imp of :data:`IMPURITY_N_IMP`: dn = -1.5, where the ratio sits at the
+two-body limit by construction, and the unsaturated -0.5, -0.25 and +0.5, where the claim
+is judged) or :func:`studies.monodisperse.run_point` (a uniform chain of
 :data:`WAVE_EXPONENT`: the formed wave's speed and peak velocity) with the striker at ``v0``,
 in the dissertation's SI convention otherwise. :func:`claims` answers claim A.1
 (:mod:`studies.claims`) from the table; :func:`fit_speed_law` fits the wave's speed against
@@ -29,18 +31,25 @@ QUICK_SPEEDS = (0.01, 0.11, 1.0)
 KINDS = ("interface", "impurity", "wave")
 #: The exponent of the uniform chain whose wave speed is measured (Hertz).
 WAVE_EXPONENT = 2.5
+#: The impurities (n = 4, s = 1): n_imp 2.5 (dn = -1.5) sits at the two-body limit s/(s + 2) by
+#: construction, so A.1 is judged at the unsaturated ones (dn = -0.5, -0.25, +0.5).
+IMPURITY_N = 4.0
+IMPURITY_N_IMP = (2.5, 3.5, 3.75, 4.5)
+SATURATED_N_IMP = 2.5
 COLUMNS = ("kind", "v0", "convention", "E_refl_frac", "v_ratio", "two_body", "m_eff", "n",
+           "n_imp", "dn",
            "V_peak", "v_max", "V_continuum", "energy_error", "status", "wall_time")
 #: The unit convention of every row (docs/model.md §2), with the striker speed varied.
 CONVENTION = sim.DISSERTATION_SI.name + ", striker speed varied"
 
 
-def run_point(*, kind, v0) -> dict:
-    """One kind of scene at striker speed ``v0`` (m/s); one row."""
+def run_point(*, kind, v0, n_imp=SATURATED_N_IMP) -> dict:
+    """One kind of scene at striker speed ``v0`` (m/s), an impurity of exponent ``n_imp`` in a
+    chain of :data:`IMPURITY_N`; one row."""
     if kind == "interface":
         row = interface.run_point(n1=3.0, n2=2.5, v0=v0)
     elif kind == "impurity":
-        row = impurity.run_point(n=4.0, n_imp=2.5, s=1, v0=v0)
+        row = impurity.run_point(n=IMPURITY_N, n_imp=float(n_imp), s=1, v0=v0)
     elif kind == "wave":
         row = monodisperse.run_point(n=WAVE_EXPONENT, v0=v0)
     else:
@@ -49,7 +58,10 @@ def run_point(*, kind, v0) -> dict:
 
 
 def default_grid(*, quick=False) -> list[dict]:
-    return [{"kind": k, "v0": v} for k in KINDS for v in (QUICK_SPEEDS if quick else SPEEDS)]
+    speeds = QUICK_SPEEDS if quick else SPEEDS
+    return [{"kind": k, "v0": v, **({"n_imp": n_imp} if n_imp != SATURATED_N_IMP else {})}
+            for k in KINDS for v in speeds
+            for n_imp in (IMPURITY_N_IMP if k == "impurity" else (SATURATED_N_IMP,))]
 
 
 def fit_speed_law(table: pd.DataFrame, *, level=0.95) -> dict:
@@ -78,10 +90,7 @@ def fit_speed_law(table: pd.DataFrame, *, level=0.95) -> dict:
 
 def summarize(table: pd.DataFrame) -> str:
     lines = []
-    for kind, column in (("interface", "E_refl_frac"), ("impurity", "v_ratio")):
-        rows = table[table["kind"] == kind].sort_values("v0")
-        if rows.empty:
-            continue
+    for kind, column, rows in series(table):
         values = ", ".join(f"{r.v0:g} m/s: {getattr(r, column):.4f}" for r in rows.itertuples())
         lines.append(f"{kind} ({column}) against the striker speed: {values}")
         finite = rows[column].dropna()
@@ -116,14 +125,33 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
     """
     # a table of failed rows lacks the measured columns: they are NaN here
     ok = successful(table, COLUMNS)
-    return claims_frame([_claim_speed_dependence(ok, kind, column)
-                         for kind, column in (("interface", "E_refl_frac"), ("impurity", "v_ratio"))])
+    rows = [_claim_speed_dependence(series, kind, column) for kind, column, series in series(ok)]
+    if not rows:
+        rows = [not_measured("A.1", f"{kind} {column}: (max - min) / mean over the striker "
+                             "speeds", f"no successful {kind} point")
+                for kind, column in (("interface", "E_refl_frac"), ("impurity", "v_ratio"))]
+    return claims_frame(rows)
 
 
-def _claim_speed_dependence(ok, kind, column) -> dict:
+def series(table):
+    """``(label, column, rows)`` of each series against the striker speed: the interface, and
+    each impurity exponent (rows sorted by ``v0``)."""
+    found = []
+    interface_rows = table[table["kind"] == "interface"]
+    if not interface_rows.empty:
+        found.append(("interface", "E_refl_frac", interface_rows.sort_values("v0")))
+    impurities = table[table["kind"] == "impurity"]
+    n_imp = impurities["n_imp"] if "n_imp" in impurities else pd.Series(dtype=float)
+    for value in sorted(n_imp.fillna(SATURATED_N_IMP).unique()):
+        rows = impurities[np.isclose(n_imp.fillna(SATURATED_N_IMP), value)]
+        found.append((f"impurity dn = {value - IMPURITY_N:+.2f}", "v_ratio", rows.sort_values("v0")))
+    return found
+
+
+def _claim_speed_dependence(rows, kind, column) -> dict:
     quantity = f"{kind} {column}: (max - min) / mean over the striker speeds"
-    rows = ok[(ok["kind"] == kind) & np.isfinite(ok[column]) & np.isfinite(ok["v0"])
-              & np.isfinite(ok["energy_error"])].sort_values("v0")
+    rows = rows[np.isfinite(rows[column]) & np.isfinite(rows["v0"])
+                & np.isfinite(rows["energy_error"])]
     if rows["v0"].nunique() < 2:
         return not_measured("A.1", quantity, f"{rows['v0'].nunique()} striker speed(s) with a "
                             f"successful {kind} point; a dependence needs at least 2")
@@ -141,6 +169,11 @@ def _claim_speed_dependence(ok, kind, column) -> dict:
     method = (f"criterion: a range above {DEPENDS:.0%} of the mean; interval: the range widened by "
               "twice the largest value error, each value off by at most twice its run's energy "
               "error; the measurement's own (pulse segmentation, peak finding) is not in the table")
+    if kind == f"impurity dn = {SATURATED_N_IMP - IMPURITY_N:+.2f}":
+        return claim_row("A.1", quantity, spread, low, high, f"> {DEPENDS:g}", "not measured",
+                         f"not informative: at dn = {SATURATED_N_IMP - IMPURITY_N:+.2f} the ratio "
+                         "sits at the two-body limit s/(s + 2) whatever the speed (the claim is "
+                         f"judged at the unsaturated dn); {trend}")
     if low > DEPENDS:
         verdict = "reproduced"
     elif high < DEPENDS:

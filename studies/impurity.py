@@ -48,12 +48,18 @@ PAST = 40
 BOUND = 3.0
 #: Backward speed (over the striker's) above which the probe has seen a reflected pulse.
 REFLECTED = 1e-3
-#: The full grid: n = 4 (and 3) with dn from -1.5 to 1.5, s = 1, 2, 3.
-GRID_N = (3.0, 4.0)
+#: The full grid: n = 4, 3 and 2.5 with dn from -1.5 to 1.5, s = 1, 2, 3; and for every n the
+#: far impurities ``FAR_N_IMP``, as negative a dn as the exponent allows, where each series'
+#: plateau is read (C6.5: the converged ratio).
+GRID_N = (2.5, 3.0, 4.0)
 GRID_DN = tuple(np.round(np.arange(-1.5, 1.51, 0.25), 2))
 GRID_S = (1, 2, 3)
+FAR_N_IMP = (2.1, 2.2)
 #: Impurity exponents are kept above this (a solitary wave needs n > 2).
 N_IMP_MIN = 2.05
+#: A series has reached its plateau when its ratio over s/(s + 2) changes by at most this per
+#: unit of dn between its two most negative dn (C6.5).
+PLATEAU_SLOPE = 0.05
 #: The collectivity criterion: v_ratio / two_body at or above this (:func:`collectivity`).
 COLLECTIVE = 0.9
 #: Resolution of the collectivity search, in dn.
@@ -225,11 +231,13 @@ def collective_of(rows: pd.DataFrame) -> tuple[float, float]:
 
 
 def scans(*, quick=False) -> list[Scan]:
-    """One collectivity search along dn <= 0 per (n, s) (quick: n = 4, s = 1 and 2)."""
+    """One collectivity search along dn <= 0 per (n, s) (quick: n = 4, s = 1 and 2), its coarse
+    points reaching the far impurities :data:`FAR_N_IMP`."""
     exponents, sizes, dns = (QUICK_N, QUICK_S, QUICK_DN) if quick else (GRID_N, GRID_S, GRID_DN)
     out = []
     for n in exponents:
-        coarse = [dn for dn in dns if dn <= 0 and n + dn > N_IMP_MIN]
+        far = [round(n_imp - n, 6) for n_imp in FAR_N_IMP]
+        coarse = sorted({dn for dn in (*dns, *far) if dn <= 0 and n + dn > N_IMP_MIN})
         for s in sizes:
             out.append(Scan(fixed={"n": n, "s": s}, axis="dn", coarse=coarse,
                             goal=Crossing(COLLECTIVE, RESOLUTION),
@@ -301,17 +309,46 @@ def collectivity(table: pd.DataFrame, *, level=COLLECTIVE) -> pd.DataFrame:
     return pd.DataFrame(rows, columns=columns)
 
 
+def plateaus(table: pd.DataFrame) -> pd.DataFrame:
+    """Per (n, s): where the ratio over s/(s + 2) stops changing as dn falls (C6.5).
+
+    Returns
+    -------
+    pandas.DataFrame
+        Per (n, s): ``dn_far`` and ``dn_next``, the two most negative dn measured; ``q_far``
+        and ``q_next``, ``v_ratio / two_body`` there; ``slope``, the change per unit of dn
+        between them (positive while the ratio still rises as dn falls); ``converged``,
+        ``|slope| <=`` :data:`PLATEAU_SLOPE`; ``two_body``.
+    """
+    columns = ["n", "s", "dn_far", "dn_next", "q_far", "q_next", "slope", "converged",
+               "two_body"]
+    ok = _measured(table)
+    rows = []
+    for (n, s), group in (ok[ok["dn"] < 0].groupby(["n", "s"]) if not ok.empty else ()):
+        q = _ratios(ok, n, s)
+        if len(q) < 2:
+            continue
+        slope = float((q.iloc[0] - q.iloc[1]) / (q.index[1] - q.index[0]))
+        rows.append({"n": float(n), "s": int(s), "dn_far": float(q.index[0]),
+                     "dn_next": float(q.index[1]), "q_far": float(q.iloc[0]),
+                     "q_next": float(q.iloc[1]), "slope": slope,
+                     "converged": abs(slope) <= PLATEAU_SLOPE,
+                     "two_body": float(group["two_body"].iloc[0])})
+    return pd.DataFrame(rows, columns=columns)
+
+
 def claims(table: pd.DataFrame) -> pd.DataFrame:
     """C6.5 (:mod:`studies.claims`): both signs of dn reflect; for large negative dn the
     s + 1 impurity beads move as one and ``|v_out/v_in|`` approaches s/(s + 2), falling short
     of it for small n.
 
     Rows: both signs reflect (the weaker sign's largest ratio above :data:`UNSEEN`); per s,
-    the ratio over s/(s + 2) at the most negative dn of the largest n (within
-    :data:`TWO_BODY_TOLERANCE`); per s, the smallest n's ratio against the largest n's at
-    the most negative dn < 0 that both measured (short by more than :data:`SHORTFALL`); per
-    (n, s), the collectivity threshold (:func:`collectivity`). An (n, s) without the
-    successful points a row needs makes that row "not measured".
+    the largest n's plateau over s/(s + 2) (:func:`plateaus`; within
+    :data:`TWO_BODY_TOLERANCE` of 1); per s, the smallest n whose series has converged
+    against the largest n's plateau (short by more than :data:`SHORTFALL`: plateaus are
+    compared, never a plateau with a curve still rising); per (n, s), the collectivity
+    threshold (:func:`collectivity`). An (n, s) without the successful points a row needs
+    makes that row "not measured".
     """
     ok = _measured(table)
     if ok.empty:
@@ -321,59 +358,73 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
             "most negative dn", "collectivity threshold dn")), *pending("impurity")])
     rows = [_both_signs(ok)]
     found = collectivity(table)
-    largest, smallest = max(found["n"], default=math.nan), min(found["n"], default=math.nan)
+    flat = plateaus(table)
+    largest = max(found["n"], default=math.nan)
     for s in sorted(found["s"].unique()):
-        rows.append(_two_body_claim(found[found["s"] == s].set_index("n"), largest, s))
-        rows.append(_shortfall_claim(ok, smallest, largest, s))
+        here = flat[flat["s"] == s].set_index("n")
+        rows.append(_two_body_claim(here, largest, s))
+        rows.append(_shortfall_claim(here, largest, s))
     for r in found.itertuples():
         rows.append(_collectivity_claim(r, largest))
     return claims_frame(rows + pending("impurity"))
 
 
+#: How a plateau is read (the definition of the rows that compare them, C6.5).
+PLATEAU_DEFINITION = (f"|v_out/v_in| over s/(s + 2) at the most negative dn measured (the "
+                      f"stiffest impurity, n_imp down to {min(FAR_N_IMP):g}), a plateau when it "
+                      f"changes by at most {PLATEAU_SLOPE:g} per unit dn from the next dn")
+
+
+def _plateau_text(top) -> str:
+    return (f"{top['q_far']:.4f} at dn = {top['dn_far']:+.2f}, {top['q_next']:.4f} at "
+            f"{top['dn_next']:+.2f} ({'converged' if top['converged'] else 'still changing'}, "
+            f"{top['slope']:.3g} per unit dn)")
+
+
 def _two_body_claim(here: pd.DataFrame, n: float, s: int) -> dict:
-    """The ratio over s/(s + 2) at the most negative dn of exponent ``n`` (``here``: the
-    :func:`collectivity` rows of ``s``, indexed by n)."""
+    """The plateau of exponent ``n`` over s/(s + 2) (``here``: the :func:`plateaus` rows of
+    ``s``, indexed by n)."""
+    quantity = f"plateau of |v_out/v_in| / (s/(s+2)) (n = {n:g}, s = {s})"
     if n not in here.index:
-        return not_measured("C6.5", f"|v_out/v_in| / (s/(s+2)) at the most negative dn (n = {n:g}, "
-                            f"s = {s})", f"no successful dn <= 0 point of n = {n:g}, s = {s}")
+        return not_measured("C6.5", quantity, f"fewer than two dn < 0 points of n = {n:g}, s = {s}",
+                            definition=PLATEAU_DEFINITION)
     top = here.loc[n]
-    q = top["ratio_most_negative"]
+    if not top["converged"]:
+        return not_measured("C6.5", quantity, "no plateau: " + _plateau_text(top),
+                            definition=PLATEAU_DEFINITION)
+    q = top["q_far"]
     return claim_row(
-        "C6.5", f"|v_out/v_in| / (s/(s+2)) at the most negative dn (n = {n:g}, s = {s}, "
-        f"dn = {top['dn_most_negative']:+.2f})", q, math.nan, math.nan,
-        f"1 within {TWO_BODY_TOLERANCE:.0%}",
+        "C6.5", quantity, q, math.nan, math.nan, f"1 within {TWO_BODY_TOLERANCE:.0%}",
         "reproduced" if abs(q - 1) <= TWO_BODY_TOLERANCE else "differs",
-        f"|v_out/v_in| = {q * top['two_body']:.4f} against s/(s+2) = {top['two_body']:.4f}; "
-        f"the detected cluster there: {top['m_cluster_most_negative']:.3g} bead masses "
-        f"(s + 1 = {s + 1})")
+        f"{_plateau_text(top)}; s/(s+2) = {top['two_body']:.4f}", definition=PLATEAU_DEFINITION)
 
 
-def _shortfall_claim(ok: pd.DataFrame, small: float, large: float, s: int) -> dict:
-    """The smaller n's ratio over s/(s + 2) against the larger n's, at the most negative
-    dn < 0 that both measured.
-
-    Each n's own most negative dn would confound the comparison: the smaller n's range is
-    capped (``n_imp >`` :data:`N_IMP_MIN`: n = 3 stops short of dn = -0.95, n = 4 reaches
-    -1.5), and the ratio still rises as dn falls, so equal plateaus would look short.
-    """
-    quantity = (f"|v_out/v_in| / (s/(s+2)) at the most negative dn both n measured, n = {small:g} "
-                f"against n = {large:g} (s = {s})")
-    if small == large:
-        return not_measured("C6.5", quantity, f"one chain exponent only (n = {large:g})")
-    ratio = {n: _ratios(ok, n, s) for n in (small, large)}
-    reach = "; ".join(f"n = {n:g}: down to dn = {q.index.min():+.2f}" if len(q) else
-                      f"n = {n:g}: no dn < 0" for n, q in ratio.items())
-    common = ratio[small].index.intersection(ratio[large].index)
-    if common.empty:
-        return not_measured("C6.5", quantity, f"no dn < 0 measured at both exponents (s = {s}; "
-                            f"{reach})")
-    dn = float(common.min())
-    q_small, q_large = float(ratio[small][dn]), float(ratio[large][dn])
+def _shortfall_claim(here: pd.DataFrame, large: float, s: int) -> dict:
+    """The smallest converged n's plateau against the largest n's (``here``: the
+    :func:`plateaus` rows of ``s``, indexed by n): a plateau against a curve still rising
+    would compare unlike things, so both must have converged."""
+    smaller = sorted(n for n in here.index if n < large)
+    if large not in here.index or not smaller:
+        return not_measured("C6.5", f"plateau of the smallest n against n = {large:g} (s = {s})",
+                            "fewer than two exponents with two dn < 0 points",
+                            definition=PLATEAU_DEFINITION)
+    listing = "; ".join(f"n = {n:g}: {_plateau_text(here.loc[n])}" for n in (*smaller, large))
+    converged = [n for n in smaller if here.loc[n, "converged"]]
+    b = here.loc[large]
+    if not converged or not b["converged"]:
+        return not_measured("C6.5", f"plateau of the smallest n against n = {large:g} (s = {s})",
+                            f"no smaller n and n = {large:g} both converged: {listing}",
+                            definition=PLATEAU_DEFINITION)
+    small = converged[0]
+    a = here.loc[small]
+    left_out = [n for n in smaller if n not in converged]
+    note = listing + (f"; n = {', '.join(f'{n:g}' for n in left_out)} still changing at the "
+                      "cap, not compared" if left_out else "")
     return claim_row(
-        "C6.5", quantity, q_small, math.nan, math.nan, f"below n = {large:g}'s {q_large:.3f}",
-        "reproduced" if q_small < q_large - SHORTFALL else "refuted",
-        f"at dn = {dn:+.2f}, the most negative dn both exponents measured ({reach}; the range is "
-        f"capped at n_imp > {N_IMP_MIN:g})")
+        "C6.5", f"plateau of n = {small:g} against n = {large:g} (s = {s})", a["q_far"], math.nan,
+        math.nan, f"below n = {large:g}'s {b['q_far']:.3f}",
+        "reproduced" if a["q_far"] < b["q_far"] - SHORTFALL else "refuted", note,
+        definition=PLATEAU_DEFINITION)
 
 
 def _ratios(ok: pd.DataFrame, n: float, s: int) -> pd.Series:

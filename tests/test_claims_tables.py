@@ -187,8 +187,9 @@ def test_a_quick_sized_monodisperse_table_leaves_the_trends_undecided():
 
 # --- amplitude and LAMMPS ------------------------------------------------------------------
 
-def amplitude_table(interface_values, impurity_values):
-    rows = [{"kind": kind, "v0": v0, column: value, "energy_error": 1e-6, "status": "success"}
+def amplitude_table(interface_values, impurity_values, n_imp=3.5):
+    rows = [{"kind": kind, "v0": v0, column: value, "energy_error": 1e-6, "status": "success",
+             "n_imp": n_imp if kind == "impurity" else np.nan}
             for kind, column, values in (("interface", "E_refl_frac", interface_values),
                                          ("impurity", "v_ratio", impurity_values))
             for v0, value in zip((0.01, 0.11, 1.0), values, strict=True)]
@@ -199,6 +200,15 @@ def test_the_amplitude_claim_asks_for_a_range_above_ten_percent():
     claims = amplitude.claims(amplitude_table((0.2, 0.3, 0.4), (0.33, 0.331, 0.332)))
     assert verdicts(claims) == {"A.1": ["reproduced", "refuted"]}
     assert claims["value"].iloc[0] == pytest.approx(0.2 / 0.3)
+    assert claims["quantity"].iloc[1].startswith("impurity dn = -0.50")
+
+
+def test_the_amplitude_claim_is_not_judged_at_the_saturated_impurity():
+    # at dn = -1.5 the ratio sits at s/(s + 2) by construction: nothing to learn there
+    flat = amplitude.claims(amplitude_table((0.2, 0.3, 0.4), (0.333, 0.333, 0.333),
+                                            n_imp=amplitude.SATURATED_N_IMP))
+    assert verdicts(flat) == {"A.1": ["reproduced", "not measured"]}
+    assert "not informative" in flat["note"].iloc[1]
 
 
 def lammps_rows(lammps_speed=456.0, lammps_status="success"):

@@ -271,7 +271,8 @@ def _impurity_table(dns, plateau=None):
 
 def _shortfall_rows(claims):
     """The rows of the smaller n against the larger, per s."""
-    return claims[claims["quantity"].str.contains(" against n = ")]
+    return claims[claims["quantity"].str.startswith("plateau of ") & claims["quantity"].str.contains(
+        " against n = ")]
 
 
 def test_collectivity_brackets_a_known_threshold():
@@ -288,22 +289,49 @@ def test_collectivity_brackets_a_known_threshold():
     claims = claims.query("claim == 'C6.5'")
     verdicts = claims.set_index("quantity")["verdict"]
     assert verdicts.iloc[0] == "reproduced"                 # both signs reflect
-    assert (claims["verdict"] == "reproduced").all()        # n = 3 falls short of n = 4, too
-    # compared where both reach: n = 3 stops at dn = -0.90 (n_imp > 2.05), n = 4 at -1.50
+    # n = 3 stops at dn = -0.90 (n_imp > 2.05), still rising there: no plateau to compare
+    flat = impurity.plateaus(table).set_index(["n", "s"])
+    slope = PLATEAU[3.0] / WIDTH * math.exp(-0.9 / WIDTH)
+    assert flat.loc[(3.0, 1), "slope"] == pytest.approx(slope, rel=0.15)
+    assert not flat.loc[(3.0, 1), "converged"] and flat.loc[(4.0, 1), "converged"]
     short = _shortfall_rows(claims)
-    assert len(short) == 2 and short["note"].str.startswith("at dn = -0.90,").all()
-    assert short["value"].to_numpy() == pytest.approx(PLATEAU[3.0] * (1 - math.exp(-0.9 / WIDTH)))
+    assert len(short) == 2 and (short["verdict"] == "not measured").all()
+    assert short["note"].str.contains("n = 3: ").all()
+    assert (claims.loc[~claims.index.isin(short.index), "verdict"] == "reproduced").all()
 
 
-def test_equal_plateaus_do_not_fall_short():
-    table = _impurity_table(np.round(np.arange(-1.5, 1.001, 0.05), 3), plateau={3.0: 0.99, 4.0: 0.99})
-    # at each n's own most negative dn, n = 3 would look short of n = 4 by more than SHORTFALL
-    found = impurity.collectivity(table).set_index(["n", "s"])
-    assert (found.loc[(3.0, 1), "ratio_most_negative"]
-            < found.loc[(4.0, 1), "ratio_most_negative"] - impurity.SHORTFALL)
-    # at the same dn they are equal
+def _flat_table(levels):
+    """Ratios over s/(s + 2) that are flat (``levels[n]``) for dn <= -0.5 and fall to 0.5 at 0."""
+    rows = []
+    for n, level in levels.items():
+        for s in (1, 2):
+            for dn in (-1.5, -1.0, -0.9, -0.8, -0.5, -0.25, 0.0, 0.5):
+                if n + dn <= impurity.N_IMP_MIN:
+                    continue
+                q = level if dn <= -0.5 else level - (0.5 + dn) * (level - 0.5) / 0.5
+                two_body = s / (s + 2)
+                rows.append({"n": n, "n_imp": round(n + dn, 6), "dn": dn, "s": s,
+                             "v_ratio": q * two_body, "two_body": two_body, "m_eff": math.nan,
+                             "m_cluster": math.nan, "status": "success"})
+    return pd.DataFrame(rows)
+
+
+def test_plateaus_are_compared_not_curves_still_rising():
+    # equal plateaus do not fall short, though n = 3 ends at a less negative dn
+    equal = _shortfall_rows(impurity.claims(_flat_table({3.0: 0.99, 4.0: 0.99})))
+    assert len(equal) == 2 and (equal["verdict"] == "refuted").all()
+    # a lower plateau of the smaller n does
+    short = _shortfall_rows(impurity.claims(_flat_table({3.0: 0.93, 4.0: 0.99})))
+    assert (short["verdict"] == "reproduced").all()
+    assert short["value"].to_numpy() == pytest.approx(0.93)
+    # a smaller n still rising is left out, and the next converged one compared
+    rising = pd.DataFrame([impurity_point(n=2.5, n_imp=round(2.5 + dn, 6), s=s, plateau={2.5: 0.9})
+                           for s in (1, 2) for dn in (-0.4, -0.3, -0.25, 0.0)])
+    table = pd.concat([_flat_table({3.0: 0.93, 4.0: 0.99}), rising], ignore_index=True)
     short = _shortfall_rows(impurity.claims(table))
-    assert len(short) == 2 and (short["verdict"] == "refuted").all()
+    assert (short["verdict"] == "reproduced").all() and short["quantity"].str.contains(
+        "plateau of n = 3 against n = 4").all()
+    assert short["note"].str.contains("n = 2.5 still changing").all()
 
 
 def test_an_exponent_and_size_without_successful_rows_answers_not_measured():
@@ -314,11 +342,11 @@ def test_an_exponent_and_size_without_successful_rows_answers_not_measured():
         claims = impurity.claims(partial)
         _claims_are_valid(claims, "impurity")
         rows = claims.set_index("quantity")
-        assert rows.loc["|v_out/v_in| / (s/(s+2)) at the most negative dn (n = 4, s = 2)",
+        assert rows.loc["plateau of |v_out/v_in| / (s/(s+2)) (n = 4, s = 2)",
                         "verdict"] == "not measured"
         assert (_shortfall_rows(claims)["verdict"] == "not measured").all()   # each s lacks an n
-        assert rows.loc["|v_out/v_in| / (s/(s+2)) at the most negative dn (n = 4, s = 1, "
-                        "dn = -1.50)", "verdict"] == "reproduced"
+        assert rows.loc["plateau of |v_out/v_in| / (s/(s+2)) (n = 4, s = 1)",
+                        "verdict"] == "reproduced"
         assert claims["quantity"].str.contains(r"move as one \(n = 4, s = 2\)").sum() == 0
 
 
@@ -339,6 +367,7 @@ def test_collectivity_says_when_the_beads_never_or_always_move_as_one():
 def test_the_impurity_search_brackets_the_threshold_to_its_resolution(monkeypatch):
     monkeypatch.setattr(impurity, "STUDY", dataclasses.replace(impurity.STUDY, run_point=impurity_point))
     monkeypatch.setattr(impurity, "GRID_S", (1,))
+    monkeypatch.setattr(impurity, "GRID_N", tuple(PLATEAU))   # the exponents of the model above
     table = impurity.STUDY.run(workers=1)
     assert (table["dn"] > 0).sum() == 2 * sum(dn > 0 for dn in impurity.GRID_DN)
     found = impurity.collectivity(table)
