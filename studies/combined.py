@@ -9,6 +9,16 @@ rest keeps ``r**2`` of its energy with ``r = (M - m1) / (M + m1)``, so
 ``m_eff = M / m1 = (1 + r) / (1 - r)`` with ``r = sqrt(E_refl_frac)`` (1 when nothing is
 reflected; a lighter right-hand side reflects nothing, so this reads the heavier branch).
 
+Each point also measures the right-hand quasi-particle itself, on a DOP853 run to ``t_refl``
+watched by the gap and collective-cluster detectors (:func:`interface_cluster`):
+``m_excited``, the dissertation's definition (its §6.3): the mass of the beads of the second
+medium (bead ``at`` on) excited (overlap above 0.1% of the largest) at ``t_part_interface``,
+when the contact ``at - 1`` between the media first opens and the reflected and transmitted
+parts part; and ``m_cluster``, the heaviest collectively moving cluster
+(:class:`quasiparticle.CollectiveClusters`, its default settings) that starts at bead
+``at`` or the next, with ``m_cluster_right`` its beads of mass m2 (``at + 1`` on; bead ``at``
+has mass m1 and the first contact of n2); all over m1, NaN where none forms.
+
 The boundary between reflection and none is where the right-hand quasi-particle's mass
 equals m1: :func:`balance` finds, for each dn, the mass ratio at which the reflection sets
 in (rises through ``ONSET``, 1% of the incoming energy), and the quasi-particle's size in
@@ -28,6 +38,9 @@ import numpy as np
 import pandas as pd
 
 import sim
+from quasiparticle.clusters import CollectiveClusters
+from quasiparticle.excitation import excited_beads
+from quasiparticle.gaps import GapEvents
 from studies import interface
 from studies.claims import claim_row, claims_frame, not_measured, successful, unsucceeded
 from studies.search import Crossing, Scan, coarse_points
@@ -47,25 +60,79 @@ RATIO_DIGITS = 6
 QUICK_DN = (-0.2, -0.1, 0.0)
 QUICK_RATIO = (0.125, 0.5, 1.0, 2.0)
 QUICK_ROUNDS = 2
-#: How far (in log2(mass_ratio), half an octave) the onset may lie from the balance
-#: ``m_qp m2 = m1`` predicted from the equal-mass interface for the claim to hold (C6.7).
+#: How far (in log2, half an octave) the right-hand quasi-particle's mass at the onset may lie
+#: from m1 for the claim to hold (C6.7).
 BALANCE_TOLERANCE = 0.5
 #: The dn of the dissertation's example (C6.7).
 CLAIMED_DN = -0.5
 COLUMNS = ("dn", "mass_ratio", "n1", "n2", "convention", "E_refl_frac", "E_trans_frac",
-           "end_reached", "m_eff", "energy_error", "status", "wall_time")
+           "end_reached", "m_eff", "m_excited", "m_cluster", "m_cluster_right",
+           "t_part_interface", "energy_error", "status", "wall_time")
 #: The unit convention of every row (docs/model.md §2).
 CONVENTION = sim.DISSERTATION_SI.name
 
 
 def run_point(*, dn, mass_ratio) -> dict:
-    """One combined interface: reflected energy and the effective mass read back; one row."""
+    """One combined interface: reflected energy, the effective mass read back and the
+    detected quasi-particle (module docstring); one row."""
     row = interface.run_point(n1=N1, n2=N1 + float(dn), mass_ratio=float(mass_ratio))
     # the reflected energy share is a pulse integral, unlike a snapshot's peak velocity,
     # which depends on where the pulse sits between beads
     r = math.sqrt(row["E_refl_frac"]) if row["E_refl_frac"] >= 0 else math.nan
     m_eff = (1 + r) / (1 - r) if r < 1 else math.nan
-    return {"dn": float(dn), "mass_ratio": float(mass_ratio), **row, "m_eff": m_eff}
+    t_end = row["t_refl"] if np.isfinite(row["t_refl"]) else row["t_trans"]
+    masses = (interface_cluster(float(dn), float(mass_ratio), int(row["at"]), int(row["n_beads"]),
+                                t_end) if np.isfinite(t_end) else
+              dict.fromkeys(("m_excited", "m_cluster", "m_cluster_right", "t_part"), math.nan))
+    return {"dn": float(dn), "mass_ratio": float(mass_ratio), **row, "m_eff": m_eff,
+            **{k: v for k, v in masses.items() if k != "t_part"},
+            "t_part_interface": masses["t_part"]}
+
+
+def interface_cluster(dn, mass_ratio, at, n_beads, t_end) -> dict:
+    """The right-hand quasi-particle of one combined interface, by two definitions (module
+    docstring): the dissertation's, the right-hand beads excited when the reflected and the
+    transmitted parts part, and the collective-cluster detector's.
+
+    Parameters
+    ----------
+    dn, mass_ratio : float
+        The interface (exponent step and m2/m1).
+    at, n_beads : int
+        First bead of the second medium (the interface bead, of mass m1), and chain length.
+    t_end : float
+        End of the watched run, s.
+
+    Returns
+    -------
+    dict
+        ``m_excited``, ``m_cluster`` and ``m_cluster_right``, over m1; ``t_part``, s.
+    """
+    found = dict.fromkeys(("m_excited", "m_cluster", "m_cluster_right", "t_part"), math.nan)
+    conv = sim.DISSERTATION_SI
+    mass2 = None if mass_ratio == 1.0 else mass_ratio * conv.mass
+    chain, state = conv.scene("interface", n1=N1, n2=N1 + dn, at=at, mass2=mass2,
+                              n_beads=n_beads)
+    gaps, clusters = GapEvents(), CollectiveClusters()
+    run = sim.simulate(chain, state, t_end, method="DOP853", rtol=1e-9,
+                       observers=[gaps, clusters], max_steps=interface.MAX_STEPS)
+    events = gaps.results.events
+    opened = events.loc[(events["kind"] == "gap_open") & (events["contact"] == at - 1), "t"]
+    if len(opened):
+        # the parting: the contact between the two media opens; the right-hand beads whose
+        # contacts are then pressed above 0.1% of the largest overlap are the quasi-particle
+        found["t_part"] = t_part = float(opened.min())
+        overlaps = np.maximum(run.compressions(t_part), 0.0)
+        excited = excited_beads(np.where(np.arange(overlaps.size) >= at, overlaps, 0.0))
+        found["m_excited"] = float(chain.masses[at:][excited[at:]].sum()) / conv.mass
+    lives = clusters.clusters
+    lives = lives[lives["first"].between(at, at + 1)] if len(lives) else lives
+    if len(lives):
+        heaviest = lives.loc[lives["mass"].idxmax()]
+        right = chain.masses[max(int(heaviest["first"]), at + 1):int(heaviest["last"]) + 1].sum()
+        found.update(m_cluster=float(heaviest["mass"]) / conv.mass,
+                     m_cluster_right=float(right) / conv.mass)
+    return found
 
 
 # ------------------------------------------------------------------------ the search
@@ -174,11 +241,11 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
     some dn < 0? Without one it is "not measured" if some dn < 0 reflects at every ratio
     (:func:`balance`'s ``below_grid``: its onset lies below the range) or no m2 < m1 was
     scanned, and "refuted" otherwise. Then one row per dn < 0 (and for dn = -0.5 in any
-    case): its onset with the bracket, against the balance ``1 / m_qp_equal`` that the
-    equal-mass interface predicts (:func:`balance`; reproduced within
-    :data:`BALANCE_TOLERANCE` in ``log2``). At the onset itself the reflection is ``ONSET``
-    by definition, so ``m_eff`` there (1.22 m1 by the two-body reading) cannot test the
-    claim; the quasi-particle's size read at m2 = m1 can.
+    case): the right-hand quasi-particle's mass measured at the onset itself
+    (:data:`ONSET_DEFINITION`), against m1 (reproduced within :data:`BALANCE_TOLERANCE` in
+    ``log2``). The two-body reading of the reflection there cannot test the claim: at the
+    onset the reflection is ``ONSET`` by definition, so ``m_eff`` is 1.22 m1 whatever the
+    quasi-particle.
     """
     ok = _measured(table)
     negative = sorted(float(dn) for dn in ok["dn"].unique() if dn < 0) if not ok.empty else []
@@ -228,7 +295,7 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
             f"no dn < 0 has an onset at m2 < m1 inside {span}: {why}; {listing}")
     rows = [transition]
     for dn in sorted(set(negative) | {CLAIMED_DN}):
-        rows.append(_onset_claim(dn, found, states, span))
+        rows.append(_onset_claim(dn, found, states, span, table))
     return claims_frame(rows + _claim_quadrants(ok))
 
 
@@ -262,34 +329,60 @@ def _claim_quadrants(ok) -> list[dict]:
     return rows
 
 
-def _onset_claim(dn, found, states, span) -> dict:
-    """The claim row of one dn's onset against the balance the equal-mass interface predicts."""
-    quantity = f"onset m2/m1 of reflection, dn = {dn:+.2f}"
+#: How the quasi-particle's mass at the onset is measured (C6.7).
+ONSET_DEFINITION = (
+    "the onset: where E_refl_frac rises through 1% along m2/m1 (the search's bracket, "
+    "interpolated in log2 m2/m1); the quasi-particle there: the dissertation's (its §6.3), the "
+    "mass of the second medium's beads excited (overlap above 0.1% of the largest) when the "
+    "contact between the media first opens, the mean over the bracket's two points; "
+    "the collective-cluster detector's reading in the note")
+
+
+def at_onset(table: pd.DataFrame, dn: float, low: float, high: float, column: str) -> float:
+    """``column`` at the onset of one dn: the mean over the bracket's points ``low`` and
+    ``high`` (log2 of m2/m1, some 3.5% apart after the search), the finite one if only one is."""
+    rows = _measured(table)
+    rows = rows[np.isclose(rows["dn"], dn)]
+    if column not in rows:
+        return math.nan
+    log2 = np.log2(rows["mass_ratio"].to_numpy(float))
+    values = [rows[column].to_numpy(float)[np.isclose(log2, x, atol=1e-5)] for x in (low, high)]
+    finite = [float(v[0]) for v in values if v.size and np.isfinite(v[0])]
+    return float(np.mean(finite)) if finite else math.nan
+
+
+def _onset_claim(dn, found, states, span, table) -> dict:
+    """The claim row of one dn: the right-hand quasi-particle's mass at the onset, against m1."""
+    quantity = f"right-hand quasi-particle's mass / m1 at the onset of reflection, dn = {dn:+.2f}"
     if dn not in states:
-        return not_measured("C6.7", quantity, f"no successful dn = {dn:+.2f} interface in the table")
+        return not_measured("C6.7", quantity, f"no successful dn = {dn:+.2f} interface in the "
+                            "table", definition=ONSET_DEFINITION)
     if dn not in found.index or found.loc[dn, "below_grid"]:
         r = found.loc[dn] if dn in found.index else None
-        predicted = "" if r is None or not np.isfinite(r["ratio_balance"]) else (
-            f"; the balance predicts m2/m1 = {_ratio(r['ratio_balance'])}")
         lightest = "" if r is None else f" ({r['E_lightest']:.3f} of the energy at the lightest)"
-        return not_measured("C6.7", quantity, f"no onset inside {span}: {states[dn]}{lightest}"
-                            f"{predicted}")
+        return not_measured("C6.7", quantity, f"no onset inside {span}: {states[dn]}{lightest}",
+                            definition=ONSET_DEFINITION)
     r = found.loc[dn]
-    low, high = 2.0 ** r["log2_low"], 2.0 ** r["log2_high"]
-    if not np.isfinite(r["ratio_balance"]):
-        return claim_row("C6.7", quantity, r["mass_ratio"], low, high, "1 / m_qp at m2 = m1",
-                         "not measured", "no equal-mass point (m2 = m1) to read m_qp from")
-    off = math.log2(r["ratio_balance"]) - r["log2_ratio"]
-    agrees = r["log2_low"] - BALANCE_TOLERANCE <= math.log2(r["ratio_balance"]) <= \
-        r["log2_high"] + BALANCE_TOLERANCE
+    mass = at_onset(table, dn, r["log2_low"], r["log2_high"], "m_excited")
+    cluster = at_onset(table, dn, r["log2_low"], r["log2_high"], "m_cluster_right")
+    whole = at_onset(table, dn, r["log2_low"], r["log2_high"], "m_cluster")
+    onset = f"onset at m2/m1 = {_ratio(r['mass_ratio'])} [{_ratio(2.0 ** r['log2_low'])}, " \
+            f"{_ratio(2.0 ** r['log2_high'])}]"
+    detector = (f"the collective-cluster detector's heaviest cluster at the interface there: "
+                f"{whole:.3g} m1 in all, {cluster:.3g} m1 of it in the second medium")
+    balance_note = ("" if not np.isfinite(r["ratio_balance"]) else
+                    f"; the reflection at m2 = m1 read as a two-body collision predicts the onset "
+                    f"at m2/m1 = {_ratio(r['ratio_balance'])}")
+    if not np.isfinite(mass):
+        return not_measured("C6.7", quantity, f"no excited beads measured at the bracket's "
+                            f"points ({onset}); {detector}{balance_note}",
+                            definition=ONSET_DEFINITION)
+    tolerance = 2.0 ** BALANCE_TOLERANCE
+    agrees = 1 / tolerance <= mass <= tolerance
     return claim_row(
-        "C6.7", quantity, r["mass_ratio"], low, high,
-        f"m2/m1 = 1/m_qp = {_ratio(r['ratio_balance'])} (m_qp = {r['m_qp_equal']:.2f} beads, "
-        "read back at m2 = m1)", "reproduced" if agrees else "differs",
-        f"E_refl rises through {ONSET:g} between m2/m1 = {_ratio(low)} and {_ratio(high)}: a "
-        f"quasi-particle of {r['m_qp']:.2f} right-hand beads balances m1 there; the balance "
-        f"predicted from m2 = m1 lies {2.0 ** abs(off):.2f}x {'above' if off > 0 else 'below'} "
-        f"(tolerance x{2.0 ** BALANCE_TOLERANCE:.2f} beyond the bracket)")
+        "C6.7", quantity, mass, math.nan, math.nan, f"1 (within x{tolerance:.2f})",
+        "reproduced" if agrees else "differs",
+        f"{onset}; {detector}{balance_note}", definition=ONSET_DEFINITION)
 
 
 def summarize(table: pd.DataFrame) -> str:

@@ -39,13 +39,15 @@ def noisy_interface(*, dn, sigma, seed, background=False):
 ONSET_AT = {-0.5: -4.0, -0.2: -1.33, 0.0: 0.41}
 
 
-def combined_interface(*, dn, mass_ratio, onset=None):
+def combined_interface(*, dn, mass_ratio, onset=None, excited=1.0):
     """The combined study's row: E_refl = ONSET 4**(log2(m2/m1) - onset), the onset
-    ``ONSET_AT[dn]`` unless given."""
+    ``ONSET_AT[dn]`` unless given; the right-hand quasi-particle ``excited`` m1 wherever
+    measured."""
     e = combined.ONSET * 4.0 ** (math.log2(mass_ratio) - (ONSET_AT[dn] if onset is None else onset))
     r = math.sqrt(e)
     return {"dn": float(dn), "mass_ratio": float(mass_ratio), "E_refl_frac": e,
-            "m_eff": (1 + r) / (1 - r), "status": "success"}
+            "m_eff": (1 + r) / (1 - r), "m_excited": excited, "m_cluster": 2 * excited,
+            "m_cluster_right": excited, "status": "success"}
 
 
 #: The plateau of v_ratio / two_body at large negative dn: short of 1 for the smaller n.
@@ -217,9 +219,16 @@ def test_the_balance_brackets_a_known_onset_and_reads_the_equal_mass_prediction(
     _claims_are_valid(claims, "combined")
     rows = claims.set_index("quantity")
     assert claims["verdict"].iloc[0] == "reproduced"   # dn = -0.2 has an onset at m2 < m1
-    assert rows.loc["onset m2/m1 of reflection, dn = -0.50", "verdict"] == "not measured"
-    assert "no onset inside" in rows.loc["onset m2/m1 of reflection, dn = -0.50", "note"]
-    assert rows.loc["onset m2/m1 of reflection, dn = -0.20", "verdict"] in ("reproduced", "differs")
+    at = "right-hand quasi-particle's mass / m1 at the onset of reflection, dn = {:+.2f}"
+    assert rows.loc[at.format(-0.5), "verdict"] == "not measured"
+    assert "no onset inside" in rows.loc[at.format(-0.5), "note"]
+    # the quasi-particle measured at the onset weighs m1: the claim holds; at 3 m1 it does not
+    assert rows.loc[at.format(-0.2), "verdict"] == "reproduced"
+    assert rows.loc[at.format(-0.2), "value"] == pytest.approx(1.0)
+    heavy = pd.DataFrame([combined_interface(dn=dn, mass_ratio=2.0 ** v, excited=3.0)
+                          for dn in ONSET_AT for v in np.round(x, 6)])
+    row = combined.claims(heavy).set_index("quantity").loc[at.format(-0.2)]
+    assert row["verdict"] == "differs" and row["value"] == pytest.approx(3.0)
 
 
 def test_the_transition_claim_reads_below_grid_not_the_note():
