@@ -11,9 +11,8 @@ from paper_figures.style import MARKERS, TEXT, colour
 from studies.interface import transmitted
 
 NAME = "interface_budget"
-CAPTION = """Energy budget of an exponent interface n1 -> n2 (SI) against Δn = n2 - n1: reflected and
-transmitted shares (left), what neither holds (middle, log scale), the train's peak velocities over v_in;
-interfaces whose train reached the chain's end before it was measured are left out."""
+CAPTION = """Energy budget of an interface n1 -> n2 (SI) against Δn: reflected and transmitted shares (left),
+what neither holds (middle, log), the train's peaks over v_in; trains that reached the end left out."""
 #: The transmitted pulses whose peaks are drawn (front first).
 TRAIN = (1, 2, 3)
 

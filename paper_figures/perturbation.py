@@ -72,6 +72,9 @@ def compute(ctx) -> dict:
     exponents at the largest noise, and the example run of the decreasing interface."""
     table = ctx.table("perturbation")
     ok = table[table["status"] == "success"]
+    # the interfaces from n1 = 3.0 (3.5 -> 3.0 shares dn = -0.5 with 3.0 -> 2.5: its rows are
+    # the study's claims', not this figure's)
+    ok = ok[perturbation.n1_of(ok) == perturbation.N1]
     background = ok["background"].astype(bool)
     signals, backs = ok[~background], ok[background]
     setup = QUICK if ctx.quick else FULL
@@ -96,7 +99,7 @@ def compute(ctx) -> dict:
     run = perturbation.noisy_interface_run(dn=dn_ex, sigma=sigma_ex, seed=SEED, **setup)
     return {"at": setup["at"], "sigma_ex": sigma_ex, "dn_ex": dn_ex, "profiles": profiles,
             "run": run, "reflection": reflection, "noise_alone": noise_alone,
-            "thresholds": perturbation.thresholds(table), "sigma_top": float(ok["sigma"].max())}
+            "thresholds": perturbation.thresholds(ok), "sigma_top": float(ok["sigma"].max())}
 
 
 def _draw_profiles(ax, data):

@@ -2,14 +2,27 @@
 stands out.
 
 Gaussian noise of standard deviation ``sigma |dn|`` is added to every exponent of the
-interfaces 3.0 -> 3.0 + dn (dn = +0.5 and -0.5; exponents kept above 2.05), several seeds
-each, and the reflected energy fraction is measured as :func:`studies.interface.run_point`
-does. Noise alone reflects too, so every noisy interface has a background: the uniform
-chain n = 3.0 with the same absolute noise and seeds, run once per ``|dn|``. The noise-free
+interfaces n1 -> n1 + dn of :data:`CASES` (3.0 -> 3.5, 3.0 -> 2.5 and the dissertation's own
+dn < 0 example 3.5 -> 3.0; exponents kept above 2.05), several seeds each, and the pulses
+are measured as :func:`studies.interface.run_point` does. Noise alone makes waves too, so
+every noisy interface has a background: the uniform chain n1 with the same absolute noise
+and seeds, run once per ``(n1, |dn|)``.
+
+Two criteria say up to which sigma an interface's phenomena survive.
+
+- **The size comparison** (the dissertation's, its §6.5; :func:`size_thresholds`): the
+  phenomena survive while the waves the noise makes are smaller than the effect. The effect
+  is the noise-free interface's reflected pulse (its peak speed over the incoming pulse's,
+  ``|v_refl / v_in|``) and the second pulse of its transmitted train (``peak_trans_2``: the
+  delayed secondary pulse for dn > 0, the multipulse's second for dn < 0); the noise waves'
+  size is the same quantity in the noisy uniform chain (the largest left-moving wave, and
+  the second pulse behind the leading one), the mean over the seeds. The threshold lies
+  where their ratio rises through 1, between the two sigmas measured around it. The noise-free
 interface (sigma = 0, one seed: it is deterministic) runs beside them as the reference (a
 reference, not a noise level: the survival threshold is read from the noisy sigmas).
 
-At each sigma the phenomenon stands out while the z-score of the interface's excess,
+- **Detectability** (a criterion of this project's): at each sigma the reflection stands out
+while the z-score of the interface's excess,
 
     z = (mean signal - mean background) / (se_signal + se_background),
 
@@ -40,7 +53,8 @@ from studies.search import Crossing, Scan, coarse_points
 from studies.study import Study
 
 N1 = 3.0
-DNS = (0.5, -0.5)
+#: The interfaces (n1, dn): 3.0 -> 3.5, 3.0 -> 2.5, and the dissertation's example 3.5 -> 3.0.
+CASES = ((N1, 0.5), (N1, -0.5), (3.5, -0.5))
 #: The coarse noise levels ``sigma / |dn|`` (log-spaced; the search refines between them).
 SIGMAS = (0.0025, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.4)
 SEEDS = (1, 2, 3, 4, 5)
@@ -52,7 +66,7 @@ RESOLUTION = 0.05
 SIGMA_DIGITS = 4
 #: The quick search: both signs of dn, three sigmas around the dn = +0.5 threshold (dn = -0.5
 #: stands out at all three: a lower bound), three seeds (error bars), one refinement round.
-QUICK_DNS = (0.5, -0.5)
+QUICK_CASES = ((N1, 0.5), (N1, -0.5))
 QUICK_SIGMAS = (0.0025, 0.005, 0.01)
 QUICK_SEEDS = (1, 2, 3)
 QUICK_ROUNDS = 1
@@ -65,19 +79,21 @@ Z_CAP = 1e6
 #: What the dissertation claims (C6.6): the dn > 0 threshold ~1%, the dn < 0 one beyond 5%.
 CLAIMED_UP = 0.01
 CLAIMED_DOWN = 0.05
-COLUMNS = ("dn", "sigma", "seed", "background", "noise", "E_refl_frac", "E_trans_frac",
-           "end_reached", "energy_error", "status", "wall_time")
+COLUMNS = ("n1", "dn", "sigma", "seed", "background", "noise", "E_refl_frac", "E_trans_frac",
+           "end_reached", "v_in", "v_refl", "peak_trans_2", "energy_error", "status", "wall_time")
 #: The unit convention of every row (docs/model.md §2).
 CONVENTION = sim.DISSERTATION_SI.name
 
 
-def run_point(*, dn, sigma, seed, background=False) -> dict:
-    """One noisy interface (or its background, the noisy uniform chain); one row."""
+def run_point(*, dn, sigma, seed, background=False, n1=N1) -> dict:
+    """One noisy interface n1 -> n1 + dn (or its background, the noisy uniform chain n1); one
+    row."""
     noise = float(sigma) * abs(float(dn))
-    n2 = N1 if background else N1 + float(dn)
+    n2 = float(n1) if background else float(n1) + float(dn)
     # the windowed fixed step: noise makes the adaptive schemes step through many small
     # collisions, while both media share one time scale here
-    row = interface.run_point(n1=N1, n2=n2, noise=noise, seed=int(seed), method="blanes_moan")
+    row = interface.run_point(n1=float(n1), n2=n2, noise=noise, seed=int(seed),
+                              method="blanes_moan")
     return {"dn": float(dn), "sigma": float(sigma), "seed": int(seed),
             "background": bool(background), **row}
 
@@ -143,15 +159,23 @@ def sigma_of(x: float) -> float:
     return float(f"{10.0 ** x:.{SIGMA_DIGITS}g}")
 
 
-def sigma_points(dn: float, seeds, sigma: float) -> list[dict]:
+def sigma_points(dn: float, seeds, sigma: float, n1: float = N1) -> list[dict]:
     """The sweep points at one sigma: the interface's seeds and its background's (which
-    depends on ``|dn|`` only: one run serves both signs)."""
-    return ([{"dn": dn, "sigma": sigma, "seed": seed, "background": False} for seed in seeds]
-            + [{"dn": abs(dn), "sigma": sigma, "seed": seed, "background": True} for seed in seeds])
+    depends on ``n1`` and ``|dn|`` only: one run serves both signs)."""
+    own = {} if n1 == N1 else {"n1": float(n1)}
+    return ([{"dn": dn, "sigma": sigma, "seed": seed, "background": False, **own}
+             for seed in seeds]
+            + [{"dn": abs(dn), "sigma": sigma, "seed": seed, "background": True, **own}
+               for seed in seeds])
 
 
-def _points(dn, seeds, x):
-    return sigma_points(dn, seeds, sigma_of(x))
+def _points(dn, seeds, n1, x):
+    return sigma_points(dn, seeds, sigma_of(x), n1)
+
+
+def n1_of(table: pd.DataFrame) -> pd.Series:
+    """Each row's first exponent n1 (:data:`N1` where the table has none)."""
+    return table["n1"].fillna(N1) if "n1" in table else pd.Series(N1, index=table.index)
 
 
 def excess_z(signal, background):
@@ -207,17 +231,20 @@ def z_of(rows: pd.DataFrame) -> tuple[float, float]:
 
 
 def scans(*, quick=False) -> list[Scan]:
-    """One crossing search along ``log10(sigma)`` per dn (quick: dn = +-0.5, three sigmas)."""
-    dns, sigmas, seeds = (QUICK_DNS, QUICK_SIGMAS, QUICK_SEEDS) if quick else (DNS, SIGMAS, SEEDS)
-    return [Scan(fixed={"dn": dn}, axis="log10_sigma", coarse=np.log10(sigmas),
-                 goal=Crossing(LEVEL, RESOLUTION), points=functools.partial(_points, dn, seeds),
-                 value=z_of) for dn in dns]
+    """One crossing search along ``log10(sigma)`` per case (quick: 3.0 -> 3.0 +- 0.5, three
+    sigmas)."""
+    cases, sigmas, seeds = ((QUICK_CASES, QUICK_SIGMAS, QUICK_SEEDS) if quick
+                            else (CASES, SIGMAS, SEEDS))
+    return [Scan(fixed={"dn": dn, **({} if n1 == N1 else {"n1": n1})}, axis="log10_sigma",
+                 coarse=np.log10(sigmas), goal=Crossing(LEVEL, RESOLUTION),
+                 points=functools.partial(_points, dn, seeds, n1), value=z_of)
+            for n1, dn in cases]
 
 
 def reference_points(*, quick=False) -> list[dict]:
     """The noise-free interfaces (sigma = 0, one seed each)."""
-    return [{"dn": dn, "sigma": 0.0, "seed": 1, "background": False}
-            for dn in (QUICK_DNS if quick else DNS)]
+    return [{"dn": dn, "sigma": 0.0, "seed": 1, "background": False,
+             **({} if n1 == N1 else {"n1": n1})} for n1, dn in (QUICK_CASES if quick else CASES)]
 
 
 def default_grid(*, quick=False) -> list[dict]:
@@ -315,7 +342,7 @@ def thresholds(table: pd.DataFrame, *, level=LEVEL, bootstrap=BOOTSTRAP, confide
     Returns
     -------
     pandas.DataFrame
-        Per dn: ``sigma_max`` (the middle of the bracket), ``sigma_err`` (its half width),
+        Per case (``n1``, ``dn``): ``sigma_max`` (the middle of the bracket), ``sigma_err`` (its half width),
         ``sigma_low``, ``sigma_high`` (the bracket), ``sigma_boot_low``, ``sigma_boot_high``
         (the percentile interval of the threshold over the resampled seeds; a resample in
         which no sigma stands out counts as 0, one in which every sigma does as the largest),
@@ -325,23 +352,24 @@ def thresholds(table: pd.DataFrame, *, level=LEVEL, bootstrap=BOOTSTRAP, confide
         is the smallest sigma, an upper bound, the rest NaN), ``sigmas``
         (the noisy sigmas measured) and ``seeds`` (the fewest at any of them).
     """
-    columns = ["dn", "sigma_max", "sigma_err", "sigma_low", "sigma_high", "sigma_boot_low",
+    columns = ["n1", "dn", "sigma_max", "sigma_err", "sigma_low", "sigma_high", "sigma_boot_low",
                "sigma_boot_high", "survival", "sigmas", "seeds"]
     ok = _measured(table)
     if ok.empty:
         return pd.DataFrame([], columns=columns)
+    ok = ok.assign(n1=n1_of(ok))
     background = ok["background"].astype(bool)
     signals, backgrounds = ok[~background & (ok["sigma"] > 0)], ok[background]
     rows = []
-    for dn, group in signals.groupby("dn"):
-        own = backgrounds[backgrounds["dn"].abs() == abs(dn)]
+    for (n1, dn), group in signals.groupby(["n1", "dn"]):
+        own = backgrounds[(backgrounds["n1"] == n1) & (backgrounds["dn"].abs() == abs(dn))]
         measured = _by_sigma(group, own)
         if not measured:
             continue
         sigmas = np.array([m[0] for m in measured])
         z = np.array([float(excess_z(signal, back)) for _, signal, back in measured])
         last = int(_last_standing(z, level))
-        row = {"dn": float(dn), "sigmas": len(sigmas),
+        row = {"n1": float(n1), "dn": float(dn), "sigmas": len(sigmas),
                "seeds": min(min(signal.size, back.size) for _, signal, back in measured)}
         if last < 0:
             row.update(sigma_max=math.nan, sigma_err=math.nan, sigma_low=math.nan,
@@ -360,6 +388,87 @@ def thresholds(table: pd.DataFrame, *, level=LEVEL, bootstrap=BOOTSTRAP, confide
     return pd.DataFrame(rows, columns=columns)
 
 
+#: The effects the size comparison weighs against the noise waves (:func:`size_thresholds`):
+#: name -> (the column, whether it is a transmitted quantity).
+EFFECTS = {"reflected pulse": ("reflected", False), "second transmitted pulse": ("peak_trans_2", True)}
+
+
+def _effect_values(rows: pd.DataFrame, column: str, transmitted: bool) -> np.ndarray:
+    """``column`` of ``rows`` (``"reflected"``: ``|v_refl / v_in|``), NaN where a transmitted
+    quantity was measured after energy reached the chain's end."""
+    if column == "reflected":
+        values = (rows["v_refl"] / rows["v_in"]).abs()
+    else:
+        values = rows[column].astype(float)
+    if transmitted:
+        values = values.where(interface.transmitted(rows))
+    return values.to_numpy(float)
+
+
+def size_thresholds(table: pd.DataFrame) -> pd.DataFrame:
+    """Per case and effect: up to which sigma the noise waves stay smaller than the effect.
+
+    The effect is the noise-free interface's value (sigma = 0); the noise waves' size at a
+    sigma is the same quantity's mean over the background's seeds (module docstring). Their
+    ratio rises with sigma; the threshold lies where it first reaches 1, between the last
+    sigma below and the first at or above (``sigma_low``, ``sigma_high``), ``sigma_max`` the
+    geometric middle of that bracket.
+
+    Returns
+    -------
+    pandas.DataFrame
+        Per (``n1``, ``dn``, ``effect``): ``size`` (the effect, over v_in), ``sigma_max``,
+        ``sigma_low``, ``sigma_high``, ``survival`` ("threshold", "everywhere": smaller at
+        every sigma measured, ``sigma_high`` inf; "nowhere": not even at the smallest,
+        ``sigma_low`` 0), ``ratios`` (``sigma: noise / effect`` in words) and ``seeds`` (the
+        fewest background seeds at any sigma).
+    """
+    columns = ["n1", "dn", "effect", "size", "sigma_max", "sigma_low", "sigma_high", "survival",
+               "ratios", "seeds"]
+    ok = _measured(table)
+    if ok.empty:
+        return pd.DataFrame([], columns=columns)
+    ok = ok.assign(n1=n1_of(ok))
+    background = ok["background"].astype(bool)
+    rows = []
+    for (n1, dn), reference in ok[~background & (ok["sigma"] == 0)].groupby(["n1", "dn"]):
+        noise = ok[background & (ok["n1"] == n1) & (ok["dn"].abs() == abs(dn))
+                   & (ok["sigma"] > 0)]
+        for effect, (column, transmitted) in EFFECTS.items():
+            sizes = _effect_values(reference, column, transmitted)
+            sizes = sizes[np.isfinite(sizes)]
+            size = float(sizes.mean()) if sizes.size else math.nan
+            if not size > 0 or noise.empty:
+                continue
+            sigmas, ratios, seeds = [], [], []
+            for sigma, group in noise.groupby("sigma"):
+                values = _effect_values(group, column, transmitted)
+                values = values[np.isfinite(values)]
+                if values.size:
+                    sigmas.append(float(sigma))
+                    ratios.append(float(values.mean()) / size)
+                    seeds.append(values.size)
+            if not sigmas:
+                continue
+            sigmas, ratios = np.array(sigmas), np.array(ratios)
+            above = np.flatnonzero(ratios >= 1.0)
+            row = {"n1": float(n1), "dn": float(dn), "effect": effect, "size": size,
+                   "seeds": min(seeds), "ratios": ", ".join(
+                       f"{x:.4g}: {r:.3g}" for x, r in zip(sigmas, ratios, strict=True))}
+            if not above.size:
+                row.update(sigma_max=sigmas[-1], sigma_low=sigmas[-1], sigma_high=math.inf,
+                           survival="everywhere")
+            elif above[0] == 0:
+                row.update(sigma_max=math.nan, sigma_low=0.0, sigma_high=sigmas[0],
+                           survival="nowhere")
+            else:
+                low, high = sigmas[above[0] - 1], sigmas[above[0]]
+                row.update(sigma_max=math.sqrt(low * high), sigma_low=low, sigma_high=high,
+                           survival="threshold")
+            rows.append(row)
+    return pd.DataFrame(rows, columns=columns)
+
+
 def _interval(r) -> tuple[float, float]:
     """The threshold's interval: the bracket widened to the bootstrap interval."""
     return (float(np.nanmin([r.sigma_low, r.sigma_boot_low])),
@@ -369,27 +478,32 @@ def _interval(r) -> tuple[float, float]:
 def claims(table: pd.DataFrame) -> pd.DataFrame:
     """C6.6 (:mod:`studies.claims`): the dn > 0 threshold ~1%, the dn < 0 one beyond 5%.
 
-    The interval judged is the bracket of the crossing widened to the seeds' bootstrap
-    interval (:func:`thresholds`). A reflection that stands out at no sigma scanned has its
+    First the dissertation's criterion, the size comparison (:func:`size_thresholds`): one row
+    per case and effect, judged by its bracket. Then the detectability rows (the z-score,
+    :func:`thresholds`), whose interval is the bracket of the crossing widened to the seeds'
+    bootstrap interval. A reflection that stands out at no sigma scanned has its
     threshold below the smallest: "differs" (dn > 0) or "refuted" (dn < 0) when that lies at
     or below the claimed value, else "not measured".
     """
     found = thresholds(table)
-    rows = []
+    rows = _claims_by_size(table)
     for sign, claimed in ((1, CLAIMED_UP), (-1, CLAIMED_DOWN)):
         here = found[np.sign(found["dn"]) == sign]
         label = "dn > 0" if sign > 0 else "dn < 0"
         if here.empty:
-            rows.append(not_measured("C6.6", f"survival threshold sigma/|dn|, {label}",
-                                     f"no {label} interface with its background measured"))
+            rows.append(not_measured("C6.6", f"detectability threshold sigma/|dn|, {label}",
+                                     f"no {label} interface with its background measured",
+                                     definition=DETECTABILITY))
             continue
         for r in here.itertuples():
-            quantity = f"survival threshold sigma/|dn|, dn = {r.dn:+.2f}"
+            quantity = (f"detectability threshold sigma/|dn| (z-score), {r.n1:g} -> "
+                        f"{r.n1 + r.dn:g}")
             expected = f"~{claimed:g}" if sign > 0 else f"> {claimed:g}"
             basis = (f"z = {LEVEL:g} crossed between sigma = {r.sigma_low:.4g} and "
                      f"{r.sigma_high:.4g}; interval: that bracket widened to the {CONFIDENCE:.0%} "
                      f"bootstrap interval over {r.seeds} seeds ({r.sigma_boot_low:.4g}, "
-                     f"{r.sigma_boot_high:.4g})")
+                     f"{r.sigma_boot_high:.4g}); a criterion of this project's, whose threshold "
+                     "moves with the number of seeds: the size comparison above is the claim's")
             if r.survival == "nowhere":
                 rows.append(_below_scan(quantity, r, claimed, expected, sign))
                 continue
@@ -406,8 +520,50 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
                 verdict = "reproduced"
             else:
                 verdict = "refuted" if high < claimed else "not measured"
-            rows.append(claim_row("C6.6", quantity, r.sigma_max, low, high, expected, verdict, basis))
+            rows.append(claim_row("C6.6", quantity, r.sigma_max, low, high, expected, verdict,
+                                  basis, definition=DETECTABILITY))
     return claims_frame(rows + pending("perturbation"))
+
+
+#: The definitions of the two criteria's rows (C6.6).
+SIZE_DEFINITION = ("the effect (the noise-free interface's reflected pulse |v_refl/v_in|, or "
+                   "its train's second pulse peak_trans_2) against the same quantity of the "
+                   "noise waves in the noisy uniform chain n1, mean over the seeds; threshold: "
+                   "where their ratio reaches 1, between the two sigmas measured around it")
+DETECTABILITY = ("the z-score of the interface's reflected energy share over the noisy "
+                 f"uniform chain's, against {LEVEL:g}")
+
+
+def _claims_by_size(table) -> list[dict]:
+    """The size comparison's rows of C6.6: per case and effect, its threshold against the
+    claimed ~1% (dn > 0) or beyond 5% (dn < 0)."""
+    found = size_thresholds(table)
+    if found.empty:
+        return [not_measured("C6.6", "noise waves against the effect: threshold sigma/|dn|",
+                             "no noise-free interface with a noisy background measured",
+                             definition=SIZE_DEFINITION)]
+    rows = []
+    for r in found.itertuples():
+        quantity = (f"noise waves against the {r.effect}: threshold sigma/|dn|, {r.n1:g} -> "
+                    f"{r.n1 + r.dn:g}")
+        up = r.dn > 0
+        claimed = CLAIMED_UP if up else CLAIMED_DOWN
+        expected = f"~{claimed:g}" if up else f"> {claimed:g}"
+        note = (f"the effect {r.size:.3g} of v_in; noise waves over it at sigma/|dn| = "
+                f"{r.ratios} ({r.seeds} seeds at least)")
+        if r.survival == "nowhere":
+            verdict = ("not measured" if r.sigma_high > claimed else
+                       "differs" if up else "refuted")
+        elif r.survival == "everywhere":
+            verdict = ("reproduced" if not up and r.sigma_low > claimed else "not measured")
+        elif up:
+            verdict = "reproduced" if r.sigma_low <= claimed <= r.sigma_high else "differs"
+        else:
+            verdict = ("reproduced" if r.sigma_low > claimed else
+                       "refuted" if r.sigma_high <= claimed else "not measured")
+        rows.append(claim_row("C6.6", quantity, r.sigma_max, r.sigma_low, r.sigma_high,
+                              expected, verdict, note, definition=SIZE_DEFINITION))
+    return rows
 
 
 def _below_scan(quantity, r, claimed, expected, sign) -> dict:
@@ -427,23 +583,29 @@ def summarize(table: pd.DataFrame) -> str:
     lines = ["mean reflected energy fraction (interface | noise alone), rows sigma/|dn|:"]
     ok = _measured(table)
     if not ok.empty:
-        lines.append(ok.pivot_table(index="sigma", columns=["dn", "background"],
-                                    values="E_refl_frac").to_string(
+        lines.append(ok.assign(n1=n1_of(ok)).pivot_table(
+            index="sigma", columns=["n1", "dn", "background"], values="E_refl_frac").to_string(
             float_format=lambda x: f"{x:.4f}"))
     if "stage" in table:
         lines.append(f"{int((table['stage'] == 'refined').sum())} refined points around the "
                      f"thresholds")
+    for r in size_thresholds(table).itertuples():
+        where = (f"between {r.sigma_low:.3g} and {r.sigma_high:.3g}" if r.survival == "threshold"
+                 else "beyond the scan" if r.survival == "everywhere" else "below the scan")
+        lines.append(f"{r.n1:g} -> {r.n1 + r.dn:g}: the noise waves reach the {r.effect} "
+                     f"({r.size:.3g} of v_in) {where}")
     found = thresholds(table)
     for r in found.itertuples():
         boot = f"; bootstrap {r.sigma_boot_low:.3g} .. {r.sigma_boot_high:.3g} ({r.seeds} seeds)"
+        case = f"{r.n1:g} -> {r.n1 + r.dn:g}"
         if r.survival == "nowhere":
-            lines.append(f"dn = {r.dn:+.2f}: the reflection stands out at no sigma/|dn| measured, "
+            lines.append(f"{case}: the reflection stands out at no sigma/|dn| measured, "
                          f"not even the smallest ({r.sigma_high:.3g}): its threshold lies below")
         elif r.survival == "everywhere":
-            lines.append(f"dn = {r.dn:+.2f}: the reflection stands out at every sigma/|dn| "
+            lines.append(f"{case}: the reflection stands out at every sigma/|dn| "
                          f"measured (>= {r.sigma_max:.3g}){boot}")
         else:
-            lines.append(f"dn = {r.dn:+.2f}: the reflection stands out up to sigma/|dn| = "
+            lines.append(f"{case}: the reflection stands out up to sigma/|dn| = "
                          f"{r.sigma_max:.3g} +- {r.sigma_err:.2g} (between {r.sigma_low:.3g} and "
                          f"{r.sigma_high:.3g}){boot}")
     if found.empty:

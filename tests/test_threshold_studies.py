@@ -79,6 +79,11 @@ def _claims_are_valid(table, study):
 
 
 # ----------------------------------------------------------------------------- perturbation
+def _detectability(claims):
+    """The C6.6 rows of the z-score criterion."""
+    return claims[(claims["claim"] == "C6.6") & claims["quantity"].str.startswith("detectability")]
+
+
 def _perturbation_table(sigmas, seeds=(1, 2, 3)):
     rows = [noisy_interface(dn=dn, sigma=0.0, seed=1) for dn in S0]
     for s in sigmas:
@@ -110,7 +115,7 @@ def test_the_thresholds_bracket_a_known_crossing_with_both_intervals():
     assert found.loc[0.5, "sigma_low"] < 0.01 < found.loc[0.5, "sigma_boot_high"]
     claims = perturbation.claims(table)
     _claims_are_valid(claims, "perturbation")
-    assert list(claims.query("claim == 'C6.6'")["verdict"]) == ["reproduced", "reproduced"]
+    assert list(_detectability(claims)["verdict"]) == ["reproduced", "reproduced"]
 
 
 def test_the_thresholds_say_where_the_reflection_stands_out_everywhere_or_nowhere():
@@ -140,17 +145,55 @@ def test_a_reflection_under_the_noise_at_the_smallest_sigma_stands_out_nowhere()
     # below 0.0025: short of both claims (~1% for dn > 0, beyond 5% for dn < 0)
     claims = perturbation.claims(table)
     _claims_are_valid(claims, "perturbation")
-    assert list(claims.query("claim == 'C6.6'")["verdict"]) == ["differs", "refuted"]
+    assert list(_detectability(claims)["verdict"]) == ["differs", "refuted"]
     assert "stands out at no sigma" in perturbation.summarize(table)
     # a scan that starts above the claimed ~1% cannot place a threshold below it
-    late = perturbation.claims(drowned([0.02, 0.05])).query("claim == 'C6.6'")
+    late = _detectability(perturbation.claims(drowned([0.02, 0.05])))
     assert list(late["verdict"]) == ["not measured", "refuted"]
+
+
+def sized_interface(*, dn, sigma, seed, background=False, n1=perturbation.N1, effect=0.02,
+                    wave=1.0):
+    """A row whose noise waves grow as ``wave * sigma`` (over v_in) and whose noise-free
+    reflected and second pulses are ``effect`` (over v_in)."""
+    size = wave * sigma * (1 + 0.05 * (seed - 2)) if background or sigma > 0 else effect
+    return {"n1": n1, "dn": dn, "sigma": sigma, "seed": seed, "background": background,
+            "E_refl_frac": 0.01, "v_in": 1.0, "v_refl": -size, "peak_trans_2": size,
+            "end_reached": False, "status": "success"}
+
+
+def test_the_size_comparison_finds_where_the_noise_waves_reach_the_effect():
+    sigmas = (0.0025, 0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.4)
+    rows = []
+    for n1, dn, effect in ((3.0, 0.5, 0.0075), (3.5, -0.5, 0.5)):
+        rows.append(sized_interface(dn=dn, sigma=0.0, seed=1, n1=n1, effect=effect))
+        for sigma in sigmas:
+            for seed in (1, 2, 3):
+                rows.append(sized_interface(dn=dn, sigma=sigma, seed=seed, n1=n1))
+                rows.append(sized_interface(dn=abs(dn), sigma=sigma, seed=seed, n1=n1,
+                                            background=True))
+    table = pd.DataFrame(rows)
+    found = perturbation.size_thresholds(table).set_index(["n1", "dn", "effect"])
+    # the noise waves (sigma, seed mean) reach 0.0075 between 0.005 and 0.01
+    up = found.loc[(3.0, 0.5, "reflected pulse")]
+    assert up["survival"] == "threshold" and (up["sigma_low"], up["sigma_high"]) == (0.005, 0.01)
+    assert found.loc[(3.0, 0.5, "second transmitted pulse"), "sigma_high"] == 0.01
+    # 3.5 -> 3.0: an effect of 0.5 is reached only between 0.4 and beyond: survives the scan
+    assert found.loc[(3.5, -0.5, "reflected pulse"), "survival"] == "everywhere"
+    claims = perturbation.claims(table)
+    size = claims[claims["quantity"].str.startswith("noise waves")].set_index("quantity")
+    assert set(size["verdict"]) == {"reproduced"} and len(size) == 4
+    # a train that reached the chain's end is never weighed
+    table.loc[table["background"], "end_reached"] = True
+    found = perturbation.size_thresholds(table)
+    assert set(found["effect"]) == {"reflected pulse"}
 
 
 def test_the_perturbation_search_brackets_the_threshold_to_its_resolution(monkeypatch):
     monkeypatch.setattr(perturbation, "STUDY",
                         dataclasses.replace(perturbation.STUDY, run_point=noisy_interface))
     monkeypatch.setattr(perturbation, "SEEDS", (1, 2, 3))
+    monkeypatch.setattr(perturbation, "CASES", tuple((perturbation.N1, dn) for dn in S0))
     table = perturbation.STUDY.run(workers=1)
     assert {"coarse", "refined"} <= set(table["stage"])
     assert (table["sigma"] == 0.0).sum() == 2   # the clean references run with the coarse scan
@@ -171,7 +214,7 @@ def test_a_perturbation_study_whose_points_fail_answers_not_measured(monkeypatch
     claims = perturbation.claims(table)
     _claims_are_valid(claims, "perturbation")
     assert (claims["verdict"] == "not measured").all()
-    assert len(claims.query("claim == 'C6.6'")) == 2
+    assert len(_detectability(claims)) == 2
     assert "did not succeed" in perturbation.summarize(table)
 
 
