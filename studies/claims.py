@@ -178,9 +178,78 @@ PENDING = {
             "study's chains are shorter",
     "C5.6": "the energy error against the tolerance is drawn by the validation figure "
             "(paper_figures/validation.py), not judged from this table yet",
-    "C6.8": "needs the departure times of the reflected and transmitted parts against the "
-            "arrival; the table records the gap sequence at 3.0 -> 2.5 (contact 49 opens once "
-            "and closes once, no freeze), not the departures",
+    "C6.10": Claim("impurity", "§6.4, Fig. 6.8",
+                   "impurities of both signs of dn reflect and give multipulse trains"),
+    "C6.11": Claim("impurity", "§6.4, Fig. 6.9",
+                   "the impurity beads' velocities synchronise as dn becomes more negative"),
+    "C6.12": Claim("perturbation", "§6.5, Fig. 6.11",
+                   "under noise, small waves appear in the monodisperse part too, and the gaps "
+                   "at the interface close sooner"),
+    "C6.13": Claim("combined", "§6.6, Fig. 6.14",
+                   "the combined map's quadrants: dn > 0 and m2 > m1 reflect at every dn; "
+                   "m2 < m1 with dn >= 0 reflects almost nothing"),
+    "C7.1": Claim("disorder", "§7.1.1, Figs. 7.2-7.3",
+                  "in exponent disorder (eps 0.002 to 0.04, n_mean from 2.4) the leading "
+                  "pulse's energy decays exponentially"),
+    "C7.2": Claim("disorder", "§7.1.1, eq. (7.6), Table 7.1",
+                  "log gamma = alpha log eps + B n_mean + C with alpha = 2.0845 +- 0.0079, "
+                  "B = -3.5108, C = 10.9446"),
+    "C7.3": Claim("disorder", "§7.1.1, eq. (7.7)",
+                  "the largest decay is at n_mean = 2.4, eps = 0.04 with gamma ~ 0.02 (the "
+                  "energy halved every ~15 beads)"),
+    "C7.4": Claim("disorder", "§7.1.1, Fig. 7.5",
+                  "the energy passed from bead to bead depends on n_right - n_left"),
+    "C7.5": Claim("dimer", "§7.2.1, Figs. 7.7-7.8",
+                  "dimers: dn ~ 0 behaves as a uniform chain, large |dn| moves in pairs, and "
+                  "intermediate dn decays like disorder"),
+    "C7.6": Claim("dimer", "§7.2.1, Figs. 7.9-7.10",
+                  "gamma(dn) has local minima besides dn = 0: for n_a = 2.5 the first "
+                  "positive one at n_b = 2.635 and one at negative dn; for n_a = 4.0 one more "
+                  "at each end, the second positive one at n_b = 5.0"),
+    "C7.7": Claim("disorder", "§7.1.1, Fig. 7.2(b)",
+                  "in disorder the leading pulse is overtaken by its trail at some bead (the "
+                  "jump in its energy)"),
+    "C7.8": Claim("mass", "§7.1.1 (last paragraph)",
+                  "the decay rate under mass disorder does not depend on the mean mass"),
+    "C7.9": Claim("dimer", "§7.2.1",
+                  "starting a dimer with n_a or n_b changes only the fragmentation; the rebound "
+                  "is larger when the chain starts with the smaller exponent"),
+    "C7.10": Claim("dimer", "§7.2.1, Figs. 7.7, 7.10",
+                   "dimer waves form within about 15 (n_a = 2.5) and 25 (n_a = 4.0) beads"),
+    "C7.11": Claim("dimer", "§7.2.1, Fig. 7.10",
+                   "at a minimum of gamma the odd beads (and the even ones) follow one "
+                   "time-shifted velocity profile, and the pairs show a mirror symmetry"),
+    "M.1": Claim("mass", "the literature (docs/model.md §7.9)",
+                 "mass interfaces of ratio 1/8 both ways: light -> heavy reflects and "
+                 "transmits; heavy -> light transmits a multipulse train"),
+    "M.2": Claim("mass", "the literature (docs/model.md §7.9)",
+                 "tapered chains (shrinking radii) raise the peak speed and lower the peak "
+                 "force"),
+    "M.3": Claim("mass", "the literature (docs/model.md §7.9)",
+                 "mass disorder: gamma grows as sigma^2 for small sigma"),
+    "M.4": Claim("mass", "the literature (docs/model.md §7.9)",
+                 "colliding solitary waves pass through each other, radiating small secondary "
+                 "waves"),
+    "M.5": Claim("mass", "Jayaprakash, Starosvetsky & Vakakis 2011",
+                 "mass dimers (masses 1, eps): anti-resonances where a solitary wave travels "
+                 "without a radiated tail, and resonances of strongest attenuation between "
+                 "them"),
+    "A.1": Claim("amplitude", "this project (the SI convention of §4)",
+                 "in the dissertation's SI convention (one prefactor for every exponent) the "
+                 "interface reflection and the impurity ratio depend on the striker speed"),
+    "V.1": Claim("lammps_check", "this project (an independent code)",
+                 "an independent code (LAMMPS, granular Hertz contacts) gives the same steel "
+                 "chain: peak velocity ratio and wave speed"),
+}
+
+
+#: The claims no study measures yet, and what their measurement needs; each study's claims
+#: table answers its own as "not measured" with that reason (:func:`pending`).
+PENDING = {
+    "C5.5": "needs a run over 2000 beads measuring the wave's shape and speed along it; the "
+            "study's chains are shorter",
+    "C5.6": "the energy error against the tolerance is drawn by the validation figure "
+            "(paper_figures/validation.py), not judged from this table yet",
     "C6.10": "the table records the reflection of both signs (C6.5), not the transmitted train",
     "C6.11": "needs the impurity beads' velocity difference over the collision against dn; "
              "the table records the collective cluster's mass, not the synchrony",

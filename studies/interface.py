@@ -30,6 +30,9 @@ every contact, a 0.11 m/s striker at bead 0) and measures, on the run's dense ou
 - ``peak_trans_1`` .. ``peak_trans_3``: the peak velocities of the first three transmitted
   pulses (front first) at ``t_trans`` over ``v_in``, NaN where the train has fewer; for
   dn > 0 the second is the delayed secondary pulse;
+- ``refl_delay``, ``second_delay``: when the reflected pulse and the train's second pulse
+  leave the interface, after the incoming pulse reached it, in bead transits of the first
+  medium (:func:`departures`): prompt for dn < 0, delayed by the frozen gaps for dn > 0;
 - ``v_in``, ``v_refl``: the crest speeds of the incoming and the reflected pulse, the largest
   peak speed of each over the snapshots in which it qualifies (:func:`crest_speeds`).
 
@@ -108,7 +111,8 @@ SEQUENCE_COLUMNS = ("t_open", "t_settled", "t_collide", "t_part", "t_strike", "t
                     "exchange_error", "isolated", "striker_velocity")
 COLUMNS = ("n1", "n2", "at", "n_beads", "noise", "seed", "convention", "E_in", "E_refl", "E_trans",
            "E_refl_frac", "E_trans_frac", "n_trans", "peak_trans_1", "peak_trans_2", "peak_trans_3",
-           "t_in", "t_refl", "t_trans", "end_reached", "v_in", "v_refl", *SEQUENCE_COLUMNS,
+           "t_in", "t_refl", "t_trans", "end_reached", "v_in", "v_refl", "refl_delay",
+           "second_delay", *SEQUENCE_COLUMNS,
            "energy_error", "status", "wall_time")
 
 
@@ -208,6 +212,8 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="blanes_moan", v0=None, mass
     n_trans = sum(p["energy"] >= TRAIN_SHARE * e_in for p in train) if train else math.nan
     front = sorted(train, key=lambda p: -p["first"])[:3]
     peaks = [abs(p["v_peak"]) / v_in for p in front] + [math.nan] * (3 - len(front))
+    delays = departures(pulses, at, reach.t_end, e_refl, front[1]["energy"] if len(front) > 1
+                        else math.nan, transit_times[0])
     sequence = dict.fromkeys(SEQUENCE_COLUMNS, math.nan)
     if events:
         gaps = qp.GapEvents()
@@ -220,7 +226,7 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="blanes_moan", v0=None, mass
             "E_trans": e_trans, "E_refl_frac": e_refl / e_in, "E_trans_frac": e_trans / e_in,
             "n_trans": n_trans, **{f"peak_trans_{k}": v for k, v in enumerate(peaks, 1)},
             "t_in": t_in, "t_refl": t_refl, "t_trans": t_trans,
-            "end_reached": end_reached, "v_in": v_in, "v_refl": v_refl, **sequence,
+            "end_reached": end_reached, "v_in": v_in, "v_refl": v_refl, **delays, **sequence,
             "energy_error": float(abs(run.energy_error_max)), "status": run.status.value,
             "wall_time": time.perf_counter() - started}
 
@@ -301,6 +307,30 @@ def strongest_pulse(pulses, accept):
             if accept(t, p) and (best[1] is None or p["energy"] > best[1]["energy"]):
                 best = (t, p)
     return best
+
+
+def departures(pulses, at, t_reach, e_refl, e_second, transit) -> dict:
+    """When the reflected pulse and the train's second pulse leave an interface at bead
+    ``at``: ``refl_delay``, the first snapshot after ``t_reach`` with a left-moving pulse
+    wholly ``MARGIN`` beads before the interface carrying half of ``e_refl``, and
+    ``second_delay``, the first with two right-moving pulses wholly ``MARGIN`` beads past it,
+    the second carrying half of ``e_second`` (its energy at ``t_trans``); each
+    ``(t - t_reach) / transit`` (bead transits of the first medium), NaN where none."""
+    def first(accept):
+        times = [t for t in sorted(pulses) if t > t_reach and accept(pulses[t])]
+        return (times[0] - t_reach) / transit if times else math.nan
+
+    def reflected(found):
+        return any(p["direction"] < 0 and MARGIN <= p["first"] and p["last"] <= at - MARGIN
+                   and p["energy"] >= 0.5 * e_refl for p in found)
+
+    def second(found):
+        ahead = sorted((p for p in found if p["direction"] > 0 and p["first"] >= at + MARGIN),
+                       key=lambda p: -p["first"])
+        return len(ahead) >= 2 and ahead[1]["energy"] >= 0.5 * e_second
+
+    return {"refl_delay": first(reflected) if e_refl > 0 else math.nan,
+            "second_delay": first(second) if np.isfinite(e_second) else math.nan}
 
 
 def train_moment(pulses, at, t_reach):
@@ -546,6 +576,10 @@ PIVOT_DOMAINS = {
     "dn < 0, n >= 2.6": lambda t: (t["n2"] < t["n1"]) & (t["n2"] >= 2.6 - 1e-9),
     "dn < 0, n <= 3.6": lambda t: (t["n2"] < t["n1"]) & (t["n1"] <= 3.6 + 1e-9),
 }
+#: A part leaves the interface promptly (C6.8) when it is past ``MARGIN`` beads within this
+#: many bead transits of the first medium after the incoming pulse reached it (a pulse
+#: passing freely takes about ``MARGIN``).
+PROMPT = 3 * MARGIN
 #: An elastic collision of equal masses exchanges their velocities: the largest relative
 #: departure from that exchange that still reads as the two-body collision of C6.9 (the dense
 #: output resolves it to about 1e-9).
@@ -577,8 +611,8 @@ def claims(table: pd.DataFrame, *, bootstrap=BOOTSTRAP) -> pd.DataFrame:
     # a table of failed rows lacks the measured columns: they are NaN here
     ok = successful(table, COLUMNS)
     return claims_frame([*_claim_increasing(ok), _claim_decreasing(ok),
-                         _claim_pivot(ok, bootstrap), _claim_raised(ok), _claim_sequence(ok),
-                         *pending("interface")])
+                         _claim_pivot(ok, bootstrap), _claim_raised(ok), _claim_no_delay(ok),
+                         _claim_sequence(ok), *pending("interface")])
 
 
 def transmitted(rows: pd.DataFrame) -> pd.Series:
@@ -734,6 +768,27 @@ def _claim_pivot(ok, bootstrap) -> dict:
                      f"{PIVOT_CLAIMED:g} lies {abs(distance):.3g} "
                      f"{'above' if distance > 0 else 'below'} every domain's interval; "
                      f"{table_note}", definition=definition)
+
+
+def _claim_no_delay(ok) -> dict:
+    """C6.8: at 3.0 -> 2.5 the reflected pulse and the train's second pulse leave at once
+    (against 3.0 -> 3.5, whose secondary pulses wait for the gaps to close)."""
+    quantity = "the later departure of the reflected and the second transmitted pulse, 3.0 -> 2.5"
+    definition = (f"refl_delay and second_delay: the first snapshot after the incoming pulse "
+                  f"reached the interface with the part wholly {MARGIN} beads clear of it "
+                  "(half its energy), in bead transits of n = 3.0")
+    row, up = _point(ok, 3.0, 2.5), _point(ok, 3.0, 3.5)
+    if row is None or not np.isfinite(row.get("refl_delay", math.nan)):
+        return not_measured("C6.8", quantity, "no point (3.0, 2.5) with its departures in the "
+                            "table", definition=definition)
+    later = float(np.nanmax([row["refl_delay"], row["second_delay"]]))
+    contrast = ("" if up is None else f"; at 3.0 -> 3.5 they leave after "
+                f"{up.get('refl_delay', math.nan):.1f} and {up.get('second_delay', math.nan):.1f}")
+    return claim_row(
+        "C6.8", quantity, later, math.nan, math.nan, f"<= {PROMPT} (no delay)",
+        "reproduced" if later <= PROMPT else "differs",
+        f"reflected after {row['refl_delay']:.1f}, second pulse after {row['second_delay']:.1f} "
+        f"transits{contrast}", definition=definition)
 
 
 def _claim_sequence(ok) -> dict:

@@ -101,6 +101,15 @@ def test_c6_1_judges_the_secondary_pulse_as_well_as_the_reflected_one():
     assert rows["value"].iloc[1] == pytest.approx(0.005)
 
 
+@pytest.mark.parametrize("delays, verdict", [((6.8, 1.2), "reproduced"), ((6.8, 40.0), "differs"),
+                                             ((np.nan, np.nan), "not measured")])
+def test_c6_8_asks_both_parts_of_a_decreasing_interface_to_leave_at_once(delays, verdict):
+    down = interface_point(3.0, 2.5, refl=0.3, ratio=0.5, n_trans=3)
+    down["refl_delay"], down["second_delay"] = delays
+    claims = interface.claims(pd.DataFrame([down])).set_index("claim")
+    assert claims.loc["C6.8", "verdict"] == verdict
+
+
 def test_a_train_that_reached_the_end_is_never_used():
     up = interface_point(3.0, 3.5, refl=0.01, ratio=0.1, n_trans=2, end_reached=True)
     down = interface_point(3.0, 2.5, refl=0.3, ratio=0.5, n_trans=3, end_reached=True)

@@ -76,6 +76,17 @@ def test_the_train_is_measured_inside_the_chain_before_any_pulse_reaches_its_end
     assert not rows["end_reached"].astype(bool).any()
 
 
+def test_a_decreasing_interface_lets_its_parts_go_at_once_an_increasing_one_holds_them(rows):
+    down, up = rows.loc[(3.0, 2.5)], rows.loc[(3.0, 3.5)]
+    assert max(down["refl_delay"], down["second_delay"]) <= interface.PROMPT
+    # the frozen gaps hold the secondary pulses: released after t4 and t5 of the sequence
+    transit = sim.DISSERTATION_SI.transit(3.0)
+    assert up["second_delay"] > (up["t_strike"] - up["t_open"]) / transit
+    assert up["refl_delay"] > (up["t_reflect"] - up["t_open"]) / transit > 10 * interface.PROMPT
+    claims = interface.claims(rows.reset_index()).set_index("claim")
+    assert claims.loc["C6.8", "verdict"] == "reproduced"
+
+
 def test_a_chain_too_short_for_the_train_flags_the_row_and_the_claim_ignores_it():
     at = 50
     row = interface.run_point(n1=3.0, n2=2.5, at=at, n_beads=at + interface.TRAIN_DISTANCE + 2)
