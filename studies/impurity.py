@@ -12,7 +12,10 @@ convention, and measures:
 - ``m_eff``: the mass (in bead masses) that the two-body formula reads back from the
   measured ratio, ``(1 - r) / (1 + r)`` with ``r = v_out / v_in``;
 - ``m_cluster``: the mass (in bead masses) of the largest collectively moving cluster
-  (:class:`quasiparticle.clusters.CollectiveClusters`) that holds an impurity bead.
+  (:class:`quasiparticle.clusters.CollectiveClusters`) that holds an impurity bead;
+- ``asynchrony``: how far the s + 1 impurity beads are from moving as one: the largest
+  spread of their velocities at a step end while they move forward (their mean above 1% of
+  the fastest speed), over the largest mean (0: identical velocities).
 
 For large negative ``dn = n_imp - n`` the impurity beads move as one body and ``v_ratio``
 approaches ``two_body`` (docs/model.md §7.4). From which dn they do is found per (n, s) by an
@@ -31,6 +34,7 @@ import time
 
 import numpy as np
 import pandas as pd
+import scipy.stats
 
 import sim
 from quasiparticle.clusters import CollectiveClusters
@@ -83,7 +87,7 @@ SHORTFALL = 0.01
 CLAIMED_CASE = (4.0, 1)
 CLAIMED_RANGE = (-1.5, -0.25)
 COLUMNS = ("n", "n_imp", "dn", "s", "at", "n_beads", "convention", "v_in", "v_out", "v_ratio",
-           "two_body", "m_eff", "m_cluster", "energy_error", "status", "wall_time")
+           "two_body", "m_eff", "m_cluster", "asynchrony", "energy_error", "status", "wall_time")
 #: The unit convention of every row (docs/model.md §2).
 CONVENTION = sim.DISSERTATION_SI.name
 
@@ -126,8 +130,25 @@ def run_point(*, n, n_imp, s, at=60, n_beads=None, rtol=1e-9, v0=None) -> dict:
             "v_out": v_out, "v_ratio": abs(ratio), "two_body": s / (s + 2),
             "m_eff": effective_mass(m, ratio) / m if ratio < 0 else math.nan,
             "m_cluster": float(holding["mass"].max()) / m if len(holding) else math.nan,
+            "asynchrony": asynchrony(run.step_velocities(list(range(at, at + s + 1)))),
             "energy_error": float(abs(run.energy_error_max)), "status": run.status.value,
             "wall_time": time.perf_counter() - started}
+
+
+def asynchrony(v) -> float:
+    """How far beads are from moving as one (module docstring).
+
+    Parameters
+    ----------
+    v : array_like, shape (k, K)
+        Velocities of the k beads at K step ends.
+    """
+    v = np.asarray(v, dtype=float)
+    mean = v.mean(axis=0)
+    moving = mean > 0.01 * np.abs(v).max(initial=0.0)
+    if not moving.any():
+        return math.nan
+    return float(np.max(np.ptp(v[:, moving], axis=0)) / np.max(mean[moving]))
 
 
 def measured_run(*, n, n_imp, s, at=60, n_beads=None, rtol=1e-9, v0=None, observers=()):
@@ -355,7 +376,8 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
         why = "no successful impurity point in the table"
         return claims_frame([*(not_measured("C6.5", q, why) for q in (
             "largest |v_out/v_in| of the weaker sign of dn", "|v_out/v_in| / (s/(s+2)) at the "
-            "most negative dn", "collectivity threshold dn")), *pending("impurity")])
+            "most negative dn", "collectivity threshold dn")), *_synchrony_claims(ok),
+            *pending("impurity")])
     rows = [_both_signs(ok)]
     found = collectivity(table)
     flat = plateaus(table)
@@ -366,7 +388,64 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
         rows.append(_shortfall_claim(here, largest, s))
     for r in found.itertuples():
         rows.append(_collectivity_claim(r, largest))
+    rows.extend(_synchrony_claims(ok))
     return claims_frame(rows + pending("impurity"))
+
+
+#: How the synchrony is read (C6.11).
+SYNCHRONY_DEFINITION = ("asynchrony: the largest spread of the s + 1 impurity beads' velocities "
+                        "at a step end while they move forward, over their largest mean speed; "
+                        "its trend along dn < 0: Spearman's rank correlation with dn")
+#: Velocities within this share of each other are indistinguishable on a plot (C6.11's
+#: "synchronised"), and beyond this share plainly asymmetric.
+SYNCHRONISED, ASYMMETRIC = 0.01, 0.1
+
+
+def _synchrony_claims(ok) -> list[dict]:
+    """C6.11: per (n, s), the impurity beads' asynchrony falls as dn falls; for the
+    dissertation's example (n = 4, s = 1) asymmetric at dn = -0.25, synchronised at -1.5."""
+    rows = []
+    measured = ok[(ok["dn"] < 0) & np.isfinite(ok["asynchrony"].astype(float))] \
+        if "asynchrony" in ok else ok.iloc[:0]
+    for (n, s), group in measured.groupby(["n", "s"]):
+        group = group.sort_values("dn").drop_duplicates("dn")
+        quantity = f"Spearman correlation of the asynchrony with dn < 0 (n = {n:g}, s = {s})"
+        if len(group) < 3:
+            rows.append(not_measured("C6.11", quantity, f"{len(group)} dn < 0 measured; a trend "
+                                     "needs 3", definition=SYNCHRONY_DEFINITION))
+            continue
+        test = scipy.stats.spearmanr(group["dn"], group["asynchrony"])
+        ends = (f"{group['asynchrony'].iloc[0]:.3g} at dn = {group['dn'].iloc[0]:+.2f}, "
+                f"{group['asynchrony'].iloc[-1]:.3g} at {group['dn'].iloc[-1]:+.2f}")
+        verdict = ("reproduced" if test.statistic > 0 and test.pvalue < 0.05 else
+                   "refuted" if test.statistic < 0 and test.pvalue < 0.05 else "not measured")
+        rows.append(claim_row("C6.11", quantity, float(test.statistic), math.nan, math.nan,
+                              "> 0 (more synchronous as dn falls)", verdict,
+                              f"{ends}; p = {test.pvalue:.2g} over {len(group)} dn",
+                              definition=SYNCHRONY_DEFINITION))
+        if (n, s) == CLAIMED_CASE:
+            rows.append(_example_synchrony(group))
+    if not rows:
+        rows.append(not_measured("C6.11", "asynchrony of the impurity beads against dn",
+                                 "no dn < 0 point with its asynchrony in the table",
+                                 definition=SYNCHRONY_DEFINITION))
+    return rows
+
+
+def _example_synchrony(group) -> dict:
+    """The dissertation's example (its Fig. 6.9): n = 4, s = 1 at dn = -0.25 and -1.5."""
+    quantity = "asynchrony at dn = -1.5 and -0.25 (n = 4, s = 1)"
+    at = {dn: group.loc[np.isclose(group["dn"], dn), "asynchrony"] for dn in CLAIMED_RANGE}
+    if any(v.empty for v in at.values()):
+        return not_measured("C6.11", quantity, "dn = -1.5 or -0.25 not measured",
+                            definition=SYNCHRONY_DEFINITION)
+    tight, loose = float(at[CLAIMED_RANGE[0]].iloc[0]), float(at[CLAIMED_RANGE[1]].iloc[0])
+    held = tight < SYNCHRONISED and loose > ASYMMETRIC
+    return claim_row("C6.11", quantity, tight, math.nan, math.nan,
+                     f"< {SYNCHRONISED:g} at -1.5 (indistinguishable), > {ASYMMETRIC:g} at -0.25",
+                     "reproduced" if held else "differs",
+                     f"{tight:.3g} at dn = -1.5, {loose:.3g} at dn = -0.25",
+                     definition=SYNCHRONY_DEFINITION)
 
 
 #: How a plateau is read (the definition of the rows that compare them, C6.5).

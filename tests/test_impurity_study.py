@@ -11,7 +11,8 @@ from studies import impurity
 
 @pytest.fixture(scope="module")
 def rows():
-    points = [{"n": 4.0, "n_imp": 2.5, "s": 2}, {"n": 4.0, "n_imp": 4.0, "s": 1}]
+    points = [{"n": 4.0, "n_imp": 2.5, "s": 2}, {"n": 4.0, "n_imp": 4.0, "s": 1},
+              {"n": 4.0, "n_imp": 3.75, "s": 1}]
     return impurity.run(points, workers=1)
 
 
@@ -23,6 +24,13 @@ def test_soft_impurity_beads_reflect_as_one_body_of_s_plus_one_masses(rows):
     assert soft["m_eff"] == pytest.approx(3.0, rel=0.03)
     assert soft["m_cluster"] == pytest.approx(3.0)      # the three impurity beads, detected
     assert soft["v_out"] < 0 < soft["v_in"] and soft["dn"] == pytest.approx(-1.5)
+
+
+def test_a_stiff_impurity_moves_as_one_a_slight_one_does_not(rows):
+    stiff, slight = rows.iloc[0], rows.iloc[2]
+    # dn = -1.5: the three beads' velocities indistinguishable; dn = -0.25: plainly apart
+    assert stiff["asynchrony"] < impurity.SYNCHRONISED
+    assert slight["asynchrony"] > impurity.ASYMMETRIC
 
 
 def test_no_impurity_no_reflection(rows):

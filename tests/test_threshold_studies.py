@@ -416,6 +416,31 @@ def test_collectivity_says_when_the_beads_never_or_always_move_as_one():
     assert (impurity.collectivity(table)["state"] == "everywhere").all()
 
 
+def test_the_impurity_beads_synchronise_as_dn_falls():
+    table = _impurity_table([-1.5, -1.0, -0.5, -0.25, -0.1, 0.0, 0.5])
+    # a spread of the impurity beads' velocities that vanishes towards dn = -1.5
+    table["asynchrony"] = np.where(table["dn"] < 0, 1.5 * np.exp(6 * table["dn"]), np.nan)
+    rows = impurity.claims(table).query("claim == 'C6.11'").set_index("quantity")
+    trend = rows[rows.index.str.startswith("Spearman")]
+    assert len(trend) == 4 and (trend["verdict"] == "reproduced").all()
+    example = rows.loc["asynchrony at dn = -1.5 and -0.25 (n = 4, s = 1)"]
+    assert example["verdict"] == "reproduced" and example["value"] == pytest.approx(1.5 * math.exp(-9))
+    # beads that drift apart as dn falls refute it
+    table["asynchrony"] = np.where(table["dn"] < 0, 0.5 - table["dn"], np.nan)
+    rows = impurity.claims(table).query("claim == 'C6.11'").set_index("quantity")
+    assert (rows.loc[rows.index.str.startswith("Spearman"), "verdict"] == "refuted").all()
+    assert rows.loc["asynchrony at dn = -1.5 and -0.25 (n = 4, s = 1)", "verdict"] == "differs"
+
+
+def test_asynchrony_is_zero_for_beads_moving_as_one_and_the_spread_otherwise():
+    t = np.linspace(0, 1, 50)
+    pulse = np.exp(-((t - 0.5) / 0.1) ** 2)
+    assert impurity.asynchrony(np.vstack([pulse, pulse])) == 0.0
+    shifted = np.vstack([pulse, np.roll(pulse, 3)])
+    spread = np.ptp(shifted, axis=0)
+    assert impurity.asynchrony(shifted) == pytest.approx(spread.max() / shifted.mean(axis=0).max())
+
+
 def test_the_impurity_search_brackets_the_threshold_to_its_resolution(monkeypatch):
     monkeypatch.setattr(impurity, "STUDY", dataclasses.replace(impurity.STUDY, run_point=impurity_point))
     monkeypatch.setattr(impurity, "GRID_S", (1,))
