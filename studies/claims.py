@@ -179,8 +179,6 @@ PENDING = {
     "C5.6": "the energy error against the tolerance is drawn by the validation figure "
             "(paper_figures/validation.py), not judged from this table yet",
     "C6.10": "the table records the reflection of both signs (C6.5), not the transmitted train",
-    "C6.12": "needs the noise waves' amplitude in the uniform part and the gap-closing times "
-             "against sigma; the table records the reflection only",
     "C7.8": "needs mass-disorder runs at several mean masses (an exact scaling of time, "
             "docs/model.md §2); the table has one mean mass",
     "C7.9": "needs dimers started with n_b as well as n_a and their rebound speeds",

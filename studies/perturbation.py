@@ -522,7 +522,43 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
                 verdict = "refuted" if high < claimed else "not measured"
             rows.append(claim_row("C6.6", quantity, r.sigma_max, low, high, expected, verdict,
                                   basis, definition=DETECTABILITY))
-    return claims_frame(rows + pending("perturbation"))
+    return claims_frame(rows + _claims_noise_waves(table) + pending("perturbation"))
+
+
+#: A wave of the noisy uniform chain counts as seen above this peak speed over v_in.
+SEEN = 0.01
+
+
+def _claims_noise_waves(table) -> list[dict]:
+    """C6.12: waves the noise makes in the uniform part (the background's largest left-moving
+    wave, its peak over v_in, against sigma); the gaps closing sooner is not measured."""
+    quantity = "peak of the noise waves in a uniform chain (|v_refl / v_in|) at the largest sigma"
+    definition = ("the largest left-moving wave between the struck end and bead at - 5 of the "
+                  f"noisy uniform chain n = {N1:g}, seed mean, against sigma (Spearman's "
+                  "correlation)")
+    gaps = not_measured("C6.12", "the gaps at the interface closing sooner under noise",
+                        "not measured yet: needs the gap-closing times at the interface against "
+                        "sigma (the gap detector on the noisy interfaces)")
+    ok = _measured(table)
+    back = (ok[ok["background"].astype(bool) & (ok["sigma"] > 0) & (n1_of(ok) == N1)]
+            if not ok.empty else ok)
+    if back.empty:
+        return [not_measured("C6.12", quantity, "no noisy uniform chain in the table",
+                             definition=definition), gaps]
+    size = back.assign(size=(back["v_refl"] / back["v_in"]).abs()).groupby("sigma")["size"].mean()
+    size = size.dropna()
+    if len(size) < 3:
+        return [not_measured("C6.12", quantity, f"{len(size)} sigma(s) with the noise waves "
+                             "measured; a trend needs 3", definition=definition), gaps]
+    rho = scipy.stats.spearmanr(size.index, size.to_numpy()).statistic
+    seen = size.iloc[-1] > SEEN
+    return [claim_row(
+        "C6.12", quantity, float(size.iloc[-1]), math.nan, math.nan,
+        f"> {SEEN:g} (noise waves appear), growing with sigma",
+        "reproduced" if seen and rho > 0 else "refuted",
+        f"{size.iloc[0]:.3g} at sigma/|dn| = {size.index[0]:g}, {size.iloc[-1]:.3g} at "
+        f"{size.index[-1]:g}; Spearman correlation with sigma {rho:.3f}", definition=definition),
+        gaps]
 
 
 #: The definitions of the two criteria's rows (C6.6).

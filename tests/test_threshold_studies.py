@@ -183,6 +183,10 @@ def test_the_size_comparison_finds_where_the_noise_waves_reach_the_effect():
     claims = perturbation.claims(table)
     size = claims[claims["quantity"].str.startswith("noise waves")].set_index("quantity")
     assert set(size["verdict"]) == {"reproduced"} and len(size) == 4
+    # the noise waves of the uniform chains appear and grow with sigma (C6.12)
+    waves = claims.query("claim == 'C6.12'")
+    assert list(waves["verdict"]) == ["reproduced", "not measured"]
+    assert waves["value"].iloc[0] == pytest.approx(0.4 * np.mean([0.95, 1.0, 1.05]))
     # a train that reached the chain's end is never weighed
     table.loc[table["background"], "end_reached"] = True
     found = perturbation.size_thresholds(table)
