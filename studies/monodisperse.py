@@ -108,20 +108,16 @@ def rebounding_beads(v, v0, threshold=REBOUND) -> int:
         Bead velocities at the end of a run, m/s.
     v0 : float
         Striker speed, m/s.
+    threshold : float
+        Backward speed over ``v0`` above which a bead counts.
     """
     v = np.asarray(v, dtype=float)
     return int(np.sum(v[:v.size // 2] < -threshold * v0))
 
 
 def rebound_decay(v, v0) -> dict:
-    """The exponential decay of the rebound speeds with bead number (module docstring).
-
-    Parameters
-    ----------
-    v : array_like, shape (N,)
-        Bead velocities at the end of a run, m/s.
-    v0 : float
-        Striker speed, m/s.
+    """The exponential decay of the rebound speeds with bead number (module docstring);
+    ``v`` and ``v0`` as in :func:`rebounding_beads`.
 
     Returns
     -------
