@@ -15,12 +15,12 @@ CAPTION = """Left: solitary-wave speed V against its peak bead velocity, uniform
 continuum V ∝ v_max^((n-2)/n) and the fitted exponent; right: reflection against the striker speed v₀."""
 
 
-def _label(series: str) -> str:
-    """The legend label of one series of :func:`studies.amplitude.series`."""
-    if series == "interface":
+def _label(dn: float) -> str:
+    """The legend label of one series of :func:`studies.amplitude.series` (``dn`` NaN: the
+    interface)."""
+    if np.isnan(dn):
         return r"interface $3.0 \to 2.5$: $E_{\mathrm{refl}}/E_{\mathrm{in}}$"
-    dn = series.split("= ")[1]
-    return rf"impurity $\delta n = {dn}$: $|v_{{\mathrm{{out}}}}/v_{{\mathrm{{in}}}}|$"
+    return rf"impurity $\delta n = {dn:+.2f}$: $|v_{{\mathrm{{out}}}}/v_{{\mathrm{{in}}}}|$"
 
 
 def compute(ctx) -> dict:
@@ -46,9 +46,9 @@ def plot(data, axes=None):
     speed.set(xscale="log", yscale="log", xlabel=r"peak bead velocity $v_{\max}$ (m/s)",
               ylabel=r"wave speed $V$ (m/s)", title=r"(a) $V \propto v_{\max}^{\,k}$, $n = 2.5$")
     speed.legend(loc="upper left")
-    for k, (name, column, rows) in enumerate(data["series"]):
+    for k, (_, column, rows, dn) in enumerate(data["series"]):
         reflection.plot(rows["v0"], rows[column], ls="none", marker=MARKERS[k % len(MARKERS)],
-                        color=PALETTE[(k + 1) % len(PALETTE)], label=_label(name))
+                        color=PALETTE[(k + 1) % len(PALETTE)], label=_label(dn))
     reflection.set(xscale="log", xlabel=r"striker speed $v_0$ (m/s)", ylabel="reflected share",
                    ylim=(0, None), title="(b) reflection against the striker speed")
     reflection.legend(loc="best")
@@ -60,7 +60,7 @@ def key(data) -> str:
     parts = [f"V ~ v_max^k: k = {law['k']:.4f} [{law['low']:.4f}, {law['high']:.4f}] against "
              f"the continuum's {law['expected']:.4f}" if law["ok"] else
              f"speed law not fitted ({law['note']})"]
-    for kind, column, rows in data["series"]:
+    for kind, column, rows, _ in data["series"]:
         if len(rows):
             values = rows[column].to_numpy(float)
             parts.append(f"{kind} {column} {np.nanmin(values):.3f} to {np.nanmax(values):.3f} "

@@ -90,7 +90,7 @@ def fit_speed_law(table: pd.DataFrame, *, level=0.95) -> dict:
 
 def summarize(table: pd.DataFrame) -> str:
     lines = []
-    for kind, column, rows in series(table):
+    for kind, column, rows, _ in series(table):
         values = ", ".join(f"{r.v0:g} m/s: {getattr(r, column):.4f}" for r in rows.itertuples())
         lines.append(f"{kind} ({column}) against the striker speed: {values}")
         finite = rows[column].dropna()
@@ -125,7 +125,7 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
     """
     # a table of failed rows lacks the measured columns: they are NaN here
     ok = successful(table, COLUMNS)
-    rows = [_claim_speed_dependence(series, kind, column) for kind, column, series in series(ok)]
+    rows = [_claim_speed_dependence(rows, kind, column, dn) for kind, column, rows, dn in series(ok)]
     if not rows:
         rows = [not_measured("A.1", f"{kind} {column}: (max - min) / mean over the striker "
                              "speeds", f"no successful {kind} point")
@@ -134,21 +134,22 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
 
 
 def series(table):
-    """``(label, column, rows)`` of each series against the striker speed: the interface, and
-    each impurity exponent (rows sorted by ``v0``)."""
+    """``(label, column, rows, dn)`` of each series against the striker speed: the interface
+    (``dn`` NaN), and each impurity exponent (rows sorted by ``v0``)."""
     found = []
     interface_rows = table[table["kind"] == "interface"]
     if not interface_rows.empty:
-        found.append(("interface", "E_refl_frac", interface_rows.sort_values("v0")))
+        found.append(("interface", "E_refl_frac", interface_rows.sort_values("v0"), np.nan))
     impurities = table[table["kind"] == "impurity"]
     n_imp = impurities["n_imp"] if "n_imp" in impurities else pd.Series(dtype=float)
     for value in sorted(n_imp.fillna(SATURATED_N_IMP).unique()):
         rows = impurities[np.isclose(n_imp.fillna(SATURATED_N_IMP), value)]
-        found.append((f"impurity dn = {value - IMPURITY_N:+.2f}", "v_ratio", rows.sort_values("v0")))
+        dn = value - IMPURITY_N
+        found.append((f"impurity dn = {dn:+.2f}", "v_ratio", rows.sort_values("v0"), dn))
     return found
 
 
-def _claim_speed_dependence(rows, kind, column) -> dict:
+def _claim_speed_dependence(rows, kind, column, dn) -> dict:
     quantity = f"{kind} {column}: (max - min) / mean over the striker speeds"
     rows = rows[np.isfinite(rows[column]) & np.isfinite(rows["v0"])
                 & np.isfinite(rows["energy_error"])]
@@ -169,7 +170,7 @@ def _claim_speed_dependence(rows, kind, column) -> dict:
     method = (f"criterion: a range above {DEPENDS:.0%} of the mean; interval: the range widened by "
               "twice the largest value error, each value off by at most twice its run's energy "
               "error; the measurement's own (pulse segmentation, peak finding) is not in the table")
-    if kind == f"impurity dn = {SATURATED_N_IMP - IMPURITY_N:+.2f}":
+    if np.isclose(dn, SATURATED_N_IMP - IMPURITY_N):
         return claim_row("A.1", quantity, spread, low, high, f"> {DEPENDS:g}", "not measured",
                          f"not informative: at dn = {SATURATED_N_IMP - IMPURITY_N:+.2f} the ratio "
                          "sits at the two-body limit s/(s + 2) whatever the speed (the claim is "

@@ -12,12 +12,13 @@ reflected; a lighter right-hand side reflects nothing, so this reads the heavier
 Each point also measures the right-hand quasi-particle itself, on a DOP853 run to ``t_refl``
 watched by the gap and collective-cluster detectors (:func:`interface_cluster`):
 ``m_excited``, the dissertation's definition (its §6.3): the mass of the beads of the second
-medium (bead ``at`` on) excited (overlap above 0.1% of the largest) at ``t_part_interface``,
+medium (mass m2, bead ``at + 1`` on; the interface bead ``at`` has mass m1 and the first
+contact of n2) excited (overlap above 0.1% of the largest there) at ``t_part_interface``,
 when the contact ``at - 1`` between the media first opens and the reflected and transmitted
 parts part; and ``m_cluster``, the heaviest collectively moving cluster
 (:class:`quasiparticle.CollectiveClusters`, its default settings) that starts at bead
-``at`` or the next, with ``m_cluster_right`` its beads of mass m2 (``at + 1`` on; bead ``at``
-has mass m1 and the first contact of n2); all over m1, NaN where none forms.
+``at`` or the next, with ``m_cluster_right`` its beads of mass m2; all over m1, NaN where
+none forms.
 
 The boundary between reflection and none is where the right-hand quasi-particle's mass
 equals m1: :func:`balance` finds, for each dn, the mass ratio at which the reflection sets
@@ -119,12 +120,13 @@ def interface_cluster(dn, mass_ratio, at, n_beads, t_end) -> dict:
     events = gaps.results.events
     opened = events.loc[(events["kind"] == "gap_open") & (events["contact"] == at - 1), "t"]
     if len(opened):
-        # the parting: the contact between the two media opens; the right-hand beads whose
-        # contacts are then pressed above 0.1% of the largest overlap are the quasi-particle
+        # the parting: the contact between the two media opens; the beads of mass m2 (bead
+        # at + 1 on; the interface bead at has mass m1) whose contacts are then pressed above
+        # 0.1% of the largest overlap there are the quasi-particle
         found["t_part"] = t_part = float(opened.min())
         overlaps = np.maximum(run.compressions(t_part), 0.0)
-        excited = excited_beads(np.where(np.arange(overlaps.size) >= at, overlaps, 0.0))
-        found["m_excited"] = float(chain.masses[at:][excited[at:]].sum()) / conv.mass
+        excited = excited_beads(np.where(np.arange(overlaps.size) >= at + 1, overlaps, 0.0))
+        found["m_excited"] = float(chain.masses[at + 1:][excited[at + 1:]].sum()) / conv.mass
     lives = clusters.clusters
     lives = lives[lives["first"].between(at, at + 1)] if len(lives) else lives
     if len(lives):
@@ -333,7 +335,8 @@ def _claim_quadrants(ok) -> list[dict]:
 ONSET_DEFINITION = (
     "the onset: where E_refl_frac rises through 1% along m2/m1 (the search's bracket, "
     "interpolated in log2 m2/m1); the quasi-particle there: the dissertation's (its §6.3), the "
-    "mass of the second medium's beads excited (overlap above 0.1% of the largest) when the "
+    "mass of the second medium's beads of mass m2 excited (overlap above 0.1% of the largest) "
+    "when the "
     "contact between the media first opens, the mean over the bracket's two points; "
     "the collective-cluster detector's reading in the note")
 

@@ -260,7 +260,7 @@ def _at(table, n_mean, eps):
 
 
 def claims(table: pd.DataFrame) -> pd.DataFrame:
-    """C7.1 to C7.4 (:mod:`studies.claims`)."""
+    """C7.1 to C7.4 and C7.7 (:mod:`studies.claims`)."""
     rows = []
     decays = _decays(table)
     in_range = decays[decays["eps"] <= LAW_EPS]
@@ -305,16 +305,17 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
 
 
 def _claim_overtaken(table) -> dict:
-    """C7.7: the share of runs at the dissertation's example (n_mean 2.5, eps 0.04, its Fig.
-    7.2) whose leading pulse is overtaken by the trail within the chain (``x_overtake``)."""
-    quantity = "share of runs at n_mean 2.5, eps 0.04 whose leading pulse is overtaken"
+    """C7.7: the share of runs at eps 0.04 (the dissertation's example, its Fig. 7.2, is
+    n_mean 2.5 at that eps) whose leading pulse is overtaken by the trail within the chain
+    (``x_overtake``)."""
+    quantity = "share of runs at eps 0.04 whose leading pulse is overtaken"
     definition = ("x_overtake: where a two-line fit of log E(x) beats one line, the second "
                   "falling slower, after the pulse lost at least 10% in log E "
                   "(studies/decay.py)")
     runs = _decays(table)
-    runs = runs[np.isclose(runs["n_mean"], 2.5) & np.isclose(runs["eps"], 0.04)]
+    runs = runs[np.isclose(runs["eps"], 0.04)]
     if runs.empty:
-        return not_measured("C7.7", quantity, "no decay runs at n_mean 2.5, eps 0.04",
+        return not_measured("C7.7", quantity, "no decay runs at eps 0.04",
                             definition=definition)
     overtaken = np.isfinite(runs["x_overtake"].astype(float))
     low, high = _binomial_interval(int(overtaken.sum()), len(runs))
@@ -322,7 +323,8 @@ def _claim_overtaken(table) -> dict:
     return claim_row(
         "C7.7", quantity, float(overtaken.mean()), low, high, "overtaken at some bead",
         "reproduced" if overtaken.any() else "refuted",
-        f"{int(overtaken.sum())} of {len(runs)} runs; "
+        f"{int(overtaken.sum())} of {len(runs)} runs (n_mean "
+        f"{', '.join(f'{n:g}' for n in sorted(runs['n_mean'].unique()))}); "
         + (f"at beads {', '.join(f'{x:.0f}' for x in where)}; " if len(where) else "")
         + f"interval: Wilson 95%; chains of {runs['n_beads'].max():g} beads",
         definition=definition)
@@ -445,12 +447,13 @@ def summarize(table: pd.DataFrame) -> str:
         lines.append(trusted.pivot_table(index="n_mean", columns="eps", values="gamma").to_string(
             float_format=lambda x: f"{x:.3g}"))
     try:
-        f = fit_law(table)
+        f = fit_law(table, cut=LOG_GAMMA_CUT)
     except ValueError as err:
         lines.append(f"no law fit: {err}")
     else:
         lines.append(
-            f"law on eps {f['eps_range'][0]:g} .. {f['eps_range'][1]:g}: log gamma = alpha log eps "
+            f"law on eps {f['eps_range'][0]:g} .. {f['eps_range'][1]:g}, log gamma > "
+            f"{LOG_GAMMA_CUT:g}: log gamma = alpha log eps "
             f"+ B n_mean + C with alpha = {f['alpha']:.3f} [{f['alpha_low']:.3f}, "
             f"{f['alpha_high']:.3f}], B = {f['B']:.3f} [{f['B_low']:.3f}, {f['B_high']:.3f}], "
             f"C = {f['C']:.3f} [{f['C_low']:.3f}, {f['C_high']:.3f}] (95%; {f['points']} runs, "

@@ -619,7 +619,7 @@ def transmitted(rows: pd.DataFrame) -> pd.Series:
     """Which ``rows`` carry transmitted quantities measured inside the chain: ``end_reached``
     False (a row without the flag, from before it was recorded, is not trusted)."""
     flag = rows["end_reached"] if "end_reached" in rows else pd.Series(np.nan, index=rows.index)
-    return flag.map(lambda f: f is False or f == 0).astype(bool)
+    return flag.map(lambda f: not pd.isna(f) and f == 0).astype(bool)
 
 
 def _point(ok, n1, n2):
@@ -778,10 +778,12 @@ def _claim_no_delay(ok) -> dict:
                   f"reached the interface with the part wholly {MARGIN} beads clear of it "
                   "(half its energy), in bead transits of n = 3.0")
     row, up = _point(ok, 3.0, 2.5), _point(ok, 3.0, 3.5)
-    if row is None or not np.isfinite(row.get("refl_delay", math.nan)):
-        return not_measured("C6.8", quantity, "no point (3.0, 2.5) with its departures in the "
-                            "table", definition=definition)
-    later = float(np.nanmax([row["refl_delay"], row["second_delay"]]))
+    delays = [float(row.get(k, math.nan)) for k in ("refl_delay", "second_delay")] \
+        if row is not None else [math.nan, math.nan]
+    if not all(np.isfinite(delays)) or not transmitted(row.to_frame().T).iloc[0]:
+        return not_measured("C6.8", quantity, "no point (3.0, 2.5) with both departures "
+                            "measured inside the chain", definition=definition)
+    later = max(delays)
     contrast = ("" if up is None else f"; at 3.0 -> 3.5 they leave after "
                 f"{up.get('refl_delay', math.nan):.1f} and {up.get('second_delay', math.nan):.1f}")
     return claim_row(
@@ -799,7 +801,7 @@ def _claim_sequence(ok) -> dict:
                   "again, an isolated collision of beads 49 and 50; frozen until t4, contact 50 "
                   "closes (bead 50 the striker); t5 contact 48 closes; value: the collision's "
                   "relative departure from an exchange of velocities")
-    expected = (f"the order t1 < t2 < t3 < t4 < t5, bead 50 moving backwards before t3, an "
+    expected = (f"the order t1 <= t2 < t3 < t4 < t5, bead 50 moving backwards before t3, an "
                 f"exchange of velocities (departure < {EXCHANGE_TOLERANCE:g}), bead 50 moving "
                 "right at t4")
     row = _point(ok, 3.0, 3.5)
@@ -812,9 +814,11 @@ def _claim_sequence(ok) -> dict:
     steps = ", ".join(f"{k} = {(t - times[0]) / transit:.1f}" for k, t in
                       zip(("t1", "t2", "t3", "t3'", "t4", "t5"), times, strict=True)
                       if np.isfinite(t))
+    # t2 is t1 itself where nothing happens between them (frozen at once)
+    steps = np.diff(times)
     checks = {
         "every event happens": all(np.isfinite(times)),
-        "in order": all(np.isfinite(times)) and all(np.diff(times) > 0),
+        "in order": all(np.isfinite(times)) and steps[0] >= 0 and all(steps[1:] > 0),
         "bead 50 moves backwards and bead 49 forwards before the collision":
             row["v_right_before"] < 0 < row["v_left_before"],
         "an isolated two-body collision": row["isolated"] == 1.0,

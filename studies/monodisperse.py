@@ -58,6 +58,7 @@ QUICK_EXPONENTS = (2.5, 3.0, 4.0)
 COLUMNS = ("n", "n_beads", "convention", "V_peak", "V_fit", "V_continuum", "V_rel_error",
            "v_max", "v_max_over_v0", "L_fit", "L_excited", "L_continuum", "misfit", "rebounding",
            "rebounding_1pc", "rebounding_001pc", "rebound_rate", "rebound_rate_err", "rebound_r2",
+           "rebound_fitted",
            "energy_error", "status", "wall_time")
 #: The unit convention of every row (docs/model.md §2).
 CONVENTION = sim.DISSERTATION_SI.name
@@ -122,18 +123,19 @@ def rebound_decay(v, v0) -> dict:
     Returns
     -------
     dict
-        ``rebound_rate`` (per bead), ``rebound_rate_err``, ``rebound_r2``; NaN with fewer
-        than three beads to fit.
+        ``rebound_rate`` (per bead), ``rebound_rate_err``, ``rebound_r2`` (NaN with fewer
+        than three beads to fit) and ``rebound_fitted``, the beads fitted.
     """
     speeds = -np.asarray(v, dtype=float)[1:REBOUND_FIT + 1] / v0
     moving = speeds > REBOUND_FLOOR
     # the contiguous run of rebounding beads from bead 1
     count = int(np.argmin(moving)) if not moving.all() else moving.size
     if count < 3:
-        return {"rebound_rate": math.nan, "rebound_rate_err": math.nan, "rebound_r2": math.nan}
+        return {"rebound_rate": math.nan, "rebound_rate_err": math.nan, "rebound_r2": math.nan,
+                "rebound_fitted": count}
     fit = scipy.stats.linregress(np.arange(1, count + 1), np.log(speeds[:count]))
     return {"rebound_rate": float(-fit.slope), "rebound_rate_err": float(fit.stderr),
-            "rebound_r2": float(fit.rvalue ** 2)}
+            "rebound_r2": float(fit.rvalue ** 2), "rebound_fitted": count}
 
 
 def run_point(*, n, n_beads=None, v0=None) -> dict:
@@ -320,14 +322,16 @@ def _claims_rebound(ok) -> list[dict]:
         answers.append(not_measured("C5.1", decay_q, "no rebound speeds fitted in the table",
                                     definition=decay_d))
     else:
-        half = scipy.stats.t.ppf((1 + CONFIDENCE) / 2, REBOUND_FIT - 2) * err
+        fitted = r.get("rebound_fitted", math.nan)
+        fitted = int(fitted) if np.isfinite(fitted) else REBOUND_FIT
+        half = scipy.stats.t.ppf((1 + CONFIDENCE) / 2, fitted - 2) * err
         exponential = r2 >= EXPONENTIAL_R2 and rate - half > 0
         answers.append(claim_row(
             "C5.1", decay_q, rate, rate - half, rate + half,
             f"> 0, exponential (R² >= {EXPONENTIAL_R2:g})",
             "reproduced" if exponential else "differs",
-            f"R² = {r2:.5f}; each bead rebounds {math.exp(-rate):.3g} times as fast as the one "
-            "before", definition=decay_d))
+            f"R² = {r2:.5f} over {fitted} beads; each bead rebounds {math.exp(-rate):.3g} times "
+            "as fast as the one before", definition=decay_d))
     return answers
 
 
@@ -453,8 +457,9 @@ def _claim_speed(ok) -> dict:
         "C5.4", quantity, error[worst], error.min(), error.max(),
         "good agreement (no number): the speed's error well below the model's own departure in "
         "wavelength", "reproduced" if better else "differs",
-        f"|error| grows with n (Spearman {rho:.3f}) from {error[0]:.2g} at n = {n[0]:g} to "
-        f"{error[worst]:.3g} at n = {n[worst]:g}; the wavelength departs by {shape[worst]:.2g} "
+        f"|error| {'grows' if rho > 0 else 'falls' if rho < 0 else 'is flat'} with n (Spearman "
+        f"{rho:.3f}): {error[0]:.2g} at n = {n[0]:g}, largest {error[worst]:.3g} at n = "
+        f"{n[worst]:g}; the wavelength departs by {shape[worst]:.2g} "
         f"there; from the peak's travel the largest error is {np.nanmax(peak):.3g}",
         definition=definition)
 

@@ -79,7 +79,7 @@ Z_CAP = 1e6
 #: What the dissertation claims (C6.6): the dn > 0 threshold ~1%, the dn < 0 one beyond 5%.
 CLAIMED_UP = 0.01
 CLAIMED_DOWN = 0.05
-COLUMNS = ("n1", "dn", "sigma", "seed", "background", "noise", "E_refl_frac", "E_trans_frac",
+COLUMNS = ("n1", "dn", "sigma", "seed", "background", "noise", "E_refl", "E_refl_frac", "E_trans_frac",
            "end_reached", "v_in", "v_refl", "peak_trans_2", "energy_error", "status", "wall_time")
 #: The unit convention of every row (docs/model.md §2).
 CONVENTION = sim.DISSERTATION_SI.name
@@ -394,10 +394,13 @@ EFFECTS = {"reflected pulse": ("reflected", False), "second transmitted pulse": 
 
 
 def _effect_values(rows: pd.DataFrame, column: str, transmitted: bool) -> np.ndarray:
-    """``column`` of ``rows`` (``"reflected"``: ``|v_refl / v_in|``), NaN where a transmitted
-    quantity was measured after energy reached the chain's end."""
+    """``column`` of ``rows`` (``"reflected"``: ``|v_refl / v_in|``, 0 where no reflected wave
+    formed), NaN where a transmitted quantity was measured after energy reached the chain's
+    end."""
     if column == "reflected":
         values = (rows["v_refl"] / rows["v_in"]).abs()
+        if "E_refl" in rows:   # E_refl is 0 exactly where no reflected wave formed
+            values = values.where(rows["E_refl"] != 0, 0.0)
     else:
         values = rows[column].astype(float)
     if transmitted:
@@ -545,7 +548,7 @@ def _claims_noise_waves(table) -> list[dict]:
     if back.empty:
         return [not_measured("C6.12", quantity, "no noisy uniform chain in the table",
                              definition=definition), gaps]
-    size = back.assign(size=(back["v_refl"] / back["v_in"]).abs()).groupby("sigma")["size"].mean()
+    size = back.assign(size=_effect_values(back, "reflected", False)).groupby("sigma")["size"].mean()
     size = size.dropna()
     if len(size) < 3:
         return [not_measured("C6.12", quantity, f"{len(size)} sigma(s) with the noise waves "
@@ -591,7 +594,9 @@ def _claims_by_size(table) -> list[dict]:
             verdict = ("not measured" if r.sigma_high > claimed else
                        "differs" if up else "refuted")
         elif r.survival == "everywhere":
-            verdict = ("reproduced" if not up and r.sigma_low > claimed else "not measured")
+            # above the claim at every sigma measured: beyond ~1% for dn > 0, as claimed for dn < 0
+            verdict = ("reproduced" if not up else "differs") if r.sigma_low > claimed else \
+                "not measured"
         elif up:
             verdict = "reproduced" if r.sigma_low <= claimed <= r.sigma_high else "differs"
         else:
