@@ -304,9 +304,14 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
 def _claim_quadrants(ok) -> list[dict]:
     """C6.13: the reflection of two quadrants of the map, each by its extreme row: the least
     reflection at dn > 0, m2 > m1 (claimed: reflection everywhere) and the most at m2 < m1,
-    dn >= 0 (claimed: almost none); "reflection" is ``E_refl_frac`` above :data:`ONSET`."""
+    dn >= 0 (claimed: almost none); "reflection" is ``E_refl_frac`` above :data:`ONSET`.
+
+    The map's own points (one per octave of m2/m1, :data:`GRID_RATIO`, as a plotted map
+    samples it) are judged first; where they hold but the search's refined points near an
+    onset do not, the claim "differs": it holds only from that onset on."""
     definition = (f"E_refl_frac of every successful point in the quadrant (its extreme "
-                  f"row), reflection counted above {ONSET:g} as for the onsets")
+                  f"row), reflection counted above {ONSET:g} as for the onsets; the map's "
+                  "points one per octave of m2/m1, the search's refined points beside them")
     quadrants = (
         ("the least E_refl_frac at dn > 0, m2 > m1", (ok["dn"] > 0) & (ok["mass_ratio"] > 1),
          "min", f"> {ONSET:g} everywhere (reflection at every dn)"),
@@ -319,15 +324,27 @@ def _claim_quadrants(ok) -> list[dict]:
             rows.append(not_measured("C6.13", quantity, "no successful point in the quadrant",
                                      definition=definition))
             continue
-        value = float(part["E_refl_frac"].agg(extreme))
-        holds = value > ONSET if extreme == "min" else value <= ONSET
-        where = part.loc[part["E_refl_frac"].idxmin() if extreme == "min"
-                         else part["E_refl_frac"].idxmax()]
-        rows.append(claim_row(
-            "C6.13", quantity, value, math.nan, math.nan, expected,
-            "reproduced" if holds else "refuted",
-            f"{len(part)} points; the extreme at dn = {where['dn']:+.2f}, m2/m1 = "
-            f"{_ratio(where['mass_ratio'])}", definition=definition))
+        on_map = part[np.isclose(np.log2(part["mass_ratio"].astype(float)) % 1.0, 0.0)
+                      | np.isclose(np.log2(part["mass_ratio"].astype(float)) % 1.0, 1.0)]
+
+        def held(rows, extreme=extreme):
+            value = float(rows["E_refl_frac"].agg(extreme))
+            return value > ONSET if extreme == "min" else value <= ONSET
+
+        pick = part["E_refl_frac"].idxmin() if extreme == "min" else part["E_refl_frac"].idxmax()
+        where = part.loc[pick]
+        value = float(where["E_refl_frac"])
+        note = (f"{len(part)} points ({len(on_map)} on the map's grid); the extreme at dn = "
+                f"{where['dn'] + 0.0:+.2f}, m2/m1 = {_ratio(where['mass_ratio'])}")
+        if held(part):
+            verdict = "reproduced"
+        elif len(on_map) and held(on_map):
+            verdict = "differs"
+            note += "; every point of the map's grid holds, the refined points near the onset not"
+        else:
+            verdict = "refuted"
+        rows.append(claim_row("C6.13", quantity, value, math.nan, math.nan, expected, verdict,
+                              note, definition=definition))
     return rows
 
 

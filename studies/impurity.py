@@ -395,7 +395,8 @@ def claims(table: pd.DataFrame) -> pd.DataFrame:
 #: How the synchrony is read (C6.11).
 SYNCHRONY_DEFINITION = ("asynchrony: the largest spread of the s + 1 impurity beads' velocities "
                         "at a step end while they move forward, over their largest mean speed; "
-                        "its trend along dn < 0: Spearman's rank correlation with dn")
+                        "its trend along dn < 0: Kendall's rank correlation with dn (an exact "
+                        "test for few points)")
 #: Velocities within this share of each other are indistinguishable on a plot (C6.11's
 #: "synchronised"), and beyond this share plainly asymmetric.
 SYNCHRONISED, ASYMMETRIC = 0.01, 0.1
@@ -409,12 +410,12 @@ def _synchrony_claims(ok) -> list[dict]:
         if "asynchrony" in ok else ok.iloc[:0]
     for (n, s), group in measured.groupby(["n", "s"]):
         group = group.sort_values("dn").drop_duplicates("dn")
-        quantity = f"Spearman correlation of the asynchrony with dn < 0 (n = {n:g}, s = {s})"
+        quantity = f"rank correlation of the asynchrony with dn < 0 (n = {n:g}, s = {s})"
         if len(group) < 3:
             rows.append(not_measured("C6.11", quantity, f"{len(group)} dn < 0 measured; a trend "
                                      "needs 3", definition=SYNCHRONY_DEFINITION))
             continue
-        test = scipy.stats.spearmanr(group["dn"], group["asynchrony"])
+        test = scipy.stats.kendalltau(group["dn"], group["asynchrony"])
         ends = (f"{group['asynchrony'].iloc[0]:.3g} at dn = {group['dn'].iloc[0]:+.2f}, "
                 f"{group['asynchrony'].iloc[-1]:.3g} at {group['dn'].iloc[-1]:+.2f}")
         verdict = ("reproduced" if test.statistic > 0 and test.pvalue < 0.05 else

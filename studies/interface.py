@@ -815,10 +815,10 @@ def _claim_sequence(ok) -> dict:
                       zip(("t1", "t2", "t3", "t3'", "t4", "t5"), times, strict=True)
                       if np.isfinite(t))
     # t2 is t1 itself where nothing happens between them (frozen at once)
-    steps = np.diff(times)
+    intervals = np.diff(times)
     checks = {
         "every event happens": all(np.isfinite(times)),
-        "in order": all(np.isfinite(times)) and steps[0] >= 0 and all(steps[1:] > 0),
+        "in order": all(np.isfinite(times)) and intervals[0] >= 0 and all(intervals[1:] > 0),
         "bead 50 moves backwards and bead 49 forwards before the collision":
             row["v_right_before"] < 0 < row["v_left_before"],
         "an isolated two-body collision": row["isolated"] == 1.0,

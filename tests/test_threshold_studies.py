@@ -425,14 +425,18 @@ def test_the_impurity_beads_synchronise_as_dn_falls():
     # a spread of the impurity beads' velocities that vanishes towards dn = -1.5
     table["asynchrony"] = np.where(table["dn"] < 0, 1.5 * np.exp(6 * table["dn"]), np.nan)
     rows = impurity.claims(table).query("claim == 'C6.11'").set_index("quantity")
-    trend = rows[rows.index.str.startswith("Spearman")]
-    assert len(trend) == 4 and (trend["verdict"] == "reproduced").all()
+    trend = rows[rows.index.str.startswith("rank correlation")]
+    four = trend.index.str.contains("n = 4,")
+    assert len(trend) == 4 and (trend.loc[four, "verdict"] == "reproduced").all()
+    # n = 3 reaches three dn < 0 only (n_imp > 2.05): an exact test cannot decide on three
+    assert (trend.loc[~four, "verdict"] == "not measured").all()
     example = rows.loc["asynchrony at dn = -1.5 and -0.25 (n = 4, s = 1)"]
     assert example["verdict"] == "reproduced" and example["value"] == pytest.approx(1.5 * math.exp(-9))
     # beads that drift apart as dn falls refute it
     table["asynchrony"] = np.where(table["dn"] < 0, 0.5 - table["dn"], np.nan)
     rows = impurity.claims(table).query("claim == 'C6.11'").set_index("quantity")
-    assert (rows.loc[rows.index.str.startswith("Spearman"), "verdict"] == "refuted").all()
+    trend = rows[rows.index.str.startswith("rank correlation")]
+    assert (trend.loc[trend.index.str.contains("n = 4,"), "verdict"] == "refuted").all()
     assert rows.loc["asynchrony at dn = -1.5 and -0.25 (n = 4, s = 1)", "verdict"] == "differs"
 
 
