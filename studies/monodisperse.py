@@ -247,7 +247,8 @@ def summarize(table: pd.DataFrame) -> str:
 
 
 #: What the claims expect: the rebounding beads at n = 2.5 (C5.1, "~5"), and an exponential
-#: decay of the rebound speeds (a line through ln |v_i| with R² at least ``EXPONENTIAL_R2``).
+#: decay of the rebound speeds (a line through the logarithm of the rebound speeds with R² at
+#: least ``EXPONENTIAL_R2``).
 REBOUND_N = 2.5
 REBOUND_CLAIMED = 5
 EXPONENTIAL_R2 = 0.99

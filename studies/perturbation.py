@@ -8,7 +8,9 @@ are measured as :func:`studies.interface.run_point` does. Noise alone makes wave
 every noisy interface has a background: the uniform chain n1 with the same absolute noise
 and seeds, run once per ``(n1, |dn|)``.
 
-Two criteria say up to which sigma an interface's phenomena survive.
+Two criteria say up to which sigma an interface's phenomena survive. The noise-free
+interface (sigma = 0, one seed: it is deterministic) runs beside the noisy ones as the
+reference (a reference, not a noise level: the thresholds are read from the noisy sigmas).
 
 - **The size comparison** (the dissertation's, its §6.5; :func:`size_thresholds`): the
   phenomena survive while the waves the noise makes are smaller than the effect. The effect
@@ -17,23 +19,18 @@ Two criteria say up to which sigma an interface's phenomena survive.
   delayed secondary pulse for dn > 0, the multipulse's second for dn < 0); the noise waves'
   size is the same quantity in the noisy uniform chain (the largest left-moving wave, and
   the second pulse behind the leading one), the mean over the seeds. The threshold lies
-  where their ratio rises through 1, between the two sigmas measured around it. The noise-free
-interface (sigma = 0, one seed: it is deterministic) runs beside them as the reference (a
-reference, not a noise level: the survival threshold is read from the noisy sigmas).
-
+  where their ratio rises through 1, between the two sigmas measured around it.
 - **Detectability** (a criterion of this project's): at each sigma the reflection stands out
-while the z-score of the interface's excess,
-
-    z = (mean signal - mean background) / (se_signal + se_background),
-
-exceeds :data:`LEVEL` = 2 (the standard errors of the seeds' means, added: a conservative
-combined error, the one the figure draws). The survival threshold is where z falls through
-2: an adaptive search (:mod:`studies.search`, a :class:`~studies.search.Crossing`) along
-``log10(sigma)`` from the coarse sigmas :data:`SIGMAS` (0.0025 .. 0.4, sigma relative to
-``|dn|``) until the crossing is bracketed to :data:`RESOLUTION` = 0.05 in ``log10(sigma)``,
-i.e. by two sigmas a factor ``10**0.05 = 1.12`` apart (a relative resolution: the claims
-are ~1% for dn > 0 and > 5% for dn < 0). :func:`thresholds` reads the bracket and adds a
-bootstrap interval over the seeds.
+  while the z-score of the interface's excess, ``z = (mean signal - mean background) /
+  (se_signal + se_background)``, exceeds :data:`LEVEL` = 2 (the standard errors of the
+  seeds' means, added: a conservative combined error, the one the figure draws). The
+  threshold is where z falls through 2: an adaptive search (:mod:`studies.search`, a
+  :class:`~studies.search.Crossing`) along ``log10(sigma)`` from the coarse sigmas
+  :data:`SIGMAS` (0.0025 .. 0.4, sigma relative to ``|dn|``) until the crossing is bracketed
+  to :data:`RESOLUTION` = 0.05 in ``log10(sigma)``, i.e. by two sigmas a factor
+  ``10**0.05 = 1.12`` apart (a relative resolution: the claims are ~1% for dn > 0 and > 5%
+  for dn < 0). :func:`thresholds` reads the bracket and adds a bootstrap interval over the
+  seeds.
 """
 
 from __future__ import annotations
