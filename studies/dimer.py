@@ -56,6 +56,9 @@ COLUMNS = ("n_a", "n_b", "dn", "n_beads", "convention", "gamma", "gamma_err", "E
 CONVENTION = sim.DISSERTATION_SI.name
 #: The dissertation's minima: n_a -> the n_b it names.
 CLAIMED_MINIMA = {2.5: 2.635, 4.0: 5.0}
+#: The decimals the dissertation states them to: a claimed 5.0 stands for 4.95 .. 5.05, so a
+#: measured minimum is compared with that span, not with the point 5.000.
+CLAIMED_DECIMALS = {2.5: 3, 4.0: 1}
 
 
 def run_point(*, n_a, n_b, n_beads=N_BEADS) -> dict:
@@ -233,14 +236,16 @@ def _claim_minima(ok, found, n_a, claimed, first) -> list[dict]:
             note += f"; the minimum nearest {claimed} is number {nearest + 1} at dn > 0"
         m = positive.iloc[rank]
         low, high = n_a + m["dn_low"], n_a + m["dn_high"]
+        half = 0.5 * 10.0 ** -CLAIMED_DECIMALS[n_a]
         if not m["resolved"]:
             verdict = "not measured"
         else:
-            verdict = "reproduced" if low <= claimed <= high else "differs"
+            verdict = "reproduced" if low <= claimed + half and claimed - half <= high else "differs"
         distance = "" if verdict != "differs" else \
             f"; {abs(n_a + m['dn_min'] - claimed):.4f} from the claim"
         rows.append(claim_row("C7.6", f"n_b of {where}", n_a + m["dn_min"], low, high,
-                              f"{claimed}", verdict,
+                              f"{claimed:.{CLAIMED_DECIMALS[n_a]}f} (to its stated decimals: "
+                              f"{claimed - half:g} .. {claimed + half:g})", verdict,
                               f"minimum {rank + 1} of {len(positive)} at dn > 0; " + note + distance))
     negative = here[here["dn_min"] < 0]
     if scanned["dn"].min() >= 0:

@@ -127,6 +127,11 @@ def test_c7_6_judges_the_second_positive_minimum_of_n_a_4():
     row = more.set_index("quantity").loc[second]
     assert row["verdict"] == "differs" and row["value"] == pytest.approx(4.7, abs=0.01)
     assert "nearest 5.0 is number 3" in row["note"]
+    # the claim is 5.0 to one decimal: a minimum at 5.03 is it, one at 5.08 is not
+    near = dimer.claims(dimer_table((4.4, 5.03), n_a=4.0, span=(4.01, 5.2)))
+    assert near.set_index("quantity").loc[second, "verdict"] == "reproduced"
+    off = dimer.claims(dimer_table((4.4, 5.08), n_a=4.0, span=(4.01, 5.2)))
+    assert off.set_index("quantity").loc[second, "verdict"] == "differs"
     # one minimum only: there is no second
     one = dimer.claims(dimer_table((4.4,), n_a=4.0, span=(4.01, 5.2)))
     assert one.set_index("quantity").loc[second, "verdict"] == "refuted"
