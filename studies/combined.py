@@ -111,19 +111,16 @@ def interface_cluster(dn, mass_ratio, at, n_beads, t_end) -> dict:
     """
     found = dict.fromkeys(("m_excited", "m_cluster", "m_cluster_right", "t_part"), math.nan)
     conv = sim.DISSERTATION_SI
-    mass2 = None if mass_ratio == 1.0 else mass_ratio * conv.mass
-    chain, state = conv.scene("interface", n1=N1, n2=N1 + dn, at=at, mass2=mass2,
-                              n_beads=n_beads)
+    chain, state = interface.interface_scene(N1, N1 + dn, at, n_beads, mass_ratio, conv)
     gaps, clusters = GapEvents(), CollectiveClusters()
     run = sim.simulate(chain, state, t_end, method="DOP853", rtol=1e-9,
                        observers=[gaps, clusters], max_steps=interface.MAX_STEPS)
-    events = gaps.results.events
-    opened = events.loc[(events["kind"] == "gap_open") & (events["contact"] == at - 1), "t"]
-    if len(opened):
-        # the parting: the contact between the two media opens; the beads of mass m2 (bead
-        # at + 1 on; the interface bead at has mass m1) whose contacts are then pressed above
-        # 0.1% of the largest overlap there are the quasi-particle
-        found["t_part"] = t_part = float(opened.min())
+    # the parting is t1 of the interface's gap sequence: the contact between the media opens
+    t_part = interface.gap_sequence(gaps.results.events, run.velocities, at)["t_open"]
+    if np.isfinite(t_part):
+        # the beads of mass m2 (bead at + 1 on; the interface bead at has mass m1) whose
+        # contacts are then pressed above 0.1% of the largest overlap there
+        found["t_part"] = t_part
         overlaps = np.maximum(run.compressions(t_part), 0.0)
         excited = excited_beads(np.where(np.arange(overlaps.size) >= at + 1, overlaps, 0.0))
         found["m_excited"] = float(chain.masses[at + 1:][excited[at + 1:]].sum()) / conv.mass

@@ -162,11 +162,7 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="blanes_moan", v0=None, mass
         raise ValueError(f"at must leave room for the pulses on both sides; got at={at}, "
                          f"n_beads={n_beads}")
     conv = sim.DISSERTATION_SI if v0 is None else sim.DISSERTATION_SI.with_striker(v0)
-    if not mass_ratio > 0:
-        raise ValueError(f"mass_ratio must be a positive mass ratio; got {mass_ratio}")
-    mass2 = None if mass_ratio == 1.0 else float(mass_ratio) * conv.mass
-    chain, state = conv.scene("interface", n1=float(n1), n2=float(n2), at=int(at), mass2=mass2,
-                              n_beads=int(n_beads))
+    chain, state = interface_scene(n1, n2, at, n_beads, mass_ratio, conv)
     if noise:
         chain = noisy_chain(chain, noise, seed)
     started = time.perf_counter()
@@ -229,6 +225,16 @@ def run_point(*, n1, n2, at=50, n_beads=150, method="blanes_moan", v0=None, mass
             "end_reached": end_reached, "v_in": v_in, "v_refl": v_refl, **delays, **sequence,
             "energy_error": float(abs(run.energy_error_max)), "status": run.status.value,
             "wall_time": time.perf_counter() - started}
+
+
+def interface_scene(n1, n2, at, n_beads, mass_ratio=1.0, conv=sim.DISSERTATION_SI):
+    """The chain and struck state of one interface as :func:`run_point` builds it (beads
+    ``at + 1`` on of ``mass_ratio`` times the convention's mass), in ``conv``."""
+    if not mass_ratio > 0:
+        raise ValueError(f"mass_ratio must be a positive mass ratio; got {mass_ratio}")
+    mass2 = None if mass_ratio == 1.0 else float(mass_ratio) * conv.mass
+    return conv.scene("interface", n1=float(n1), n2=float(n2), at=int(at), mass2=mass2,
+                      n_beads=int(n_beads))
 
 
 def noisy_chain(chain, noise, seed):
@@ -622,6 +628,11 @@ def transmitted(rows: pd.DataFrame) -> pd.Series:
     return flag.map(lambda f: not pd.isna(f) and f == 0).astype(bool)
 
 
+def _inside(row) -> bool:
+    """Whether one row's train was measured inside the chain (:func:`transmitted`)."""
+    return bool(transmitted(row.to_frame().T).iloc[0])
+
+
 def _point(ok, n1, n2):
     """The successful row at (n1, n2) with a measured incoming pulse, or None."""
     found = ok[np.isclose(ok["n1"], n1) & np.isclose(ok["n2"], n2) & np.isfinite(ok["E_in"])
@@ -647,7 +658,7 @@ def _claim_increasing(ok) -> list[dict]:
                 not_measured("C6.1", secondary_q, why, definition=secondary_d)]
     band = (WEAKER / WEAKER_FACTOR, WEAKER * WEAKER_FACTOR)
     expected = f"~{WEAKER:g} (an order of magnitude: {band[0]:.3g} .. {band[1]:.3g})"
-    inside = bool(transmitted(row.to_frame().T).iloc[0])
+    inside = _inside(row)
     share = row["E_trans_frac"] if inside else math.nan
     parts = f"E_refl_frac = {row['E_refl_frac']:.3g}, E_trans_frac = {share:.3g}"
     caveat = ("no interval: one run, whose peak velocities have no resolution estimate; "
@@ -694,7 +705,7 @@ def _claim_decreasing(ok) -> dict:
               "rectangular block are not measured by the table")
     if not frac > SIGNIFICANT:
         verdict, why = "refuted", f"no significant reflection (E_refl_frac <= {SIGNIFICANT:g})"
-    elif not transmitted(row.to_frame().T).iloc[0] or not np.isfinite(n_trans):
+    elif not _inside(row) or not np.isfinite(n_trans):
         verdict, why = "not measured", ("a significant reflection, but the train was not "
                                         "measured inside the chain (end_reached)")
     elif n_trans >= 2:
@@ -780,7 +791,7 @@ def _claim_no_delay(ok) -> dict:
     row, up = _point(ok, 3.0, 2.5), _point(ok, 3.0, 3.5)
     delays = [float(row.get(k, math.nan)) for k in ("refl_delay", "second_delay")] \
         if row is not None else [math.nan, math.nan]
-    if not all(np.isfinite(delays)) or not transmitted(row.to_frame().T).iloc[0]:
+    if not all(np.isfinite(delays)) or not _inside(row):
         return not_measured("C6.8", quantity, "no point (3.0, 2.5) with both departures "
                             "measured inside the chain", definition=definition)
     later = max(delays)

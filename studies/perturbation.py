@@ -116,8 +116,7 @@ def noisy_interface_chain(*, dn, sigma, seed, at=50, n_beads=150):
     (sim.Chain, sim.State)
         The noisy chain (SI convention) and the struck state (0.11 m/s at bead 0).
     """
-    chain, state = sim.DISSERTATION_SI.scene("interface", n1=N1, n2=N1 + dn, at=at,
-                                             n_beads=n_beads)
+    chain, state = interface.interface_scene(N1, N1 + dn, at, n_beads)
     return interface.noisy_chain(chain, sigma * abs(dn), seed), state
 
 
