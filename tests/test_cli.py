@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 
 import sim
-from qp.cli import build_parser, main
+from qp_cli.cli import build_parser, main
 
 
 def test_demo_prints_a_summary_and_writes_a_png(tmp_path, capsys):

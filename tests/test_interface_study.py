@@ -9,7 +9,7 @@ import pandas as pd
 import pytest
 
 import sim
-from qp.cli import main as qp_main
+from qp_cli.cli import main as qp_main
 from studies import interface
 from studies.claims import CLAIMS
 from studies.tables import read_table, write_table

@@ -1,9 +1,10 @@
 """The layer rule: each package imports only the packages below it.
 
 ``sim`` (the engine) < ``quasiparticle`` (the analysis) < ``studies`` < ``paper_figures`` <
-``qp`` (the command line). Every import counts, at the top of a module or inside a function,
-and so does a module named in a string (``importlib.import_module("studies.x")``), so a
-dependency cannot hide from the rule. Read from the source (``ast``), nothing is imported.
+``qp_cli`` (the command line, the ``qp`` command). Every import counts, at the top of a module
+or inside a function, and so does a module named in a string
+(``importlib.import_module("studies.x")``), so a dependency cannot hide from the rule. Read
+from the source (``ast``), nothing is imported.
 """
 
 import ast
@@ -13,7 +14,7 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parent.parent
-LAYERS = ("sim", "quasiparticle", "studies", "paper_figures", "qp")
+LAYERS = ("sim", "quasiparticle", "studies", "paper_figures", "qp_cli")
 RANK = {name: rank for rank, name in enumerate(LAYERS)}
 MODULE_NAME = re.compile(rf"({'|'.join(LAYERS)})(\.\w+)+")
 

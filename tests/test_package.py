@@ -1,5 +1,8 @@
 """The distribution's metadata: one version everywhere, type-hint markers, the license."""
 
+import argparse
+import importlib.util
+import inspect
 import re
 import tomllib
 from importlib import metadata
@@ -27,9 +30,50 @@ def test_a_distribution_that_is_not_installed_has_a_clear_version(monkeypatch):
     assert _version.installed_version() == storage.package_version() == "0+unknown"
 
 
+PACKAGES = {"sim", "quasiparticle", "studies", "paper_figures", "qp_cli"}
+
+
 def test_every_package_declares_its_type_hints():
-    packages = {"sim", "quasiparticle", "studies", "paper_figures", "qp"}
-    assert all((ROOT / name / "py.typed").is_file() for name in packages)
+    assert all((ROOT / name / "py.typed").is_file() for name in PACKAGES)
+
+
+def test_qp_is_the_analysis_and_the_command_alone():
+    """No package ``qp`` shadows ``import quasiparticle as qp``: the command line's package is
+    ``qp_cli``, and the ``qp`` command runs it."""
+    assert importlib.util.find_spec("qp") is None
+    import quasiparticle as qp
+
+    assert qp.Analysis is quasiparticle.Analysis
+    scripts = metadata.entry_points(group="console_scripts", name="qp")
+    assert [script.value for script in scripts] == ["qp_cli.cli:main"]
+    assert importlib.util.find_spec("qp_cli.__main__") is not None   # python -m qp_cli
+
+
+def _default_paths(parser, command=""):
+    """``(command, option, default)`` for every path-like default of ``parser``'s commands."""
+    for action in parser._actions:
+        if isinstance(action, argparse._SubParsersAction):
+            for name, sub in action.choices.items():
+                yield from _default_paths(sub, f"{command} {name}".strip())
+        elif action.dest in ("out", "tables", "save", "plot") and isinstance(action.default, str):
+            yield command, action.option_strings[0], action.default
+
+
+def test_no_default_output_is_named_like_a_package_or_written_in_one():
+    """A command run from the repository's root writes beside the packages, never into a folder
+    that Python would import as one of them."""
+    from paper_figures.context import FigureContext
+    from qp_cli.cli import build_parser
+    from studies.programme import run_study
+
+    defaults = list(_default_paths(build_parser()))
+    assert {command for command, _, _ in defaults} >= {"demo", "bench", "stability", "study",
+                                                       "cache info", "claims", "figures"}
+    defaults += [("FigureContext", "tables", str(FigureContext.tables)),
+                 ("run_study", "out", inspect.signature(run_study).parameters["out"].default)]
+    clashing = [f"{command} {option} {default}" for command, option, default in defaults
+                if Path(default).parts[0] in PACKAGES | {"qp"}]
+    assert not clashing, clashing
 
 
 def test_the_license_is_an_spdx_expression():

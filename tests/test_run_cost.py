@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import sim
-from qp.cli import main as qp_main
+from qp_cli.cli import main as qp_main
 from studies import run_cost, window_cost
 
 

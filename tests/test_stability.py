@@ -12,7 +12,7 @@ import pandas as pd
 import pytest
 
 import sim
-from qp.cli import main as qp_main
+from qp_cli.cli import main as qp_main
 from studies import stability as st
 
 N = 10  # ten beads: every cell below takes well under a second

@@ -18,7 +18,7 @@ import pytest
 from _crashing_points import crash_once, fails_while, sleepy
 from _sweep_points import dips, square
 
-from qp.cli import main as qp
+from qp_cli.cli import main as qp
 from studies import sweep
 from studies.search import Extrema, Scan, search
 from studies.sweep import CRASHED, EXCEPTION, TIMEOUT, Cache, LocalPool, point_key, run_sweep

@@ -2,7 +2,7 @@
 
 import pytest
 
-from qp.cli import main as qp_main
+from qp_cli.cli import main as qp_main
 from studies.window_cost import measure
 
 

@@ -13,7 +13,7 @@ import pandas as pd
 import pytest
 
 import sim
-from qp.cli import main as qp_main
+from qp_cli.cli import main as qp_main
 from studies import work_precision as wp
 
 N = 40  # a tiny Hertz chain: reference, baseline and a point take a fraction of a second

@@ -4,13 +4,13 @@ The command line sits above every other package: it parses, calls functions that
 (runs, tables, the studies' reports, the figures) and prints or writes them. The commands live
 by what they do:
 
-- :mod:`qp.runs`: ``demo``, ``wave``, ``events``, ``cost``, ``compare`` (one scene each);
-- :mod:`qp.engine`: ``bench``, ``kernel``, ``window``, ``stability``, ``convergence`` (the
+- :mod:`qp_cli.runs`: ``demo``, ``wave``, ``events``, ``cost``, ``compare`` (one scene each);
+- :mod:`qp_cli.engine`: ``bench``, ``kernel``, ``window``, ``stability``, ``convergence`` (the
   engine's speed, accuracy and failures);
-- :mod:`qp.programme`: ``study``, ``cache``, ``claims``, ``figures`` (the study programme).
+- :mod:`qp_cli.programme`: ``study``, ``cache``, ``claims``, ``figures`` (the study programme).
 
 A bad argument ends the command with one line on stderr, ``qp COMMAND: error: MESSAGE``, and
-exit code 2: argparse's checks (:mod:`qp.arguments`), the checks that need several arguments,
+exit code 2: argparse's checks (:mod:`qp_cli.arguments`), the checks that need several arguments,
 and the ``ValueError`` with which the library refuses an input. Output paths are checked
 before any computation.
 """
@@ -21,8 +21,8 @@ import sys
 
 import numpy as np
 
-from qp import engine, programme, runs
-from qp.arguments import Parser
+from qp_cli import engine, programme, runs
+from qp_cli.arguments import Parser
 
 
 def build_parser() -> Parser:

@@ -20,7 +20,7 @@ import sim
 from paper_figures.context import save_figure
 from paper_figures.stability_map import plot_map
 from paper_figures.work_precision import plot_scene
-from qp.arguments import (
+from qp_cli.arguments import (
     DeprecatedAlias,
     add_quick_and_out,
     output_folder,

@@ -8,7 +8,7 @@ from pathlib import Path
 import pandas as pd
 
 import sim
-from qp.arguments import nonnegative_int, output_file, output_folder, positive_int, tolerance
+from qp_cli.arguments import nonnegative_int, output_file, output_folder, positive_int, tolerance
 from quasiparticle.theory import nesterenko_speed
 from quasiparticle.waves import peak, wave_speed
 from studies import detector_cost, method_comparison

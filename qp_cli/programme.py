@@ -11,7 +11,7 @@ from pathlib import Path
 from paper_figures import FIGURES
 from paper_figures.build import build, write_index
 from paper_figures.context import FigureContext
-from qp.arguments import add_quick_and_out, output_folder, positive_int
+from qp_cli.arguments import add_quick_and_out, output_folder, positive_int
 from studies import claims as claim_tables
 from studies import programme
 from studies.sweep import cache_info, clear_cache, code_revision

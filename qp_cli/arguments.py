@@ -2,7 +2,7 @@
 
 A bad argument ends a command with one line on stderr, ``PROG: error: MESSAGE``, and exit code
 2 (:class:`Parser`); the ``type`` functions here check single arguments, and output paths are
-checked before any computation. Every command of ``qp`` (:mod:`qp.cli`) uses them.
+checked before any computation. Every command of ``qp`` (:mod:`qp_cli.cli`) uses them.
 """
 
 from __future__ import annotations
