@@ -10,7 +10,6 @@ import numpy as np
 import quasiparticle as qp
 from paper_figures.style import PALETTE, TEXT, figure_size
 from quasiparticle.plots import run_time_axis
-from quasiparticle.waves import reflection_ratio
 from studies.interface import scene_run_with_events
 
 NAME = "interface_down"
@@ -49,8 +48,7 @@ def compute(ctx) -> dict:
                   np.linspace(t_death, run.t_end, LATER + 1)[1:]]
     beads = np.arange(at, chain.n_beads)
 
-    m = float(chain.masses[at])
-    reflection = reflection_ratio(run, at - 5)
+    reflection = qp.reflection_mass(run, at - 5).iloc[0]
     return {"run": run, "at": at, "n_beads": chain.n_beads, "clusters": clusters,
             "events": timeline[timeline["source"] == "collective_clusters"].reset_index(drop=True),
             "t_birth": t_birth, "t_death": t_death, "first": int(big["first"]),
@@ -58,7 +56,7 @@ def compute(ctx) -> dict:
             "max_beads": int(big["max_beads"]), "contact_times": life / float(big["contact_time"]),
             "t": t, "v": run.velocities(t), "times": times, "beads": beads,
             "profiles": run.velocities(times)[beads],
-            "m_eff": qp.effective_mass(m, reflection["ratio"]) / m}
+            "m_eff": float(reflection["effective_mass"] / chain.masses[at - 5])}
 
 
 def plot(data, axes=None):

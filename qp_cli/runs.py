@@ -124,10 +124,7 @@ def cmd_compare(args):
 
 def cmd_events(args):
     """Simulate a named scene with the detectors live and print its event timeline."""
-    from quasiparticle.analysis import Analysis
-    from quasiparticle.mass import mass_comparison
-    from quasiparticle.timeline import select
-    from quasiparticle.waves import reflection_ratio
+    from quasiparticle import Analysis, reflection_mass, select
 
     try:
         scene = sim.scene(args.scene, n_beads=args.beads)
@@ -180,13 +177,11 @@ def cmd_events(args):
             print(table.to_string(index=False, float_format=lambda x: f"{x:.5g}"))
             first = right.iloc[0]
             probe = at - 5
-            r = reflection_ratio(run, probe)
             print(f"\neffective mass from the reflection at bead {probe} against cluster "
                   f"{first['cluster']} (beads {first['first']}..{first['last']}), masses in "
                   f"units of the bead mass:")
-            m = chain.masses[probe]
-            table = mass_comparison(m, r["v_in"], r["v_out"], first["mass"])
-            table[["effective_mass", "cluster_mass"]] /= m
+            table = reflection_mass(run, probe, cluster_mass=first["mass"])
+            table[["effective_mass", "cluster_mass"]] /= chain.masses[probe]
             print(table.to_string(index=False, float_format=lambda x: f"{x:.5f}"))
     if args.out:
         if args.out.endswith(".parquet"):

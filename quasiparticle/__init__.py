@@ -12,20 +12,19 @@ from quasiparticle.clusters import CollectiveClusters, ContactClusters
 from quasiparticle.detector import EVENT_COLUMNS, EVENT_KINDS, Detector, Results
 from quasiparticle.excitation import ExcitedBeads, excited_beads
 from quasiparticle.gaps import GapEvents
-from quasiparticle.mass import effective_mass, mass_comparison, two_body
+from quasiparticle.mass import effective_mass, mass_comparison, reflection_mass, two_body
 from quasiparticle.plots import plot_timeline
 from quasiparticle.pulses import PulseTracker, segment_pulses
 from quasiparticle.storage import StoredAnalysis, load_analysis
 from quasiparticle.theory import nesterenko_speed, nesterenko_wavelength
 from quasiparticle.timeline import select
-from quasiparticle.waves import peak, wave_speed
+from quasiparticle.waves import peak, reflection_ratio, wave_speed
 from sim._version import __version__ as __version__  # the distribution's one version
 
 __all__ = [
     "EVENT_COLUMNS", "EVENT_KINDS", "Analysis", "CollectiveClusters", "ContactClusters",
     "Detector", "ExcitedBeads", "GapEvents", "PulseTracker", "Results", "StoredAnalysis", "analyze",
     "default_detectors", "effective_mass", "excited_beads", "load_analysis", "mass_comparison",
-    "nesterenko_speed",
-    "nesterenko_wavelength", "peak", "plot_timeline", "segment_pulses", "select", "two_body",
-    "wave_speed",
+    "nesterenko_speed", "nesterenko_wavelength", "peak", "plot_timeline", "reflection_mass",
+    "reflection_ratio", "segment_pulses", "select", "two_body", "wave_speed",
 ]

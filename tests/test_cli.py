@@ -71,6 +71,18 @@ def test_events_keeps_the_run_and_its_analysis(tmp_path, capsys):
     assert stop.value.code == 2 and "is a file, not a folder" in capsys.readouterr().err
 
 
+def test_events_reads_the_impurity_mass_from_the_reflection(capsys):
+    """The impurity scene's two beads move as one: the table qp events prints
+    (quasiparticle.reflection_mass, masses over the bead mass) reads back about their mass."""
+    assert main(["events", "impurity"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    header = next(i for i, line in enumerate(lines) if line.split()[:2] == ["bead", "v_in"])
+    row = dict(zip(lines[header].split(), map(float, lines[header + 1].split()), strict=True))
+    assert row["bead"] == 45 and row["cluster_mass"] == 2.0
+    assert row["effective_mass"] == pytest.approx(2.0, rel=0.05)
+    assert row["effective_over_cluster"] == pytest.approx(1.0, rel=0.05)
+
+
 def test_cost_runs_on_a_small_chain(capsys):
     assert main(["cost", "--beads", "40", "--repeat", "1", "--rtol", "1e-8"]) == 0
     assert "ratio" in capsys.readouterr().out

@@ -168,8 +168,7 @@ def test_impurity_beads_move_as_one_quasi_particle_of_the_two_body_mass():
     m = scene.chain.masses[0]
     assert (first["first"], first["last"]) == (50, 51)
     assert first["mass"] == pytest.approx(2 * m)
-    r = qp.waves.reflection_ratio(run, 45)
-    table = qp.mass_comparison(m, r["v_in"], r["v_out"], first["mass"])
+    table = qp.reflection_mass(run, 45, cluster_mass=first["mass"])
     assert table["effective_over_cluster"].iloc[0] == pytest.approx(1.0, abs=0.05)
 
 
