@@ -1,7 +1,7 @@
 """A run as labelled arrays: an ``xarray.Dataset`` that writes to netCDF or zarr.
 
-``xarray`` is an optional dependency (``pip install 'granular-quasiparticles[export]'``, which
-brings ``zarr`` too; netCDF-3 files need nothing more than SciPy). The ``units`` attributes are
+``xarray`` is a dependency of the toolkit and netCDF-3 files need nothing more than SciPy; zarr
+stores need ``zarr`` (``pip install 'granular-quasiparticles[export]'``). The ``units`` attributes are
 CF/UDUNITS strings (:func:`to_xarray`'s notes), so that cf-xarray and pint can read them.
 """
 
@@ -57,11 +57,9 @@ def to_xarray(run, times=None, beads=None):
     chain's ``units``), and ``time_units`` and ``length_units``, the units of times and
     lengths in the same CF form (``s`` and ``m``, or ``1``).
     """
-    try:
-        import xarray as xr
-    except ImportError as err:
-        raise ImportError("run.to_xarray needs xarray: pip install "
-                          "'granular-quasiparticles[export]'") from err
+    # imported here: at the top it would add some 0.4 s to every `import sim`
+    import xarray as xr
+
     times = run.step_times if times is None else np.asarray(times, dtype=float)
     if times.ndim != 1:
         raise ValueError(f"times must be a 1D array of times; got shape {times.shape}")

@@ -97,7 +97,7 @@ def test_a_run_without_dense_output_keeps_its_final_state(tmp_path):
 
 @pytest.mark.parametrize("store", ["netcdf", "zarr"])
 def test_the_labelled_export_writes_and_reads_back_equal(traversal, tmp_path, store):
-    xr = pytest.importorskip("xarray")
+    import xarray as xr
     run = traversal[0]
     times = np.linspace(0.0, run.t_end, 25)
     ds = run.to_xarray(times=times, beads=np.arange(100, 160))
@@ -118,7 +118,6 @@ def test_the_labelled_export_writes_and_reads_back_equal(traversal, tmp_path, st
 
 
 def test_the_export_defaults_to_every_stored_step_and_bead(traversal):
-    pytest.importorskip("xarray")
     run = traversal[0]
     ds = run.to_xarray()
     assert ds.sizes == {"time": len(run.step_times), "bead": 1000, "contact": 999}
@@ -139,7 +138,6 @@ SI_EXPORT_UNITS = {"velocity": "m s-1", "displacement": "m", "compression": "m",
 
 
 def test_the_export_writes_cf_units_in_si_and_names_any_other_unit_system(traversal):
-    pytest.importorskip("xarray")
     ds = _si_export()
     assert {name: ds[name].attrs.get("units") for name in SI_EXPORT_UNITS} == SI_EXPORT_UNITS
     assert ds.prefactor.attrs["quantity"] == "energy / length**exponent"
