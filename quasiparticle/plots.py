@@ -6,6 +6,12 @@ import numpy as np
 
 import sim
 
+# the one look of every velocity map, the engine's own (sim.Run.plot draws with it too)
+from sim.plotting import VELOCITY_COLOURS as VELOCITY_COLOURS
+from sim.plotting import VELOCITY_LIMIT as VELOCITY_LIMIT
+from sim.plotting import VELOCITY_THRESHOLD as VELOCITY_THRESHOLD
+from sim.plotting import velocity_norm as velocity_norm
+
 
 def space_time(run, ax=None, n_times=400, velocity_unit=None):
     """Bead index against time, coloured by velocity (a symmetric log scale shows weak pulses).
@@ -38,26 +44,13 @@ def run_time_axis(run) -> sim.TimeAxis:
     return sim.time_axis(run.chain.units, run.t_end)
 
 
-#: The one colour scale of every velocity map: ``v / unit`` from -1 to 1 (beyond is drawn at
-#: the ends), logarithmic in size down to the threshold and linear within it, so that a trail
-#: a thousand times weaker than the pulse still shows, in the same colours on every diagram.
-VELOCITY_LIMIT = 1.0
-VELOCITY_THRESHOLD = 1e-3
-VELOCITY_COLOURS = "RdBu_r"   # diverging, and distinct under colour-vision deficiencies
+#: The colour bar's label of a map of ``v / v0`` (:data:`sim.plotting.VELOCITY_THRESHOLD`).
 VELOCITY_LABEL = r"$v/v_0$ (log scale, linear within $\pm 10^{-3}$)"
-
-
-def velocity_norm():
-    """The colour normalisation of :func:`velocity_map` (a symmetric logarithmic one)."""
-    import matplotlib.colors as mcolors
-
-    return mcolors.SymLogNorm(linthresh=VELOCITY_THRESHOLD, linscale=0.5, vmin=-VELOCITY_LIMIT,
-                              vmax=VELOCITY_LIMIT, base=10)
 
 
 def velocity_map(ax, times, v, unit, time_axis, *, colorbar=True):
     """Bead index against time coloured by ``v / unit`` on the one velocity scale
-    (:data:`VELOCITY_LIMIT`, :data:`VELOCITY_THRESHOLD`), from velocities sampled at ``times``
+    (:func:`sim.plotting.velocity_norm`), from velocities sampled at ``times``
     (K,, the chain's time unit): ``v`` has shape (K, N), and ``time_axis``
     (:func:`sim.time_axis`) says how times are drawn.
 

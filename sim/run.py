@@ -7,7 +7,7 @@ import enum
 
 import numpy as np
 
-from sim import _display, export, storage
+from sim import _display, export, plotting, storage
 from sim.chain import Chain, Wall
 from sim.dense import Step, StepRecord
 from sim.model import ChainODE, displacements_from_q
@@ -367,6 +367,24 @@ class Run(_display.Summary):
                    stop_reason=_stop_reason(meta["stop_reason"]), stats=Stats(**meta["stats"]),
                    energy_error=meta["energy_error"], energy_error_max=meta["energy_error_max"],
                    method=meta["method"], rtol=meta["rtol"], atol=meta["atol"], dt=meta["dt"])
+
+    def plot(self, ax=None, n_times=400):
+        """The run's velocity space-time map: bead index against time, coloured by the velocity
+        in the run's units, with a colour bar (:func:`sim.plotting.plot_run`).
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; default the current Axes (``plt.gca()``).
+        n_times : int
+            Number of times sampled evenly from 0 to ``t_end``.
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+            The Axes drawn on.
+        """
+        return plotting.plot_run(self, ax=ax, n_times=n_times)
 
     def to_xarray(self, times=None, beads=None):
         """The run as an ``xarray.Dataset`` (:func:`sim.export.to_xarray`)."""

@@ -68,18 +68,43 @@ def test_no_figure_runs_a_simulation():
                             f"study's tables or calls a study's functions")
 
 
+#: The modules below the figures that may draw: a run's own velocity map (:meth:`sim.Run.plot`)
+#: and the analysis's plots.
+DRAWING = ("sim/plotting.py", "quasiparticle/plots.py")
+
+
+def matplotlib_imports(tree, *, in_functions=True):
+    """The nodes of ``tree`` that import matplotlib or one of its modules (with
+    ``in_functions=False``, those that run at import time: none inside a function)."""
+    def nodes(node):
+        yield node
+        for child in ast.iter_child_nodes(node):
+            if in_functions or not isinstance(child, ast.FunctionDef | ast.AsyncFunctionDef):
+                yield from nodes(child)
+
+    return [node for node in nodes(tree) if isinstance(node, ast.Import | ast.ImportFrom)
+            and any(name.split(".")[0] == "matplotlib" for name in (
+                [a.name for a in node.names] if isinstance(node, ast.Import)
+                else [node.module or ""]))]
+
+
 def test_the_engine_and_the_studies_draw_nothing():
-    """Only the analysis's plots (:mod:`quasiparticle.plots`), the figures and the command line
-    touch matplotlib: the engine and the studies compute, and what they draw is a figure's."""
+    """Only the figures, the command line and two modules below them touch matplotlib: the
+    analysis's plots (:mod:`quasiparticle.plots`) and, in the engine, :mod:`sim.plotting`, the
+    velocity map of :meth:`sim.Run.plot`. That one is the engine's because drawing a run's own
+    data (its velocities on the dense output, in its chain's units) needs no analysis, and a
+    run should show itself without one. Otherwise the engine and the studies compute, and what
+    they draw is a figure's. The two import matplotlib inside their functions only, so that
+    ``import sim`` and ``import quasiparticle`` never load it."""
     drawing = [f"{path.relative_to(ROOT)}:{node.lineno}"
                for package in ("sim", "quasiparticle", "studies") for path in modules(package)
-               if path.name != "plots.py" or package != "quasiparticle"
-               for node in ast.walk(ast.parse(path.read_text()))
-               if isinstance(node, ast.Import | ast.ImportFrom)
-               and any(name.split(".")[0] == "matplotlib" for name in (
-                   [a.name for a in node.names] if isinstance(node, ast.Import)
-                   else [node.module or ""]))]
+               if path.relative_to(ROOT).as_posix() not in DRAWING
+               for node in matplotlib_imports(ast.parse(path.read_text()))]
     assert not drawing, "matplotlib imported by: " + "; ".join(drawing)
+    at_import = [f"{name}:{node.lineno}" for name in DRAWING
+                 for node in matplotlib_imports(ast.parse((ROOT / name).read_text()),
+                                                in_functions=False)]
+    assert not at_import, "matplotlib imported at the top of: " + "; ".join(at_import)
 
 
 def test_the_rule_sees_an_import_inside_a_function_and_a_module_named_in_a_string(tmp_path):
@@ -87,6 +112,13 @@ def test_the_rule_sees_an_import_inside_a_function_and_a_module_named_in_a_strin
     module.write_text("def f():\n    from studies import bench\n\n"
                       "COMMANDS = {'figures': 'paper_figures.build:main'}\n")
     assert sorted(name for _, name in named_modules(module)) == ["paper_figures.build", "studies"]
+
+
+def test_the_drawing_rule_tells_an_import_at_import_time_from_one_in_a_function():
+    tree = ast.parse("import matplotlib\ndef f():\n    import matplotlib.pyplot as plt\n"
+                     "class C:\n    from matplotlib import colors\n")
+    assert [node.lineno for node in matplotlib_imports(tree)] == [1, 3, 5]
+    assert [node.lineno for node in matplotlib_imports(tree, in_functions=False)] == [1, 5]
 
 
 def test_no_figure_imports_another_figure():
