@@ -23,9 +23,21 @@ VELOCITY_COLOURS = "RdBu_r"   # diverging, and distinct under colour-vision defi
 
 
 def velocity_norm(unit=1.0):
-    """The colour normalisation of a velocity map whose velocities are in units of ``unit``
-    times those coloured at the ends: symmetric and logarithmic, linear within
-    ``VELOCITY_THRESHOLD * unit`` (a ``matplotlib.colors.SymLogNorm``)."""
+    """The colour normalisation of every velocity map: symmetric and logarithmic in size,
+    linear within ``VELOCITY_THRESHOLD * unit``, at the ends at ``±VELOCITY_LIMIT * unit``.
+
+    Parameters
+    ----------
+    unit : float
+        The velocity drawn at the ends of the colour scale, in the unit of the velocities
+        drawn (1.0 for velocities already divided by the striker's speed, as
+        :mod:`quasiparticle.plots` draws them; the largest initial speed for
+        :meth:`sim.Run.plot`, which draws them in the run's units).
+
+    Returns
+    -------
+    matplotlib.colors.SymLogNorm
+    """
     import matplotlib.colors as mcolors
 
     return mcolors.SymLogNorm(linthresh=VELOCITY_THRESHOLD * unit, linscale=0.5,

@@ -262,7 +262,26 @@ def formation(peaks) -> dict:
 
 def formation_length(averaged, formed, band) -> float:
     """The first bead ``i`` from which every averaged peak ``i, i + 1, ...`` lies within
-    ``band`` (a share) of ``formed``; NaN when the last does not (no wave settled there)."""
+    ``band`` (a share) of ``formed``; NaN when the last does not (no wave settled there).
+
+    Parameters
+    ----------
+    averaged : array_like, shape (B - 1,)
+        The peak velocities averaged over neighbouring beads, entry ``i`` the mean of beads
+        ``i`` and ``i + 1`` (as :func:`formation` averages them; any velocity unit, NaN
+        where not recorded, which counts as outside the band).
+    formed : float
+        The formed wave's peak velocity, in the unit of ``averaged``.
+    band : float
+        The relative distance from ``formed`` within which a peak counts as formed (0.02 is
+        2%).
+
+    Returns
+    -------
+    float
+        The bead index (a whole number; 0.0 when every averaged peak lies within the band),
+        or NaN.
+    """
     off = ~(np.abs(np.asarray(averaged, dtype=float) / formed - 1.0) <= band)   # NaN: off
     if off[-1]:
         return math.nan

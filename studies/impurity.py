@@ -194,7 +194,23 @@ def asynchrony(v) -> float:
 
 
 def contacts(s) -> int:
-    """``s``, the number of impurity contacts, checked: a positive integer."""
+    """``s``, the number of impurity contacts, checked: a positive integer.
+
+    Parameters
+    ----------
+    s : int or float
+        The number of impurity contacts (an integral float such as 2.0 is taken).
+
+    Returns
+    -------
+    int
+        ``s`` as an int; the impurity joins ``s + 1`` beads.
+
+    Raises
+    ------
+    ValueError
+        For a bool, None, a non-integral number or one below 1.
+    """
     if isinstance(s, bool) or s is None or int(s) != s or s < 1:
         raise ValueError(f"s must be a positive integer number of contacts; got {s!r}")
     return int(s)
@@ -538,9 +554,24 @@ def _described(ok: pd.DataFrame, case: dict) -> pd.DataFrame:
 def train_claim(ok: pd.DataFrame) -> dict:
     """C6.10: both of the dissertation's examples (:data:`DESCRIBED`, one per sign of dn)
     reflect (``E_refl_frac >`` :data:`REFLECTED_SHARE`) and transmit a multipulse train
-    (``n_trans >= 2``), measured inside the chain (``end_reached`` False). ``ok``: the
-    successful rows (:func:`studies.claims.successful`); a missing example, or one whose train reached the
-    chain's end, makes the row "not measured"."""
+    (``n_trans >= 2``), measured inside the chain (``end_reached`` False).
+
+    Parameters
+    ----------
+    ok : pandas.DataFrame
+        The successful rows of the study's table (:func:`studies.claims.successful`); the
+        train points (``train=True``: finite ``E_refl_frac``) of n = 3, s = 1 at n_imp = 3.5
+        and 2.5 are read.
+
+    Returns
+    -------
+    dict
+        One claims row (:func:`studies.claims.claim_row`, the keys of
+        :data:`studies.claims.COLUMNS`): ``value`` the fewer transmitted pulses of the two
+        examples (a count; no interval, one run per sign), ``verdict`` "reproduced" when both
+        reflect and transmit a train, "refuted" when one does not, and "not measured" when an
+        example is missing or its train reached the chain's end.
+    """
     quantity = "fewest transmitted pulses (n_trans) of the two signs of dn"
     found, missing = {}, []
     for case in DESCRIBED:

@@ -246,8 +246,32 @@ def reached_end(chain, snapshots, t_trans, e_in) -> bool:
 
 def watched_sequence(chain, state, t_end, at) -> dict:
     """The gap sequence (:func:`gap_sequence`) of ``chain`` struck as ``state``, read from a
-    DOP853 run (rtol :data:`SCENE_RTOL`) to ``t_end`` (s) watched by
-    :class:`quasiparticle.GapEvents`; ``at`` the first bead of the second medium."""
+    DOP853 run (rtol :data:`SCENE_RTOL`) to ``t_end`` watched by
+    :class:`quasiparticle.GapEvents`.
+
+    Parameters
+    ----------
+    chain : sim.Chain
+        An interface chain in SI units (the studies' convention, :func:`interface_scene`).
+    state : sim.State
+        Its initial state (the striker).
+    t_end : float
+        How long the run is watched, s.
+    at : int
+        First bead of the second medium.
+
+    Returns
+    -------
+    dict
+        Keys :data:`SEQUENCE_COLUMNS` (times in s from the strike, velocities in m/s; NaN
+        where an event does not happen before ``t_end``).
+
+    Raises
+    ------
+    sim.SimulationError
+        When the run fails (for instance it needs more than :data:`MAX_STEPS` steps, or its
+        dense output more memory than allowed).
+    """
     gaps = qp.GapEvents()
     watched = sim.simulate(chain, state, t_end, rtol=SCENE_RTOL, observers=[gaps],
                            max_steps=MAX_STEPS)

@@ -233,7 +233,36 @@ def run_point(*, n, n_beads=None, v0=None, kind="formed", rtol=None, atol=None) 
 
 def formed_point(n, n_beads=None, v0=None) -> dict:
     """One exponent: the formed wave's speed, shape and length against the continuum; the
-    row of a "formed" point (:func:`run_point`)."""
+    row of a "formed" point (:func:`run_point`).
+
+    The chain is the convention's uniform steel chain, sampled on the beads ``[N/2, N - 20)``
+    at every step end and once, whole, with the peak mid-way (module docstring).
+
+    Parameters
+    ----------
+    n : float
+        Contact exponent (> 2).
+    n_beads : int, optional
+        Chain length N, at least 60 (default :func:`default_beads`: 400 below n = 2.5, else
+        200).
+    v0 : float, optional
+        Striker speed, m/s (default the convention's 0.11 m/s).
+
+    Returns
+    -------
+    dict
+        The row, keys of :data:`COLUMNS` that a "formed" point measures (module docstring):
+        ``V_peak``, ``V_fit`` and ``V_continuum`` in m/s, and ``V_rel_error``; ``v_max`` in
+        m/s and ``v_max_over_v0``; ``L_fit``, ``L_continuum`` in bead diameters and
+        ``L_excited`` in beads; ``misfit``; the rebound counts (beads) and the rebound fit
+        (``rebound_rate`` per bead); ``energy_error``, the largest relative energy error of
+        the sampled run; ``status``; ``wall_time`` in s.
+
+    Raises
+    ------
+    ValueError
+        For ``n <= 2`` or fewer than 60 beads.
+    """
     n_beads = _validated(n, n_beads)
     conv = sim.DISSERTATION_SI if v0 is None else sim.DISSERTATION_SI.with_striker(v0)
     chain, state = conv.scene("uniform", exponent=float(n), n_beads=n_beads)
@@ -268,7 +297,25 @@ def formed_point(n, n_beads=None, v0=None) -> dict:
 def stations(n_beads) -> np.ndarray:
     """The first beads of the long run's stations: every ``STATION_SPACING`` beads from
     ``FIRST_STATION`` (the wave formed), and one 60 beads before the end (its peak passes
-    there, and ``PROFILE_SPAN`` transits after, before the run stops at ``N - 20``)."""
+    there, and ``PROFILE_SPAN`` transits after, before the run stops at ``N - 20``).
+
+    Parameters
+    ----------
+    n_beads : int
+        Length of the long chain, at least ``FIRST_STATION + 60 + STATION_BEADS`` (170) for
+        two stations (:func:`long_point` checks it).
+
+    Returns
+    -------
+    numpy.ndarray of int, shape (S,)
+        The first bead of each station, increasing; station ``k`` is the ``STATION_BEADS``
+        beads from its first on.
+
+    Examples
+    --------
+    >>> stations(2000)
+    array([ 100,  600, 1100, 1600, 1940])
+    """
     last = n_beads - 60
     return np.unique([*range(FIRST_STATION, last, STATION_SPACING), last])
 
@@ -313,7 +360,35 @@ def station_measures(t, v, n_stations) -> dict:
 
 
 def long_point(n, n_beads=None) -> dict:
-    """The wave over a long chain (C5.5): the row of a "long" point (:func:`run_point`)."""
+    """The wave over a long chain (C5.5): the row of a "long" point (:func:`run_point`).
+
+    The convention's uniform steel chain, struck at 0.11 m/s and sampled on the
+    ``STATION_BEADS`` beads of each station (:func:`stations`) at every step end, measured
+    per station by :func:`station_measures` (module docstring, ``kind="long"``).
+
+    Parameters
+    ----------
+    n : float
+        Contact exponent (> 2).
+    n_beads : int, optional
+        Chain length, at least ``FIRST_STATION + 60 + STATION_BEADS`` (170; default
+        ``LONG_N_BEADS``, 2000).
+
+    Returns
+    -------
+    dict
+        The row, keys of :data:`COLUMNS` that a "long" point measures: ``V_peak`` (m/s) and
+        ``v_max`` (m/s), ``v_max_over_v0``, all at the first station; ``drift_v_max``,
+        ``drift_speed``, ``drift_shape`` and ``drift_noise``, dimensionless (relative
+        changes from the first station, and the measurement's own scatter); ``distance``,
+        beads from the first station to the last; ``energy_error``, ``status``, and
+        ``wall_time`` in s.
+
+    Raises
+    ------
+    ValueError
+        For ``n <= 2`` or a chain too short for two stations.
+    """
     n_beads = _validated(n, n_beads, LONG_N_BEADS, minimum=FIRST_STATION + 60 + STATION_BEADS,
                          purpose="for a long run (two stations)")
     conv = sim.DISSERTATION_SI
@@ -337,7 +412,38 @@ def long_point(n, n_beads=None) -> dict:
 
 def tolerance_point(n, n_beads=None, *, rtol, atol) -> dict:
     """The dissertation's energy error at one pair of VODE tolerances (C5.6): the row of a
-    "tolerance" point (:func:`run_point`)."""
+    "tolerance" point (:func:`run_point`).
+
+    The convention's uniform steel chain, struck at 0.11 m/s, is run by the dissertation's
+    solver (:func:`studies.dissertation_solver.solve`) to ``STEADY_MARGIN`` times the moment
+    the chain reaches its steady state (found by DOP853 at rtol 1e-10), sampled on
+    ``TOLERANCE_SAMPLES`` evenly spaced times.
+
+    Parameters
+    ----------
+    n : float
+        Contact exponent (> 2).
+    n_beads : int, optional
+        Chain length, at least 3 (default ``TOLERANCE_BEADS``, 30).
+    rtol, atol : float
+        VODE's tolerances, each >= 0 and not both 0; ``atol`` in the solver's scaled units
+        (striker speed, bead 0's mass and contact 0's prefactor one).
+
+    Returns
+    -------
+    dict
+        The row, keys of :data:`COLUMNS` that a "tolerance" point measures: ``rtol``,
+        ``atol``, ``n_fev`` (VODE's right-hand side calls), ``wall_time`` in s, ``finished``
+        and ``status`` ("success": VODE giving up at a tolerance is the measurement). When
+        VODE finished, ``energy_error`` = ``|E_kin(end) - E_kin(0)| / E_kin(0)``
+        (dimensionless) and ``steady``, whether the last sample is steady (every contact
+        open, the beads drifting apart); otherwise ``solver_message``, VODE's reason.
+
+    Raises
+    ------
+    ValueError
+        For ``n <= 2``, fewer than 3 beads, or tolerances that are negative or both 0.
+    """
     n_beads = _validated(n, n_beads, TOLERANCE_BEADS, minimum=3,
                          purpose="for a chain to strike")
     rtol, atol = float(rtol), float(atol)

@@ -113,7 +113,20 @@ GAP_WATCH = 6.0
 
 
 def gap_watch(at=50) -> float:
-    """How long :func:`gap_closing` watches an interface at bead ``at``, s."""
+    """How long :func:`gap_closing` watches an interface at bead ``at``, s.
+
+    Parameters
+    ----------
+    at : int
+        First bead of the second medium.
+
+    Returns
+    -------
+    float
+        ``GAP_WATCH`` times the time the pulse takes over ``at`` beads of the first medium
+        (exponent :data:`N1`, the dissertation's SI convention: :meth:`sim.Convention.transit`),
+        in s.
+    """
     return GAP_WATCH * sim.DISSERTATION_SI.transit(N1) * at
 
 
@@ -610,10 +623,29 @@ FIGURE_SIGMA = 0.05
 
 def gap_ratios(table: pd.DataFrame, sigma=FIGURE_SIGMA) -> dict:
     """The gap-closing times of the noisy 3.0 -> 3.5 interface at ``sigma`` over the
-    noise-free one's, per column of :data:`GAP_COLUMNS`: ``{column: (mean, low, high, seeds,
-    censored)}`` — the seed mean over the noise-free time with its 95% t-interval (a gap not
-    closed within the watch counts as closing at its end, a bound that favours no claim of
-    sooner), or ``{}`` without both."""
+    noise-free one's, per column of :data:`GAP_COLUMNS` (C6.12).
+
+    A gap not closed within the watch (:func:`gap_watch`) counts as closing at its end, a
+    bound that favours no claim of sooner.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The study's table (rows of :func:`run_point`); only its successful rows of the
+        3.0 -> 3.5 interface (not background) are read.
+    sigma : float
+        The noise level compared, relative to ``|dn|`` (default :data:`FIGURE_SIGMA`, the
+        dissertation's 0.05).
+
+    Returns
+    -------
+    dict
+        ``{column: (mean, low, high, seeds, censored)}`` for each column of
+        :data:`GAP_COLUMNS` with a noise-free time and at least two noisy seeds: the seed
+        mean of the noisy time over the noise-free one (dimensionless; below 1 the gap closes
+        sooner), its 95% t-interval, the number of seeds and how many of them had not closed
+        the gap within the watch. ``{}`` when the table has no gap times.
+    """
     ok = _measured(table)
     if ok.empty or "gap_lifetime" not in ok:
         return {}
