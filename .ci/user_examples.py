@@ -7,9 +7,9 @@ pytest), in a temporary folder that takes whatever they write:
   runs them);
 - every docs/examples/plot_*.py, each in a namespace of its own, with matplotlib's Agg backend.
 
-One line per block or example with its wall time (what they print is kept back); the first
-failure prints what it printed and its traceback, and ends the script with exit code 1 and the
-failing block's name. The engine's own warnings
+One line per block or example with its wall time (what they print is kept back, but for the
+warnings); the first failure prints what it printed and its traceback, and ends the script
+with exit code 1 and the failing block's name. The engine's own warnings
 (sim.run's AccuracyWarning, StepSizeWarning, BudgetWarning) are failures, as in the test suite.
 
     .venv/bin/python .ci/user_examples.py
@@ -50,14 +50,16 @@ def python_blocks(text):
 def run(name, code, filename, namespace):
     """Execute ``code`` in ``namespace``; its wall time, or end the script at a failure."""
     started = time.perf_counter()
-    printed = io.StringIO()
+    printed, errors = io.StringIO(), io.StringIO()
     try:
-        with warnings.catch_warnings(), contextlib.redirect_stdout(printed):
+        with warnings.catch_warnings(), contextlib.redirect_stdout(printed), \
+                contextlib.redirect_stderr(errors):
             for category in (AccuracyWarning, StepSizeWarning, BudgetWarning):
                 warnings.simplefilter("error", category)
             exec(compile(code, filename, "exec"), namespace)
     except (Exception, SystemExit):   # an example that exits has failed too
         print(printed.getvalue(), end="")
+        print(errors.getvalue(), end="", file=sys.stderr)
         traceback.print_exc()
         sys.stderr.flush()
         print(f"FAILED: {name} ({time.perf_counter() - started:.1f} s)", flush=True)
@@ -66,6 +68,10 @@ def run(name, code, filename, namespace):
         plt.close("all")
     seconds = time.perf_counter() - started
     print(f"{seconds:8.1f} s  {name}", flush=True)
+    # of what went to stderr (progress bars, mostly), the warnings are shown
+    for line in re.split(r"[\r\n]+", errors.getvalue()):
+        if "Warning" in line:
+            print(f"          {line.strip()}", flush=True)
     return seconds
 
 
