@@ -14,7 +14,13 @@ root); a chain whose exponents are all multiples of 1/2 (an interface 3.0 -> 2.5
 2.5/3.5: selected products of the overlap's square root and powers); and every other chain,
 whose contacts take :func:`sim.power.power`, a power from polynomials and bit operations
 within one unit in the last place (the C library's ``pow`` cannot vectorise: measured, 6.2 ns
-a contact against its 15). A
+a contact against its 15). The law is a type (:class:`HertzLaw`, :class:`HalfIntegerLaw`,
+:class:`GenericLaw`), so each kernel is compiled for the law of the chain it is called with
+only, and the optional parts of a step are arguments that are None when unused, which
+compiles them out (:func:`splitting_step`, :func:`sim.window.advance`). Measured on a fresh
+install (2 cores): the first fixed-step run of a 200-bead Hertz chain took 54 s when the
+kernels held all three laws, inlined by numba; 8 s now, 7 of them compiling 24 functions
+(``sim: compiling ...`` is printed when that starts). A
 kick, the drift after it, the forces the next kick needs and, at the end of a step, that kick
 too run in one pass over the beads, so a velocity Verlet step is a single pass. Measured
 (``qp kernel``, N = 1e5 Hertz, every contact closed): 3.0-3.4 ns per bead-step for velocity
@@ -27,18 +33,51 @@ kernel cost ~40 ns of atomic operations, which dominated the steps of a small wi
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numba
 import numpy as np
+from numba.extending import overload
 
 from sim.chain import Chain
 from sim.power import nearest_integer, power
 
-#: The force laws the loops are specialised for: every contact Hertz (n = 5/2); every exponent
-#: a multiple of 1/2 from 2 to 11/2 (:data:`HALF_INTEGER_EXPONENTS`); or each contact its own
-#: exponent; and a pass that updates no forces (:func:`_kick_drift_pass`).
-HERTZ, HALF_INTEGER, GENERIC, _NO_FORCES = 1, 2, 0, -1
+
+# The force law is a type, not a value: each kernel is compiled for the law of the chain it is
+# called with and for no other, so a run compiles one law's loops (a value would compile all
+# three into every kernel: measured, 19 s of a 53 s first run). Each law has a code of its own
+# so that two laws never compare equal.
+class HertzLaw(NamedTuple):
+    """Every contact Hertz (n = 5/2): ``overlap**(3/2)`` by a multiplication and a square root."""
+
+    code: int = 1
+    label = "Hertz contacts"
+
+
+class HalfIntegerLaw(NamedTuple):
+    """Every exponent a multiple of 1/2 from 2 to 11/2 (:data:`HALF_INTEGER_EXPONENTS`): products
+    of the overlap's square root and powers."""
+
+    code: int = 2
+    label = "half-integer exponents"
+
+
+class GenericLaw(NamedTuple):
+    """Each contact its own exponent: :func:`sim.power.power`."""
+
+    code: int = 0
+    label = "contacts of any exponent"
+
+
+#: The force laws the loops are specialised for.
+HERTZ, HALF_INTEGER, GENERIC = HertzLaw(), HalfIntegerLaw(), GenericLaw()
 HALF_INTEGER_EXPONENTS = tuple(k / 2 for k in range(4, 12))
+
+# Small helpers are inlined by LLVM (forceinline), not by numba: numba's own inlining types
+# the callee again at every call site, which made compiling the kernels take most of a
+# minute. error_model="numpy" as in the kernels they are inlined into: a division then needs
+# no zero check, whose branch would keep a loop from vectorising.
+_INLINE = {"cache": True, "_nrt": False, "forceinline": True, "error_model": "numpy"}
 
 #: Compression rate (scaled: the striker's speed is one) below which a contact that opens or
 #: closes does not make a step be retaken in sub-steps (``contact_substeps``): the error of
@@ -58,7 +97,7 @@ _1 = np.uint64(1)
 _2 = np.uint64(2)
 
 
-@numba.njit(cache=True, _nrt=False, inline="always")
+@numba.njit(**_INLINE)
 def _half_integer_power(d, p):
     """``d**p`` for ``p`` one of 1, 3/2, 2, ..., 9/2: the product of ``sqrt(d)``, ``d``,
     ``d**2`` and ``d**4`` picked by the binary digits of ``2 p``. Each factor is picked by
@@ -75,26 +114,23 @@ def _half_integer_power(d, p):
             * (twos * d2 + (1.0 - twos)) * (fours * (d2 * d2) + (1.0 - fours)))
 
 
-@numba.njit(cache=True, _nrt=False, inline="always")
 def _overlap_power(d, law, nm1):
-    """``d**nm1`` for an overlap ``d >= 0`` by the force ``law``: multiplications and a square
-    root for :data:`HERTZ` and :data:`HALF_INTEGER`, else :func:`sim.power.power`; each
-    vectorises."""
-    if law == HERTZ:
-        return d * math.sqrt(d)
-    if law == HALF_INTEGER:
-        return _half_integer_power(d, nm1)
-    return power(d, nm1)
+    """``d**nm1`` for an overlap ``d >= 0`` by the force ``law`` (compiled code only)."""
+    raise NotImplementedError("_overlap_power is compiled code: call it from a kernel")
 
 
-@numba.njit(cache=True, _nrt=False, inline="always")
-def _force_pass(z, lo, hi, delta, nm1, na, force, law):
-    """``force[i]`` for ``lo <= i < hi - 1`` by the force ``law`` (:data:`HERTZ`,
-    :data:`HALF_INTEGER` or :data:`GENERIC`). Inlined with ``law`` a constant, the loop has no
-    branch and vectorises."""
-    for i in range(np.uint64(lo), np.uint64(hi - 1)):
-        d = max(delta[i] + z[_2 * i + _2], 0.0)
-        force[i] = na[i] * _overlap_power(d, law, nm1[i])
+@overload(_overlap_power, jit_options=_INLINE)
+def _overlap_power_of_law(d, law, nm1):
+    """The power of the law's type: multiplications and a square root for :class:`HertzLaw`
+    and :class:`HalfIntegerLaw`, else :func:`sim.power.power`; each vectorises."""
+    kind = getattr(law, "instance_class", None)
+    if kind is HertzLaw:
+        return lambda d, law, nm1: d * math.sqrt(d)
+    if kind is HalfIntegerLaw:
+        return lambda d, law, nm1: _half_integer_power(d, nm1)
+    if kind is GenericLaw:
+        return lambda d, law, nm1: power(d, nm1)
+    return None
 
 
 # error_model="numpy" in every kernel that evaluates forces: the power's division then needs no
@@ -103,25 +139,21 @@ def _force_pass(z, lo, hi, delta, nm1, na, force, law):
 def contact_forces(z, lo, hi, delta, nm1, na, law, wall, force, wall_force):
     """Forces ``n a overlap**(n-1)`` of the contacts between window beads, into ``force``.
 
-    ``force[i]`` is the contact between beads i and i+1, written for ``lo <= i < hi - 1``;
-    ``wall_force`` (2,) the left and right wall forces (0 unless the window reaches that end).
-    A non-positive overlap is clamped to 0, whose power is 0, so the loop has no branch on it.
+    ``force[i]`` is the contact between beads i and i+1, written for ``lo <= i < hi - 1``, by
+    the force ``law`` (:data:`HERTZ`, :data:`HALF_INTEGER` or :data:`GENERIC`, whose type
+    selects the loop); ``wall_force`` (2,) the left and right wall forces (0 unless the window
+    reaches that end). A non-positive overlap is clamped to 0, whose power is 0, so the loop
+    has no branch on it and vectorises.
     """
-    if law == HERTZ:
-        _force_pass(z, lo, hi, delta, nm1, na, force, HERTZ)
-    elif law == HALF_INTEGER:
-        _force_pass(z, lo, hi, delta, nm1, na, force, HALF_INTEGER)
-    else:
-        _force_pass(z, lo, hi, delta, nm1, na, force, GENERIC)
+    for i in range(np.uint64(lo), np.uint64(hi - 1)):
+        d = max(delta[i] + z[_2 * i + _2], 0.0)
+        force[i] = na[i] * _overlap_power(d, law, nm1[i])
     _wall_forces(z, lo, hi, wall, wall_force)
 
 
-@numba.njit(cache=True, _nrt=False)   # not inlined: the power would swell every step's pass
-def _wall_power(d, p):
-    return power(d, p)
-
-
-@numba.njit(cache=True, _nrt=False)
+# A wall's force is one power per step end, never in a loop: the C library's, not
+# sim.power.power, so that a chain without walls compiles no power at all.
+@numba.njit(cache=True, _nrt=False, error_model="numpy")
 def _wall_forces(z, lo, hi, wall, wall_force):
     n_beads = (z.shape[0] - 1) // 2
     wall_force[0] = 0.0
@@ -129,18 +161,18 @@ def _wall_forces(z, lo, hi, wall, wall_force):
     if wall[0] != 0.0 and lo == 0:
         d = wall[3] - z[0]
         if d > 0.0:
-            wall_force[0] = wall[2] * _wall_power(d, wall[1])
+            wall_force[0] = wall[2] * math.pow(d, wall[1])
     if wall[4] != 0.0 and hi == n_beads:
         d = wall[7] + z[2 * n_beads]
         if d > 0.0:
-            wall_force[1] = wall[6] * _wall_power(d, wall[5])
+            wall_force[1] = wall[6] * math.pow(d, wall[5])
 
 
 @numba.njit(cache=True, _nrt=False)
 def accelerations(z, lo, hi, chain, force, wall_force, out):
     """Accelerations of the window beads into ``out[lo:hi]`` from one force evaluation."""
     delta, nm1, na, law, inv_m, w_ext, wall = chain
-    contact_forces(z, lo, hi, delta, nm1, na, law[0], wall, force, wall_force)
+    contact_forces(z, lo, hi, delta, nm1, na, law, wall, force, wall_force)
     last = hi - 1
     if last == lo:
         out[lo] = (w_ext[lo] + wall_force[0] - wall_force[1]) * inv_m[lo]
@@ -149,19 +181,6 @@ def accelerations(z, lo, hi, chain, force, wall_force, out):
     for j in range(np.uint64(lo + 1), np.uint64(last)):
         out[j] = (w_ext[j] + force[j - _1] - force[j]) * inv_m[j]
     out[last] = (w_ext[last] + force[last - 1] - wall_force[1]) * inv_m[last]
-
-
-@numba.njit(cache=True, _nrt=False)
-def _kick(z, lo, hi, c, inv_m, w_ext, force, wall_force):
-    """``v += c a`` on the window beads, from the forces at the current state."""
-    last = hi - 1
-    if last == lo:
-        z[2 * lo + 1] += c * (w_ext[lo] + wall_force[0] - wall_force[1]) * inv_m[lo]
-        return
-    z[2 * lo + 1] += c * (w_ext[lo] + wall_force[0] - force[lo]) * inv_m[lo]
-    for j in range(np.uint64(lo + 1), np.uint64(last)):
-        z[_2 * j + _1] += c * (w_ext[j] + force[j - _1] - force[j]) * inv_m[j]
-    z[2 * last + 1] += c * (w_ext[last] + force[last - 1] - wall_force[1]) * inv_m[last]
 
 
 @numba.njit(cache=True, _nrt=False)
@@ -180,7 +199,7 @@ def _drift(z, lo, hi, c):
         z[2 * hi] += c * (z[2 * hi - 1] - z[2 * hi + 1])
 
 
-@numba.njit(cache=True, _nrt=False, inline="always")
+@numba.njit(**_INLINE)
 def _force_and_kick(i, q, v, left_force, c_after, delta, nm1, na, inv_m, w_ext, force, law):
     """Contact ``i``'s force at its drifted coordinate ``q`` (into ``force[i]``), and the
     velocity ``v`` of bead ``i`` after the kick ``c_after`` with it; returns both."""
@@ -190,18 +209,20 @@ def _force_and_kick(i, q, v, left_force, c_after, delta, nm1, na, inv_m, w_ext, 
     return f, v + c_after * (w_ext[i] + left_force - f) * inv_m[i]
 
 
-@numba.njit(cache=True, _nrt=False, inline="always")
+@numba.njit(cache=True, _nrt=False, error_model="numpy")
 def _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, inv_m, w_ext, force, wall_force,
                      law):
-    """The pass of :func:`_kick_drift` with the force ``law`` (as in :func:`_force_pass`, or
-    ``_NO_FORCES``), a constant once inlined.
+    """A kick ``v += c a``, the drift ``q += d D v`` after it and, with a force ``law`` (as in
+    :func:`contact_forces`), the contact forces at the drifted state and the kick
+    ``v += c_after a`` with them (``c_after`` may be 0), in one pass over the beads; with
+    ``law=None`` a pass that updates no forces (compiled without them). The walls' forces are
+    the caller's.
 
     Bead ``j - 1`` is finished while bead ``j`` is kicked and drifted: its right contact's
     new force is known then (its left one's was found the bead before), so the kick after
     the drift is made on it, and its velocity stored, without a second pass.
     """
     n_beads = (z.shape[0] - 1) // 2
-    forces = law != _NO_FORCES
     last = hi - 1
     right = force[lo] if lo < last else wall_force[1]
     v = z[2 * lo + 1] + c * (w_ext[lo] + wall_force[0] - right) * inv_m[lo]
@@ -217,7 +238,7 @@ def _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, inv_m, w_ext, for
         v = z[_2 * j + _1] + c * (w_ext[j] + force[i] - force[j]) * inv_m[j]
         q = z[_2 * j] + d * (previous - v)
         z[_2 * j] = q
-        if forces:
+        if law is not None:
             left_force, previous = _force_and_kick(i, q, previous, left_force, c_after, delta,
                                                    nm1, na, inv_m, w_ext, force, law)
         z[_2 * i + _1] = previous
@@ -227,7 +248,7 @@ def _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, inv_m, w_ext, for
         v = z[2 * last + 1] + c * (w_ext[last] + force[i] - wall_force[1]) * inv_m[last]
         q = z[2 * last] + d * (previous - v)
         z[2 * last] = q
-        if forces:
+        if law is not None:
             left_force, previous = _force_and_kick(i, q, previous, left_force, c_after, delta,
                                                    nm1, na, inv_m, w_ext, force, law)
         z[2 * i + 1] = previous
@@ -235,73 +256,74 @@ def _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, inv_m, w_ext, for
         z[2 * n_beads] += d * v
     else:
         z[2 * hi] += d * (v - z[2 * hi + 1])
-    z[2 * last + 1] = v + c_after * (w_ext[last] + left_force) * inv_m[last] if forces else v
+    if law is not None:
+        v += c_after * (w_ext[last] + left_force) * inv_m[last]
+    z[2 * last + 1] = v
 
 
-@numba.njit(cache=True, _nrt=False, inline="always")
-def _kick_drift(z, lo, hi, c, d, c_after, delta, nm1, na, law, inv_m, w_ext, wall, force,
-                wall_force, with_forces):
-    """A kick ``v += c a``, the drift ``q += d D v`` after it and, ``with_forces``, the forces
-    at the drifted state and the kick ``v += c_after a`` with them (``c_after`` may be 0), in
-    one pass over the beads (each drifted coordinate's contact force is written once its old
-    value has been used by the kick)."""
-    if not with_forces:
-        _kick_drift_pass(z, lo, hi, c, d, 0.0, delta, nm1, na, inv_m, w_ext, force, wall_force,
-                         _NO_FORCES)
-        return
-    if law == HERTZ:
-        _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, inv_m, w_ext, force,
-                         wall_force, HERTZ)
-    elif law == HALF_INTEGER:
-        _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, inv_m, w_ext, force,
-                         wall_force, HALF_INTEGER)
-    else:
-        _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, inv_m, w_ext, force,
-                         wall_force, GENERIC)
-    # the walls' new forces, and their part of the kick after the drift
-    _wall_forces(z, lo, hi, wall, wall_force)
-    z[2 * lo + 1] += c_after * wall_force[0] * inv_m[lo]
-    z[2 * hi - 1] -= c_after * wall_force[1] * inv_m[hi - 1]
+def drift_first(kinds):
+    """What :func:`splitting_step` takes for a composition's ``kinds`` (0 kick, 1 drift): None
+    when it starts with a kick, else True.
+
+    Raises
+    ------
+    ValueError
+        When kicks and drifts do not alternate, or the composition does not end as it starts
+        (the two kinds of composition the step takes).
+    """
+    kinds = np.asarray(kinds)
+    if kinds.size == 0 or np.any(kinds[1:] == kinds[:-1]) or kinds[0] != kinds[-1]:
+        raise ValueError(f"kinds must alternate kicks (0) and drifts (1) and end as they start; "
+                         f"got {kinds.tolist()}")
+    return None if kinds[0] == 0 else True
 
 
 @numba.njit(cache=True, _nrt=False, error_model="numpy")
-def splitting_step(z, lo, hi, h, kinds, coefs, delta, nm1, na, law, inv_m, w_ext, wall, force,
-                   wall_force, have_force):
+def splitting_step(z, lo, hi, h, kinds, coefs, drift_first, delta, nm1, na, law, inv_m, w_ext,
+                   wall, force, wall_force, have_force):
     """One kick/drift composition of step ``h`` on the window, in place.
 
-    ``kinds[k]`` is 0 for a kick ``v += c h a`` and 1 for a drift ``q += c h D v``;
-    ``force`` holds the forces at the current ``z`` when ``have_force``. Returns
-    ``(have_force, force evaluations)``.
+    ``kinds[k]`` is 0 for a kick ``v += c h a`` and 1 for a drift ``q += c h D v``, kicks and
+    drifts alternating; ``drift_first`` is :func:`drift_first` of them (None when the
+    composition starts and ends with a kick, which then compiles without drifts at the ends).
+    ``force`` holds the forces at the current ``z`` when ``have_force``. Each kick is made in
+    one pass with the drift after it and, when another kick follows, the forces that kick
+    needs (:func:`_kick_drift_pass`); a kick that ends a composition is made in the pass before
+    it. Returns ``(have_force, force evaluations)``.
     """
     evaluations = 0
+    stages = kinds.shape[0]
     k = 0
-    while k < kinds.shape[0]:
+    if drift_first is not None:
+        _drift(z, lo, hi, coefs[0] * h)
+        have_force = False
+        k = 1
+    while k < stages:   # kinds[k] is a kick
         c = coefs[k] * h
-        if kinds[k] == 0:
-            if not have_force:
-                contact_forces(z, lo, hi, delta, nm1, na, law, wall, force, wall_force)
-                evaluations += 1
-                have_force = True
-            if k + 1 < kinds.shape[0]:   # a drift follows
-                with_forces = k + 2 < kinds.shape[0]   # and a kick after it: its forces
-                # when that kick ends the composition, it is made in the same pass
-                fused = k + 3 == kinds.shape[0]
-                _kick_drift(z, lo, hi, c, coefs[k + 1] * h, coefs[k + 2] * h if fused else 0.0,
-                            delta, nm1, na, law, inv_m, w_ext, wall, force, wall_force,
-                            with_forces)
-                have_force = with_forces
-                evaluations += int(with_forces)
-                k += 2 if fused else 1
-            else:
-                _kick(z, lo, hi, c, inv_m, w_ext, force, wall_force)
-        else:
-            _drift(z, lo, hi, c)
-            have_force = False
-        k += 1
+        if not have_force:
+            contact_forces(z, lo, hi, delta, nm1, na, law, wall, force, wall_force)
+            evaluations += 1
+        d = coefs[k + 1] * h
+        if drift_first is not None and k + 2 == stages:
+            # the composition ends with this drift: no forces after it
+            _kick_drift_pass(z, lo, hi, c, d, 0.0, delta, nm1, na, inv_m, w_ext, force,
+                             wall_force, None)
+            return False, evaluations
+        fused = k + 3 == stages   # the kick after the drift ends the composition
+        c_after = coefs[k + 2] * h if fused else 0.0
+        _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, inv_m, w_ext, force,
+                         wall_force, law)
+        # the walls' new forces, and their part of the kick after the drift
+        _wall_forces(z, lo, hi, wall, wall_force)
+        z[2 * lo + 1] += c_after * wall_force[0] * inv_m[lo]
+        z[2 * hi - 1] -= c_after * wall_force[1] * inv_m[hi - 1]
+        have_force = True
+        evaluations += 1
+        k += 3 if fused else 2
     return have_force, evaluations
 
 
-@numba.njit(cache=True, _nrt=False, inline="always")
+@numba.njit(**_INLINE)
 def _crossing(before, after, min_change):
     """A contact opened or closed (a zero overlap counts as open: beads that just touch close
     a contact), its compression changing by more than ``min_change``."""
@@ -319,7 +341,7 @@ def contact_crossed(z_old, z_new, lo, hi, delta, min_change):
     return crossed
 
 
-@numba.njit(cache=True, _nrt=False, inline="always")
+@numba.njit(**_INLINE)
 def _open_throughout(z_old, z_new, p, delta, horizon):
     """Whether contact ``p`` stayed open over a step from ``z_old`` to ``z_new``: open at both
     ends by more than its compression covers in ``horizon`` at the faster of its two rates,
@@ -330,7 +352,7 @@ def _open_throughout(z_old, z_new, p, delta, horizon):
     return max(before, after) + horizon * rate <= 0.0
 
 
-@numba.njit(cache=True, _nrt=False, inline="always")
+@numba.njit(**_INLINE)
 def _free_bead(z_old, z_new, j, lo, hi, delta, w_ext, wall, horizon):
     """Whether window bead ``j`` felt no force over the step: no external force, and each of
     its contacts is a window edge (force-free by the window's rules) or stayed open; a bead
@@ -446,10 +468,9 @@ def _contact_motion(d, rate, law, nm1, na):
 def bead_motion(z, b, lo, hi, chain):
     """Acceleration and jerk of bead ``b`` from its contacts inside the window ``[lo, hi)``
     (0, 0 for a bead outside it): what a probe reads at a step end, in O(1)."""
-    delta, nm1, na, law_code, inv_m, w_ext, wall = chain
+    delta, nm1, na, law, inv_m, w_ext, wall = chain
     if b < lo or b >= hi:
         return 0.0, 0.0
-    law = law_code[0]
     n_beads = inv_m.shape[0]
     v = z[2 * b + 1]
     f, df = w_ext[b], 0.0
@@ -479,9 +500,9 @@ def _beads_motion(z, beads, chain, acc, jerk):
 class Kernel:
     """The compiled kernels' view of a chain (arrays laid out once).
 
-    ``chain`` is the tuple the kernels take: ``(delta, n - 1, n a, [force law], 1 / m,
-    external forces, walls)``, the law :data:`HERTZ`, :data:`HALF_INTEGER` or :data:`GENERIC`,
-    with ``walls = [has_left, nL - 1, nL aL, deltaL, has_right, ...]``.
+    ``chain`` is the tuple the kernels take: ``(delta, n - 1, n a, law, 1 / m, external
+    forces, walls)``, the ``law`` (also :attr:`law`) :data:`HERTZ`, :data:`HALF_INTEGER` or
+    :data:`GENERIC`, with ``walls = [has_left, nL - 1, nL aL, deltaL, has_right, ...]``.
     """
 
     def __init__(self, chain: Chain):
@@ -494,12 +515,13 @@ class Kernel:
                 wall[offset:offset + 4] = (1.0, w.exponent - 1.0, w.exponent * w.prefactor,
                                            w.precompression)
         self.n_beads = chain.n_beads
+        self.law = law
         self.delta = np.ascontiguousarray(chain.precompression, dtype=float)
         self.masses = np.ascontiguousarray(chain.masses, dtype=float)
         self.exponents = np.ascontiguousarray(n, dtype=float)
         self.prefactors = np.ascontiguousarray(chain.prefactors, dtype=float)
         self.chain = (self.delta, np.ascontiguousarray(n - 1.0), np.ascontiguousarray(n * chain.prefactors),
-                      np.array([law], dtype=np.int64), 1.0 / self.masses,
+                      law, 1.0 / self.masses,
                       np.ascontiguousarray(chain.external_force, dtype=float), wall)
         self.force = np.zeros(max(len(n), 1))
         self.wall_force = np.zeros(2)
@@ -513,7 +535,7 @@ class Kernel:
     def forces(self, z):
         """Contact forces of every contact, shape (N-1,) (a view of the kernel's buffer)."""
         delta, nm1, na, law, _, _, wall = self.chain
-        contact_forces(z, 0, self.n_beads, delta, nm1, na, law[0], wall, self.force,
+        contact_forces(z, 0, self.n_beads, delta, nm1, na, law, wall, self.force,
                        self.wall_force)
         return self.force[:self.n_beads - 1]
 
@@ -528,7 +550,8 @@ class Kernel:
         """One composition on the window ``[lo, hi)`` (default the whole chain)."""
         hi = self.n_beads if hi is None else hi
         delta, nm1, na, law, inv_m, w_ext, wall = self.chain
-        return splitting_step(z, lo, hi, h, kinds, coefs, delta, nm1, na, law[0], inv_m,
+        return splitting_step(z, lo, hi, h, kinds, coefs, drift_first(kinds), delta, nm1, na, law,
+                              inv_m,
                               w_ext, wall, self.force, self.wall_force, have_force)
 
     def crossed(self, z_old, z_new, lo=0, hi=None, min_change=0.0):

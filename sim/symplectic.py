@@ -29,7 +29,7 @@ import numpy as np
 from sim.compiled import Kernel, crossing_segments
 from sim.dense import differences
 from sim.integrators import Integrator, StepStatus
-from sim.window import WindowedStepper
+from sim.window import Probe, WindowedStepper
 
 
 class Splitting(Integrator):
@@ -76,8 +76,6 @@ class Splitting(Integrator):
             self.stepper = WindowedStepper(Kernel(system.chain), self.z, self.t, window=window)
             self._kinds = np.array([0 if kind == "kick" else 1 for kind, _ in self._stages])
             self._coefs = np.array([c for _, c in self._stages])
-            self._no_probe = np.empty(0, dtype=np.int64)
-            self._no_rows = np.empty((1, 1))
             self._fev_seen = 0
             if pace is not None:
                 self.stepper.set_pace(*pace, self.dt)
@@ -96,7 +94,7 @@ class Splitting(Integrator):
 
     def _step_impl(self):
         if self.stepper is not None:
-            self._run_compiled(self.t_bound, 1, self._no_probe, self._no_rows)
+            self._run_compiled(self.t_bound, 1, None)
             self.stepper.materialize()
             return True, None
         remaining = self.t_bound - self.t
@@ -117,19 +115,18 @@ class Splitting(Integrator):
         date). Returns the flag of :func:`sim.window.advance`; ``probe_out`` receives a row of
         probe samples per step.
         """
-        probe_beads = self._no_probe if probe_beads is None else probe_beads
-        probe_out = self._no_rows if probe_out is None else probe_out
-        done, flag = self._run_compiled(min(t_stop, self.t_bound), max_steps, probe_beads,
-                                        probe_out)
+        probe = None if probe_beads is None or len(probe_beads) == 0 else Probe(probe_beads,
+                                                                                probe_out)
+        done, flag = self._run_compiled(min(t_stop, self.t_bound), max_steps, probe)
         if done:
             self.n_steps += done
             if self.t >= self.t_bound:
                 self.status = StepStatus.FINISHED
         return done, flag
 
-    def _run_compiled(self, t_stop, max_steps, probe_beads, probe_out):
+    def _run_compiled(self, t_stop, max_steps, probe):
         done, flag = self.stepper.advance(t_stop, max_steps, self.dt, self._kinds, self._coefs,
-                                          self.contact_substeps, probe_beads, probe_out)
+                                          self.contact_substeps, probe)
         self.system.n_fev += self.stepper.n_fev - self._fev_seen
         self._fev_seen = self.stepper.n_fev
         if done:

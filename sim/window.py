@@ -51,7 +51,8 @@ from typing import NamedTuple
 import numba
 import numpy as np
 
-from sim.compiled import Kernel, bead_motion, crossing_segments, splitting_step, window_energy
+from sim._kernel_cache import compile_notice
+from sim.compiled import Kernel, bead_motion, crossing_segments, drift_first, splitting_step, window_energy
 
 #: Contact force (relative to the scale force) below which a contact counts as force-free.
 FORCE_FREE = 1e-12
@@ -77,8 +78,8 @@ PACE_BLOCK = 64
 
 # indices into the float state and the integer state of the compiled loop
 _T, _KE_OUT, _WORST, _LAST, _KE_PEAK, _BEAD_STEPS, _H, _REFINED_BEAD_STEPS = range(8)
-(_LO, _HI, _HAVE_FORCE, _N_FEV, _N_REFINED, _N_FEV_OUT, _ON, _WIDEST, _BOUNCES, _BLOCK,
- _LEVEL, _LEVEL_NOW, _LEVEL_BEFORE) = range(13)
+(_LO, _HI, _HAVE_FORCE, _N_FEV, _N_REFINED, _N_FEV_OUT, _WIDEST, _BOUNCES, _BLOCK,
+ _LEVEL, _LEVEL_NOW, _LEVEL_BEFORE) = range(12)
 # the flags of :func:`advance`
 REACHED, PAUSED, NON_FINITE, BLEW_UP = range(4)
 
@@ -91,7 +92,7 @@ class Loop(NamedTuple):
     tree: np.ndarray       #: the min-tree of the coasting coordinates' closing times
     fs: np.ndarray         #: float counters and the time, indexed by ``_T, _KE_OUT, ...``
     ist: np.ndarray        #: int counters and the window, indexed by ``_LO, _HI, ...``
-    params: np.ndarray     #: threshold, e0, e_in, blow-up limit, has external forces, paced
+    params: np.ndarray     #: threshold, e0, e_in, blow-up limit, has external forces
     saved: np.ndarray      #: (2N+1,) the state before the step, for a retake
     segments: np.ndarray   #: (N, 2) the parts of a retake
     levels: np.ndarray     #: (N+1,) the contacts' and walls' pace levels
@@ -109,10 +110,20 @@ class Model(NamedTuple):
 
 
 class Scheme(NamedTuple):
-    """A kick/drift composition: ``kinds`` (0 kick, 1 drift) and their ``coefs`` (of the step)."""
+    """A kick/drift composition: ``kinds`` (0 kick, 1 drift, alternating) and their ``coefs``
+    (of the step); ``drift_first``, :func:`sim.compiled.drift_first` of the kinds (its type
+    selects the compiled step)."""
 
     kinds: np.ndarray
     coefs: np.ndarray
+    drift_first: bool | None
+
+
+class Probe(NamedTuple):
+    """Beads read at every step end (:func:`advance`)."""
+
+    beads: np.ndarray      #: (B,) the beads
+    out: np.ndarray        #: (max_steps, 1 + 3 B) receives ``t, v_b..., a_b..., jerk_b...``
 
 
 @numba.njit(cache=True, _nrt=False)
@@ -359,16 +370,17 @@ def _pace(fs, ist, level, dt):
 
 
 @numba.njit(cache=True, _nrt=False)
-def _substeps(z, saved, a, b, h, substeps, kinds, coefs, kchain, force, wall_force, fs):
+def _substeps(z, saved, a, b, h, substeps, scheme, kchain, force, wall_force, fs):
     """The beads ``[a, b)`` brought back to ``saved`` and taken ``substeps`` steps of ``h``;
     returns the force evaluations."""
-    delta, nm1, na, law_code, inv_m, w_ext, wall = kchain
+    delta, nm1, na, law, inv_m, w_ext, wall = kchain
     for k in range(np.uint64(2 * a), np.uint64(2 * b + 1)):
         z[k] = saved[k]
-    have, evaluations = False, 0
+    have, evaluations = a < 0, 0   # False, a run-time value: a literal would compile the step again
     for _ in range(substeps):
-        have, used = splitting_step(z, a, b, h, kinds, coefs, delta, nm1, na, law_code[0], inv_m,
-                                    w_ext, wall, force, wall_force, have)
+        have, used = splitting_step(z, a, b, h, scheme.kinds, scheme.coefs, scheme.drift_first,
+                                    delta, nm1, na, law, inv_m, w_ext, wall, force, wall_force,
+                                    have)
         evaluations += used
     fs[_REFINED_BEAD_STEPS] += (b - a) * substeps
     return evaluations
@@ -384,7 +396,6 @@ def _retake(loop, model, scheme, count, lo, hi, step, substeps):
     The forces and wall forces left are those at the new state, as after the step itself.
     """
     z, saved, segments, fs = loop.z, loop.saved, loop.segments, loop.fs
-    kinds, coefs = scheme
     kchain, force, wall_force = model.chain, model.force, model.wall_force
     delta, inv_m = kchain[0], kchain[4]
     n_beads = inv_m.shape[0]
@@ -394,8 +405,7 @@ def _retake(loop, model, scheme, count, lo, hi, step, substeps):
     alone = True
     for s in range(count):
         a, b = segments[s, 0], segments[s, 1]
-        used = _substeps(z, saved, a, b, h, substeps, kinds, coefs, kchain, force, wall_force,
-                         fs)
+        used = _substeps(z, saved, a, b, h, substeps, scheme, kchain, force, wall_force, fs)
         evaluations += used if s == 0 else 0
         # a part's pass sets the wall forces of the ends it does not reach to zero
         left_wall = wall_force[0] if a == 0 else left_wall
@@ -404,62 +414,69 @@ def _retake(loop, model, scheme, count, lo, hi, step, substeps):
             b == hi or delta[b - 1] + z[2 * b] <= 0.0)
     wall_force[0], wall_force[1] = left_wall, right_wall
     if not alone:
-        evaluations += _substeps(z, saved, lo, hi, h, substeps, kinds, coefs, kchain, force,
+        evaluations += _substeps(z, saved, lo, hi, h, substeps, scheme, kchain, force,
                                  wall_force, fs)
     return evaluations
 
 
 @numba.njit(cache=True, _nrt=False)
-def advance(loop, model, scheme, t_stop, max_steps, dt, substeps, probe_beads, probe_out):
+def advance(loop, model, scheme, t_stop, max_steps, dt, moving, substeps, levels, probe):
     """Take up to ``max_steps`` steps of size ``dt`` (the last one landing on ``t_stop``).
 
     ``loop`` (:class:`Loop`) is the loop's state, advanced in place; ``model``
     (:class:`Model`) the chain and the force buffers; ``scheme`` (:class:`Scheme`) the
-    kick/drift composition; ``substeps`` the sub-steps of a step retaken at a contact.
-    ``params = [threshold, e0, e_in, blow-up limit, has external forces, paced]``; ``paced``
-    non-zero paces the steps by the contacts' ``levels`` (N + 1: the contacts, then the left
-    and right walls; :func:`_pace`), ``fs[_H]`` being the step now.
+    kick/drift composition. ``params = [threshold, e0, e_in, blow-up limit, has external
+    forces]``.
+
+    Four parts of the loop are optional, each ``None`` when a run does without it, and the
+    loop is then compiled without it (numba leaves out a branch on an argument that is None,
+    so a run compiles only what it uses):
+
+    - ``moving``, ``loop.tree``: the window moves (module docstring), else it stays put;
+    - ``substeps`` (> 1): the sub-steps of a step retaken at a contact crossing;
+    - ``levels``, ``loop.levels``: the steps are paced by the contacts' levels (N + 1: the
+      contacts, then the left and right walls; :func:`_pace`), ``fs[_H]`` being the step now;
+    - ``probe`` (:class:`Probe`): beads read at every step end.
+
     After every step the window's energy (plus the coasting beads' constant kinetic energy) is
     compared with ``e0``; a non-finite energy or an error above the blow-up limit (relative to
     the energy ``e_in`` at the start, or to the peak kinetic energy when there is none) stops the loop.
-    ``probe_out`` (max_steps, 1 + 3 B) gets ``t, v_b..., a_b..., jerk_b...`` at each step end
-    for the beads ``probe_beads`` (B,).
 
     Returns ``(steps taken, flag)``, flag one of REACHED, PAUSED (``max_steps`` taken),
     NON_FINITE, BLEW_UP.
     """
-    z, fs, ist, params, saved, segments, levels = (loop.z, loop.fs, loop.ist, loop.params,
-                                                   loop.saved, loop.segments, loop.levels)
+    z, fs, ist, params, saved, segments = (loop.z, loop.fs, loop.ist, loop.params, loop.saved,
+                                           loop.segments)
     kchain, masses, exponents = model.chain, model.masses, model.exponents
     force, wall_force = model.force, model.wall_force
-    kinds, coefs = scheme
+    kinds, coefs = scheme.kinds, scheme.coefs
     e0, e_in, blow_up = params[1], params[2], params[3]
-    paced = params[5] != 0.0
     n_beads = masses.shape[0]
-    delta, nm1, na, law_code, inv_m, w_ext, wall = kchain
-    law = law_code[0]
+    delta, nm1, na, law, inv_m, w_ext, wall = kchain
     external = params[4] != 0.0
-    n_probe = probe_beads.shape[0]
     done = 0
     while done < max_steps:
         t = fs[_T]
         remaining = t_stop - t
         if remaining <= 0.0:
             return done, REACHED
-        h = fs[_H] if paced else dt
+        h = dt
+        if levels is not None:
+            h = fs[_H]
         last = remaining <= h * (1.0 + 1e-9)
         step = remaining if last else h
-        if ist[_ON] != 0:
+        if moving is not None:
             _update_window(loop, model, t, h)
         lo, hi = ist[_LO], ist[_HI]
         have = ist[_HAVE_FORCE] != 0
-        if substeps > 1:
+        if substeps is not None:
             for k in range(np.uint64(2 * lo), np.uint64(2 * hi + 1)):
                 saved[k] = z[k]
-        have, evaluations = splitting_step(z, lo, hi, step, kinds, coefs, delta, nm1, na, law,
-                                           inv_m, w_ext, wall, force, wall_force, have)
+        have, evaluations = splitting_step(z, lo, hi, step, kinds, coefs, scheme.drift_first,
+                                           delta, nm1, na, law, inv_m, w_ext, wall, force,
+                                           wall_force, have)
         ist[_N_FEV] += evaluations
-        if substeps > 1:
+        if substeps is not None:
             # the force law is not smooth where a contact opens or closes: retake the parts
             # of the window around such contacts in sub-steps, which is where a fixed step
             # loses most of its accuracy
@@ -473,7 +490,7 @@ def advance(loop, model, scheme, t_stop, max_steps, dt, substeps, probe_beads, p
                                                         wall_force, w_ext, external)
         ist[_N_FEV_OUT] += evaluations
         ist[_HAVE_FORCE] = 1
-        if paced:
+        if levels is not None:
             _pace(fs, ist, _paced_level(z, lo, hi, h, delta, wall, levels, n_beads), dt)
         kinetic += fs[_KE_OUT]
         deviation = kinetic + potential - e0
@@ -482,14 +499,8 @@ def advance(loop, model, scheme, t_stop, max_steps, dt, substeps, probe_beads, p
         size = abs(deviation) if np.isfinite(deviation) else np.inf
         fs[_WORST] = max(fs[_WORST], size)
         fs[_BEAD_STEPS] += hi - lo
-        if n_probe > 0:
-            row = probe_out[done]
-            row[0] = fs[_T]
-            for k in range(n_probe):
-                b = probe_beads[k]
-                row[1 + k] = z[2 * b + 1]
-                row[1 + n_probe + k], row[1 + 2 * n_probe + k] = bead_motion(z, b, lo, hi,
-                                                                             kchain)
+        if probe is not None:
+            _read_probe(probe, done, fs[_T], z, lo, hi, kchain)
         done += 1
         if size == np.inf:
             return done, NON_FINITE
@@ -502,12 +513,31 @@ def advance(loop, model, scheme, t_stop, max_steps, dt, substeps, probe_beads, p
 
 
 @numba.njit(cache=True, _nrt=False)
+def _read_probe(probe, row, t, z, lo, hi, kchain):
+    """Row ``row`` of ``probe.out``: ``t``, then the probe beads' velocities, accelerations and
+    jerks (:func:`sim.compiled.bead_motion`)."""
+    out, beads = probe.out[row], probe.beads
+    n_probe = beads.shape[0]
+    out[0] = t
+    for k in range(n_probe):
+        b = beads[k]
+        out[1 + k] = z[2 * b + 1]
+        out[1 + n_probe + k], out[1 + 2 * n_probe + k] = bead_motion(z, b, lo, hi, kchain)
+
+
+@numba.njit(cache=True, _nrt=False)
 def _materialize(z, since, fs, ist, n_beads):
     t, lo, hi = fs[_T], ist[_LO], ist[_HI]
     for p in range(lo):
         _coast(z, since, p, t, n_beads)
     for p in range(hi + 1, n_beads + 1):
         _coast(z, since, p, t, n_beads)
+
+
+#: The loops called (or loaded) in this process, by law and parts (:meth:`WindowedStepper.advance`).
+_LOADED: set = set()
+_PART_NAMES = ("a moving window", "contact sub-steps", "paced steps", "probes",
+               "a drift first")
 
 
 def force_free_overlap(kernel: Kernel) -> float:
@@ -548,11 +578,12 @@ class WindowedStepper:
         self.segments = np.empty((n, 2), dtype=np.int64)
         self.fs = np.zeros(8)
         self.fs[_T] = t0
-        self.ist = np.zeros(13, dtype=np.int64)
-        self.ist[_ON] = int(bool(window))
+        self.ist = np.zeros(12, dtype=np.int64)
+        self.window = bool(window)
+        self.paced = False
         self.tree = np.full(2 * 2 ** int(np.ceil(np.log2(n + 1))), np.inf)
         self.params = np.array([force_free_overlap(kernel), 0.0, 0.0, np.inf,
-                                float(np.any(kernel.chain[5] != 0.0)), 0.0])
+                                float(np.any(kernel.chain[5] != 0.0))])
         self.levels = np.zeros(n + 1, dtype=np.int64)
         self.loop = Loop(z, self.since, self.tree, self.fs, self.ist, self.params, self.saved,
                          self.segments, self.levels)
@@ -603,7 +634,7 @@ class WindowedStepper:
         levels = np.floor(PACE_LEVELS * np.log2(periods / reference))
         self.levels[:] = np.where(np.isfinite(periods),
                                   np.clip(levels, -PACE_RANGE, PACE_RANGE), PACE_RANGE + 1)
-        self.params[5] = 1.0
+        self.paced = True
         self.fs[_H] = dt
         self.ist[_LEVEL_NOW] = self.ist[_LEVEL_BEFORE] = PACE_RANGE + 1
 
@@ -631,10 +662,24 @@ class WindowedStepper:
     n_fev_output = _reading("ist", _N_FEV_OUT, int, "Force evaluations for the energy check.")
     n_refined = _reading("ist", _N_REFINED, int, "Steps retaken in sub-steps at a contact.")
 
-    def advance(self, t_stop, max_steps, h, kinds, coefs, substeps, probe_beads, probe_out):
-        """Run :func:`advance`; returns ``(steps taken, flag)``."""
-        return advance(self.loop, self.model, Scheme(kinds, coefs), float(t_stop),
-                       int(max_steps), float(h), int(substeps), probe_beads, probe_out)
+    def advance(self, t_stop, max_steps, h, kinds, coefs, substeps, probe=None):
+        """Run :func:`advance` (``probe`` a :class:`Probe` or None); returns ``(steps taken,
+        flag)``."""
+        args = (self.loop, self.model, Scheme(kinds, coefs, drift_first(kinds)), float(t_stop),
+                int(max_steps), float(h), self.tree if self.window else None,
+                int(substeps) if substeps > 1 else None, self.levels if self.paced else None,
+                probe)
+        # the loop is compiled for each law and set of parts: the first call of each may
+        # compile, and says so (later ones skip the check)
+        parts = (self.window, substeps > 1, self.paced, probe is not None, kinds[0] == 1)
+        if (self.kernel.law, parts) in _LOADED:
+            return advance(*args)
+        names = [name for name, used in zip(_PART_NAMES, parts, strict=True) if used]
+        with compile_notice(f"the fixed-step loop for {self.kernel.law.label}"
+                            + (f" with {', '.join(names)}" if names else "")):
+            result = advance(*args)
+        _LOADED.add((self.kernel.law, parts))
+        return result
 
     def materialize(self):
         """Bring every coasting coordinate up to the current time (O(N))."""

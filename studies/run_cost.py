@@ -36,7 +36,7 @@ import numba
 import numpy as np
 
 import sim
-from sim.compiled import GENERIC, HALF_INTEGER, HERTZ, Kernel, contact_forces, splitting_step
+from sim.compiled import GENERIC, HALF_INTEGER, HERTZ, Kernel, contact_forces, drift_first, splitting_step
 from sim.model import ChainODE
 from sim.units import Scales
 from studies import work_precision as wp
@@ -114,12 +114,12 @@ def _library_power_passes(z, width, delta, nm1, na, force, calls):
 
 
 @numba.njit(_nrt=False, error_model="numpy")
-def _bare_steps(z, width, h, kinds, coefs, delta, nm1, na, law, inv_m, w_ext, wall, force,
-                wall_force, calls):
-    have = False
+def _bare_steps(z, width, h, kinds, coefs, drift_first, delta, nm1, na, law, inv_m, w_ext, wall,
+                force, wall_force, calls):
+    have = width < 0   # False, a run-time value like the loop's
     for _ in range(calls):
-        have, _ = splitting_step(z, 0, width, h, kinds, coefs, delta, nm1, na, law, inv_m, w_ext,
-                                 wall, force, wall_force, have)
+        have, _ = splitting_step(z, 0, width, h, kinds, coefs, drift_first, delta, nm1, na, law,
+                                 inv_m, w_ext, wall, force, wall_force, have)
 
 
 def _timed(func, repeat):
@@ -171,8 +171,9 @@ def bare_step_cost(chain: sim.Chain, width: int, method: str, repeat: int = 7,
     delta, nm1, na, law, inv_m, w_ext, wall = kernel.chain
 
     def run():
-        _bare_steps(z0.copy(), width, 1e-4, integrator._kinds, integrator._coefs, delta, nm1, na,
-                    law[0], inv_m, w_ext, wall, kernel.force, kernel.wall_force, calls)
+        _bare_steps(z0.copy(), width, 1e-4, integrator._kinds, integrator._coefs,
+                    drift_first(integrator._kinds), delta, nm1, na, law, inv_m, w_ext, wall,
+                    kernel.force, kernel.wall_force, calls)
 
     run()
     return _timed(run, repeat) / calls
@@ -242,7 +243,7 @@ def breakdown(scene: str, n_beads: int | None = None, *, method=None, per_bead=N
     width = max(round(stats.window_mean), 2)
     per_step = sim.FIXED_STEP_METHODS[method].evaluations_per_step()
     contacts = per_step * ((stats.window_mean - 1.0) * stats.n_steps + refined_bead_steps)
-    law = Kernel(setup.chain).chain[3][0]
+    law = Kernel(setup.chain).law
     generic = law == GENERIC
     costs = pass_costs(setup.chain, width, repeat=max(repeat, 3))
     power = contacts * (costs["generic"] - costs["hertz"]) * 1e-9 if generic else 0.0

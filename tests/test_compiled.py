@@ -5,7 +5,7 @@ import pytest
 from _oracle import accelerations, jerks
 
 import sim
-from sim.compiled import GENERIC, HALF_INTEGER, HERTZ, Kernel
+from sim.compiled import GENERIC, HALF_INTEGER, HERTZ, Kernel, drift_first
 from sim.integrators import StepStatus
 from sim.model import ChainODE
 
@@ -137,9 +137,19 @@ def test_each_force_law_gives_numpys_forces(exponents, law):
                       prefactors=rng.uniform(0.5, 2, 29))
     system = ChainODE(chain)
     kernel = Kernel(chain)
-    assert kernel.chain[3][0] == law
+    assert kernel.law == law
     # overlaps from 1e-6 to 3, and open contacts
     z = system.pack(-np.cumsum(rng.uniform(-0.3, 1.7, 30)), rng.normal(size=30))
     expected = accelerations(system, z)
     np.testing.assert_allclose(kernel.accelerations(z), expected, rtol=1e-13,
                                atol=1e-15 * np.abs(expected).max())
+
+
+@pytest.mark.parametrize("kinds", [[0, 0, 1], [1, 0], [0, 1], []])
+def test_a_composition_that_does_not_alternate_or_end_as_it_starts_is_refused(kinds):
+    with pytest.raises(ValueError, match="kinds must alternate"):
+        drift_first(kinds)
+
+
+def test_drift_first_tells_the_two_kinds_of_composition_apart():
+    assert drift_first([0, 1, 0]) is None and drift_first([1, 0, 1]) is True

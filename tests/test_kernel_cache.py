@@ -3,7 +3,11 @@ function's own file)."""
 
 import shutil
 
+import numba
+import pytest
+
 from sim import _kernel_cache
+from studies.cold_start import first_run
 
 
 def test_a_changed_kernel_module_drops_every_cached_kernel(tmp_path):
@@ -23,3 +27,27 @@ def test_a_changed_kernel_module_drops_every_cached_kernel(tmp_path):
     assert _kernel_cache.refresh(package)
     assert not list(cache.glob("*.nb?"))
     assert not _kernel_cache.refresh(package)
+
+
+def test_a_kernel_that_compiles_says_so_once_and_a_compiled_one_says_nothing(capsys):
+    kernel = numba.njit(lambda x: 2.0 * x)
+    with _kernel_cache.compile_notice("the doubling kernel"):
+        assert kernel(1.5) == 3.0
+        assert kernel(2) == 4   # a second signature in the same block: no second line
+    err = capsys.readouterr().err
+    assert err.count("sim: compiling the doubling kernel") == 1, err
+    with _kernel_cache.compile_notice("the doubling kernel"):
+        assert kernel(0.5) == 1.0   # compiled already: silent
+    assert capsys.readouterr().err == ""
+
+
+@pytest.mark.slow
+def test_a_first_hertz_run_compiles_the_hertz_law_alone():
+    """On an empty cache a Hertz chain's fixed-step run compiles its own law's loops and no
+    other, and a composition that starts with a kick no lone drift."""
+    first = first_run(2.5, "blanes_moan", n_beads=60)
+    assert first["status"] == "success"
+    assert first["laws"] == ["HertzLaw"]
+    functions = set(first["kernels"]["function"])
+    assert {"advance", "splitting_step", "_kick_drift_pass"} <= functions
+    assert "_drift" not in functions
