@@ -1,9 +1,10 @@
 """``qp bench``, ``qp kernel``, ``qp window``, ``qp stability`` and ``qp convergence``: the
-engine's speed against accuracy, its cost against its floor, where its methods fail and their
-observed orders.
+engine's speed against accuracy, its cost against its floor (and, ``qp kernel --cold``, its
+first run's compiling), where its methods fail and their observed orders.
 
 Each command parses, calls the study (:mod:`studies.work_precision`, :mod:`studies.run_cost`,
-:mod:`studies.window_cost`, :mod:`studies.kernel_floor`, :mod:`studies.stability`,
+:mod:`studies.window_cost`, :mod:`studies.kernel_floor`, :mod:`studies.cold_start`,
+:mod:`studies.stability`,
 :mod:`studies.convergence`), prints its report and writes its table and charts (drawn by
 :mod:`paper_figures`).
 """
@@ -27,7 +28,7 @@ from qp_cli.arguments import (
     positive_float,
     positive_int,
 )
-from studies import convergence, kernel_floor, run_cost, stability, window_cost
+from studies import cold_start, convergence, kernel_floor, run_cost, stability, window_cost
 from studies import work_precision as wp
 from studies.tables import write_table
 
@@ -64,6 +65,10 @@ def register(sub):
     kernel.add_argument("--beads", type=positive_int, default=100_000)
     kernel.add_argument("--exponent", type=positive_float, default=2.5)
     kernel.add_argument("--repeat", type=positive_int, default=7)
+    kernel.add_argument("--cold", action="store_true",
+                        help="instead: the first fixed-step run (blanes_moan, 200 beads of "
+                             "exponent --exponent) on an empty numba cache, in a fresh process: "
+                             "its time and the compiling of each kernel")
     kernel.set_defaults(func=cmd_kernel)
 
     window = sub.add_parser("window", help="the active window's cost per bead against the "
@@ -150,6 +155,16 @@ def _cost_report(scenes, lengths, repeat, n_beads) -> int:
 
 
 def cmd_kernel(args) -> int:
+    if args.cold:
+        first = cold_start.first_run(args.exponent)
+        kernels = first["kernels"]
+        print(f"the first blanes_moan run of a 200-bead chain, n = {args.exponent:g}, on an "
+              f"empty numba cache: {first['wall']:.1f} s ({first['cpu']:.1f} s of processor "
+              f"time), {first['compile']:.1f} s of it compiling {len(kernels)} functions for "
+              f"{', '.join(first['laws'])}; each function's own compiling (its callees' left "
+              f"out):")
+        print(kernels.to_string(index=False, float_format=lambda x: f"{x:.2f}"))
+        return 0
     rows = kernel_floor.measure(args.beads, args.exponent, repeat=args.repeat)
     print(kernel_floor.format_rows(rows, args.beads, args.exponent, args.repeat))
     return 0
