@@ -675,8 +675,9 @@ class WindowedStepper:
         if (self.kernel.law, parts) in _LOADED:
             return advance(*args)
         names = [name for name, used in zip(_PART_NAMES, parts, strict=True) if used]
+        with_parts = " and ".join(filter(None, [", ".join(names[:-1]), names[-1]])) if names else ""
         with compile_notice(f"the fixed-step loop for {self.kernel.law.label}"
-                            + (f" with {', '.join(names)}" if names else "")):
+                            + (f" with {with_parts}" if names else "")):
             result = advance(*args)
         _LOADED.add((self.kernel.law, parts))
         return result
