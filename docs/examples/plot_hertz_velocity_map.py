@@ -11,8 +11,8 @@ come to rest, and the first few rebound. The run stops when the pulse reaches be
 import matplotlib.pyplot as plt
 import numpy as np
 
+import quasiparticle as qp
 import sim
-from quasiparticle import nesterenko_speed, plots, wave_speed
 
 chain, state = sim.DISSERTATION_SI.scene("uniform", exponent=2.5, n_beads=100)
 run = sim.simulate(chain, state, method="DOP853", rtol=1e-10, stop=sim.PulseReaches(80))
@@ -23,9 +23,9 @@ print(f"t_end = {run.t_end * 1e3:.3f} ms, {run.stats.n_steps} steps, "
 # %%
 # The wave's speed between beads 20 and 60, from the times its peak passes them, against
 # the continuum (Nesterenko) prediction for the same peak velocity (docs/model.md §6).
-speed = wave_speed(run, 20, 60)
-continuum = nesterenko_speed(2.5, sim.DISSERTATION_SI.prefactor, sim.DISSERTATION_SI.mass,
-                             2 * sim.DISSERTATION_SI.radius, speed["v_last"])
+speed = qp.wave_speed(run, 20, 60)
+continuum = qp.nesterenko_speed(2.5, sim.DISSERTATION_SI.prefactor, sim.DISSERTATION_SI.mass,
+                                2 * sim.DISSERTATION_SI.radius, speed["v_last"])
 print(f"peak velocity {speed['v_last'] / 0.11:.3f} of the striker's, wave speed "
       f"{speed['speed']:.1f} m/s, continuum {continuum:.1f} m/s")
 
@@ -34,7 +34,7 @@ print(f"peak velocity {speed['v_last'] / 0.11:.3f} of the striker's, wave speed 
 # striker's speed on a symmetric log scale, so that the weak rebound at the struck end shows
 # beside the wave.
 fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
-plots.space_time(run, ax=ax)
+qp.plots.space_time(run, ax=ax)
 ax.set_title("steel Hertz chain struck at 0.11 m/s")
 plt.show()
 

@@ -8,17 +8,26 @@ Two beads, the first moving at ``v`` onto the second at rest, with the contact e
 
 ``τ = (2δ_max/v) √π Γ(1+1/n) / Γ(1/2+1/n)``,  ``δ_max = (μ v²/(2a))^(1/n)``,
 
-with ``μ`` the reduced mass (docs/model.md §5). The gap detector places the moment the
-contact opens on the dense output, so the measured duration can be set against ``τ`` to
-the solver's tolerance.
+with ``μ`` the reduced mass (docs/model.md §5), written out below as ``contact_time``. The
+gap detector places the moment the contact opens on the dense output, so the measured
+duration can be set against ``τ`` to the solver's tolerance.
 """
+
+import math
 
 import matplotlib.pyplot as plt
 import numpy as np
 
 import quasiparticle as qp
 import sim
-from studies.stability import contact_time
+
+
+def contact_time(mu, v, n, a):
+    """The two-body contact time ``τ`` of docs/model.md §5: reduced mass ``mu``, approach
+    speed ``v``, contact energy ``a δⁿ``."""
+    delta_max = (mu * v**2 / (2 * a)) ** (1 / n)
+    return 2 * delta_max / v * math.sqrt(math.pi) * math.gamma(1 + 1 / n) / math.gamma(0.5 + 1 / n)
+
 
 a, v = 2.0, 1.0
 rows = []
