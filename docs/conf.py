@@ -19,6 +19,8 @@ import sys
 from pathlib import Path
 
 os.environ.setdefault("MPLBACKEND", "Agg")
+# the sweeps' progress bars (tqdm, on stderr) would land in the gallery's captured output
+os.environ.setdefault("TQDM_DISABLE", "1")
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
 project = "granular-quasiparticles"
