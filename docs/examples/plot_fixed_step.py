@@ -48,7 +48,9 @@ print(f"the scene's time unit T = {scales.time:.3g} s; the pulse takes "
 # Each is asked for the same thing: the chain's state at ``t_end``, through a probe, with
 # nothing else kept. The fixed step is a tenth of the scene's time unit ``T``. The
 # ``energy_tol`` given to the fixed-step and adaptive runs only silences the warning for an
-# energy error above the default of 1000 rtol; ``method="auto"`` reads it as its target.
+# energy error above the default of 1000 rtol; ``method="auto"`` reads it as its target. The
+# first fixed-step run of a kind in a process loads its compiled loop from numba's cache (or
+# compiles it, once, after an install), so each of those is run twice and the second timed.
 dt = scales.time / 10
 settings = {
     "DOP853 rtol 1e-8": {"method": "DOP853", "rtol": 1e-8},
@@ -60,11 +62,21 @@ settings = {
     "auto, energy_tol 1e-6": {"method": "auto", "energy_tol": 1e-6},
     "auto, energy_tol 1e-8": {"method": "auto", "energy_tol": 1e-8},
 }
-rows, picked = [], {}
-for name, setting in settings.items():
+
+
+def measure(setting):
+    """The run of ``setting`` to ``t_end``, and its probe."""
     probe = sim.Probe(beads=[380], times=[t_end])
     run = sim.simulate(chain, state, t_end, observers=[probe], keep="none",
                        **{"energy_tol": 1e-2, **setting})
+    return run, probe
+
+
+rows, picked = [], {}
+for name, setting in settings.items():
+    if setting["method"] not in sim.ADAPTIVE_METHODS:
+        measure(setting)   # loads its compiled kernels from numba's cache: not to be timed
+    run, probe = measure(setting)
     error = np.max(np.abs(probe.snapshots[t_end].v - v_ref)) / v0
     rows.append({"run": name, "steps": run.stats.n_steps, "force evaluations": run.stats.n_fev,
                  "beads per step": run.stats.window_mean, "wall time (s)": run.stats.wall_time,
