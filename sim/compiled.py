@@ -20,12 +20,14 @@ only, and the optional parts of a step are arguments that are None when unused, 
 compiles them out (:func:`splitting_step`, :func:`sim.window.advance`). Measured on a fresh
 install (2 cores): the first fixed-step run of a 200-bead Hertz chain took 54 s when the
 kernels held all three laws, inlined by numba; 8 s now, 7 of them compiling 24 functions
-(``sim: compiling ...`` is printed when that starts). A
-kick, the drift after it, the forces the next kick needs and, at the end of a step, that kick
-too run in one pass over the beads, so a velocity Verlet step is a single pass. Measured
-(``qp kernel``, N = 1e5 Hertz, every contact closed): 3.0-3.4 ns per bead-step for velocity
-Verlet, 13-14 for PEFRL and 16-19 for Blanes-Moan, 0.9-1.1 times the floor of one contact
-evaluation per force evaluation (before the vectorised single pass: 10.9, 33 and 36-50). The
+(``sim: compiling ...`` is printed when that starts). In a
+Hertz chain a kick, the drift after it, the forces the next kick needs and, at the end of a
+step, that kick too run in one pass over the beads, so a velocity Verlet step is a single
+pass; the other laws' forces are evaluated apart, in the vectorised force pass
+(:attr:`Kernel.fused` says why). Measured (``qp kernel``, N = 1e5, every contact closed),
+per bead-step, Verlet, PEFRL and Blanes-Moan: Hertz 2.4-3.1, 9-10 and 13.6-15 ns (1.7-1.8
+times the floor of one contact evaluation per force evaluation); n = 3 3.9, 11.6 and 17.5;
+n = 2.7 9.0, 31 and 45 (1.1-1.2 times the floor). The
 kernels take no part in reference counting (``_nrt=False``): with it, every call of a small
 kernel cost ~40 ns of atomic operations, which dominated the steps of a small window.
 """
@@ -184,6 +186,19 @@ def accelerations(z, lo, hi, chain, force, wall_force, out):
 
 
 @numba.njit(cache=True, _nrt=False)
+def _kick(z, lo, hi, c, inv_m, w_ext, force, wall_force):
+    """``v += c a`` on the window beads, from the forces at the current state."""
+    last = hi - 1
+    if last == lo:
+        z[2 * lo + 1] += c * (w_ext[lo] + wall_force[0] - wall_force[1]) * inv_m[lo]
+        return
+    z[2 * lo + 1] += c * (w_ext[lo] + wall_force[0] - force[lo]) * inv_m[lo]
+    for j in range(np.uint64(lo + 1), np.uint64(last)):
+        z[_2 * j + _1] += c * (w_ext[j] + force[j - _1] - force[j]) * inv_m[j]
+    z[2 * last + 1] += c * (w_ext[last] + force[last - 1] - wall_force[1]) * inv_m[last]
+
+
+@numba.njit(cache=True, _nrt=False)
 def _drift(z, lo, hi, c):
     """``q += c D v`` on the coordinates ``q_lo ... q_hi`` (the two edges included)."""
     n_beads = (z.shape[0] - 1) // 2
@@ -209,7 +224,7 @@ def _force_and_kick(i, q, v, left_force, c_after, delta, nm1, na, inv_m, w_ext, 
     return f, v + c_after * (w_ext[i] + left_force - f) * inv_m[i]
 
 
-@numba.njit(cache=True, _nrt=False, error_model="numpy")
+@numba.njit(**_INLINE)
 def _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, inv_m, w_ext, force, wall_force,
                      law):
     """A kick ``v += c a``, the drift ``q += d D v`` after it and, with a force ``law`` (as in
@@ -279,17 +294,19 @@ def drift_first(kinds):
 
 
 @numba.njit(cache=True, _nrt=False, error_model="numpy")
-def splitting_step(z, lo, hi, h, kinds, coefs, drift_first, delta, nm1, na, law, inv_m, w_ext,
-                   wall, force, wall_force, have_force):
+def splitting_step(z, lo, hi, h, kinds, coefs, drift_first, delta, nm1, na, law, fused, inv_m,
+                   w_ext, wall, force, wall_force, have_force):
     """One kick/drift composition of step ``h`` on the window, in place.
 
     ``kinds[k]`` is 0 for a kick ``v += c h a`` and 1 for a drift ``q += c h D v``, kicks and
     drifts alternating; ``drift_first`` is :func:`drift_first` of them (None when the
     composition starts and ends with a kick, which then compiles without drifts at the ends).
     ``force`` holds the forces at the current ``z`` when ``have_force``. Each kick is made in
-    one pass with the drift after it and, when another kick follows, the forces that kick
-    needs (:func:`_kick_drift_pass`); a kick that ends a composition is made in the pass before
-    it. Returns ``(have_force, force evaluations)``.
+    one pass with the drift after it and, when another kick follows and ``fused`` is the law
+    (:attr:`Kernel.fused`), the forces that kick needs (:func:`_kick_drift_pass`); with
+    ``fused=None`` the forces are evaluated apart, in the vectorised force pass. A kick that
+    ends a composition is made in the pass before it. Returns ``(have_force, force
+    evaluations)``.
     """
     evaluations = 0
     stages = kinds.shape[0]
@@ -309,17 +326,24 @@ def splitting_step(z, lo, hi, h, kinds, coefs, drift_first, delta, nm1, na, law,
             _kick_drift_pass(z, lo, hi, c, d, 0.0, delta, nm1, na, inv_m, w_ext, force,
                              wall_force, None)
             return False, evaluations
-        fused = k + 3 == stages   # the kick after the drift ends the composition
-        c_after = coefs[k + 2] * h if fused else 0.0
-        _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, inv_m, w_ext, force,
-                         wall_force, law)
-        # the walls' new forces, and their part of the kick after the drift
-        _wall_forces(z, lo, hi, wall, wall_force)
-        z[2 * lo + 1] += c_after * wall_force[0] * inv_m[lo]
-        z[2 * hi - 1] -= c_after * wall_force[1] * inv_m[hi - 1]
+        ends = k + 3 == stages   # the kick after the drift ends the composition
+        c_after = coefs[k + 2] * h if ends else 0.0
+        if fused is not None:
+            _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, inv_m, w_ext, force,
+                             wall_force, fused)
+            # the walls' new forces, and their part of the kick after the drift
+            _wall_forces(z, lo, hi, wall, wall_force)
+            z[2 * lo + 1] += c_after * wall_force[0] * inv_m[lo]
+            z[2 * hi - 1] -= c_after * wall_force[1] * inv_m[hi - 1]
+        else:
+            _kick_drift_pass(z, lo, hi, c, d, 0.0, delta, nm1, na, inv_m, w_ext, force,
+                             wall_force, None)
+            contact_forces(z, lo, hi, delta, nm1, na, law, wall, force, wall_force)
+            if ends:
+                _kick(z, lo, hi, c_after, inv_m, w_ext, force, wall_force)
         have_force = True
         evaluations += 1
-        k += 3 if fused else 2
+        k += 3 if ends else 2
     return have_force, evaluations
 
 
@@ -516,6 +540,12 @@ class Kernel:
                                            w.precompression)
         self.n_beads = chain.n_beads
         self.law = law
+        #: The law when its forces are evaluated inside the kick-drift pass, None when apart,
+        #: in the vectorised force pass after it. Measured, a Blanes-Moan step of a 9-bead
+        #: window (the common case: a pulse's window): Hertz 270 ns fused against 350 apart;
+        #: n = 3 (half-integer) 546 against 348; n = 2.7 (the generic power) 1560 against 660,
+        #: whose latency the pass's sequential loop cannot hide.
+        self.fused = law if law == HERTZ else None
         self.delta = np.ascontiguousarray(chain.precompression, dtype=float)
         self.masses = np.ascontiguousarray(chain.masses, dtype=float)
         self.exponents = np.ascontiguousarray(n, dtype=float)
@@ -551,7 +581,7 @@ class Kernel:
         hi = self.n_beads if hi is None else hi
         delta, nm1, na, law, inv_m, w_ext, wall = self.chain
         return splitting_step(z, lo, hi, h, kinds, coefs, drift_first(kinds), delta, nm1, na, law,
-                              inv_m,
+                              self.fused, inv_m,
                               w_ext, wall, self.force, self.wall_force, have_force)
 
     def crossed(self, z_old, z_new, lo=0, hi=None, min_change=0.0):

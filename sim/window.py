@@ -107,6 +107,7 @@ class Model(NamedTuple):
     prefactors: np.ndarray
     force: np.ndarray      #: (N-1,) the contact forces last evaluated
     wall_force: np.ndarray  #: (2,) the wall forces last evaluated
+    fused: tuple | None    #: ``Kernel.fused``
 
 
 class Scheme(NamedTuple):
@@ -370,17 +371,18 @@ def _pace(fs, ist, level, dt):
 
 
 @numba.njit(cache=True, _nrt=False)
-def _substeps(z, saved, a, b, h, substeps, scheme, kchain, force, wall_force, fs):
+def _substeps(z, saved, a, b, h, substeps, scheme, model, fs):
     """The beads ``[a, b)`` brought back to ``saved`` and taken ``substeps`` steps of ``h``;
     returns the force evaluations."""
-    delta, nm1, na, law, inv_m, w_ext, wall = kchain
+    delta, nm1, na, law, inv_m, w_ext, wall = model.chain
+    force, wall_force = model.force, model.wall_force
     for k in range(np.uint64(2 * a), np.uint64(2 * b + 1)):
         z[k] = saved[k]
     have, evaluations = a < 0, 0   # False, a run-time value: a literal would compile the step again
     for _ in range(substeps):
         have, used = splitting_step(z, a, b, h, scheme.kinds, scheme.coefs, scheme.drift_first,
-                                    delta, nm1, na, law, inv_m, w_ext, wall, force, wall_force,
-                                    have)
+                                    delta, nm1, na, law, model.fused, inv_m, w_ext, wall, force,
+                                    wall_force, have)
         evaluations += used
     fs[_REFINED_BEAD_STEPS] += (b - a) * substeps
     return evaluations
@@ -396,8 +398,8 @@ def _retake(loop, model, scheme, count, lo, hi, step, substeps):
     The forces and wall forces left are those at the new state, as after the step itself.
     """
     z, saved, segments, fs = loop.z, loop.saved, loop.segments, loop.fs
-    kchain, force, wall_force = model.chain, model.force, model.wall_force
-    delta, inv_m = kchain[0], kchain[4]
+    wall_force = model.wall_force
+    delta, inv_m = model.chain[0], model.chain[4]
     n_beads = inv_m.shape[0]
     h = step / substeps
     left_wall, right_wall = wall_force[0], wall_force[1]
@@ -405,7 +407,7 @@ def _retake(loop, model, scheme, count, lo, hi, step, substeps):
     alone = True
     for s in range(count):
         a, b = segments[s, 0], segments[s, 1]
-        used = _substeps(z, saved, a, b, h, substeps, scheme, kchain, force, wall_force, fs)
+        used = _substeps(z, saved, a, b, h, substeps, scheme, model, fs)
         evaluations += used if s == 0 else 0
         # a part's pass sets the wall forces of the ends it does not reach to zero
         left_wall = wall_force[0] if a == 0 else left_wall
@@ -414,8 +416,7 @@ def _retake(loop, model, scheme, count, lo, hi, step, substeps):
             b == hi or delta[b - 1] + z[2 * b] <= 0.0)
     wall_force[0], wall_force[1] = left_wall, right_wall
     if not alone:
-        evaluations += _substeps(z, saved, lo, hi, h, substeps, scheme, kchain, force,
-                                 wall_force, fs)
+        evaluations += _substeps(z, saved, lo, hi, h, substeps, scheme, model, fs)
     return evaluations
 
 
@@ -473,8 +474,8 @@ def advance(loop, model, scheme, t_stop, max_steps, dt, moving, substeps, levels
             for k in range(np.uint64(2 * lo), np.uint64(2 * hi + 1)):
                 saved[k] = z[k]
         have, evaluations = splitting_step(z, lo, hi, step, kinds, coefs, scheme.drift_first,
-                                           delta, nm1, na, law, inv_m, w_ext, wall, force,
-                                           wall_force, have)
+                                           delta, nm1, na, law, model.fused, inv_m, w_ext, wall,
+                                           force, wall_force, have)
         ist[_N_FEV] += evaluations
         if substeps is not None:
             # the force law is not smooth where a contact opens or closes: retake the parts
@@ -588,7 +589,7 @@ class WindowedStepper:
         self.loop = Loop(z, self.since, self.tree, self.fs, self.ist, self.params, self.saved,
                          self.segments, self.levels)
         self.model = Model(kernel.chain, kernel.masses, kernel.exponents, kernel.prefactors,
-                           kernel.force, kernel.wall_force)
+                           kernel.force, kernel.wall_force, kernel.fused)
         lo, hi = (self._initial_window() if window else (0, n))
         self.ist[_LO], self.ist[_HI], self.ist[_WIDEST] = lo, hi, hi - lo
         v = z[1:2 * n:2]
