@@ -5,8 +5,9 @@ Build from the repository root (warnings are errors)::
     .venv/bin/python -m sphinx -W --keep-going -b html docs docs/_build/html
 
 The API reference is generated from the numpydoc docstrings (``autosummary``, recursive over
-:mod:`sim`, :mod:`quasiparticle`, :mod:`studies` and :mod:`qp_cli`, with ``_templates/autosummary/module.rst``);
-the gallery runs ``examples/plot_*.py`` (sphinx-gallery); ``model.md`` is read by MyST.
+:mod:`sim`, :mod:`quasiparticle`, :mod:`studies` and :mod:`qp_cli`, with
+``_templates/autosummary/module.rst``); the gallery runs ``examples/plot_*.py``
+(sphinx-gallery); ``model.md`` is read by MyST.
 """
 
 from __future__ import annotations
