@@ -24,7 +24,7 @@ kernels held all three laws, inlined by numba; 8 s now, 7 of them compiling 24 f
 Hertz chain a kick, the drift after it, the forces the next kick needs and, at the end of a
 step, that kick too run in one pass over the beads, so a velocity Verlet step is a single
 pass; the other laws' forces are evaluated apart, in the vectorised force pass
-(:attr:`Kernel.fused` says why). Measured (``qp kernel``, N = 1e5, every contact closed),
+(:func:`_kick_drift_stage` says why). Measured (``qp kernel``, N = 1e5, every contact closed),
 per bead-step, Verlet, PEFRL and Blanes-Moan: Hertz 2.4-3.1, 9-10 and 13.6-15 ns (1.7-1.8
 times the floor of one contact evaluation per force evaluation); n = 3 3.9, 11.6 and 17.5;
 n = 2.7 9.0, 31 and 45 (1.1-1.2 times the floor). The
@@ -276,6 +276,48 @@ def _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, inv_m, w_ext, for
     z[2 * last + 1] = v
 
 
+def _kick_drift_stage(z, lo, hi, c, d, c_after, delta, nm1, na, law, inv_m, w_ext, wall, force,
+                      wall_force):
+    """A kick ``v += c a``, the drift ``q += d D v`` after it, the forces at the drifted state
+    (walls included) and the kick ``v += c_after a`` with them (``c_after`` may be 0), in
+    place (compiled code only).
+
+    The law's type selects how (:func:`_stage_of_law`): a Hertz chain evaluates its forces
+    inside the kick-drift pass, the other laws apart, in the vectorised force pass after it.
+    Measured, a Blanes-Moan step of a 9-bead window (the common case: a pulse's window, min
+    of 40 x 2000 steps): Hertz 270 ns inside against 350 apart; n = 3 (half-integer) 546
+    against 250; n = 2.7 (the generic power, whose latency the pass's sequential loop cannot
+    hide) 1560 against 530.
+    """
+    raise NotImplementedError("_kick_drift_stage is compiled code: call it from a kernel")
+
+
+def _forces_inside(z, lo, hi, c, d, c_after, delta, nm1, na, law, inv_m, w_ext, wall, force,
+                   wall_force):
+    _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, inv_m, w_ext, force, wall_force,
+                     law)
+    # the walls' new forces, and their part of the kick after the drift
+    _wall_forces(z, lo, hi, wall, wall_force)
+    z[2 * lo + 1] += c_after * wall_force[0] * inv_m[lo]
+    z[2 * hi - 1] -= c_after * wall_force[1] * inv_m[hi - 1]
+
+
+def _forces_apart(z, lo, hi, c, d, c_after, delta, nm1, na, law, inv_m, w_ext, wall, force,
+                  wall_force):
+    _kick_drift_pass(z, lo, hi, c, d, 0.0, delta, nm1, na, inv_m, w_ext, force, wall_force, None)
+    contact_forces(z, lo, hi, delta, nm1, na, law, wall, force, wall_force)
+    if c_after != 0.0:
+        _kick(z, lo, hi, c_after, inv_m, w_ext, force, wall_force)
+
+
+@overload(_kick_drift_stage, jit_options=_INLINE)
+def _stage_of_law(z, lo, hi, c, d, c_after, delta, nm1, na, law, inv_m, w_ext, wall, force,
+                  wall_force):
+    """:func:`_forces_inside` for a Hertz chain, else :func:`_forces_apart`: only the one a
+    chain's law takes is compiled."""
+    return _forces_inside if getattr(law, "instance_class", None) is HertzLaw else _forces_apart
+
+
 def drift_first(kinds):
     """What :func:`splitting_step` takes for a composition's ``kinds`` (0 kick, 1 drift): None
     when it starts with a kick, else True.
@@ -294,19 +336,17 @@ def drift_first(kinds):
 
 
 @numba.njit(cache=True, _nrt=False, error_model="numpy")
-def splitting_step(z, lo, hi, h, kinds, coefs, drift_first, delta, nm1, na, law, fused, inv_m,
-                   w_ext, wall, force, wall_force, have_force):
+def splitting_step(z, lo, hi, h, kinds, coefs, drift_first, delta, nm1, na, law, inv_m, w_ext,
+                   wall, force, wall_force, have_force):
     """One kick/drift composition of step ``h`` on the window, in place.
 
     ``kinds[k]`` is 0 for a kick ``v += c h a`` and 1 for a drift ``q += c h D v``, kicks and
     drifts alternating; ``drift_first`` is :func:`drift_first` of them (None when the
     composition starts and ends with a kick, which then compiles without drifts at the ends).
     ``force`` holds the forces at the current ``z`` when ``have_force``. Each kick is made in
-    one pass with the drift after it and, when another kick follows and ``fused`` is the law
-    (:attr:`Kernel.fused`), the forces that kick needs (:func:`_kick_drift_pass`); with
-    ``fused=None`` the forces are evaluated apart, in the vectorised force pass. A kick that
-    ends a composition is made in the pass before it. Returns ``(have_force, force
-    evaluations)``.
+    one pass with the drift after it and, when another kick follows, the forces that kick
+    needs (:func:`_kick_drift_stage`); a kick that ends a composition is made in the pass
+    before it. Returns ``(have_force, force evaluations)``.
     """
     evaluations = 0
     stages = kinds.shape[0]
@@ -328,19 +368,8 @@ def splitting_step(z, lo, hi, h, kinds, coefs, drift_first, delta, nm1, na, law,
             return False, evaluations
         ends = k + 3 == stages   # the kick after the drift ends the composition
         c_after = coefs[k + 2] * h if ends else 0.0
-        if fused is not None:
-            _kick_drift_pass(z, lo, hi, c, d, c_after, delta, nm1, na, inv_m, w_ext, force,
-                             wall_force, fused)
-            # the walls' new forces, and their part of the kick after the drift
-            _wall_forces(z, lo, hi, wall, wall_force)
-            z[2 * lo + 1] += c_after * wall_force[0] * inv_m[lo]
-            z[2 * hi - 1] -= c_after * wall_force[1] * inv_m[hi - 1]
-        else:
-            _kick_drift_pass(z, lo, hi, c, d, 0.0, delta, nm1, na, inv_m, w_ext, force,
-                             wall_force, None)
-            contact_forces(z, lo, hi, delta, nm1, na, law, wall, force, wall_force)
-            if ends:
-                _kick(z, lo, hi, c_after, inv_m, w_ext, force, wall_force)
+        _kick_drift_stage(z, lo, hi, c, d, c_after, delta, nm1, na, law, inv_m, w_ext, wall,
+                          force, wall_force)
         have_force = True
         evaluations += 1
         k += 3 if ends else 2
@@ -540,12 +569,6 @@ class Kernel:
                                            w.precompression)
         self.n_beads = chain.n_beads
         self.law = law
-        #: The law when its forces are evaluated inside the kick-drift pass, None when apart,
-        #: in the vectorised force pass after it. Measured, a Blanes-Moan step of a 9-bead
-        #: window (the common case: a pulse's window): Hertz 270 ns fused against 350 apart;
-        #: n = 3 (half-integer) 546 against 348; n = 2.7 (the generic power) 1560 against 660,
-        #: whose latency the pass's sequential loop cannot hide.
-        self.fused = law if law == HERTZ else None
         self.delta = np.ascontiguousarray(chain.precompression, dtype=float)
         self.masses = np.ascontiguousarray(chain.masses, dtype=float)
         self.exponents = np.ascontiguousarray(n, dtype=float)
@@ -581,7 +604,7 @@ class Kernel:
         hi = self.n_beads if hi is None else hi
         delta, nm1, na, law, inv_m, w_ext, wall = self.chain
         return splitting_step(z, lo, hi, h, kinds, coefs, drift_first(kinds), delta, nm1, na, law,
-                              self.fused, inv_m,
+                              inv_m,
                               w_ext, wall, self.force, self.wall_force, have_force)
 
     def crossed(self, z_old, z_new, lo=0, hi=None, min_change=0.0):

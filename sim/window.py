@@ -107,7 +107,6 @@ class Model(NamedTuple):
     prefactors: np.ndarray
     force: np.ndarray      #: (N-1,) the contact forces last evaluated
     wall_force: np.ndarray  #: (2,) the wall forces last evaluated
-    fused: tuple | None    #: ``Kernel.fused``
 
 
 class Scheme(NamedTuple):
@@ -381,8 +380,8 @@ def _substeps(z, saved, a, b, h, substeps, scheme, model, fs):
     have, evaluations = a < 0, 0   # False, a run-time value: a literal would compile the step again
     for _ in range(substeps):
         have, used = splitting_step(z, a, b, h, scheme.kinds, scheme.coefs, scheme.drift_first,
-                                    delta, nm1, na, law, model.fused, inv_m, w_ext, wall, force,
-                                    wall_force, have)
+                                    delta, nm1, na, law, inv_m, w_ext, wall, force, wall_force,
+                                    have)
         evaluations += used
     fs[_REFINED_BEAD_STEPS] += (b - a) * substeps
     return evaluations
@@ -474,8 +473,8 @@ def advance(loop, model, scheme, t_stop, max_steps, dt, moving, substeps, levels
             for k in range(np.uint64(2 * lo), np.uint64(2 * hi + 1)):
                 saved[k] = z[k]
         have, evaluations = splitting_step(z, lo, hi, step, kinds, coefs, scheme.drift_first,
-                                           delta, nm1, na, law, model.fused, inv_m, w_ext, wall,
-                                           force, wall_force, have)
+                                           delta, nm1, na, law, inv_m, w_ext, wall, force,
+                                           wall_force, have)
         ist[_N_FEV] += evaluations
         if substeps is not None:
             # the force law is not smooth where a contact opens or closes: retake the parts
@@ -589,7 +588,7 @@ class WindowedStepper:
         self.loop = Loop(z, self.since, self.tree, self.fs, self.ist, self.params, self.saved,
                          self.segments, self.levels)
         self.model = Model(kernel.chain, kernel.masses, kernel.exponents, kernel.prefactors,
-                           kernel.force, kernel.wall_force, kernel.fused)
+                           kernel.force, kernel.wall_force)
         lo, hi = (self._initial_window() if window else (0, n))
         self.ist[_LO], self.ist[_HI], self.ist[_WIDEST] = lo, hi, hi - lo
         v = z[1:2 * n:2]

@@ -114,12 +114,12 @@ def _library_power_passes(z, width, delta, nm1, na, force, calls):
 
 
 @numba.njit(_nrt=False, error_model="numpy")
-def _bare_steps(z, width, h, kinds, coefs, drift_first, delta, nm1, na, law, fused, inv_m, w_ext,
-                wall, force, wall_force, calls):
+def _bare_steps(z, width, h, kinds, coefs, drift_first, delta, nm1, na, law, inv_m, w_ext, wall,
+                force, wall_force, calls):
     have = width < 0   # False, a run-time value like the loop's
     for _ in range(calls):
         have, _ = splitting_step(z, 0, width, h, kinds, coefs, drift_first, delta, nm1, na, law,
-                                 fused, inv_m, w_ext, wall, force, wall_force, have)
+                                 inv_m, w_ext, wall, force, wall_force, have)
 
 
 def _timed(func, repeat):
@@ -172,8 +172,8 @@ def bare_step_cost(chain: sim.Chain, width: int, method: str, repeat: int = 7,
 
     def run():
         _bare_steps(z0.copy(), width, 1e-4, integrator._kinds, integrator._coefs,
-                    drift_first(integrator._kinds), delta, nm1, na, law, kernel.fused, inv_m,
-                    w_ext, wall, kernel.force, kernel.wall_force, calls)
+                    drift_first(integrator._kinds), delta, nm1, na, law, inv_m, w_ext, wall,
+                    kernel.force, kernel.wall_force, calls)
 
     run()
     return _timed(run, repeat) / calls
