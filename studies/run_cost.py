@@ -220,7 +220,8 @@ def breakdown(scene: str, n_beads: int | None = None, *, method=None, per_bead=N
         ``scene, n_beads, method, per_bead, substeps, wall_time`` (s), ``steps, refined,
         fev, contact_evaluations``, the window's ``window_mean, window_median, window_p90,
         window_widest``, the per-contact pass costs ``ns_generic, ns_hertz, ns_library``,
-        ``power_time`` and ``power_share`` (of the wall time; 0 for a Hertz chain),
+        ``power_time`` (the kernel time a Hertz chain of the same masses would not take)
+        and ``power_share`` (of the wall time; 0 for a Hertz chain),
         ``library_power_time`` (the same evaluations with the C library's pow),
         ``kernel_time``, ``bookkeeping_ns_per_step``, ``floor_ns_per_step``,
         ``step_ns`` and ``ratio_to_floor``; ``width_floor_ns_per_step`` and
@@ -246,11 +247,20 @@ def breakdown(scene: str, n_beads: int | None = None, *, method=None, per_bead=N
     law = Kernel(setup.chain).law
     generic = law == GENERIC
     costs = pass_costs(setup.chain, width, repeat=max(repeat, 3))
-    power = contacts * (costs["generic"] - costs["hertz"]) * 1e-9 if generic else 0.0
     library = contacts * (costs["library"] - costs["hertz"]) * 1e-9 if generic else 0.0
     step = bare_step_cost(setup.chain, width, method, repeat=max(repeat, 3))
     # a sub-step of a part of p beads costs about p / width of a window step
-    kernel_time = step * (stats.n_steps + refined_bead_steps / width)
+    window_steps = stats.n_steps + refined_bead_steps / width
+    kernel_time = step * window_steps
+    # the power's share of the kernel: the same bare step on the same masses with Hertz
+    # contacts, which take no power (a difference of whole steps, as the kernel takes them:
+    # the pass costs alone miss how a force pass of a few contacts vectorises)
+    power = 0.0
+    if generic:
+        hertz = sim.Chain(masses=setup.chain.masses, exponents=2.5,
+                          prefactors=setup.chain.prefactors)
+        hertz_step = bare_step_cost(hertz, width, method, repeat=max(repeat, 3))
+        power = max(step - hertz_step, 0.0) * window_steps
     contacts_per_step = contacts / stats.n_steps
     # a long chain of the same law: Hertz, half-integer (n = 3) or generic (n = 2.7)
     floor = contacts_per_step * contact_cost({HERTZ: 2.5, HALF_INTEGER: 3.0}.get(law, 2.7),

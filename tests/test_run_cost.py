@@ -34,8 +34,9 @@ def test_the_breakdown_counts_the_work_of_the_run(hertz):
 
 def test_a_disordered_chain_spends_part_of_its_time_in_the_power():
     r = run_cost.breakdown("disorder", 80, repeat=1)
-    assert 0 < r["power_time"] < r["wall_time"]
-    assert 0 < r["power_share"] < 1
+    # a part of the kernel's time: the power is what a Hertz chain's bare step saves
+    assert 0 < r["power_time"] < r["kernel_time"]
+    assert r["power_share"] == pytest.approx(r["power_time"] / r["wall_time"])
     assert "generic power" in run_cost.format_breakdown(r)
 
 
