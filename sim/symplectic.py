@@ -29,7 +29,7 @@ import numpy as np
 from sim.compiled import Kernel, crossing_segments
 from sim.dense import differences
 from sim.integrators import Integrator, StepStatus
-from sim.window import Probe, WindowedStepper
+from sim.window import Probe, Scheme, WindowedStepper
 
 
 class Splitting(Integrator):
@@ -76,6 +76,7 @@ class Splitting(Integrator):
             self.stepper = WindowedStepper(Kernel(system.chain), self.z, self.t, window=window)
             self._kinds = np.array([0 if kind == "kick" else 1 for kind, _ in self._stages])
             self._coefs = np.array([c for _, c in self._stages])
+            self._scheme = Scheme.of(self._kinds, self._coefs)
             self._fev_seen = 0
             if pace is not None:
                 self.stepper.set_pace(*pace, self.dt)
@@ -125,7 +126,7 @@ class Splitting(Integrator):
         return done, flag
 
     def _run_compiled(self, t_stop, max_steps, probe):
-        done, flag = self.stepper.advance(t_stop, max_steps, self.dt, self._kinds, self._coefs,
+        done, flag = self.stepper.advance(t_stop, max_steps, self.dt, self._scheme,
                                           self.contact_substeps, probe)
         self.system.n_fev += self.stepper.n_fev - self._fev_seen
         self._fev_seen = self.stepper.n_fev

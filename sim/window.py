@@ -118,6 +118,11 @@ class Scheme(NamedTuple):
     coefs: np.ndarray
     drift_first: bool | None
 
+    @classmethod
+    def of(cls, kinds, coefs):
+        """The composition of ``kinds`` and ``coefs``, checked (:func:`sim.compiled.drift_first`)."""
+        return cls(kinds, coefs, drift_first(kinds))
+
 
 class Probe(NamedTuple):
     """Beads read at every step end (:func:`advance`)."""
@@ -662,16 +667,18 @@ class WindowedStepper:
     n_fev_output = _reading("ist", _N_FEV_OUT, int, "Force evaluations for the energy check.")
     n_refined = _reading("ist", _N_REFINED, int, "Steps retaken in sub-steps at a contact.")
 
-    def advance(self, t_stop, max_steps, h, kinds, coefs, substeps, probe=None):
-        """Run :func:`advance` (``probe`` a :class:`Probe` or None); returns ``(steps taken,
-        flag)``."""
-        args = (self.loop, self.model, Scheme(kinds, coefs, drift_first(kinds)), float(t_stop),
+    def advance(self, t_stop, max_steps, h, scheme, substeps, probe=None):
+        """Run :func:`advance` with the composition ``scheme`` (:meth:`Scheme.of`, made once:
+        a step-by-step run calls this every step) and ``probe`` (a :class:`Probe` or None);
+        returns ``(steps taken, flag)``."""
+        args = (self.loop, self.model, scheme, float(t_stop),
                 int(max_steps), float(h), self.tree if self.window else None,
                 int(substeps) if substeps > 1 else None, self.levels if self.paced else None,
                 probe)
         # the loop is compiled for each law and set of parts: the first call of each may
         # compile, and says so (later ones skip the check)
-        parts = (self.window, substeps > 1, self.paced, probe is not None, kinds[0] == 1)
+        parts = (self.window, substeps > 1, self.paced, probe is not None,
+                 scheme.drift_first is not None)
         if (self.kernel.law, parts) in _LOADED:
             return advance(*args)
         names = [name for name, used in zip(_PART_NAMES, parts, strict=True) if used]
