@@ -1,17 +1,17 @@
 """The README's Python blocks run as written: in order, in one namespace."""
 
-import re
+import importlib.util
 from pathlib import Path
 
 import matplotlib
 
-README = Path(__file__).resolve().parents[1] / "README.md"
-
-
-def python_blocks(text):
-    """``(first line, code)`` of every ```python block of ``text``, lines counted from 1."""
-    return [(text.count("\n", 0, m.start(1)) + 1, m.group(1))
-            for m in re.finditer(r"^```python\n(.*?)^```", text, flags=re.S | re.M)]
+ROOT = Path(__file__).resolve().parents[1]
+README = ROOT / "README.md"
+# the blocks as .ci/user_examples.py finds them, under the quick start's install
+_spec = importlib.util.spec_from_file_location("user_examples", ROOT / ".ci" / "user_examples.py")
+_user_examples = importlib.util.module_from_spec(_spec)
+_spec.loader.exec_module(_user_examples)
+python_blocks = _user_examples.python_blocks
 
 
 def test_every_python_block_of_the_readme_runs_in_order(tmp_path, monkeypatch):
