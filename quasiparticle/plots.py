@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 import sim
+from sim import plotting as sim_plotting
 
 # the one look of every velocity map, the engine's own (sim.Run.plot draws with it too)
 from sim.plotting import VELOCITY_COLOURS as VELOCITY_COLOURS
@@ -48,33 +49,28 @@ def run_time_axis(run) -> sim.TimeAxis:
 VELOCITY_LABEL = r"$v/v_0$ (log scale, linear within $\pm 10^{-3}$)"
 
 
+#: The tick labels of that colour bar (:data:`sim.plotting.VELOCITY_TICKS`).
+VELOCITY_TICK_LABELS = ("$-1$", "", "", r"$-10^{-3}$", "0", r"$10^{-3}$", "", "", "1")
+
+
 def velocity_map(ax, times, v, unit, time_axis, *, colorbar=True):
     """Bead index against time coloured by ``v / unit`` on the one velocity scale
-    (:func:`sim.plotting.velocity_norm`), from velocities sampled at ``times``
+    (:func:`sim.plotting.velocity_map`), from velocities sampled at ``times``
     (K,, the chain's time unit): ``v`` has shape (K, N), and ``time_axis``
     (:func:`sim.time_axis`) says how times are drawn.
 
     The image of :func:`space_time`, for velocities kept without a dense run (snapshots).
     Returns the image.
     """
-    v = np.asarray(v)
-    image = ax.pcolormesh(np.arange(v.shape[1]), time_axis(times), v / unit,
-                          shading="nearest", cmap=VELOCITY_COLOURS, rasterized=True,
-                          norm=velocity_norm())
-    ax.set(xlabel="bead index", ylabel=time_axis.label)
-    ax.grid(False)
-    if colorbar:
-        velocity_colorbar(image, ax)
-    return image
+    return sim_plotting.velocity_map(ax, times, np.asarray(v) / unit, 1.0, time_axis,
+                                     colorbar=colorbar, label=VELOCITY_LABEL,
+                                     tick_labels=VELOCITY_TICK_LABELS)
 
 
 def velocity_colorbar(image, ax):
-    """The colour bar of a velocity map ``image`` beside ``ax``, its scale stated in its label."""
-    bar = ax.figure.colorbar(image, ax=ax, pad=0.01, extend="both")
-    bar.set_label(VELOCITY_LABEL)
-    bar.set_ticks([-1, -1e-1, -1e-2, -1e-3, 0, 1e-3, 1e-2, 1e-1, 1],
-                  labels=["$-1$", "", "", r"$-10^{-3}$", "0", r"$10^{-3}$", "", "", "1"])
-    return bar
+    """The colour bar of a velocity map of ``v / v0`` beside ``ax``, its scale stated in its
+    label (:func:`sim.plotting.velocity_colorbar`)."""
+    return sim_plotting.velocity_colorbar(image, ax, 1.0, VELOCITY_LABEL, VELOCITY_TICK_LABELS)
 
 
 def plot_demo(run, timeline, at, path):

@@ -44,6 +44,60 @@ def velocity_norm(unit=1.0):
                               vmin=-VELOCITY_LIMIT * unit, vmax=VELOCITY_LIMIT * unit, base=10)
 
 
+#: Where the colour bar of a velocity map has ticks, in units of its scale: the ends, the
+#: decades and zero.
+VELOCITY_TICKS = (-1.0, -1e-1, -1e-2, -1e-3, 0.0, 1e-3, 1e-2, 1e-1, 1.0)
+
+
+def velocity_map(ax, times, v, scale, axis, *, colorbar=True, label=None, tick_labels=None):
+    """Bead index against time, coloured by the velocity on the one scale of every velocity map.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Where to draw.
+    times : ndarray, shape (K,)
+        The times the velocities were sampled at, in the chain's time units.
+    v : ndarray, shape (K, N)
+        The velocities of the N beads at those times, drawn as they are.
+    scale : float
+        The velocity at the ends of the colour scale (:func:`velocity_norm`), in the units of
+        ``v``.
+    axis : sim.TimeAxis
+        How times are drawn (:func:`sim.time_axis`).
+    colorbar : bool
+        Draw the colour bar (:func:`velocity_colorbar`) with ``label`` and ``tick_labels``.
+
+    Returns
+    -------
+    matplotlib.collections.QuadMesh
+        The image.
+    """
+    v = np.asarray(v)
+    image = ax.pcolormesh(np.arange(v.shape[1]), axis(times), v, shading="nearest",
+                          cmap=VELOCITY_COLOURS, norm=velocity_norm(scale), rasterized=True)
+    ax.set(xlabel="bead index", ylabel=axis.label)
+    ax.grid(False)
+    if colorbar:
+        velocity_colorbar(image, ax, scale, label, tick_labels)
+    return image
+
+
+def velocity_colorbar(image, ax, scale=1.0, label=None, tick_labels=None):
+    """The colour bar of a velocity map ``image`` beside ``ax``: ticks at
+    :data:`VELOCITY_TICKS` times ``scale``, labelled by ``tick_labels`` (9 strings; default
+    the ends, the threshold and zero as numbers), the bar labelled ``label``. Returns it."""
+    bar = ax.figure.colorbar(image, ax=ax, pad=0.01, extend="both")
+    if label is not None:
+        bar.set_label(label)
+    ticks = scale * np.array(VELOCITY_TICKS)
+    if tick_labels is None:
+        tick_labels = [f"{x:.3g}".replace("-", "\N{MINUS SIGN}") if i in (0, 3, 4, 5, 8) else ""
+                       for i, x in enumerate(ticks)]
+    bar.set_ticks(ticks, labels=tick_labels)
+    return bar
+
+
 def plot_run(run, ax=None, n_times=400):
     """Bead index against time, coloured by the velocity in the run's units, with a colour bar.
 
@@ -81,15 +135,8 @@ def plot_run(run, ax=None, n_times=400):
     t = np.linspace(0.0, run.t_end, n_times)
     v = run.velocities(t).T                     # (n_times, N), the chain's velocity units
     v0 = float(np.max(np.abs(run.initial_state.v))) or float(np.max(np.abs(v))) or 1.0
-    axis = time_axis(run.chain.units, run.t_end)
-    image = ax.pcolormesh(np.arange(run.chain.n_beads), axis(t), v, shading="nearest",
-                          cmap=VELOCITY_COLOURS, norm=velocity_norm(v0), rasterized=True)
-    ax.set(xlabel="bead index", ylabel=axis.label)
-    ax.grid(False)
     unit = _display.si_units(run.chain.units)["velocity"] or f"{run.chain.units} units"
-    bar = ax.figure.colorbar(image, ax=ax, pad=0.01, extend="both")
-    bar.set_label(f"velocity ({unit}); log scale, linear within ±{VELOCITY_THRESHOLD * v0:.2g}")
-    ticks = v0 * np.array([-1, -1e-1, -1e-2, -1e-3, 0, 1e-3, 1e-2, 1e-1, 1])
-    bar.set_ticks(ticks, labels=[f"{x:.3g}".replace("-", "\N{MINUS SIGN}")
-                                 if i in (0, 3, 4, 5, 8) else "" for i, x in enumerate(ticks)])
+    velocity_map(ax, t, v, v0, time_axis(run.chain.units, run.t_end),
+                 label=f"velocity ({unit}); log scale, linear within "
+                       f"±{VELOCITY_THRESHOLD * v0:.2g}")
     return ax
